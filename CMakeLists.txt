@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.21)
+project(musa VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MUSA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MUSA_ASSERTIONS "Keep assert() in optimised builds" OFF)
+
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+file(GLOB_RECURSE MUSA_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(musa_lib STATIC ${MUSA_SOURCES})
+target_include_directories(musa_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_options(musa_lib PRIVATE -Wall -Wextra)
+target_compile_definitions(musa_lib PUBLIC MUSA_VERSION="${PROJECT_VERSION}")
+if(MUSA_ASSERTIONS)
+  target_compile_options(musa_lib PUBLIC -UNDEBUG)
+endif()
+target_link_libraries(musa_lib PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json
+                      OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::STB)
+
+add_executable(musa app/main.cpp)
+target_compile_options(musa PRIVATE -Wall -Wextra)
+target_link_libraries(musa PRIVATE musa_lib CLI11::CLI11)
+
+if(MUSA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,49 @@
+// Affine transforms as 4x4 matrices with their inverse kept alongside.
+#pragma once
+#include <array>
+#include <optional>
+#include "core/vector.h"
+
+namespace musa {
+
+struct Mat4 {
+    std::array<std::array<float, 4>, 4> m{};  // row-major: m[row][col]
+    static Mat4 identity();
+    Mat4 operator*(const Mat4 &o) const;
+    Mat4 transposed() const;
+    /// Inverse, or nothing when the matrix is singular (or not finite).
+    std::optional<Mat4> inverse() const;
+    bool operator==(const Mat4 &o) const = default;
+};
+
+class Transform {
+public:
+    Transform() : m_(Mat4::identity()), inv_(Mat4::identity()) {}
+    Transform(const Mat4 &m, const Mat4 &inv) : m_(m), inv_(inv) {}
+    /// Throws std::invalid_argument if m is singular.
+    static Transform fromMatrix(const Mat4 &m);
+    static Transform translate(const Vec3f &t);
+    static Transform scale(const Vec3f &s);
+    /// Rotation by angle degrees about axis (right-handed).
+    static Transform rotate(float angleDeg, const Vec3f &axis);
+    /// Camera-style frame: origin `from`, local -z looking toward `at`.
+    static Transform lookAt(const Vec3f &from, const Vec3f &at, const Vec3f &up);
+
+    const Mat4 &matrix() const { return m_; }
+    const Mat4 &inverseMatrix() const { return inv_; }
+    Transform inverse() const { return {inv_, m_}; }
+    /// (a * b) applies b first, then a.
+    Transform operator*(const Transform &b) const { return {m_ * b.m_, b.inv_ * inv_}; }
+    bool isIdentity() const { return m_ == Mat4::identity(); }
+
+    Vec3f point(const Vec3f &p) const;
+    Vec3f vector(const Vec3f &v) const;
+    /// Transforms a normal with the inverse transpose (not normalised).
+    Vec3f normal(const Vec3f &n) const;
+    Ray ray(const Ray &r) const { return Ray(point(r.o), vector(r.d), r.tmin, r.tmax); }
+
+private:
+    Mat4 m_, inv_;
+};
+
+}  // namespace musa

@@ -1,0 +1,80 @@
+#include "core/warp.h"
+
+namespace musa::warp {
+
+Vec2f squareToUniformDisk(Vec2f u) {
+    float a = 2 * u.x - 1, b = 2 * u.y - 1;
+    if (a == 0 && b == 0) return {0, 0};
+    float r, phi;
+    if (std::abs(a) > std::abs(b)) {
+        r = a;
+        phi = (kPi / 4) * (b / a);
+    } else {
+        r = b;
+        phi = kPi / 2 - (kPi / 4) * (a / b);
+    }
+    return {r * std::cos(phi), r * std::sin(phi)};
+}
+
+Vec3f squareToUniformSphere(Vec2f u) {
+    float z = 1 - 2 * u.x;
+    float r = safeSqrt(1 - z * z);
+    float phi = 2 * kPi * u.y;
+    return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+Vec3f squareToUniformHemisphere(Vec2f u) {
+    float z = u.x;
+    float r = safeSqrt(1 - z * z);
+    float phi = 2 * kPi * u.y;
+    return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+Vec3f squareToCosineHemisphere(Vec2f u) {
+    Vec2f d = squareToUniformDisk(u);
+    float z = safeSqrt(1 - d.x * d.x - d.y * d.y);
+    return {d.x, d.y, z};
+}
+
+Vec3f squareToUniformCone(Vec2f u, float cosMax) {
+    float z = lerp(u.x, 1.0f, cosMax);
+    float r = safeSqrt(1 - z * z);
+    float phi = 2 * kPi * u.y;
+    return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+float squareToUniformConePdf(const Vec3f &v, float cosMax) {
+    if (v.z < cosMax) return 0;
+    return 1 / (2 * kPi * (1 - cosMax));
+}
+
+Vec3f cubeToUniformBall(Vec2f u, float u3) {
+    return squareToUniformSphere(u) * std::cbrt(u3);
+}
+
+Vec3f squareToCosinePowerHemisphere(Vec2f u, float n) {
+    float z = std::pow(u.x, 1 / (n + 1));
+    float r = safeSqrt(1 - z * z);
+    float phi = 2 * kPi * u.y;
+    return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+float squareToCosinePowerHemispherePdf(const Vec3f &v, float n) {
+    if (v.z <= 0) return 0;
+    return (n + 1) * kInv2Pi * std::pow(v.z, n);
+}
+
+Vec2f squareToUniformTriangle(Vec2f u) {
+    // Heitz 2019: area-preserving map without the square root fold.
+    float b0, b1;
+    if (u.x < u.y) {
+        b0 = u.x / 2;
+        b1 = u.y - b0;
+    } else {
+        b1 = u.y / 2;
+        b0 = u.x - b1;
+    }
+    return {b0, b1};
+}
+
+}  // namespace musa::warp

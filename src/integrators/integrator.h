@@ -1,0 +1,22 @@
+// Integrators estimate the radiance arriving along a camera ray.
+#pragma once
+#include <memory>
+#include "core/vector.h"
+#include "render/sampler.h"
+
+namespace musa {
+
+class Scene;
+
+class Integrator {
+public:
+    virtual ~Integrator() = default;
+    /// Called once before rendering.
+    virtual void preprocess(const Scene &) {}
+    /// One-sample estimate of the radiance arriving at ray.o from direction -ray.d.
+    virtual Color3 Li(const Scene &scene, Sampler &sampler, const Ray &ray) const = 0;
+};
+
+using IntegratorPtr = std::shared_ptr<Integrator>;
+
+}  // namespace musa

@@ -1,0 +1,30 @@
+#include <climits>
+#include "integrators/factories.h"
+#include "scene/registries.h"
+
+namespace musa {
+
+PathSettings readPathSettings(const Props &p) {
+    PathSettings s;
+    s.maxBounces = p.getInt({"max_bounces", "max_depth"}, 64);
+    if (s.maxBounces < 0 || s.maxBounces > 100000)
+        p.fail("expected max_bounces between 0 and 100000, got " + std::to_string(s.maxBounces), {"max_bounces"});
+    s.rrDepth = p.getInt({"rr_depth"}, 5);
+    if (s.rrDepth < 1) p.fail("expected rr_depth >= 1", {"rr_depth"});
+    if (!p.getBool({"russian_roulette"}, true)) s.rrDepth = INT_MAX;
+    p.ignore({"recursive"});
+    return s;
+}
+
+const Registry<Integrator> &integratorRegistry() {
+    static const Registry<Integrator> r = [] {
+        Registry<Integrator> reg("integrator");
+        reg.add({"normals"}, createNormalsIntegrator);
+        reg.add({"ao", "ambient_occlusion"}, createAOIntegrator);
+        reg.add({"path_tracer_mats", "path_mats", "path_tracer"}, createPathMatsIntegrator);
+        return reg;
+    }();
+    return r;
+}
+
+}  // namespace musa

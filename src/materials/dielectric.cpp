@@ -1,0 +1,46 @@
+// Smooth dielectric (glass): Fresnel picks reflection or refraction. Radiance carried
+// through the interface is scaled by 1/eta^2 (non-symmetric scattering, as in pbrt).
+#include "materials/factories.h"
+#include "materials/fresnel.h"
+#include "scene/load_context.h"
+#include "textures/texture.h"
+
+namespace musa {
+
+namespace {
+class Dielectric final : public Material {
+public:
+    Dielectric(float ior, TexturePtr tint) : ior_(ior), tint_(tint) {}
+    bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f, float uc, BSDFSample &s) const override {
+        float F = fresnelDielectric(wo.z, ior_);
+        s.delta = true;
+        if (uc < F) {
+            s.wi = Vec3f(-wo.x, -wo.y, wo.z);
+            s.pdf = F;
+            s.weight = tint_->eval(h);
+            return true;
+        }
+        bool entering = wo.z > 0;
+        float eta = entering ? ior_ : 1 / ior_;
+        Vec3f n(0, 0, entering ? 1.0f : -1.0f);
+        if (!refract(wo, n, eta, s.wi)) return false;  // F == 1 then, cannot happen
+        s.pdf = 1 - F;
+        s.weight = tint_->eval(h) * (1 / (eta * eta));
+        return true;
+    }
+    Color3 eval(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return Color3(0); }
+    float pdf(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return 0; }
+    bool isDeltaOnly() const override { return true; }
+    bool twoSided() const override { return false; }
+
+private:
+    float ior_;
+    TexturePtr tint_;
+};
+}  // namespace
+
+MaterialPtr createDielectric(const Props &p, LoadContext &ctx) {
+    return std::make_shared<Dielectric>(p.getPositive({"ior"}, 1.5f), ctx.texture(p, {"albedo", "tint"}, Color3(1)));
+}
+
+}  // namespace musa

@@ -1,0 +1,23 @@
+// Factories of the built-in materials (listed in materials/registry.cpp).
+#pragma once
+#include "materials/material.h"
+#include "scene/props.h"
+
+namespace musa {
+
+class LoadContext;
+class Texture;
+
+/// A lambertian with the given albedo texture.
+MaterialPtr makeLambertian(std::shared_ptr<const Texture> albedo);
+
+MaterialPtr createLambertian(const Props &p, LoadContext &ctx);
+MaterialPtr createMetal(const Props &p, LoadContext &ctx);
+MaterialPtr createDielectric(const Props &p, LoadContext &ctx);
+MaterialPtr createDiffuseLight(const Props &p, LoadContext &ctx);
+MaterialPtr createPhong(const Props &p, LoadContext &ctx);
+MaterialPtr createBlinnPhong(const Props &p, LoadContext &ctx);
+MaterialPtr createBlend(const Props &p, LoadContext &ctx);
+MaterialPtr createFresnelBlend(const Props &p, LoadContext &ctx);
+
+}  // namespace musa

@@ -1,0 +1,45 @@
+// Materials: how a surface scatters light (its BSDF) and whether it emits.
+//
+// Conventions (as in Mitsuba's bsdf.h): every direction is in the local shading frame
+// (z = shading normal) and points away from the surface; wo toward the viewer, wi toward
+// the light. eval() returns the BSDF value times |cos(theta_i)| (cosine included);
+// pdf() is a solid-angle density; sample() returns weight = eval / pdf, or the delta
+// lobe's weight when the sampled lobe is specular.
+#pragma once
+#include <memory>
+#include "core/interaction.h"
+#include "core/vector.h"
+
+namespace musa {
+
+struct BSDFSample {
+    Vec3f wi;
+    Color3 weight;      ///< f * |cos| / pdf
+    float pdf = 0;      ///< solid-angle density (of the delta lobe's selection if delta)
+    bool delta = false; ///< sampled from a specular (Dirac) lobe
+};
+
+class Material {
+public:
+    virtual ~Material() = default;
+
+    /// Samples wi given wo; u and uc are uniform numbers. False if the path ends (absorbed).
+    virtual bool sample(const SurfaceHit &hit, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const = 0;
+    /// BSDF * |cos(theta_i)| for the non-specular lobes.
+    virtual Color3 eval(const SurfaceHit &hit, const Vec3f &wo, const Vec3f &wi) const = 0;
+    /// Density with which sample() produces wi through its non-specular lobes.
+    virtual float pdf(const SurfaceHit &hit, const Vec3f &wo, const Vec3f &wi) const = 0;
+
+    /// Radiance emitted toward wo (local frame).
+    virtual Color3 emitted(const SurfaceHit &, const Vec3f &) const { return Color3(0); }
+    virtual bool isEmissive() const { return false; }
+    /// True when every lobe is a Dirac delta (light sampling is useless there).
+    virtual bool isDeltaOnly() const { return false; }
+    /// Reflects the same from both sides: the integrator flips the frame toward wo.
+    /// False for materials that tell inside from outside (glass, lights).
+    virtual bool twoSided() const { return true; }
+};
+
+using MaterialPtr = std::shared_ptr<const Material>;
+
+}  // namespace musa

@@ -1,0 +1,71 @@
+#include "render/sampler.h"
+#include <cmath>
+
+namespace musa {
+
+void IndependentSampler::startPixelSample(int x, int y, int index) {
+    uint64_t pixel = (uint64_t(uint32_t(y)) << 32) | uint32_t(x);
+    rng_.seed(hashCombine(seed_, pixel), uint64_t(index));
+}
+
+namespace cmj {
+
+uint32_t permute(uint32_t i, uint32_t l, uint32_t p) {
+    if (l <= 1) return 0;
+    uint32_t w = l - 1;
+    w |= w >> 1; w |= w >> 2; w |= w >> 4; w |= w >> 8; w |= w >> 16;
+    do {  // cycle-walking over the next power of two
+        i ^= p; i *= 0xe170893d; i ^= p >> 16; i ^= (i & w) >> 4; i ^= p >> 8; i *= 0x0929eb3f;
+        i ^= p >> 23; i ^= (i & w) >> 1; i *= 1 | p >> 27; i *= 0x6935fa69; i ^= (i & w) >> 11;
+        i *= 0x74dcb303; i ^= (i & w) >> 2; i *= 0x9e501cc3; i ^= (i & w) >> 2; i *= 0xc860a3df;
+        i &= w; i ^= i >> 5;
+    } while (i >= l);
+    return (i + p) % l;
+}
+
+float randFloat(uint32_t i, uint32_t p) {
+    i ^= p; i ^= i >> 17; i ^= i >> 10; i *= 0xb36534e5; i ^= i >> 12; i ^= i >> 21; i *= 0x93fc4795;
+    i ^= 0xdf6e307f; i ^= i >> 17; i *= 1 | p >> 18;
+    return float(i >> 8) * 0x1p-24f;
+}
+
+Vec2f sample2D(uint32_t s, int m, int n, uint32_t p) {
+    uint32_t N = uint32_t(m * n);
+    s = permute(s, N, p * 0x51633e2d);
+    uint32_t sx = permute(s % m, m, p * 0xa511e9b3);
+    uint32_t sy = permute(s / m, n, p * 0x63d83595);
+    float jx = randFloat(s, p * 0xa399d265), jy = randFloat(s, p * 0x711ad6a5);
+    float x = (float(s % m) + (float(sy) + jx) / n) / m;
+    float y = (float(s / m) + (float(sx) + jy) / m) / n;
+    return {std::min(x, 0x1.fffffep-1f), std::min(y, 0x1.fffffep-1f)};
+}
+
+}  // namespace cmj
+
+CMJSampler::CMJSampler(int spp, uint64_t seed) : Sampler(spp, seed) {}
+
+void CMJSampler::startPixelSample(int x, int y, int index) {
+    m_ = std::max(1, int(std::sqrt(double(spp_))));
+    n_ = (spp_ + m_ - 1) / m_;
+    uint64_t pixel = (uint64_t(uint32_t(y)) << 32) | uint32_t(x);
+    pixelHash_ = hashCombine(seed_, pixel);
+    index_ = uint32_t(index);
+    dim_ = 0;
+}
+
+uint32_t CMJSampler::dimHash() { return uint32_t(hashCombine(pixelHash_, dim_++)); }
+
+Vec2f CMJSampler::next2D() {
+    // With N = m*n >= spp, the first spp samples of the pattern are used; when spp is
+    // not a product m*n a few strata stay empty, which keeps the estimate unbiased.
+    return cmj::sample2D(index_, m_, n_, dimHash());
+}
+
+float CMJSampler::next1D() {
+    uint32_t p = dimHash();
+    uint32_t N = uint32_t(spp_);
+    uint32_t s = cmj::permute(index_, N, p * 0x68bc21eb);
+    return std::min((float(s) + cmj::randFloat(index_, p * 0x02e5be93)) / float(N), 0x1.fffffep-1f);
+}
+
+}  // namespace musa

@@ -1,0 +1,66 @@
+#include "scene/load_context.h"
+#include <filesystem>
+#include "materials/material.h"
+#include "scene/registries.h"
+#include "textures/constant.h"
+
+namespace musa {
+
+TexturePtr LoadContext::textureAt(const Props &parent, const json &v, const JsonPath &at) {
+    if (v.is_object()) {
+        Props tp(v, parent.sourcePtr(), at);
+        return textureRegistry().create(tp, *this);
+    }
+    Vec3f c = parent.toVec3(v, at);
+    return std::make_shared<ConstantTexture>(Color3(c.x, c.y, c.z));
+}
+
+TexturePtr LoadContext::texture(const Props &p, Keys keys, Color3 def) {
+    const json *v = p.find(keys);
+    if (!v) return std::make_shared<ConstantTexture>(def);
+    return textureAt(p, *v, p.pathOf(p.keyOf(keys)));
+}
+
+MaterialPtr LoadContext::material(const Props &p, Keys keys, MaterialPtr def) {
+    const json *v = p.find(keys);
+    if (!v) return def;
+    JsonPath at = p.pathOf(p.keyOf(keys));
+    if (v->is_string()) {
+        std::string name = v->get<std::string>();
+        auto it = namedMaterials.find(name);
+        if (it == namedMaterials.end()) {
+            std::vector<std::string> names;
+            for (auto &[n, m] : namedMaterials) names.push_back(n);
+            p.failAt(at, "no material named \"" + name + "\" in \"materials\"" + didYouMean(name, names));
+        }
+        return it->second;
+    }
+    if (v->is_object()) {
+        Props mp(*v, p.sourcePtr(), at);
+        return materialRegistry().create(mp, *this);
+    }
+    p.failAt(at, "expected a material name or an object with \"type\", got " + describeJson(*v));
+}
+
+std::shared_ptr<const Image> LoadContext::imageFile(const std::string &resolved, bool raw) {
+    std::string key = resolved + (raw ? "#raw" : "");
+    auto it = images_.find(key);
+    if (it != images_.end()) return it->second;
+    auto img = std::make_shared<const Image>(Image::read(resolved, raw));
+    images_[key] = img;
+    return img;
+}
+
+std::shared_ptr<const Image> LoadContext::image(const Props &p, Keys keys, bool raw) {
+    std::string written = p.getString(keys);
+    std::string resolved = source->resolve(written).string();
+    if (!std::filesystem::exists(resolved))
+        p.fail("file \"" + written + "\" not found (looked for " + resolved + ")", keys);
+    try {
+        return imageFile(resolved, raw);
+    } catch (const std::runtime_error &e) {
+        p.fail(std::string("cannot read image \"") + written + "\": " + e.what(), keys);
+    }
+}
+
+}  // namespace musa

@@ -1,0 +1,41 @@
+// State shared while one scene file is turned into objects: named materials,
+// loaded images, and the helpers that read texture- and material-valued keys.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+#include "core/image.h"
+#include "scene/props.h"
+
+namespace musa {
+
+class Texture;
+class Material;
+using TexturePtr = std::shared_ptr<const Texture>;
+using MaterialPtr = std::shared_ptr<const Material>;
+
+class LoadContext {
+public:
+    explicit LoadContext(std::shared_ptr<SceneSource> src) : source(std::move(src)) {}
+
+    std::shared_ptr<SceneSource> source;
+    std::map<std::string, MaterialPtr> namedMaterials;
+    MaterialPtr defaultMaterial;
+
+    /// A colour parameter: a number or array is a constant, an object with "type" a texture.
+    TexturePtr texture(const Props &p, Keys keys, Color3 def);
+    /// Reads a texture at a value already found (e.g. array element).
+    TexturePtr textureAt(const Props &parent, const json &v, const JsonPath &at);
+    /// A material parameter: a string names an entry of "materials", an object is inline.
+    /// Returns `def` when absent.
+    MaterialPtr material(const Props &p, Keys keys, MaterialPtr def);
+
+    /// Loads (once) an image named in the scene; errors give the path as written and resolved.
+    std::shared_ptr<const Image> image(const Props &p, Keys keys, bool raw);
+    std::shared_ptr<const Image> imageFile(const std::string &resolved, bool raw);
+
+private:
+    std::map<std::string, std::shared_ptr<const Image>> images_;
+};
+
+}  // namespace musa

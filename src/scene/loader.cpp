@@ -1,0 +1,182 @@
+#include "scene/loader.h"
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include "integrators/integrator.h"
+#include "materials/factories.h"
+#include "scene/load_context.h"
+#include "scene/names.h"
+#include "scene/registries.h"
+#include "shapes/surfaces.h"
+#include "textures/constant.h"
+
+namespace musa {
+
+namespace {
+
+const std::vector<std::string> kTopLevelKeys = {"camera",     "sampler",  "integrator", "accelerator",
+                                                "background", "materials", "surfaces",  "media"};
+
+json parseJson(const std::string &text, const std::string &filename) {
+    try {
+        return json::parse(text, nullptr, true, /*ignore_comments=*/true);
+    } catch (const json::parse_error &e) {
+        // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..."
+        std::string msg = e.what();
+        auto [line, col] = lineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
+        auto pos = msg.find(": ");
+        std::string detail = pos == std::string::npos ? msg : msg.substr(pos + 2);
+        std::smatch m;
+        static const std::regex loc("^parse error at line (\\d+), column (\\d+): ");
+        if (std::regex_search(detail, m, loc)) {
+            line = std::stoi(m[1]);
+            col = std::stoi(m[2]);
+            detail = m.suffix();
+        }
+        throw SceneError(filename + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + detail);
+    }
+}
+
+void loadCamera(const Props &root, Scene &scene) {
+    if (!root.has({"camera"})) root.fail("missing required \"camera\"");
+    Props c = root.child({"camera"});
+    Transform xf = c.getTransform({"transform"});
+    float vfov = c.getPositive({"vfov", "vertical_fov", "fov"}, 90);
+    if (vfov >= 180) c.fail("expected a vertical field of view below 180 degrees", {"vfov", "vertical_fov", "fov"});
+    float fdist = c.getPositive({"fdist", "focus_distance"}, 1);
+    float aperture = c.getPositive({"aperture"}, 0, true);
+    if (c.has({"aperture_diameter"})) aperture = c.getPositive({"aperture_diameter"}, 0, true) / 2;
+    int w = 512, h = 512;
+    if (const json *r = c.find({"resolution"})) {
+        JsonPath at = c.pathOf(c.keyOf({"resolution"}));
+        Vec2f res = c.getVec2({"resolution"}, Vec2f(512, 512));
+        if (res.x != std::floor(res.x) || res.y != std::floor(res.y) || res.x < 1 || res.y < 1 ||
+            res.x > kMaxResolution || res.y > kMaxResolution)
+            c.failAt(at, "expected a resolution of whole numbers between 1 and " + std::to_string(kMaxResolution) +
+                             " per side, got " + describeJson(*r));
+        w = int(res.x);
+        h = int(res.y);
+    }
+    c.ignore({"medium"});
+    scene.camera = Camera(xf, vfov, fdist, aperture, w, h);
+    c.warnUnused();
+}
+
+void loadSampler(const Props &root, Scene &scene) {
+    if (!root.has({"sampler"})) {
+        scene.sampler = std::make_unique<IndependentSampler>(1, 53);
+        return;
+    }
+    Props s = root.child({"sampler"});
+    int spp = s.getInt({"samples", "sample_count", "spp"}, 1);
+    if (spp < 1 || spp > (1 << 24)) s.fail("expected samples between 1 and 16777216, got " + std::to_string(spp), {"samples"});
+    std::string type;
+    if (!s.has({"type"})) {
+        s.warn("sampler has no \"type\"; using \"independent\"");
+        type = "independent";
+    } else {
+        type = s.type();
+    }
+    static const std::vector<std::string> known = {"independent", "cmj", "stratified", "oa", "psobol2d", "ssobol",
+                                                   "stochastic_sobol"};
+    if (type == "independent") {
+        scene.sampler = std::make_unique<IndependentSampler>(spp, 53);
+    } else if (type == "cmj") {
+        scene.sampler = std::make_unique<CMJSampler>(spp, 53);
+    } else if (std::find(known.begin(), known.end(), type) != known.end()) {
+        s.warn("sampler \"" + type + "\" is not implemented; using \"cmj\" (also stratified in 2D)", {"type"});
+        scene.sampler = std::make_unique<CMJSampler>(spp, 53);
+    } else {
+        s.failAt(s.pathOf("type"), "unknown sampler type \"" + s.raw()["type"].get<std::string>() + "\"" +
+                                       didYouMean(type, {"independent", "cmj"}));
+    }
+    s.ignore({"dimension", "randomize", "seed"});
+    s.warnUnused();
+}
+
+void loadIntegrator(const Props &root, LoadContext &ctx, Scene &scene) {
+    if (!root.has({"integrator"})) {
+        json def = {{"type", "path_tracer_mats"}, {"max_bounces", 64}};
+        Props p(def, ctx.source, {});
+        scene.integrator = integratorRegistry().create(p, ctx);
+        return;
+    }
+    scene.integrator = integratorRegistry().create(root.child({"integrator"}), ctx);
+}
+
+void loadBackground(const Props &root, Scene &scene) {
+    const json *b = root.find({"background"});
+    if (!b) return;
+    JsonPath at = root.pathOf(root.keyOf({"background"}));
+    if (b->is_object()) root.failAt(at, "expected a background colour (a number or [r, g, b]), got an object");
+    Vec3f c = root.toVec3(*b, at);
+    if (c.x < 0 || c.y < 0 || c.z < 0) root.failAt(at, "expected a non-negative colour, got " + describeJson(*b));
+    scene.background = Color3(c.x, c.y, c.z);
+}
+
+void loadMaterials(const Props &root, LoadContext &ctx) {
+    for (const Props &m : root.array({"materials"})) {
+        if (!m.isObject()) m.fail("expected a material object, got " + describeJson(m.raw()));
+        std::string name = m.getString({"name"});
+        if (ctx.namedMaterials.count(name)) m.fail("a material named \"" + name + "\" already exists", {"name"});
+        ctx.namedMaterials[name] = materialRegistry().create(m, ctx);
+    }
+}
+
+std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> src) {
+    Props root(doc, src, {});
+    if (!doc.is_object()) root.fail("expected a JSON object at the top level, got " + describeJson(doc));
+    if (doc.contains("type") && doc["type"] == "tests")
+        root.fail("this is a darts test file (\"type\": \"tests\"), not a scene");
+    auto scene = std::make_unique<Scene>();
+    LoadContext ctx(src);
+    ctx.defaultMaterial = makeLambertian(std::make_shared<ConstantTexture>(Color3(0.8f)));
+
+    loadCamera(root, *scene);
+    loadSampler(root, *scene);
+    loadMaterials(root, ctx);  // before surfaces, whatever the order in the file
+    loadIntegrator(root, ctx, *scene);
+    loadBackground(root, *scene);
+    if (root.has({"accelerator"})) root.ignore({"accelerator"});  // Embree builds its own BVH
+    if (root.has({"media"})) {
+        root.ignore({"media"});
+        root.warn("\"media\" (participating media) are not supported yet and are ignored", {"media"});
+    }
+    for (const Props &s : root.array({"surfaces"})) loadSurface(s, ctx, Transform(), nullptr, scene->shapes);
+    root.warnUnused(kTopLevelKeys);
+    if (scene->shapes.empty()) root.warn("the scene has no surfaces");
+    scene->warnings = src->warnings;
+    try {
+        scene->build();
+    } catch (const std::exception &e) {
+        throw SceneError(src->filename + ": " + e.what());
+    }
+    return scene;
+}
+
+}  // namespace
+
+std::unique_ptr<Scene> loadSceneFromString(const std::string &text, const std::string &filename,
+                                           const LoadOptions &opts) {
+    auto src = std::make_shared<SceneSource>();
+    src->filename = filename;
+    src->text = text;
+    src->dir = std::filesystem::absolute(std::filesystem::path(filename)).parent_path();
+    src->printWarnings = opts.printWarnings;
+    json doc = parseJson(text, filename);
+    return buildScene(doc, src);
+}
+
+std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opts) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw SceneError(path + ": scene file not found");
+    if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": is a directory, not a scene file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw SceneError(path + ": cannot open scene file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return loadSceneFromString(ss.str(), path, opts);
+}
+
+}  // namespace musa

@@ -1,0 +1,22 @@
+// Reads a darts-style JSON scene file into a render-ready Scene.
+#pragma once
+#include <memory>
+#include <string>
+#include "scene/props.h"
+#include "scene/scene.h"
+
+namespace musa {
+
+struct LoadOptions {
+    bool printWarnings = true;  ///< warnings also go to stderr
+};
+
+/// Throws SceneError with a one-line "file:line:col: path: message" on any problem.
+std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opts = {});
+/// Same, from text; `filename` is used in messages and its folder for relative paths.
+std::unique_ptr<Scene> loadSceneFromString(const std::string &text, const std::string &filename,
+                                           const LoadOptions &opts = {});
+
+constexpr int kMaxResolution = 16384;
+
+}  // namespace musa

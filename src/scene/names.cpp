@@ -1,0 +1,48 @@
+#include "scene/names.h"
+#include <algorithm>
+
+namespace musa {
+
+std::string canonicalName(std::string_view name) {
+    std::string r(name);
+    for (char &c : r)
+        if (c == ' ' || c == '-') c = '_';
+    return r;
+}
+
+size_t editDistance(std::string_view a, std::string_view b) {
+    std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = i;
+        for (size_t j = 1; j <= b.size(); ++j) {
+            size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+        }
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+std::string nearestName(std::string_view name, const std::vector<std::string> &candidates) {
+    std::string c = canonicalName(name);
+    std::string best;
+    size_t bestD = SIZE_MAX;
+    for (const auto &cand : candidates) {
+        size_t d = editDistance(c, canonicalName(cand));
+        if (d < bestD) {
+            bestD = d;
+            best = cand;
+        }
+    }
+    // Plausible: at most a third of the letters differ (at least one edit allowed).
+    size_t limit = std::max<size_t>(1, (c.size() + 2) / 3);
+    return bestD <= limit ? best : std::string();
+}
+
+std::string didYouMean(std::string_view name, const std::vector<std::string> &candidates) {
+    std::string n = nearestName(name, candidates);
+    return n.empty() ? std::string() : " (did you mean \"" + n + "\"?)";
+}
+
+}  // namespace musa

@@ -1,0 +1,24 @@
+// Name handling shared by the scene loader: darts spelling normalisation and
+// "did you mean" suggestions.
+#pragma once
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace musa {
+
+/// darts spells names with underscores (2021), spaces or hyphens (2022): all three
+/// normalise to underscores, so "path tracer nee", "path-tracer-nee" and
+/// "path_tracer_nee" are one name.
+std::string canonicalName(std::string_view name);
+
+/// Levenshtein edit distance.
+size_t editDistance(std::string_view a, std::string_view b);
+
+/// The candidate closest to `name`, or "" if none is plausibly meant.
+std::string nearestName(std::string_view name, const std::vector<std::string> &candidates);
+
+/// " (did you mean "x"?)" or "".
+std::string didYouMean(std::string_view name, const std::vector<std::string> &candidates);
+
+}  // namespace musa

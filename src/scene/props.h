@@ -1,0 +1,116 @@
+// Typed, located access to one JSON object of a scene file.
+//
+// Every getter takes the key's accepted spellings (separators ' ', '-', '_' are
+// equivalent; list other renames as aliases), records that the key was read, and
+// reports a wrong type or value as a SceneError naming file:line:col and the JSON
+// path. After an object is built, warnUnused() flags keys nobody read, with the
+// nearest valid name.
+#pragma once
+#include <filesystem>
+#include <initializer_list>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+#include "core/transform.h"
+#include "core/vector.h"
+#include "scene/json_locate.h"
+
+namespace musa {
+
+using json = nlohmann::json;
+
+class SceneError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// The scene file being read: its name, text (for locating errors) and folder.
+struct SceneSource {
+    std::string filename;  // as given by the user
+    std::string text;
+    std::filesystem::path dir;
+    std::vector<std::string> warnings;
+    bool printWarnings = true;
+
+    /// "file:line:col" for a path (just "file" if it cannot be located).
+    std::string where(const JsonPath &path, bool atKey = false) const;
+    void warn(const std::string &message);
+    /// Resolves a path written in the scene against the scene's folder.
+    std::filesystem::path resolve(const std::string &p) const;
+};
+
+using Keys = std::initializer_list<const char *>;
+
+class Props {
+public:
+    Props(const json &j, std::shared_ptr<SceneSource> src, JsonPath path);
+
+    const json &raw() const { return *j_; }
+    const JsonPath &path() const { return path_; }
+    SceneSource &source() const { return *src_; }
+    const std::shared_ptr<SceneSource> &sourcePtr() const { return src_; }
+    bool isObject() const { return j_->is_object(); }
+
+    /// True if any spelling of the key is present (does not mark it read).
+    bool has(Keys keys) const;
+    /// Raw value of the key, marking it read; nullptr if absent.
+    const json *find(Keys keys) const;
+    /// Marks keys as read without using them (accepted but ignored).
+    void ignore(Keys keys) const;
+
+    /// The canonical "type" string; error if missing and no default is given.
+    std::string type(const char *def = nullptr) const;
+
+    float getFloat(Keys keys, float def) const;
+    float getFloat(Keys keys) const;
+    /// Requires value > 0 (or >= 0 with allowZero).
+    float getPositive(Keys keys, float def, bool allowZero = false) const;
+    int getInt(Keys keys, int def) const;
+    bool getBool(Keys keys, bool def) const;
+    std::string getString(Keys keys, const std::string &def) const;
+    std::string getString(Keys keys) const;
+    Vec2f getVec2(Keys keys, Vec2f def) const;
+    Vec3f getVec3(Keys keys, Vec3f def) const;
+    Vec3f getVec3(Keys keys) const;
+    Color3 getColor(Keys keys, Color3 def) const;
+    /// Parses a darts transform (object or array); identity if absent.
+    Transform getTransform(Keys keys) const;
+
+    /// Object-valued child (error if not an object).
+    Props child(Keys keys) const;
+    /// Child props for a value that is already known to exist at `key`.
+    Props childAt(const std::string &rawKey) const;
+    /// Elements of an array (error if not an array).
+    std::vector<Props> array(Keys keys) const;
+
+    /// Converters for values found by find(), reported at `at`.
+    float toFloat(const json &v, const JsonPath &at) const;
+    Vec3f toVec3(const json &v, const JsonPath &at) const;
+
+    [[noreturn]] void fail(const std::string &message, Keys keys = {}) const;
+    [[noreturn]] void failAt(const JsonPath &at, const std::string &message) const;
+    void warn(const std::string &message, Keys keys = {}) const;
+    /// Warns about every key that was never read, suggesting the nearest read one.
+    void warnUnused(const std::vector<std::string> &validKeys = {}) const;
+
+    JsonPath pathOf(const std::string &rawKey) const;
+    /// The spelling of the key present in the file, or "" if absent.
+    std::string keyOf(Keys keys) const { return rawKey(keys); }
+
+private:
+    std::string rawKey(Keys keys) const;  // the spelling present in the file, or ""
+    Transform parseTransformObject(const Props &p) const;
+
+    const json *j_;
+    std::shared_ptr<SceneSource> src_;
+    JsonPath path_;
+    std::shared_ptr<std::set<std::string>> used_;  // canonical keys read
+};
+
+/// Short description of a JSON value for messages: 12, "big", an array, an object.
+std::string describeJson(const json &v);
+
+}  // namespace musa

@@ -1,0 +1,99 @@
+#include "shapes/embree_scene.h"
+#include <stdexcept>
+#include <string>
+
+namespace musa {
+
+thread_local uint64_t EmbreeScene::rayCount = 0;
+
+namespace {
+// Embree calls this from its own code: record the message, report it after the call.
+thread_local std::string lastEmbreeError;
+void embreeError(void *, RTCError code, const char *str) {
+    if (code != RTC_ERROR_NONE) lastEmbreeError = str ? str : "unknown error";
+}
+void checkEmbree(RTCDevice device, const char *what) {
+    if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
+        throw std::runtime_error(std::string("Embree failed to ") + what + ": " + lastEmbreeError);
+}
+}  // namespace
+
+EmbreeScene::EmbreeScene() {
+    device_ = rtcNewDevice(nullptr);
+    if (!device_) throw std::runtime_error("cannot create the Embree device");
+    rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+}
+
+EmbreeScene::~EmbreeScene() {
+    if (scene_) rtcReleaseScene(scene_);
+    if (device_) rtcReleaseDevice(device_);
+}
+
+void EmbreeScene::build(const std::vector<ShapePtr> &shapes) {
+    if (scene_) rtcReleaseScene(scene_);
+    scene_ = rtcNewScene(device_);
+    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+    byGeomId_.clear();
+    for (const auto &s : shapes) {
+        unsigned id = s->attach(device_, scene_);
+        if (id >= byGeomId_.size()) byGeomId_.resize(id + 1, nullptr);
+        byGeomId_[id] = s.get();
+    }
+    rtcCommitScene(scene_);
+    checkEmbree(device_, "build the scene");
+}
+
+bool EmbreeScene::intersect(const Ray &ray, SurfaceHit &hit) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh;
+    rh.ray.org_x = ray.o.x;
+    rh.ray.org_y = ray.o.y;
+    rh.ray.org_z = ray.o.z;
+    rh.ray.dir_x = ray.d.x;
+    rh.ray.dir_y = ray.d.y;
+    rh.ray.dir_z = ray.d.z;
+    rh.ray.tnear = ray.tmin;
+    rh.ray.tfar = ray.tmax;
+    rh.ray.time = 0;
+    rh.ray.mask = ~0u;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    ++rayCount;
+    rtcIntersect1(scene_, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    const Shape *s = byGeomId_[rh.hit.geomID];
+    hit.t = rh.ray.tfar;
+    hit.shape = s;
+    hit.primId = rh.hit.primID;
+    s->fillHit(ray, rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar, hit);
+    hit.material = s->material(rh.hit.primID);
+    hit.toViewer = -normalize(ray.d);
+    return true;
+}
+
+bool EmbreeScene::occluded(const Ray &ray) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay r;
+    r.org_x = ray.o.x;
+    r.org_y = ray.o.y;
+    r.org_z = ray.o.z;
+    r.dir_x = ray.d.x;
+    r.dir_y = ray.d.y;
+    r.dir_z = ray.d.z;
+    r.tnear = ray.tmin;
+    r.tfar = ray.tmax;
+    r.time = 0;
+    r.mask = ~0u;
+    r.id = 0;
+    r.flags = 0;
+    ++rayCount;
+    rtcOccluded1(scene_, &ctx, &r);
+    return r.tfar < 0;
+}
+
+}  // namespace musa

@@ -1,0 +1,31 @@
+// The render-only acceleration structure: one Embree device and scene over all shapes.
+#pragma once
+#include <embree3/rtcore.h>
+#include <vector>
+#include "shapes/shape.h"
+
+namespace musa {
+
+class EmbreeScene {
+public:
+    EmbreeScene();
+    ~EmbreeScene();
+    EmbreeScene(const EmbreeScene &) = delete;
+    EmbreeScene &operator=(const EmbreeScene &) = delete;
+
+    void build(const std::vector<ShapePtr> &shapes);
+    /// Nearest hit in (ray.tmin, ray.tmax); fills `hit` (except material frame work).
+    bool intersect(const Ray &ray, SurfaceHit &hit) const;
+    /// Any hit in (ray.tmin, ray.tmax).
+    bool occluded(const Ray &ray) const;
+
+    /// Rays traced by the calling thread (all scenes), for statistics.
+    static thread_local uint64_t rayCount;
+
+private:
+    RTCDevice device_ = nullptr;
+    RTCScene scene_ = nullptr;
+    std::vector<const Shape *> byGeomId_;
+};
+
+}  // namespace musa

@@ -1,0 +1,28 @@
+// Wavefront OBJ reading (tinyobjloader): positions, normals, UVs, usemtl groups and
+// the .mtl diffuse colour and texture of each material.
+#pragma once
+#include <stdexcept>
+#include <string>
+#include "shapes/triangle_mesh.h"
+
+namespace musa {
+
+struct ObjMaterial {
+    std::string name;
+    Color3 kd{0.8f};
+    std::string mapKd;  ///< resolved path of map_Kd, or ""
+};
+
+struct ObjData {
+    MeshData mesh;
+    std::vector<uint32_t> faceMaterial;  ///< index into materials per triangle (or ~0u)
+    std::vector<ObjMaterial> materials;
+    std::vector<std::string> warnings;
+};
+
+/// Reads an OBJ file; polygons are triangulated. Throws std::runtime_error on failure.
+ObjData loadObj(const std::string &path);
+
+constexpr uint32_t kNoObjMaterial = ~0u;
+
+}  // namespace musa

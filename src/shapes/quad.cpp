@@ -1,0 +1,44 @@
+#include <cmath>
+#include "shapes/user_geometry.h"
+
+namespace musa {
+
+namespace {
+class Quad final : public LocalShape {
+public:
+    Quad(Vec2f size, const Transform &t) : LocalShape(t), half_(size * 0.5f), size_(size) {}
+
+    double intersectLocal(const Vec3f &o, const Vec3f &d, double tmin, double tmax) const override {
+        if (d.z == 0) return -1;
+        double t = -double(o.z) / d.z;
+        if (!(t > tmin && t < tmax)) return -1;
+        double x = o.x + t * d.x, y = o.y + t * d.y;
+        if (std::abs(x) > half_.x || std::abs(y) > half_.y) return -1;
+        return t;
+    }
+
+    void fillHit(const Ray &ray, unsigned, float, float, float t, SurfaceHit &h) const override {
+        Vec3f pl = toLocal_.point(ray(t));
+        pl.z = 0;
+        h.uv = Vec2f(pl.x / size_.x + 0.5f, pl.y / size_.y + 0.5f);
+        h.p = toWorld_.point(pl);
+        h.ng = normalize(toWorld_.normal(Vec3f(0, 0, 1)));
+        h.ns = h.ng;
+        h.dpdu = toWorld_.vector(Vec3f(size_.x, 0, 0));
+        h.dpdv = toWorld_.vector(Vec3f(0, size_.y, 0));
+    }
+
+    Bounds3 localBounds() const override { return {Vec3f(-half_.x, -half_.y, 0), Vec3f(half_.x, half_.y, 0)}; }
+
+    float area(unsigned) const override {
+        return length(cross(toWorld_.vector(Vec3f(size_.x, 0, 0)), toWorld_.vector(Vec3f(0, size_.y, 0))));
+    }
+
+private:
+    Vec2f half_, size_;
+};
+}  // namespace
+
+ShapePtr makeQuad(Vec2f size, const Transform &toWorld) { return std::make_shared<Quad>(size, toWorld); }
+
+}  // namespace musa

@@ -1,0 +1,64 @@
+// Shapes: geometry that Embree intersects and that reports the differential
+// geometry of a hit.
+#pragma once
+#include <embree3/rtcore.h>
+#include <memory>
+#include <vector>
+#include "core/interaction.h"
+#include "core/transform.h"
+#include "materials/material.h"
+
+namespace musa {
+
+struct Bounds3 {
+    Vec3f lo{INFINITY}, hi{-INFINITY};
+    void expand(const Vec3f &p) { lo = min(lo, p); hi = max(hi, p); }
+    void expand(const Bounds3 &b) { lo = min(lo, b.lo); hi = max(hi, b.hi); }
+    bool valid() const { return lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z; }
+};
+
+class Shape {
+public:
+    virtual ~Shape() = default;
+    /// Creates the Embree geometry, attaches it to `scene` and returns its geometry id.
+    virtual unsigned attach(RTCDevice device, RTCScene scene) const = 0;
+    /// Fills position, normals, UV and tangents for a hit found by Embree.
+    virtual void fillHit(const Ray &ray, unsigned primId, float u, float v, float t, SurfaceHit &h) const = 0;
+    virtual Bounds3 bounds() const = 0;
+    virtual size_t primitiveCount() const { return 1; }
+    /// Surface area of one primitive (world space).
+    virtual float area(unsigned primId) const = 0;
+
+    const Material *material(unsigned primId) const {
+        return perPrimitive_.empty() ? material_.get() : materials_[perPrimitive_[primId]].get();
+    }
+    void setMaterial(MaterialPtr m) { material_ = std::move(m); }
+    /// Per-primitive materials (meshes with usemtl): index into `list` per primitive.
+    void setMaterials(std::vector<MaterialPtr> list, std::vector<uint32_t> perPrimitive) {
+        materials_ = std::move(list);
+        perPrimitive_ = std::move(perPrimitive);
+    }
+    /// Every distinct material the shape uses.
+    std::vector<const Material *> materials() const {
+        std::vector<const Material *> r;
+        if (perPrimitive_.empty()) r.push_back(material_.get());
+        for (auto &m : materials_) r.push_back(m.get());
+        return r;
+    }
+
+private:
+    MaterialPtr material_;
+    std::vector<MaterialPtr> materials_;
+    std::vector<uint32_t> perPrimitive_;
+};
+
+using ShapePtr = std::shared_ptr<const Shape>;
+
+/// Sphere of `radius` at the local origin, placed by an arbitrary affine transform
+/// (non-uniform scale gives an ellipsoid). UV: u = (atan2(-z, x) + pi) / (2 pi),
+/// v = acos(-y / r) / pi (v = 0 at the bottom pole).
+ShapePtr makeSphere(float radius, const Transform &toWorld);
+/// Rectangle spanning +-size/2 in local x and y at z = 0, normal +z; UV (0,0) at (-x,-y).
+ShapePtr makeQuad(Vec2f size, const Transform &toWorld);
+
+}  // namespace musa

@@ -1,0 +1,184 @@
+#include "shapes/surfaces.h"
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <set>
+#include "scene/load_context.h"
+#include "scene/names.h"
+#include "scene/registries.h"
+#include "shapes/obj_loader.h"
+#include "shapes/triangle_mesh.h"
+#include "materials/factories.h"
+#include "textures/constant.h"
+#include "textures/factories.h"
+
+namespace musa {
+
+namespace {
+
+using SurfaceFactory = std::function<void(const Props &, LoadContext &, const Transform &, MaterialPtr,
+                                          std::vector<ShapePtr> &)>;
+
+MaterialPtr requireMaterial(const Props &p, MaterialPtr m, LoadContext &ctx) {
+    if (m) return m;
+    p.warn("no \"material\"; using a grey lambertian (albedo 0.8)");
+    return ctx.defaultMaterial;
+}
+
+void loadSphere(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, std::vector<ShapePtr> &out) {
+    auto s = std::const_pointer_cast<Shape>(makeSphere(p.getPositive({"radius"}, 1), xf));
+    s->setMaterial(requireMaterial(p, mat, ctx));
+    out.push_back(s);
+}
+
+void loadQuad(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, std::vector<ShapePtr> &out) {
+    Vec2f size = p.getVec2({"size"}, Vec2f(1, 1));
+    if (!(size.x > 0 && size.y > 0)) p.fail("expected a positive size", {"size"});
+    auto s = std::const_pointer_cast<Shape>(makeQuad(size, xf));
+    s->setMaterial(requireMaterial(p, mat, ctx));
+    out.push_back(s);
+}
+
+std::vector<Vec3f> readPoints(const Props &p, Keys keys, size_t n) {
+    const json *v = p.find(keys);
+    JsonPath at = p.pathOf(p.keyOf(keys));
+    if (!v->is_array() || v->size() != n)
+        p.failAt(at, "expected an array of " + std::to_string(n) + " points, got " + describeJson(*v));
+    std::vector<Vec3f> r;
+    for (size_t i = 0; i < n; ++i) {
+        JsonPath ai = at;
+        ai.push_back(i);
+        if (!(*v)[i].is_array()) p.failAt(ai, "expected an array of numbers, got " + describeJson((*v)[i]));
+        r.push_back(p.toVec3((*v)[i], ai));
+    }
+    return r;
+}
+
+void loadTriangle(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, std::vector<ShapePtr> &out) {
+    if (!p.has({"positions"})) p.fail("missing required \"positions\" (3 points)");
+    MeshData d;
+    d.positions = readPoints(p, {"positions"}, 3);
+    if (p.has({"normals"})) d.normals = readPoints(p, {"normals"}, 3);
+    if (p.has({"uvs"})) {
+        const json *v = p.find({"uvs"});
+        JsonPath at = p.pathOf(p.keyOf({"uvs"}));
+        if (!v->is_array() || v->size() != 3) p.failAt(at, "expected 3 UV pairs, got " + describeJson(*v));
+        for (size_t i = 0; i < 3; ++i) {
+            JsonPath ai = at;
+            ai.push_back(i);
+            const json &e = (*v)[i];
+            if (!e.is_array() || e.size() != 2) p.failAt(ai, "expected [u, v], got " + describeJson(e));
+            d.uvs.emplace_back(p.toFloat(e[0], ai), p.toFloat(e[1], ai));
+        }
+    }
+    d.indices = {0, 1, 2};
+    auto mesh = std::make_shared<TriangleMesh>(std::move(d), xf);
+    if (mesh->primitiveCount() == 0) p.fail("the triangle is degenerate (zero area)", {"positions"});
+    mesh->setMaterial(requireMaterial(p, mat, ctx));
+    out.push_back(mesh);
+}
+
+void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, std::vector<ShapePtr> &out) {
+    std::string written = p.getString({"filename"});
+    std::string resolved = ctx.source->resolve(written).string();
+    if (!std::filesystem::exists(resolved))
+        p.fail("file \"" + written + "\" not found (looked for " + resolved + ")", {"filename"});
+    ObjData obj;
+    try {
+        obj = loadObj(resolved);
+    } catch (const std::exception &e) {
+        p.fail("cannot read OBJ \"" + written + "\" (" + resolved + "): " + e.what(), {"filename"});
+    }
+    for (const auto &w : obj.warnings) p.warn("OBJ " + written + ": " + w, {"filename"});
+    std::string prefix = p.getString({"material_prefix"}, "");
+    bool explicitMat = p.has({"material"});
+
+    // One scene material per OBJ material: prefix+name from "materials", else the
+    // surface's own material, else a lambertian from the .mtl Kd / map_Kd.
+    std::vector<MaterialPtr> list;
+    std::map<uint32_t, uint32_t> slot;
+    std::set<std::string> warned;
+    auto materialFor = [&](uint32_t objMat) -> uint32_t {
+        auto it = slot.find(objMat);
+        if (it != slot.end()) return it->second;
+        MaterialPtr m;
+        if (objMat != kNoObjMaterial) {
+            const ObjMaterial &om = obj.materials[objMat];
+            auto named = ctx.namedMaterials.find(prefix + om.name);
+            if (named != ctx.namedMaterials.end()) {
+                m = named->second;
+            } else if (explicitMat && mat) {
+                if (!prefix.empty() && warned.insert(om.name).second)
+                    p.warn("no material \"" + prefix + om.name + "\" for usemtl \"" + om.name +
+                               "\"; using \"material\"",
+                           {"material_prefix"});
+                m = mat;
+            } else {
+                TexturePtr albedo = std::make_shared<ConstantTexture>(om.kd);
+                if (!om.mapKd.empty()) {
+                    try {
+                        albedo = std::make_shared<ImageTexture>(ctx.imageFile(om.mapKd, false));
+                    } catch (const std::exception &e) {
+                        p.fail("OBJ " + written + ": material \"" + om.name + "\": map_Kd: " + e.what(), {"filename"});
+                    }
+                }
+                m = makeLambertian(albedo);
+            }
+        } else {
+            m = requireMaterial(p, mat, ctx);
+        }
+        uint32_t s = uint32_t(list.size());
+        list.push_back(m);
+        slot[objMat] = s;
+        return s;
+    };
+    std::vector<uint32_t> faceMat = obj.faceMaterial;
+    auto mesh = std::make_shared<TriangleMesh>(std::move(obj.mesh), xf, &faceMat);
+    if (mesh->primitiveCount() == 0) p.fail("mesh \"" + written + "\" has only degenerate faces", {"filename"});
+    std::vector<uint32_t> per(faceMat.size());
+    for (size_t f = 0; f < faceMat.size(); ++f) per[f] = materialFor(faceMat[f]);
+    if (list.size() == 1) mesh->setMaterial(list[0]);
+    else mesh->setMaterials(list, per);
+    out.push_back(mesh);
+}
+
+void loadGroup(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, std::vector<ShapePtr> &out) {
+    p.ignore({"split_method", "max_leaf_size"});  // a "bbh" surface: Embree builds the BVH
+    for (const Props &c : p.array({"children", "surfaces"})) loadSurface(c, ctx, xf, mat, out);
+}
+
+const std::map<std::string, SurfaceFactory> &factories() {
+    static const std::map<std::string, SurfaceFactory> f = {
+        {"sphere", loadSphere}, {"quad", loadQuad},   {"triangle", loadTriangle},
+        {"mesh", loadMesh},     {"group", loadGroup}, {"bbh", loadGroup},
+    };
+    return f;
+}
+
+}  // namespace
+
+const std::vector<std::string> &surfaceTypeNames() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> n;
+        for (auto &[k, v] : factories()) n.push_back(k);
+        return n;
+    }();
+    return names;
+}
+
+void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, MaterialPtr inherited,
+                 std::vector<ShapePtr> &out) {
+    if (!p.isObject()) p.fail("expected a surface object, got " + describeJson(p.raw()));
+    std::string type = p.type();
+    auto it = factories().find(type);
+    if (it == factories().end())
+        p.failAt(p.pathOf("type"), "unknown surface type \"" + p.raw()["type"].get<std::string>() + "\"" +
+                                       didYouMean(type, surfaceTypeNames()));
+    Transform xf = parent * p.getTransform({"transform"});
+    MaterialPtr mat = ctx.material(p, {"material"}, inherited);
+    p.ignore({"name"});
+    it->second(p, ctx, xf, mat, out);
+    p.warnUnused();
+}
+
+}  // namespace musa

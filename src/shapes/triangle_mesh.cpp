@@ -1,0 +1,89 @@
+#include "shapes/triangle_mesh.h"
+#include <cstring>
+
+namespace musa {
+
+TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial)
+    : d_(std::move(data)) {
+    for (auto &p : d_.positions) p = toWorld.point(p);
+    for (auto &n : d_.normals) {
+        n = toWorld.normal(n);
+        float l = length(n);
+        n = l > 0 ? n / l : Vec3f(0);
+    }
+    // Drop degenerate triangles: they have no normal and Embree never needs them.
+    std::vector<uint32_t> kept;
+    std::vector<uint32_t> keptMat;
+    for (size_t f = 0; f * 3 < d_.indices.size(); ++f) {
+        const uint32_t *i = &d_.indices[3 * f];
+        Vec3f c = cross(d_.positions[i[1]] - d_.positions[i[0]], d_.positions[i[2]] - d_.positions[i[0]]);
+        if (!(lengthSquared(c) > 0) || !std::isfinite(lengthSquared(c))) continue;
+        kept.insert(kept.end(), i, i + 3);
+        if (faceMaterial) keptMat.push_back((*faceMaterial)[f]);
+    }
+    d_.indices = std::move(kept);
+    if (faceMaterial) *faceMaterial = std::move(keptMat);
+}
+
+unsigned TriangleMesh::attach(RTCDevice device, RTCScene scene) const {
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto *v = static_cast<float *>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                           3 * sizeof(float), d_.positions.size()));
+    std::memcpy(v, d_.positions.data(), d_.positions.size() * sizeof(Vec3f));
+    auto *idx = static_cast<uint32_t *>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                3 * sizeof(uint32_t), d_.indices.size() / 3));
+    std::memcpy(idx, d_.indices.data(), d_.indices.size() * sizeof(uint32_t));
+    rtcCommitGeometry(g);
+    unsigned id = rtcAttachGeometry(scene, g);
+    rtcReleaseGeometry(g);
+    return id;
+}
+
+void TriangleMesh::fillHit(const Ray &, unsigned prim, float b1, float b2, float, SurfaceHit &h) const {
+    const uint32_t *i = &d_.indices[3 * size_t(prim)];
+    const Vec3f &p0 = d_.positions[i[0]], &p1 = d_.positions[i[1]], &p2 = d_.positions[i[2]];
+    float b0 = 1 - b1 - b2;
+    h.p = p0 * b0 + p1 * b1 + p2 * b2;
+    Vec3f e1 = p1 - p0, e2 = p2 - p0;
+    h.ng = normalize(cross(e1, e2));
+    Vec2f uv0(0, 0), uv1(1, 0), uv2(0, 1);
+    if (!d_.uvs.empty()) {
+        uv0 = d_.uvs[i[0]];
+        uv1 = d_.uvs[i[1]];
+        uv2 = d_.uvs[i[2]];
+    }
+    h.uv = uv0 * b0 + uv1 * b1 + uv2 * b2;
+    // Tangents from the UV parameterisation (solve [e1 e2] = [dpdu dpdv] * duv).
+    Vec2f d1 = uv1 - uv0, d2 = uv2 - uv0;
+    float det = d1.x * d2.y - d1.y * d2.x;
+    bool ok = std::abs(det) > 1e-12f;
+    if (ok) {
+        float inv = 1 / det;
+        h.dpdu = (e1 * d2.y - e2 * d1.y) * inv;
+        h.dpdv = (e2 * d1.x - e1 * d2.x) * inv;
+        ok = lengthSquared(cross(h.dpdu, h.dpdv)) > 0 && std::isfinite(lengthSquared(h.dpdu));
+    }
+    if (!ok) coordinateSystem(h.ng, h.dpdu, h.dpdv);
+    h.ns = h.ng;
+    if (!d_.normals.empty()) {
+        Vec3f n = d_.normals[i[0]] * b0 + d_.normals[i[1]] * b1 + d_.normals[i[2]] * b2;
+        float l = length(n);
+        if (l > 0) {
+            h.ns = n / l;
+            if (dot(h.ng, h.ns) < 0) h.ng = -h.ng;  // the geometric normal follows the shading side
+        }
+    }
+}
+
+Bounds3 TriangleMesh::bounds() const {
+    Bounds3 b;
+    for (const auto &p : d_.positions) b.expand(p);
+    return b;
+}
+
+float TriangleMesh::area(unsigned prim) const {
+    const uint32_t *i = &d_.indices[3 * size_t(prim)];
+    return 0.5f * length(cross(d_.positions[i[1]] - d_.positions[i[0]], d_.positions[i[2]] - d_.positions[i[0]]));
+}
+
+}  // namespace musa

@@ -1,0 +1,33 @@
+// Triangle meshes (OBJ files and single "triangle" surfaces), stored in world space
+// and intersected by Embree's native triangle geometry.
+#pragma once
+#include <string>
+#include "shapes/shape.h"
+
+namespace musa {
+
+struct MeshData {
+    std::vector<Vec3f> positions;
+    std::vector<Vec3f> normals;  ///< per vertex, or empty
+    std::vector<Vec2f> uvs;      ///< per vertex, or empty
+    std::vector<uint32_t> indices;  ///< 3 per triangle
+};
+
+class TriangleMesh final : public Shape {
+public:
+    /// Takes local-space data and bakes `toWorld` in. Degenerate triangles are dropped
+    /// (their per-triangle entries in `faceMaterial`, if given, too).
+    TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial = nullptr);
+
+    unsigned attach(RTCDevice device, RTCScene scene) const override;
+    void fillHit(const Ray &ray, unsigned primId, float u, float v, float t, SurfaceHit &h) const override;
+    Bounds3 bounds() const override;
+    size_t primitiveCount() const override { return d_.indices.size() / 3; }
+    float area(unsigned primId) const override;
+    const MeshData &data() const { return d_; }
+
+private:
+    MeshData d_;
+};
+
+}  // namespace musa

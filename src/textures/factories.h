@@ -1,0 +1,31 @@
+// Factories of the built-in textures (listed in textures/registry.cpp).
+#pragma once
+#include "core/image.h"
+#include "scene/props.h"
+#include "textures/texture.h"
+
+namespace musa {
+
+class LoadContext;
+
+class ImageTexture final : public Texture {
+public:
+    ImageTexture(std::shared_ptr<const Image> img, float scale = 1);
+    Color3 eval(const SurfaceHit &h) const override;
+    Color3 average() const override { return avg_; }
+    /// Value at a UV with placement already applied.
+    Color3 lookup(Vec2f uv) const;
+
+private:
+    std::shared_ptr<const Image> img_;
+    float scale_;
+    Color3 avg_;
+};
+
+TexturePtr createConstantTexture(const Props &p, LoadContext &ctx);
+TexturePtr createCheckerTexture(const Props &p, LoadContext &ctx);
+TexturePtr createMarbleTexture(const Props &p, LoadContext &ctx);
+TexturePtr createImageTexture(const Props &p, LoadContext &ctx);
+TexturePtr createFresnelTexture(const Props &p, LoadContext &ctx);
+
+}  // namespace musa

@@ -1,0 +1,26 @@
+// Fresnel reflectance of a dielectric at the hit, seen from the viewer (a scalar).
+#include "materials/fresnel.h"
+#include "scene/load_context.h"
+#include "textures/factories.h"
+
+namespace musa {
+
+namespace {
+class FresnelTexture final : public Texture {
+public:
+    explicit FresnelTexture(float ior) : ior_(ior) {}
+    Color3 eval(const SurfaceHit &h) const override {
+        return Color3(fresnelDielectric(dot(h.toViewer, h.ns), ior_));
+    }
+    Color3 average() const override { return Color3(fresnelDielectric(1, ior_)); }
+
+private:
+    float ior_;
+};
+}  // namespace
+
+TexturePtr createFresnelTexture(const Props &p, LoadContext &) {
+    return std::make_shared<FresnelTexture>(p.getPositive({"ior"}, 1.5f));
+}
+
+}  // namespace musa
