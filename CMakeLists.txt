@@ -19,7 +19,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 file(GLOB_RECURSE MUSA_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(musa_lib STATIC ${MUSA_SOURCES})
-target_include_directories(musa_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_include_directories(musa_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_compile_options(musa_lib PRIVATE -Wall -Wextra)
 target_compile_definitions(musa_lib PUBLIC MUSA_VERSION="${PROJECT_VERSION}")
 if(MUSA_ASSERTIONS)

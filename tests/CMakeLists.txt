@@ -1,1 +1,14 @@
+include(GoogleTest)
 
+set(MUSA_TESTS test_math test_sampling test_shapes test_obj test_textures test_materials
+               test_scene test_render test_cli)
+foreach(t ${MUSA_TESTS})
+  add_executable(${t} ${t}.cpp)
+  target_compile_options(${t} PRIVATE -Wall -Wextra)
+  target_link_libraries(${t} PRIVATE musa_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE
+    MUSA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    MUSA_BINARY="$<TARGET_FILE:musa>")
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+add_dependencies(test_cli musa)

@@ -1,6 +1,7 @@
 #include "scene/loader.h"
 #include <filesystem>
 #include <fstream>
+#include <cctype>
 #include <regex>
 #include <sstream>
 #include "integrators/integrator.h"
@@ -18,23 +19,51 @@ namespace {
 const std::vector<std::string> kTopLevelKeys = {"camera",     "sampler",  "integrator", "accelerator",
                                                 "background", "materials", "surfaces",  "media"};
 
+// Start of the token that ends just before byte `end` (nlohmann reports token ends).
+size_t tokenStart(const std::string &text, size_t end) {
+    if (end == 0 || end > text.size()) return std::min(end, text.size());
+    size_t last = end - 1;
+    if (text[last] == '"' && last > 0) {
+        size_t i = last;
+        while (i > 0) {
+            --i;
+            if (text[i] == '"' && (i == 0 || text[i - 1] != '\\')) return i;
+        }
+        return last;
+    }
+    auto tokenChar = [](char c) { return std::isalnum((unsigned char)c) || c == '.' || c == '-' || c == '+'; };
+    if (!tokenChar(text[last])) return last;
+    size_t i = last;
+    while (i > 0 && tokenChar(text[i - 1])) --i;
+    return i;
+}
+
 json parseJson(const std::string &text, const std::string &filename) {
     try {
         return json::parse(text, nullptr, true, /*ignore_comments=*/true);
     } catch (const json::parse_error &e) {
         // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..."
         std::string msg = e.what();
-        auto [line, col] = lineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
-        auto pos = msg.find(": ");
-        std::string detail = pos == std::string::npos ? msg : msg.substr(pos + 2);
+        static const std::regex loc("parse error at line \\d+, column \\d+: ");
         std::smatch m;
-        static const std::regex loc("^parse error at line (\\d+), column (\\d+): ");
-        if (std::regex_search(detail, m, loc)) {
-            line = std::stoi(m[1]);
-            col = std::stoi(m[2]);
-            detail = m.suffix();
-        }
+        std::string detail = std::regex_search(msg, m, loc) ? std::string(m.suffix()) : msg;
+        auto [line, col] = lineColumn(text, tokenStart(text, e.byte));
         throw SceneError(filename + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + detail);
+    } catch (const json::out_of_range &e) {
+        // "number overflow parsing '1e999'": locate the literal in the text.
+        std::string msg = e.what();
+        std::string where = filename;
+        auto q0 = msg.find('\''), q1 = msg.rfind('\'');
+        if (q0 != std::string::npos && q1 > q0) {
+            std::string lit = msg.substr(q0 + 1, q1 - q0 - 1);
+            size_t at = text.find(lit);
+            if (at != std::string::npos) {
+                auto [line, col] = lineColumn(text, at);
+                where += ":" + std::to_string(line) + ":" + std::to_string(col);
+            }
+            throw SceneError(where + ": number " + lit + " is out of range");
+        }
+        throw SceneError(where + ": " + msg);
     }
 }
 

@@ -35,9 +35,14 @@ std::string describeJson(const json &v) {
 }
 
 Props::Props(const json &j, std::shared_ptr<SceneSource> src, JsonPath path)
-    : j_(&j), src_(std::move(src)), path_(std::move(path)), used_(std::make_shared<std::set<std::string>>()) {}
+    : j_(&j),
+      src_(std::move(src)),
+      path_(std::move(path)),
+      used_(std::make_shared<std::set<std::string>>()),
+      queried_(std::make_shared<std::set<std::string>>()) {}
 
 std::string Props::rawKey(Keys keys) const {
+    for (const char *k : keys) queried_->insert(canonicalName(k));
     if (!j_->is_object()) return {};
     for (const char *k : keys) {
         std::string want = canonicalName(k);
@@ -227,7 +232,7 @@ std::vector<Props> Props::array(Keys keys) const {
 
 void Props::warnUnused(const std::vector<std::string> &validKeys) const {
     if (!j_->is_object()) return;
-    std::vector<std::string> known(used_->begin(), used_->end());
+    std::vector<std::string> known(queried_->begin(), queried_->end());
     known.insert(known.end(), validKeys.begin(), validKeys.end());
     for (auto it = j_->begin(); it != j_->end(); ++it) {
         if (used_->count(canonicalName(it.key()))) continue;

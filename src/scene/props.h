@@ -107,7 +107,8 @@ private:
     const json *j_;
     std::shared_ptr<SceneSource> src_;
     JsonPath path_;
-    std::shared_ptr<std::set<std::string>> used_;  // canonical keys read
+    std::shared_ptr<std::set<std::string>> used_;     // canonical keys read
+    std::shared_ptr<std::set<std::string>> queried_;  // every key asked for: the valid ones
 };
 
 /// Short description of a JSON value for messages: 12, "big", an array, an object.

@@ -1,0 +1,54 @@
+// Shared helpers for tests: build scene objects from inline JSON.
+#pragma once
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include "materials/material.h"
+#include "scene/load_context.h"
+#include "scene/loader.h"
+#include "scene/registries.h"
+#include "textures/texture.h"
+
+namespace musa::test {
+
+inline std::shared_ptr<SceneSource> testSource(const std::string &text = "{}") {
+    auto src = std::make_shared<SceneSource>();
+    src->filename = "test.json";
+    src->text = text;
+    src->dir = std::filesystem::temp_directory_path();
+    src->printWarnings = false;
+    return src;
+}
+
+inline MaterialPtr makeMaterial(const std::string &jsonText) {
+    static json keep;  // Props refers to the json while the factory runs
+    keep = json::parse(jsonText);
+    LoadContext ctx(testSource(jsonText));
+    Props p(keep, ctx.source, {});
+    return materialRegistry().create(p, ctx);
+}
+
+inline TexturePtr makeTexture(const std::string &jsonText, const std::filesystem::path &dir = {}) {
+    static json keep;
+    keep = json::parse(jsonText);
+    auto src = testSource(jsonText);
+    if (!dir.empty()) src->dir = dir;
+    LoadContext ctx(src);
+    Props p(keep, src, {});
+    return textureRegistry().create(p, ctx);
+}
+
+/// A fresh empty folder under the temp directory.
+inline std::filesystem::path tempDir(const std::string &name) {
+    auto d = std::filesystem::temp_directory_path() / ("musa_test_" + name + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d;
+}
+
+inline void writeFile(const std::filesystem::path &p, const std::string &text) {
+    std::ofstream(p) << text;
+}
+
+}  // namespace musa::test

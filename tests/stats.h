@@ -1,0 +1,149 @@
+// Statistical helpers for tests: chi-square goodness of fit of sampled directions
+// against a density (pbrt-v4 and Mitsuba style), and the chi-square distribution.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+#include "core/rng.h"
+#include "core/vector.h"
+
+namespace musa::test {
+
+/// Regularised lower incomplete gamma P(a, x).
+inline double gammaP(double a, double x) {
+    if (x <= 0) return 0;
+    double lg = std::lgamma(a);
+    if (x < a + 1) {  // series
+        double sum = 1 / a, term = sum;
+        for (int n = 1; n < 10000; ++n) {
+            term *= x / (a + n);
+            sum += term;
+            if (std::abs(term) < std::abs(sum) * 1e-15) break;
+        }
+        return sum * std::exp(-x + a * std::log(x) - lg);
+    }
+    // continued fraction for Q (modified Lentz)
+    double b = x + 1 - a, c = 1e300, d = 1 / b, h = d;
+    for (int i = 1; i < 10000; ++i) {
+        double an = -i * (i - a);
+        b += 2;
+        d = an * d + b;
+        if (std::abs(d) < 1e-300) d = 1e-300;
+        c = b + an / c;
+        if (std::abs(c) < 1e-300) c = 1e-300;
+        d = 1 / d;
+        double del = d * c;
+        h *= del;
+        if (std::abs(del - 1) < 1e-15) break;
+    }
+    return 1 - std::exp(-x + a * std::log(x) - lg) * h;
+}
+
+/// P(X >= chi2) for X ~ chi-square with dof degrees of freedom.
+inline double chi2PValue(double chi2, int dof) { return 1 - gammaP(dof / 2.0, chi2 / 2.0); }
+
+struct Chi2Result {
+    bool passed = false;
+    double pValue = 0;
+    double integral = 0;  ///< integral of the pdf over the sphere
+    double accepted = 0;  ///< fraction of sample() calls that returned a direction
+    std::string message;
+};
+
+/// Draws `samples` directions with `sample` (nullopt = absorbed), bins them on a
+/// cos(theta) x phi grid over the whole sphere, and compares with the counts the pdf
+/// predicts (integrated per cell on a fine sub-grid). Cells expecting fewer than 5 are
+/// pooled. Passes if p >= significance (already corrected for `testCount` tests).
+inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 &)> &sample,
+                                 const std::function<double(const Vec3f &)> &pdf, int samples = 1000000,
+                                 int zRes = 20, int phiRes = 40, double significance = 0.01, int testCount = 1,
+                                 uint64_t seed = 1) {
+    std::vector<double> observed(size_t(zRes * phiRes), 0), expected(size_t(zRes * phiRes), 0);
+    PCG32 rng(seed, 7);
+    double acceptedCount = 0;
+    for (int i = 0; i < samples; ++i) {
+        auto d = sample(rng);
+        if (!d) continue;
+        ++acceptedCount;
+        Vec3f w = normalize(*d);
+        double z = std::clamp(double(w.z), -1.0, 1.0);
+        double phi = std::atan2(double(w.y), double(w.x));
+        if (phi < 0) phi += 2 * M_PI;
+        int zi = std::min(zRes - 1, int((z + 1) / 2 * zRes));
+        int pi = std::min(phiRes - 1, int(phi / (2 * M_PI) * phiRes));
+        observed[size_t(zi * phiRes + pi)] += 1;
+    }
+    const int sub = 24;
+    double integral = 0;
+    for (int zi = 0; zi < zRes; ++zi)
+        for (int pi = 0; pi < phiRes; ++pi) {
+            double sum = 0;
+            double dz = 2.0 / zRes / sub, dphi = 2 * M_PI / phiRes / sub;
+            for (int a = 0; a < sub; ++a)
+                for (int b = 0; b < sub; ++b) {
+                    double z = -1 + (zi * sub + a + 0.5) * dz;
+                    double phi = (pi * sub + b + 0.5) * dphi;
+                    double r = std::sqrt(std::max(0.0, 1 - z * z));
+                    sum += pdf(Vec3f(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z))) * dz * dphi;
+                }
+            expected[size_t(zi * phiRes + pi)] = sum * samples;
+            integral += sum;
+        }
+    // Sort cells by expected count and pool the small ones.
+    std::vector<size_t> order(expected.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return expected[a] < expected[b]; });
+    double chi2 = 0, pooledE = 0, pooledO = 0;
+    int dof = 0;
+    std::ostringstream msg;
+    for (size_t idx : order) {
+        double e = expected[idx], o = observed[idx];
+        if (e == 0) {
+            if (o > samples * 1e-5) {
+                msg << "cell " << idx << " has " << o << " samples where the pdf is zero; ";
+                Chi2Result r;
+                r.integral = integral;
+                r.message = msg.str();
+                return r;
+            }
+            continue;
+        }
+        if (e < 5) {
+            pooledE += e;
+            pooledO += o;
+            if (pooledE >= 5) {
+                chi2 += (pooledO - pooledE) * (pooledO - pooledE) / pooledE;
+                ++dof;
+                pooledE = pooledO = 0;
+            }
+            continue;
+        }
+        chi2 += (o - e) * (o - e) / e;
+        ++dof;
+    }
+    if (pooledE > 0) {
+        chi2 += (pooledO - pooledE) * (pooledO - pooledE) / pooledE;
+        ++dof;
+    }
+    dof -= 1;
+    Chi2Result r;
+    r.integral = integral;
+    r.accepted = acceptedCount / samples;
+    if (dof < 1) {
+        r.message = "too few populated cells";
+        return r;
+    }
+    r.pValue = chi2PValue(chi2, dof);
+    double alpha = 1 - std::pow(1 - significance, 1.0 / testCount);  // Sidak correction
+    r.passed = r.pValue >= alpha;
+    msg << "chi2 = " << chi2 << ", dof = " << dof << ", p = " << r.pValue << " (threshold " << alpha
+        << "), pdf integral = " << integral;
+    r.message = msg.str();
+    return r;
+}
+
+}  // namespace musa::test

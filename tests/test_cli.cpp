@@ -1,0 +1,100 @@
+// The musa command: help and version, default outputs, bad input exits non-zero with
+// one line, and a failed render leaves an earlier image untouched.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include "core/image.h"
+#include "tests/helpers.h"
+
+using namespace musa;
+
+namespace {
+struct Result {
+    int code;
+    std::string out;  // stdout and stderr
+};
+
+Result run(const std::string &args) {
+    std::string cmd = std::string(MUSA_BINARY) + " " + args + " 2>&1";
+    Result r{0, ""};
+    FILE *p = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf;
+    while (size_t n = fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
+    int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+const char *kScene = R"({"camera": {"resolution": [16, 8]}, "sampler": {"type": "cmj", "samples": 4},
+    "background": 0.5, "surfaces": [{"type": "sphere", "transform": {"translate": [0, 0, -3]},
+    "material": {"type": "lambertian", "albedo": 0.5}}]})";
+}  // namespace
+
+TEST(Cli, HelpAndVersion) {
+    Result h = run("--help");
+    EXPECT_EQ(h.code, 0);
+    EXPECT_NE(h.out.find("render"), std::string::npos);
+    Result rh = run("render --help");
+    for (const char *opt : {"--spp", "--threads", "--seed", "--resolution", "--crop", "--quiet", "--exposure", "-o"})
+        EXPECT_NE(rh.out.find(opt), std::string::npos) << opt;
+    Result v = run("--version");
+    EXPECT_EQ(v.code, 0);
+    EXPECT_EQ(v.out.rfind("musa ", 0), 0u) << v.out;
+}
+
+TEST(Cli, DefaultOutputsBesideTheScene) {
+    auto dir = test::tempDir("cli");
+    test::writeFile(dir / "s.json", kScene);
+    Result r = run((dir / "s.json").string() + " --quiet");
+    EXPECT_NE(r.code, 0);  // "render" subcommand is required
+    r = run("render " + (dir / "s.json").string() + " --quiet");
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.out, "");  // --quiet prints nothing
+    Image exr = Image::read((dir / "s.exr").string());
+    EXPECT_EQ(exr.width(), 16);
+    EXPECT_EQ(exr.height(), 8);
+    EXPECT_TRUE(std::filesystem::exists(dir / "s.png"));
+    // Overrides: resolution, crop, other formats.
+    r = run("render " + (dir / "s.json").string() + " --resolution 20x10 --crop 2,1,12,6 --spp 2 --seed 7 --threads 1 " +
+            "-o " + (dir / "c.pfm").string() + " -o " + (dir / "c.hdr").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("samples/s"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("rays/s"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("peak memory"), std::string::npos) << r.out;
+    Image pfm = Image::read((dir / "c.pfm").string());
+    EXPECT_EQ(pfm.width(), 10);
+    EXPECT_EQ(pfm.height(), 5);
+    EXPECT_NEAR(pfm.at(0, 0).r, 0.5f, 1e-6f);  // the corner sees the background
+}
+
+TEST(Cli, BadInputIsOneLineAndNonZero) {
+    auto dir = test::tempDir("clibad");
+    test::writeFile(dir / "bad.json", "{\"camera\": {}, \"surfaces\": [{\"type\": \"shpere\"}]}");
+    Result r = run("render " + (dir / "bad.json").string() + " -o " + (dir / "x.exr").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_NE(r.out.find("bad.json:1:38: surfaces[0].type: unknown surface type \"shpere\" (did you mean \"sphere\"?)"),
+              std::string::npos)
+        << r.out;
+    EXPECT_EQ(run("render " + (dir / "none.json").string()).code, 1);
+    test::writeFile(dir / "s.json", kScene);
+    for (const char *args : {"--spp -3", "--spp 0", "--resolution 0x5", "--resolution 99999x2", "--resolution abc",
+                             "--crop 5,5,2,2", "--crop 0,0,100,100", "--threads -1", "-o out.bmp"}) {
+        Result b = run("render " + (dir / "s.json").string() + " " + args);
+        EXPECT_NE(b.code, 0) << args;
+        EXPECT_NE(b.out.find("error"), std::string::npos) << args << ": " << b.out;
+    }
+}
+
+TEST(Cli, FailedRenderKeepsEarlierImage) {
+    auto dir = test::tempDir("clikeep");
+    test::writeFile(dir / "s.json", kScene);
+    ASSERT_EQ(run("render " + (dir / "s.json").string() + " --quiet -o " + (dir / "o.exr").string()).code, 0);
+    auto before = std::filesystem::file_size(dir / "o.exr");
+    test::writeFile(dir / "s.json", "{\"camera\": {\"resolution\": [0, 0]}}");
+    EXPECT_NE(run("render " + (dir / "s.json").string() + " --quiet -o " + (dir / "o.exr").string()).code, 0);
+    EXPECT_EQ(std::filesystem::file_size(dir / "o.exr"), before);
+    Image img = Image::read((dir / "o.exr").string());
+    EXPECT_EQ(img.width(), 16);
+}

@@ -1,0 +1,187 @@
+// Every material: sample() against pdf() (chi-square), eval()/pdf() against the
+// sample weight, and energy conservation (a white material never reflects more than 1).
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include "core/frame.h"
+#include "materials/fresnel.h"
+#include "tests/helpers.h"
+#include "tests/stats.h"
+
+using namespace musa;
+
+namespace {
+
+struct Case {
+    const char *name;
+    const char *json;
+};
+
+const Case kCases[] = {
+    {"lambertian", R"({"type": "lambertian", "albedo": 1})"},
+    {"metal_r03", R"({"type": "metal", "albedo": 1, "roughness": 0.3})"},
+    {"metal_r1", R"({"type": "metal", "albedo": 1, "roughness": 1})"},
+    {"phong_5", R"({"type": "phong", "albedo": 1, "exponent": 5})"},
+    {"phong_40", R"({"type": "phong", "albedo": 1, "exponent": 40})"},
+    {"blinn_phong_5", R"({"type": "blinn_phong", "albedo": 1, "exponent": 5})"},
+    {"blinn_phong_40", R"({"type": "blinn-phong", "albedo": 1, "exponent": 40})"},
+    {"blend", R"({"type": "blend", "amount": 0.3, "a": {"type": "lambertian", "albedo": 1},
+                  "b": {"type": "phong", "albedo": 1, "exponent": 20}})"},
+};
+const float kIncidence[] = {5, 45, 80};  // degrees from the normal
+
+Vec3f dirAt(float deg) { return Vec3f(std::sin(radians(deg)), 0, std::cos(radians(deg))); }
+
+class MaterialTest : public ::testing::TestWithParam<Case> {};
+
+TEST_P(MaterialTest, SampleMatchesPdf) {
+    MaterialPtr m = test::makeMaterial(GetParam().json);
+    SurfaceHit h;
+    for (float deg : kIncidence) {
+        Vec3f wo = dirAt(deg);
+        auto r = test::chi2Directions(
+            [&](PCG32 &rng) -> std::optional<Vec3f> {
+                BSDFSample s;
+                Vec2f u = rng.next2D();
+                if (!m->sample(h, wo, u, rng.nextFloat(), s)) return std::nullopt;
+                return s.wi;
+            },
+            [&](const Vec3f &wi) { return double(m->pdf(h, wo, wi)); }, 400000, 20, 40, 0.01,
+            int(std::size(kCases) * std::size(kIncidence)));
+        EXPECT_TRUE(r.passed) << GetParam().name << " at " << deg << " deg: " << r.message;
+        // The pdf integrates to the probability that sample() returns a direction
+        // (1 minus what is absorbed below the surface), never above 1.
+        EXPECT_LE(r.integral, 1.002) << GetParam().name << " at " << deg << " deg";
+        double sigma = std::sqrt(r.accepted * (1 - r.accepted) / 400000);
+        EXPECT_NEAR(r.integral, r.accepted, 5 * sigma + 3e-3) << GetParam().name << " at " << deg << " deg";
+    }
+}
+
+TEST_P(MaterialTest, WeightIsEvalOverPdf) {
+    MaterialPtr m = test::makeMaterial(GetParam().json);
+    SurfaceHit h;
+    PCG32 rng(11, 3);
+    for (float deg : kIncidence) {
+        Vec3f wo = dirAt(deg);
+        for (int i = 0; i < 2000; ++i) {
+            BSDFSample s;
+            Vec2f u = rng.next2D();
+            if (!m->sample(h, wo, u, rng.nextFloat(), s)) continue;
+            ASSERT_FALSE(s.delta);
+            float pdf = m->pdf(h, wo, s.wi);
+            Color3 f = m->eval(h, wo, s.wi);
+            ASSERT_GT(pdf, 0);
+            EXPECT_NEAR(s.pdf, pdf, 1e-3f * pdf);
+            for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.weight[c], f[c] / pdf, 1e-3f * (1 + s.weight[c]));
+        }
+    }
+}
+
+TEST_P(MaterialTest, WhiteMaterialConservesEnergy) {
+    MaterialPtr m = test::makeMaterial(GetParam().json);
+    SurfaceHit h;
+    PCG32 rng(5, 8);
+    for (float deg : kIncidence) {
+        Vec3f wo = dirAt(deg);
+        const int n = 100000;
+        double sum = 0, sum2 = 0;
+        for (int i = 0; i < n; ++i) {
+            BSDFSample s;
+            Vec2f u = rng.next2D();
+            double w = m->sample(h, wo, u, rng.nextFloat(), s) ? s.weight.average() : 0;
+            sum += w;
+            sum2 += w * w;
+        }
+        double mean = sum / n, err = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+        EXPECT_LE(mean, 1 + 4 * err + 1e-6) << GetParam().name << " at " << deg;
+    }
+}
+
+}  // namespace
+
+INSTANTIATE_TEST_SUITE_P(All, MaterialTest, ::testing::ValuesIn(kCases),
+                         [](const auto &info) { return std::string(info.param.name); });
+
+TEST(Lambertian, ReflectsItsAlbedo) {
+    MaterialPtr m = test::makeMaterial(R"({"type": "lambertian", "albedo": [0.2, 0.5, 0.8]})");
+    SurfaceHit h;
+    BSDFSample s;
+    ASSERT_TRUE(m->sample(h, dirAt(30), {0.3f, 0.6f}, 0.5f, s));
+    EXPECT_FLOAT_EQ(s.weight.g, 0.5f);
+    EXPECT_NEAR(m->eval(h, dirAt(30), Vec3f(0, 0, 1)).b, 0.8f / kPi, 1e-6f);
+    EXPECT_FALSE(m->sample(h, Vec3f(0, 0, -1), {0.3f, 0.6f}, 0.5f, s));  // one-sided; the integrator flips
+}
+
+TEST(Metal, ZeroRoughnessIsAMirror) {
+    MaterialPtr m = test::makeMaterial(R"({"type": "metal", "albedo": 0.9, "roughness": 0})");
+    SurfaceHit h;
+    BSDFSample s;
+    Vec3f wo = normalize(Vec3f(0.3f, -0.2f, 0.9f));
+    ASSERT_TRUE(m->sample(h, wo, {0.1f, 0.2f}, 0.3f, s));
+    EXPECT_TRUE(s.delta);
+    EXPECT_NEAR(s.wi.x, -wo.x, 1e-6f);
+    EXPECT_NEAR(s.wi.z, wo.z, 1e-6f);
+    EXPECT_TRUE(m->isDeltaOnly());
+    EXPECT_EQ(m->pdf(h, wo, s.wi), 0);
+}
+
+TEST(Dielectric, FresnelChoiceAndSnellsLaw) {
+    MaterialPtr m = test::makeMaterial(R"({"type": "dielectric", "ior": 1.5})");
+    SurfaceHit h;
+    for (float deg : {0.0f, 30.0f, 60.0f, 85.0f}) {
+        Vec3f wo = dirAt(deg);
+        float F = fresnelDielectric(wo.z, 1.5f);
+        PCG32 rng(1, 1);
+        int refl = 0;
+        const int n = 40000;
+        for (int i = 0; i < n; ++i) {
+            BSDFSample s;
+            Vec2f u = rng.next2D();
+            ASSERT_TRUE(m->sample(h, wo, u, rng.nextFloat(), s));
+            ASSERT_TRUE(s.delta);
+            if (s.wi.z > 0) {
+                ++refl;
+                EXPECT_NEAR(s.weight.r, 1, 1e-6f);
+            } else {
+                // Snell: sin(theta_t) = sin(theta_i) / 1.5, and radiance scales by 1/eta^2.
+                float sinT = std::sqrt(s.wi.x * s.wi.x + s.wi.y * s.wi.y);
+                EXPECT_NEAR(sinT, std::sin(radians(deg)) / 1.5f, 1e-5f);
+                EXPECT_LT(s.wi.x * wo.x, 1e-6f);  // continues to the other side of the normal
+                EXPECT_NEAR(s.weight.r, 1 / 2.25f, 1e-5f);
+            }
+        }
+        double sigma = std::sqrt(F * (1 - F) / n) + 1e-9;
+        EXPECT_NEAR(double(refl) / n, F, 5 * sigma + 1e-4) << deg;
+    }
+    // From inside beyond the critical angle: total internal reflection.
+    Vec3f inside = Vec3f(std::sin(radians(50)), 0, -std::cos(radians(50)));
+    BSDFSample s;
+    ASSERT_TRUE(m->sample(h, inside, {0.5f, 0.5f}, 0.999f, s));
+    EXPECT_LT(s.wi.z, 0);
+    EXPECT_NEAR(s.wi.z, inside.z, 1e-6f);
+}
+
+TEST(Fresnel, KnownValues) {
+    EXPECT_NEAR(fresnelDielectric(1, 1.5f), 0.04f, 1e-5f);
+    EXPECT_NEAR(fresnelDielectric(0, 1.5f), 1, 1e-5f);
+    EXPECT_NEAR(fresnelDielectric(-1, 1.5f), 0.04f, 1e-5f);
+    EXPECT_EQ(fresnelDielectric(-std::cos(radians(60)), 1.5f), 1);  // TIR from inside
+}
+
+TEST(DiffuseLight, EmitsFromTheFrontOnly) {
+    MaterialPtr m = test::makeMaterial(R"({"type": "diffuse_light", "emit": [1, 2, 3]})");
+    SurfaceHit h;
+    EXPECT_EQ(m->emitted(h, Vec3f(0, 0, 1)).g, 2);
+    EXPECT_TRUE(m->emitted(h, Vec3f(0, 0, -1)).isBlack());
+    EXPECT_TRUE(m->isEmissive());
+    BSDFSample s;
+    EXPECT_FALSE(m->sample(h, Vec3f(0, 0, 1), {0.5f, 0.5f}, 0.5f, s));
+}
+
+TEST(Blend, AmountPicksB) {
+    MaterialPtr m = test::makeMaterial(R"({"type": "blend", "amount": 1,
+        "a": {"type": "lambertian", "albedo": 0.1}, "b": {"type": "lambertian", "albedo": 0.9}})");
+    SurfaceHit h;
+    BSDFSample s;
+    ASSERT_TRUE(m->sample(h, dirAt(20), {0.4f, 0.4f}, 0.2f, s));
+    EXPECT_NEAR(s.weight.r, 0.9f, 1e-5f);
+}

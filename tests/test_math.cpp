@@ -1,0 +1,97 @@
+#include <gtest/gtest.h>
+#include "core/frame.h"
+#include "core/rng.h"
+#include "core/transform.h"
+#include "tests/stats.h"
+
+using namespace musa;
+
+namespace {
+void expectNear(const Vec3f &a, const Vec3f &b, float eps = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, eps);
+    EXPECT_NEAR(a.y, b.y, eps);
+    EXPECT_NEAR(a.z, b.z, eps);
+}
+}  // namespace
+
+TEST(Transform, InverseUndoesComposite) {
+    Transform t = Transform::translate({1, 2, 3}) * Transform::rotate(37, {1, 2, -1}) * Transform::scale({2, 0.5f, 3});
+    Vec3f p(0.3f, -1.2f, 4.0f);
+    expectNear(t.inverse().point(t.point(p)), p, 1e-5f);
+    auto inv = t.matrix().inverse();
+    ASSERT_TRUE(inv.has_value());
+    Mat4 id = t.matrix() * *inv;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) EXPECT_NEAR(id.m[i][j], i == j ? 1 : 0, 1e-5f);
+}
+
+TEST(Transform, SingularMatrixHasNoInverse) {
+    Mat4 m = Mat4::identity();
+    m.m[2][2] = 0;
+    EXPECT_FALSE(m.inverse().has_value());
+    EXPECT_THROW(Transform::fromMatrix(m), std::invalid_argument);
+}
+
+TEST(Transform, NormalsStayPerpendicularUnderNonUniformScale) {
+    Transform t = Transform::rotate(30, {0, 0, 1}) * Transform::scale({4, 1, 1});
+    // Surface with tangent (1,1,0) and normal (1,-1,0).
+    Vec3f tangent(1, 1, 0), n(1, -1, 0);
+    Vec3f tw = t.vector(tangent), nw = t.normal(n);
+    EXPECT_NEAR(dot(tw, nw), 0, 1e-5f);
+    EXPECT_GT(length(nw), 0);
+}
+
+TEST(Transform, RotationIsRightHanded) {
+    expectNear(Transform::rotate(90, {0, 0, 1}).vector({1, 0, 0}), {0, 1, 0});
+    expectNear(Transform::rotate(90, {1, 0, 0}).vector({0, 1, 0}), {0, 0, 1});
+    expectNear(Transform::rotate(90, {0, 1, 0}).vector({0, 0, 1}), {1, 0, 0});
+    // Arbitrary axis: the axis itself is fixed, length is kept.
+    Vec3f axis = normalize(Vec3f(1, 2, 3));
+    Transform r = Transform::rotate(71, axis);
+    expectNear(r.vector(axis), axis);
+    EXPECT_NEAR(length(r.vector({0.3f, -2, 1})), length(Vec3f(0.3f, -2, 1)), 1e-5f);
+}
+
+TEST(Transform, LookAtMatchesDartsConvention) {
+    Transform t = Transform::lookAt({0, 0, 5}, {0, 0, 0}, {0, 1, 0});
+    expectNear(t.point({0, 0, 0}), {0, 0, 5});
+    expectNear(t.vector({0, 0, -1}), {0, 0, -1});  // looks down -z toward the target
+    expectNear(t.vector({1, 0, 0}), {1, 0, 0});
+    EXPECT_THROW(Transform::lookAt({0, 1, 0}, {0, 0, 0}, {0, 1, 0}), std::invalid_argument);
+}
+
+TEST(Frame, IsOrthonormalAndRoundTrips) {
+    PCG32 rng(3, 4);
+    for (int i = 0; i < 1000; ++i) {
+        Vec3f n = normalize(Vec3f(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f));
+        Frame f(n);
+        EXPECT_NEAR(dot(f.s, f.t), 0, 1e-5f);
+        EXPECT_NEAR(dot(f.s, f.n), 0, 1e-5f);
+        EXPECT_NEAR(length(f.s), 1, 1e-5f);
+        expectNear(cross(f.s, f.t), f.n, 1e-4f);
+        Vec3f v(0.2f, -0.7f, 0.4f);
+        expectNear(f.toWorld(f.toLocal(v)), v, 1e-5f);
+        Frame g = f.flipped();
+        expectNear(cross(g.s, g.t), g.n, 1e-4f);
+    }
+}
+
+TEST(Stats, Chi2PValueMatchesKnownValues) {
+    // Reference values of the chi-square survival function.
+    EXPECT_NEAR(test::chi2PValue(3.841, 1), 0.05, 1e-3);
+    EXPECT_NEAR(test::chi2PValue(18.307, 10), 0.05, 1e-3);
+    EXPECT_NEAR(test::chi2PValue(124.342, 100), 0.05, 1e-3);
+}
+
+TEST(PCG32, IsUniformAndDeterministic) {
+    PCG32 a(42, 54), b(42, 54);
+    double sum = 0;
+    for (int i = 0; i < 100000; ++i) {
+        float x = a.nextFloat();
+        EXPECT_EQ(x, b.nextFloat());
+        ASSERT_GE(x, 0);
+        ASSERT_LT(x, 1);
+        sum += x;
+    }
+    EXPECT_NEAR(sum / 100000, 0.5, 0.005);  // 5.5 standard errors
+}

@@ -1,0 +1,158 @@
+// Every warp and sampler against its density: chi-square on the sphere, and the
+// density integrating to one.
+#include <gtest/gtest.h>
+#include "core/warp.h"
+#include "render/sampler.h"
+#include "tests/stats.h"
+
+using namespace musa;
+
+namespace {
+void expectChi2(const std::function<std::optional<Vec3f>(PCG32 &)> &s, const std::function<double(const Vec3f &)> &pdf,
+                double integral = 1) {
+    auto r = test::chi2Directions(s, pdf, 500000);
+    EXPECT_TRUE(r.passed) << r.message;
+    EXPECT_NEAR(r.integral, integral, 2e-3) << r.message;
+}
+}  // namespace
+
+TEST(Warp, UniformSphere) {
+    expectChi2([](PCG32 &r) { return warp::squareToUniformSphere(r.next2D()); },
+               [](const Vec3f &v) { return warp::squareToUniformSpherePdf(v); });
+}
+
+TEST(Warp, UniformHemisphere) {
+    expectChi2([](PCG32 &r) { return warp::squareToUniformHemisphere(r.next2D()); },
+               [](const Vec3f &v) { return warp::squareToUniformHemispherePdf(v); });
+}
+
+TEST(Warp, CosineHemisphere) {
+    expectChi2([](PCG32 &r) { return warp::squareToCosineHemisphere(r.next2D()); },
+               [](const Vec3f &v) { return warp::squareToCosineHemispherePdf(v); });
+}
+
+TEST(Warp, UniformCone) {
+    float cosMax = 0.8f;  // on a cell boundary, so the integral is exact
+    expectChi2([&](PCG32 &r) { return warp::squareToUniformCone(r.next2D(), cosMax); },
+               [&](const Vec3f &v) { return warp::squareToUniformConePdf(v, cosMax); });
+}
+
+TEST(Warp, CosinePowerLobe) {
+    for (float n : {0.0f, 1.0f, 10.0f}) {
+        expectChi2([&](PCG32 &r) { return warp::squareToCosinePowerHemisphere(r.next2D(), n); },
+                   [&](const Vec3f &v) { return warp::squareToCosinePowerHemispherePdf(v, n); });
+    }
+}
+
+TEST(Warp, UniformBallDirectionAndRadius) {
+    // Directions are uniform on the sphere, and the radius has density 3 r^2.
+    expectChi2([](PCG32 &r) { Vec2f u = r.next2D(); return warp::cubeToUniformBall(u, r.nextFloat()); },
+               [](const Vec3f &) { return double(kInv4Pi); });
+    PCG32 rng(5, 6);
+    int inner = 0, n = 200000;
+    for (int i = 0; i < n; ++i) {
+        Vec2f u = rng.next2D();
+        if (length(warp::cubeToUniformBall(u, rng.nextFloat())) < 0.5f) ++inner;
+    }
+    double p = 0.125, sigma = std::sqrt(p * (1 - p) / n);
+    EXPECT_NEAR(double(inner) / n, p, 5 * sigma);
+}
+
+TEST(Warp, DiskIsUniform) {
+    PCG32 rng(1, 2);
+    const int res = 10, n = 200000;
+    std::vector<int> bins(res * res, 0);
+    int inside = 0;
+    for (int i = 0; i < n; ++i) {
+        Vec2f p = warp::squareToUniformDisk(rng.next2D());
+        ASSERT_LE(p.x * p.x + p.y * p.y, 1.0001f);
+        // Equal-area rings x sectors.
+        float r2 = p.x * p.x + p.y * p.y;
+        float phi = std::atan2(p.y, p.x) + kPi;
+        int ri = std::min(res - 1, int(r2 * res)), pi = std::min(res - 1, int(phi / (2 * kPi) * res));
+        ++bins[ri * res + pi];
+        ++inside;
+    }
+    double e = double(inside) / (res * res), chi2 = 0;
+    for (int b : bins) chi2 += (b - e) * (b - e) / e;
+    EXPECT_GT(test::chi2PValue(chi2, res * res - 1), 0.001) << chi2;
+}
+
+TEST(Warp, TriangleIsUniform) {
+    PCG32 rng(9, 1);
+    int n = 200000, lower = 0;
+    for (int i = 0; i < n; ++i) {
+        Vec2f b = warp::squareToUniformTriangle(rng.next2D());
+        ASSERT_GE(b.x, 0);
+        ASSERT_GE(b.y, 0);
+        ASSERT_LE(b.x + b.y, 1.0001f);
+        if (b.x + b.y < std::sqrt(0.5f)) ++lower;  // inner similar triangle has half the area
+    }
+    EXPECT_NEAR(double(lower) / n, 0.5, 5 * std::sqrt(0.25 / n));
+}
+
+// Samplers: every 2D dimension is uniform, and CMJ is stratified in 2D and 1D.
+TEST(Sampler, CMJIsStratified) {
+    CMJSampler s(64, 7);
+    for (int dim = 0; dim < 4; ++dim) {
+        std::vector<int> cells(64, 0), rows(64, 0), cols(64, 0);
+        for (int i = 0; i < 64; ++i) {
+            s.startPixelSample(3, 5, i);
+            for (int d = 0; d < dim; ++d) s.next2D();
+            Vec2f u = s.next2D();
+            ASSERT_GE(u.x, 0);
+            ASSERT_LT(u.x, 1);
+            ++cells[int(u.x * 8) + 8 * int(u.y * 8)];
+            ++cols[int(u.x * 64)];
+            ++rows[int(u.y * 64)];
+        }
+        for (int c : cells) EXPECT_EQ(c, 1);
+        for (int c : cols) EXPECT_EQ(c, 1);
+        for (int c : rows) EXPECT_EQ(c, 1);
+    }
+    std::vector<int> strata(64, 0);
+    for (int i = 0; i < 64; ++i) {
+        s.startPixelSample(3, 5, i);
+        ++strata[int(s.next1D() * 64)];
+    }
+    for (int c : strata) EXPECT_EQ(c, 1);
+}
+
+TEST(Sampler, IndependentAndCMJAreUniform) {
+    for (int kind = 0; kind < 2; ++kind) {
+        std::unique_ptr<Sampler> s;
+        if (kind == 0) s = std::make_unique<IndependentSampler>(16, 1);
+        else s = std::make_unique<CMJSampler>(16, 1);
+        const int res = 8;
+        std::vector<int> bins(res * res, 0);
+        int n = 0;
+        for (int px = 0; px < 2000; ++px)
+            for (int i = 0; i < 16; ++i) {
+                s->startPixelSample(px, 0, i);
+                s->next2D();
+                Vec2f u = s->next2D();
+                ++bins[int(u.x * res) + res * int(u.y * res)];
+                ++n;
+            }
+        double e = double(n) / (res * res), chi2 = 0;
+        for (int b : bins) chi2 += (b - e) * (b - e) / e;
+        EXPECT_GT(test::chi2PValue(chi2, res * res - 1), 0.001) << "sampler " << kind << " chi2 " << chi2;
+    }
+}
+
+TEST(Sampler, SameInputsSameNumbers) {
+    CMJSampler a(16, 3), b(16, 3);
+    IndependentSampler c(16, 3), d(16, 3);
+    b.startPixelSample(9, 9, 1);  // state from another pixel must not leak
+    d.startPixelSample(9, 9, 1);
+    a.startPixelSample(1, 2, 5);
+    b.startPixelSample(1, 2, 5);
+    c.startPixelSample(1, 2, 5);
+    d.startPixelSample(1, 2, 5);
+    for (int i = 0; i < 10; ++i) {
+        Vec2f x = a.next2D(), y = b.next2D();
+        EXPECT_EQ(x.x, y.x);
+        EXPECT_EQ(x.y, y.y);
+        EXPECT_EQ(c.next1D(), d.next1D());
+    }
+}

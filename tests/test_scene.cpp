@@ -1,0 +1,172 @@
+// Scene loading: both darts spellings, and one clear located message per class of bad input.
+#include <gtest/gtest.h>
+#include "integrators/integrator.h"
+#include "tests/helpers.h"
+
+using namespace musa;
+
+namespace {
+
+std::string loadError(const std::string &text) {
+    try {
+        loadSceneFromString(text, "bad.json", {false});
+    } catch (const SceneError &e) {
+        std::string m = e.what();
+        EXPECT_EQ(m.find('\n'), std::string::npos) << "message must be one line: " << m;
+        return m;
+    }
+    ADD_FAILURE() << "no error for: " << text;
+    return "";
+}
+
+std::vector<std::string> loadWarnings(const std::string &text) {
+    auto s = loadSceneFromString(text, "warn.json", {false});
+    return s->warnings;
+}
+
+const char *kCamera = R"("camera": {"resolution": [4, 4]})";
+
+}  // namespace
+
+TEST(SceneErrors, JsonSyntaxNamesLineAndColumn) {
+    std::string m = loadError("{\n  \"camera\": {}\n  \"surfaces\": []\n}");
+    EXPECT_EQ(m.rfind("bad.json:3:3: ", 0), 0u) << m;  // at the unexpected token
+    EXPECT_NE(m.find("expected '}'"), std::string::npos) << m;
+}
+
+TEST(SceneErrors, WrongValueNamesJsonPathAndLine) {
+    std::string m = loadError(std::string("{") + kCamera + R"(,
+        "surfaces": [
+            {"type": "sphere"},
+            {"type": "sphere", "radius": "big"}
+        ]})");
+    EXPECT_EQ(m, "bad.json:4:42: surfaces[1].radius: expected a positive number, got \"big\"");
+    m = loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "sphere", "radius": -1}]})");
+    EXPECT_NE(m.find("surfaces[0].radius: expected a positive number, got -1"), std::string::npos) << m;
+}
+
+TEST(SceneErrors, UnknownTypeSuggestsNearestName) {
+    std::string m = loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "quad"}, {"type": "shpere"}]})");
+    EXPECT_NE(m.find("surfaces[1].type: unknown surface type \"shpere\" (did you mean \"sphere\"?)"), std::string::npos)
+        << m;
+    m = loadError(std::string("{") + kCamera + R"(, "materials": [{"name": "a", "type": "lambertain"}]})");
+    EXPECT_NE(m.find("materials[0].type: unknown material type \"lambertain\" (did you mean \"lambertian\"?)"),
+              std::string::npos)
+        << m;
+    m = loadError(std::string("{") + kCamera + R"(, "integrator": {"type": "path_tracer_mat"}})");
+    EXPECT_NE(m.find("did you mean \"path_tracer_mats\"?"), std::string::npos) << m;
+    m = loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "sphere", "material": "gold"}],
+        "materials": [{"name": "golden", "type": "metal"}]})");
+    EXPECT_NE(m.find("no material named \"gold\" in \"materials\" (did you mean \"golden\"?)"), std::string::npos) << m;
+}
+
+TEST(SceneErrors, UnknownKeysAreWarnedWithSuggestion) {
+    auto w = loadWarnings(std::string("{") + kCamera + R"(, "surfaces": [{"type": "sphere", "radus": 2,
+        "material": {"type": "lambertian"}}], "backgroud": 1})");
+    ASSERT_EQ(w.size(), 2u);
+    EXPECT_NE(w[0].find("surfaces[0].radus: unknown key \"radus\" ignored (did you mean \"radius\"?)"),
+              std::string::npos)
+        << w[0];
+    EXPECT_NE(w[1].find("backgroud: unknown key \"backgroud\" ignored (did you mean \"background\"?)"),
+              std::string::npos)
+        << w[1];
+}
+
+TEST(SceneErrors, MissingFileGivesWrittenAndResolvedPath) {
+    std::string m = loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "mesh", "filename": "nope/x.obj"}]})");
+    EXPECT_NE(m.find("surfaces[0].filename: file \"nope/x.obj\" not found (looked for "), std::string::npos) << m;
+    EXPECT_NE(m.find("/nope/x.obj)"), std::string::npos) << m;
+    m = loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "quad", "material":
+        {"type": "lambertian", "albedo": {"type": "image", "filename": "missing.png"}}}]})");
+    EXPECT_NE(m.find("surfaces[0].material.albedo.filename: file \"missing.png\" not found"), std::string::npos) << m;
+    try {
+        loadScene("/nonexistent/scene.json");
+        ADD_FAILURE();
+    } catch (const SceneError &e) {
+        EXPECT_EQ(std::string(e.what()), "/nonexistent/scene.json: scene file not found");
+    }
+}
+
+TEST(SceneErrors, AbsurdValues) {
+    EXPECT_NE(loadError(R"({"camera": {"resolution": [0, 10]}})").find("camera.resolution: expected a resolution"),
+              std::string::npos);
+    EXPECT_NE(loadError(R"({"camera": {"resolution": [20000, 10]}})").find("between 1 and 16384"), std::string::npos);
+    EXPECT_NE(loadError(R"({"camera": {"resolution": [10.5, 10]}})").find("whole numbers"), std::string::npos);
+    EXPECT_NE(loadError(std::string("{") + kCamera + R"(, "sampler": {"type": "independent", "samples": -4}})")
+                  .find("sampler.samples: expected samples between 1"),
+              std::string::npos);
+    EXPECT_EQ(loadError(R"({"camera": {"vfov": 1e999}})"), "bad.json:1:21: number 1e999 is out of range");
+    EXPECT_NE(loadError(R"({"camera": {"vfov": 200}})").find("below 180"), std::string::npos);
+    EXPECT_NE(loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "sphere", "transform": {"scale": 0}}]})")
+                  .find("surfaces[0].transform.scale: scale must not be zero"),
+              std::string::npos);
+    EXPECT_NE(loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "quad", "size": [1, 2, 3]}]})")
+                  .find("surfaces[0].size: expected a number or an array of 2 numbers, got an array of 3"),
+              std::string::npos);
+    EXPECT_NE(loadError(R"({"surfaces": []})").find("missing required \"camera\""), std::string::npos);
+    EXPECT_NE(loadError(R"([1, 2])").find("expected a JSON object at the top level"), std::string::npos);
+    EXPECT_NE(loadError(R"({"type": "tests", "tests": []})").find("darts test file"), std::string::npos);
+    EXPECT_NE(loadError(std::string("{") + kCamera + R"(, "integrator": {"type": "path_tracer_mats", "max_bounces": -1}})")
+                  .find("integrator.max_bounces"),
+              std::string::npos);
+}
+
+TEST(SceneFormat, BothDartsSpellingsAndComments) {
+    // 2021: underscores and axis/angle; 2022: spaces and rotate [deg, x, y, z]. Same scene.
+    std::string a = R"({ // comment
+        "camera": {"transform": {"from": [0, 0, 4], "at": [0, 0, 0]}, "vfov": 30, "fdist": 2, "resolution": [4, 4]},
+        "integrator": {"type": "path_tracer_mats", "max_bounces": 3},
+        "surfaces": [{"type": "quad", "transform": [{"axis": [0, 1, 0], "angle": 30}, {"translate": [0, 0, -1]}],
+                      "material": "m"}],
+        /* materials after surfaces are still found */
+        "materials": [{"name": "m", "type": "blinn_phong", "exponent": 3}]
+    })";
+    std::string b = R"({
+        "camera": {"transform": {"from": [0, 0, 4], "at": [0, 0, 0]}, "vertical fov": 30, "focus distance": 2,
+                   "resolution": [4, 4]},
+        "integrator": {"type": "path tracer mats", "max bounces": 3},
+        "surfaces": [{"type": "quad", "transform": [{"rotate": [30, 0, 1, 0]}, {"translate": [0, 0, -1]}],
+                      "material": "m"}],
+        "materials": [{"name": "m", "type": "blinn-phong", "exponent": 3}]
+    })";
+    auto sa = loadSceneFromString(a, "a.json", {false});
+    auto sb = loadSceneFromString(b, "b.json", {false});
+    EXPECT_TRUE(sa->warnings.empty());
+    EXPECT_TRUE(sb->warnings.empty()) << (sb->warnings.empty() ? "" : sb->warnings[0]);
+    SurfaceHit ha, hb;
+    Ray r({0.2f, 0.1f, 5}, {0, 0, -1});
+    ASSERT_TRUE(sa->intersect(r, ha));
+    ASSERT_TRUE(sb->intersect(r, hb));
+    EXPECT_NEAR(ha.t, hb.t, 1e-5f);
+    EXPECT_NEAR(ha.ng.x, std::sin(radians(30)), 1e-5f);
+}
+
+TEST(SceneFormat, TransformArrayAppliesInListedOrder) {
+    // scale then translate: the sphere centre is at the translation, radius doubled.
+    auto s = loadSceneFromString(std::string("{") + kCamera + R"(, "surfaces": [{"type": "sphere",
+        "transform": [{"scale": 2}, {"translate": [0, 0, -10]}]}]})",
+                                 "t.json", {false});
+    SurfaceHit h;
+    ASSERT_TRUE(s->intersect(Ray({0, 0, 0}, {0, 0, -1}), h));
+    EXPECT_NEAR(h.t, 8, 1e-4f);
+    // matrix (row-major) and frame forms
+    auto m = loadSceneFromString(std::string("{") + kCamera + R"(, "surfaces": [
+        {"type": "sphere", "transform": {"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,-10, 0,0,0,1]}},
+        {"type": "sphere", "transform": {"o": [0, 5, -10], "x": [0.5, 0, 0]}}]})",
+                                 "m.json", {false});
+    ASSERT_TRUE(m->intersect(Ray({0, 0, 0}, {0, 0, -1}), h));
+    EXPECT_NEAR(h.t, 9, 1e-4f);
+    ASSERT_TRUE(m->intersect(Ray({-5, 5, -10}, {1, 0, 0}), h));
+    EXPECT_NEAR(h.t, 4.5f, 1e-4f);  // x radius 0.5
+}
+
+TEST(SceneFormat, DefaultsFollowDarts) {
+    auto s = loadSceneFromString(R"({"camera": {}, "surfaces": [{"type": "sphere", "material": {"type": "lambertian"}}]})",
+                                 "d.json", {false});
+    EXPECT_EQ(s->camera.width(), 512);
+    EXPECT_EQ(s->camera.height(), 512);
+    EXPECT_FLOAT_EQ(s->camera.vfov(), 90);
+    EXPECT_EQ(s->sampler->samplesPerPixel(), 1);
+    EXPECT_EQ(s->sampler->seed(), 53u);
+    EXPECT_TRUE(s->background.isBlack());
+}

@@ -1,0 +1,158 @@
+// Every shape's intersection, normals, UVs and tangents, also under transforms.
+#include <gtest/gtest.h>
+#include "scene/scene.h"
+#include "shapes/triangle_mesh.h"
+#include "tests/helpers.h"
+
+using namespace musa;
+
+namespace {
+
+void expectNear(const Vec3f &a, const Vec3f &b, float eps = 1e-4f) {
+    EXPECT_NEAR(a.x, b.x, eps);
+    EXPECT_NEAR(a.y, b.y, eps);
+    EXPECT_NEAR(a.z, b.z, eps);
+}
+
+struct OneShape {
+    Scene scene;
+    explicit OneShape(ShapePtr s) {
+        scene.shapes.push_back(s);
+        scene.build();
+    }
+    bool hit(Vec3f o, Vec3f d, SurfaceHit &h) { return scene.intersect(Ray(o, d), h); }
+};
+
+// dp/du and dp/dv must be the derivatives of position along UV: check by finite
+// differences between two nearby hits.
+void checkTangents(OneShape &s, Vec3f o, Vec3f target, Vec3f offset) {
+    SurfaceHit a, b;
+    ASSERT_TRUE(s.hit(o, target - o, a));
+    ASSERT_TRUE(s.hit(o, target + offset - o, b));
+    Vec2f duv = b.uv - a.uv;
+    Vec3f predicted = a.dpdu * duv.x + a.dpdv * duv.y;
+    Vec3f actual = b.p - a.p;
+    EXPECT_LT(length(predicted - actual), 0.05f * length(actual) + 1e-5f);
+    EXPECT_NEAR(dot(normalize(a.dpdu), a.ng), 0, 1e-3f);
+    EXPECT_NEAR(dot(normalize(a.dpdv), a.ng), 0, 1e-3f);
+}
+
+}  // namespace
+
+TEST(Sphere, HitPointNormalAndUV) {
+    OneShape s(makeSphere(2, Transform::translate({0, 0, -5})));
+    SurfaceHit h;
+    ASSERT_TRUE(s.hit({0, 0, 0}, {0, 0, -1}, h));
+    EXPECT_NEAR(h.t, 3, 1e-5f);
+    expectNear(h.p, {0, 0, -3});
+    expectNear(h.ng, {0, 0, 1});
+    // +z is the seam's opposite: u = (atan2(-1, 0) + pi) / 2pi = 0.25, v = 0.5 at the equator.
+    EXPECT_NEAR(h.uv.x, 0.25f, 1e-5f);
+    EXPECT_NEAR(h.uv.y, 0.5f, 1e-5f);
+    EXPECT_FALSE(s.hit({0, 0, 0}, {0, 1, 0}, h));
+    EXPECT_FALSE(s.hit({0, 0, 0}, {0, 0, 1}, h));  // behind the origin
+    // From inside, the far side is hit with the normal pointing outward.
+    ASSERT_TRUE(s.hit({0, 0, -5}, {1, 0, 0}, h));
+    EXPECT_NEAR(h.t, 2, 1e-5f);
+    expectNear(h.ng, {1, 0, 0});
+    // The poles: v = 0 at the bottom, 1 at the top.
+    ASSERT_TRUE(s.hit({0, 10, -5}, {0, -1, 0}, h));
+    EXPECT_NEAR(h.uv.y, 1, 1e-4f);
+}
+
+TEST(Sphere, TangentsMatchUV) {
+    OneShape s(makeSphere(1.5f, Transform::translate({0, 0, -5})));
+    checkTangents(s, {0, 0, 0}, {0.3f, 0.2f, -3.6f}, {0.01f, 0.0f, 0});
+    checkTangents(s, {0, 0, 0}, {0.3f, 0.2f, -3.6f}, {0.0f, 0.01f, 0});
+}
+
+TEST(Sphere, NonUniformScaleGivesEllipsoidNormals) {
+    // x radius 2, y radius 1: the normal at (sqrt2, sqrt(1/2), 0) is along (x/4, y/1, 0).
+    OneShape s(makeSphere(1, Transform::scale({2, 1, 1})));
+    Vec3f p(std::sqrt(2.0f), std::sqrt(0.5f), 0);
+    SurfaceHit h;
+    Vec3f expectedN = normalize(Vec3f(p.x / 4, p.y, 0));
+    ASSERT_TRUE(s.hit(p + expectedN * 3, -expectedN, h));
+    expectNear(h.p, p, 1e-4f);
+    expectNear(h.ng, expectedN, 1e-4f);
+}
+
+TEST(Quad, HitUVAndTangentsUnderRotation) {
+    // Quad of size 2x4 rotated to face +x, centred at (3, 0, 0).
+    Transform t = Transform::translate({3, 0, 0}) * Transform::rotate(90, {0, 1, 0});
+    OneShape s(makeQuad({2, 4}, t));
+    SurfaceHit h;
+    ASSERT_TRUE(s.hit({10, 0, 0}, {-1, 0, 0}, h));
+    EXPECT_NEAR(h.t, 7, 1e-5f);
+    expectNear(h.ng, {1, 0, 0});
+    EXPECT_NEAR(h.uv.x, 0.5f, 1e-5f);
+    EXPECT_NEAR(h.uv.y, 0.5f, 1e-5f);
+    // Local +x maps to world -z; the corner at local (-1, -2) has UV (0, 0).
+    ASSERT_TRUE(s.hit({10, -1.99f, 0.99f}, {-1, 0, 0}, h));
+    EXPECT_NEAR(h.uv.x, 0.005f, 1e-4f);
+    EXPECT_NEAR(h.uv.y, 0.0025f, 1e-4f);
+    EXPECT_FALSE(s.hit({10, 2.1f, 0}, {-1, 0, 0}, h));
+    checkTangents(s, {10, 0, 0}, {3, 0.2f, 0.1f}, {0, 0.05f, 0.03f});
+    expectNear(h.dpdu, {0, 0, -2});
+    expectNear(h.dpdv, {0, 4, 0});
+}
+
+TEST(Quad, RotationAboutAnyAxis) {
+    Vec3f axis = normalize(Vec3f(1, 1, 1));
+    Transform r = Transform::rotate(120, axis);  // maps x->y, y->z, z->x
+    OneShape s(makeQuad({1, 1}, r));
+    SurfaceHit h;
+    ASSERT_TRUE(s.hit({5, 0.1f, 0.1f}, {-1, 0, 0}, h));  // normal +z became +x
+    expectNear(h.ng, {1, 0, 0});
+}
+
+TEST(Triangle, BarycentricsUVAndInterpolatedNormal) {
+    MeshData d;
+    d.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    d.normals = {{0, 0, 1}, {0, 0, 1}, normalize(Vec3f(0, 1, 1))};
+    d.uvs = {{0, 0}, {2, 0}, {0, 2}};
+    d.indices = {0, 1, 2};
+    OneShape s(std::make_shared<TriangleMesh>(d, Transform::translate({0, 0, -1})));
+    SurfaceHit h;
+    ASSERT_TRUE(s.hit({0.25f, 0.25f, 1}, {0, 0, -1}, h));
+    EXPECT_NEAR(h.t, 2, 1e-5f);
+    expectNear(h.ng, {0, 0, 1});
+    EXPECT_NEAR(h.uv.x, 0.5f, 1e-5f);
+    EXPECT_NEAR(h.uv.y, 0.5f, 1e-5f);
+    expectNear(h.dpdu, {0.5f, 0, 0});
+    expectNear(h.dpdv, {0, 0.5f, 0});
+    Vec3f ns = normalize(Vec3f(0, 0, 1) * 0.75f + normalize(Vec3f(0, 1, 1)) * 0.25f);  // b = (.5, .25, .25)
+    expectNear(h.ns, ns, 1e-4f);
+    EXPECT_FALSE(s.hit({0.6f, 0.6f, 1}, {0, 0, -1}, h));
+}
+
+TEST(Triangle, NonUniformScaleKeepsNormalsPerpendicular) {
+    MeshData d;
+    d.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 1}};
+    d.normals = {normalize(Vec3f(0, -1, 1)), normalize(Vec3f(0, -1, 1)), normalize(Vec3f(0, -1, 1))};
+    d.indices = {0, 1, 2};
+    Transform t = Transform::scale({1, 3, 0.5f});
+    TriangleMesh mesh(d, t);
+    Vec3f e = mesh.data().positions[2] - mesh.data().positions[0];
+    EXPECT_NEAR(dot(mesh.data().normals[0], e), 0, 1e-5f);
+}
+
+TEST(Triangle, DegenerateTrianglesAreDropped) {
+    MeshData d;
+    d.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}};
+    d.indices = {0, 1, 2, 0, 1, 3};
+    TriangleMesh mesh(d, Transform());
+    EXPECT_EQ(mesh.primitiveCount(), 1u);
+}
+
+TEST(Scene, OccludedAndNearestAmongShapes) {
+    Scene scene;
+    scene.shapes.push_back(makeSphere(1, Transform::translate({0, 0, -10})));
+    scene.shapes.push_back(makeSphere(1, Transform::translate({0, 0, -4})));
+    scene.build();
+    SurfaceHit h;
+    ASSERT_TRUE(scene.intersect(Ray({0, 0, 0}, {0, 0, -1}), h));
+    EXPECT_NEAR(h.t, 3, 1e-5f);
+    EXPECT_TRUE(scene.occluded(Ray({0, 0, 0}, {0, 0, -1}, 0, 100)));
+    EXPECT_FALSE(scene.occluded(Ray({0, 0, 0}, {0, 0, -1}, 0, 2.9f)));
+}

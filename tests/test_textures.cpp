@@ -1,0 +1,105 @@
+// Textures: image decoding (sRGB to linear, raw, HDR), bilinear lookup and wrapping,
+// checker and marble patterns, and placement transforms.
+#include <gtest/gtest.h>
+#include <stb_image_write.h>
+#include "core/color.h"
+#include "tests/helpers.h"
+
+using namespace musa;
+
+namespace {
+SurfaceHit at(Vec2f uv, Vec3f p = Vec3f(0)) {
+    SurfaceHit h;
+    h.uv = uv;
+    h.p = p;
+    return h;
+}
+}  // namespace
+
+TEST(Color, SrgbCurveRoundTrips) {
+    EXPECT_NEAR(srgbToLinear(0.5f), 0.214041f, 1e-5f);
+    EXPECT_NEAR(srgbToLinear(0.04f), 0.04f / 12.92f, 1e-7f);
+    for (float v = 0; v <= 1; v += 0.01f) EXPECT_NEAR(linearToSrgb(srgbToLinear(v)), v, 1e-5f);
+}
+
+TEST(ImageTexture, DecodesSrgbAndLooksUpBilinearly) {
+    auto dir = test::tempDir("tex");
+    // 2x1 image: left texel 128 grey, right texel white.
+    unsigned char px[6] = {128, 128, 128, 255, 255, 255};
+    stbi_write_png((dir / "g.png").c_str(), 2, 1, 3, px, 6);
+    auto t = test::makeTexture(R"({"type": "image", "filename": "g.png"})", dir);
+    float lin = srgbToLinear(128 / 255.0f);
+    EXPECT_NEAR(t->eval(at({0.25f, 0.5f})).r, lin, 1e-5f);  // texel centre
+    EXPECT_NEAR(t->eval(at({0.75f, 0.5f})).g, 1, 1e-5f);
+    EXPECT_NEAR(t->eval(at({0.5f, 0.5f})).b, 0.5f * (lin + 1), 1e-5f);  // halfway
+    EXPECT_NEAR(t->eval(at({1.25f, 0.5f})).r, lin, 1e-5f);  // wraps
+    EXPECT_NEAR(t->eval(at({-0.75f, 3.5f})).r, lin, 1e-5f);
+    auto raw = test::makeTexture(R"({"type": "image", "filename": "g.png", "raw": true})", dir);
+    EXPECT_NEAR(raw->eval(at({0.25f, 0.5f})).r, 128 / 255.0f, 1e-5f);
+}
+
+TEST(ImageTexture, VIsUpAndRowZeroIsTheTop) {
+    auto dir = test::tempDir("texv");
+    unsigned char px[6] = {255, 0, 0, 0, 0, 255};  // 1x2: top red, bottom blue
+    stbi_write_png((dir / "v.png").c_str(), 1, 2, 3, px, 3);
+    auto t = test::makeTexture(R"({"type": "image", "filename": "v.png"})", dir);
+    EXPECT_NEAR(t->eval(at({0.5f, 0.75f})).r, 1, 1e-5f);
+    EXPECT_NEAR(t->eval(at({0.5f, 0.25f})).b, 1, 1e-5f);
+}
+
+TEST(ImageTexture, HdrAndExrAreLinear) {
+    auto dir = test::tempDir("texhdr");
+    Image img(2, 2, Color3(3.5f, 0.25f, 100));
+    img.write((dir / "a.exr").string());
+    img.write((dir / "a.hdr").string());
+    img.write((dir / "a.pfm").string());
+    for (const char *f : {"a.exr", "a.hdr", "a.pfm"}) {
+        auto t = test::makeTexture(std::string(R"({"type": "image", "filename": ")") + f + "\"}", dir);
+        Color3 c = t->eval(at({0.3f, 0.3f}));
+        EXPECT_NEAR(c.r, 3.5f, 0.05f) << f;
+        EXPECT_NEAR(c.b, 100, 1) << f;
+    }
+}
+
+TEST(Checker, FollowsTheSineProduct) {
+    auto t = test::makeTexture(R"({"type": "checker", "even": 1, "odd": 0, "scale": 0.5})");
+    EXPECT_EQ(t->eval(at({}, {0.5f, 0.5f, 0.5f})).r, 1);    // all sines positive
+    EXPECT_EQ(t->eval(at({}, {-0.5f, 0.5f, 0.5f})).r, 0);   // one negative
+    EXPECT_EQ(t->eval(at({}, {-0.5f, -0.5f, 0.5f})).r, 1);  // two negative
+    EXPECT_EQ(t->eval(at({}, {2.0f, 0.5f, 0.5f})).r, 0);    // x/scale = 4 > pi
+}
+
+TEST(Texture, PlacementTransformScalesThePattern) {
+    auto t = test::makeTexture(R"({"type": "checker", "even": 1, "odd": 0, "scale": 0.5,
+                                   "transform": {"scale": 2}})");
+    EXPECT_EQ(t->eval(at({}, {2.0f, 1.0f, 1.0f})).r, 1);  // = unplaced point (1, .5, .5)
+    auto m = test::makeTexture(R"({"type": "checker", "even": 1, "odd": 0, "scale": 0.5,
+        "mapping": {"type": "transform", "transform": {"translate": [1.5707963, 0, 0]}}})");
+    EXPECT_EQ(m->eval(at({}, {2.0f, 0.5f, 0.5f})).r, 1);  // x = 0.43 after the shift
+}
+
+TEST(Marble, MixesVeinsAndBaseSmoothly) {
+    auto t = test::makeTexture(R"({"type": "marble", "scale": 4, "veins": 0, "base": 1})");
+    double lo = 1, hi = 0;
+    for (int i = 0; i < 200; ++i) {
+        float v = t->eval(at({}, {0.1f * i, 0.37f, 0.05f * i})).r;
+        lo = std::min<double>(lo, v);
+        hi = std::max<double>(hi, v);
+        ASSERT_GE(v, 0);
+        ASSERT_LE(v, 1);
+    }
+    EXPECT_LT(lo, 0.2);
+    EXPECT_GT(hi, 0.8);
+}
+
+TEST(Image, WriteLeavesNoTemporaryFiles) {
+    auto dir = test::tempDir("atomic");
+    Image img(4, 4, Color3(0.5f));
+    img.write((dir / "o.png").string());
+    auto size = std::filesystem::file_size(dir / "o.png");
+    EXPECT_GT(size, 0u);
+    EXPECT_THROW(img.write((dir / "o.bmp").string()), std::runtime_error);
+    for (auto &e : std::filesystem::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    EXPECT_THROW(Image::read((dir / "missing.png").string()), std::runtime_error);
+}
