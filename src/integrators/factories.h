@@ -18,5 +18,7 @@ PathSettings readPathSettings(const Props &p);
 IntegratorPtr createNormalsIntegrator(const Props &p, LoadContext &ctx);
 IntegratorPtr createAOIntegrator(const Props &p, LoadContext &ctx);
 IntegratorPtr createPathMatsIntegrator(const Props &p, LoadContext &ctx);
+IntegratorPtr createPathNeeIntegrator(const Props &p, LoadContext &ctx);
+IntegratorPtr createPathMisIntegrator(const Props &p, LoadContext &ctx);
 
 }  // namespace musa

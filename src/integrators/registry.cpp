@@ -21,7 +21,9 @@ const Registry<Integrator> &integratorRegistry() {
         Registry<Integrator> reg("integrator");
         reg.add({"normals"}, createNormalsIntegrator);
         reg.add({"ao", "ambient_occlusion"}, createAOIntegrator);
-        reg.add({"path_tracer_mats", "path_mats", "path_tracer"}, createPathMatsIntegrator);
+        reg.add({"path_tracer_mats", "path_mats"}, createPathMatsIntegrator);
+        reg.add({"path_tracer_nee", "path_nee"}, createPathNeeIntegrator);
+        reg.add({"path_tracer_mis", "path_mis", "path_tracer_env_map", "path_tracer", "path"}, createPathMisIntegrator);
         return reg;
     }();
     return r;

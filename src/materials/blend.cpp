@@ -41,6 +41,10 @@ public:
         return a_->emitted(h, wo) * (1 - t) + b_->emitted(h, wo) * t;
     }
     bool isEmissive() const override { return a_->isEmissive() || b_->isEmissive(); }
+    Color3 emittedAverage() const override {
+        float t = clamp(amount_->average().luminance(), 0, 1);
+        return a_->emittedAverage() * (1 - t) + b_->emittedAverage() * t;
+    }
     bool isDeltaOnly() const override { return a_->isDeltaOnly() && b_->isDeltaOnly(); }
     bool twoSided() const override { return a_->twoSided() && b_->twoSided(); }
 

@@ -17,6 +17,7 @@ public:
         return wo.z > 0 ? emit_->eval(h) : Color3(0);
     }
     bool isEmissive() const override { return true; }
+    Color3 emittedAverage() const override { return emit_->average(); }
     bool twoSided() const override { return false; }
 
 private:

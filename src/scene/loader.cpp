@@ -5,6 +5,7 @@
 #include <regex>
 #include <sstream>
 #include "integrators/integrator.h"
+#include "lights/environment_map.h"
 #include "materials/factories.h"
 #include "scene/load_context.h"
 #include "scene/names.h"
@@ -134,11 +135,29 @@ void loadIntegrator(const Props &root, LoadContext &ctx, Scene &scene) {
     scene.integrator = integratorRegistry().create(root.child({"integrator"}), ctx);
 }
 
-void loadBackground(const Props &root, Scene &scene) {
+void loadBackground(const Props &root, LoadContext &ctx, Scene &scene) {
     const json *b = root.find({"background"});
     if (!b) return;
     JsonPath at = root.pathOf(root.keyOf({"background"}));
-    if (b->is_object()) root.failAt(at, "expected a background colour (a number or [r, g, b]), got an object");
+    if (b->is_object()) {
+        Props p = root.child({"background"});
+        std::string type = p.type();
+        if (type != "envmap" && type != "env_map" && type != "environment_map")
+            p.failAt(p.pathOf("type"), "unknown background type \"" + p.raw()["type"].get<std::string>() + "\"" +
+                                           didYouMean(type, {"envmap"}) + "; a colour background is a number or [r, g, b]");
+        auto img = ctx.image(p, {"filename"}, false);
+        float scale = p.getPositive({"scale"}, 1, true);
+        Transform xf = p.getTransform({"transform"});
+        if (p.has({"mapping"})) {
+            Props m = p.child({"mapping"});
+            xf = m.getTransform({"transform"}) * xf;
+            m.ignore({"type"});
+            m.warnUnused();
+        }
+        scene.environment = std::make_shared<EnvironmentMap>(img, scale, xf);
+        p.warnUnused();
+        return;
+    }
     Vec3f c = root.toVec3(*b, at);
     if (c.x < 0 || c.y < 0 || c.z < 0) root.failAt(at, "expected a non-negative colour, got " + describeJson(*b));
     scene.background = Color3(c.x, c.y, c.z);
@@ -166,7 +185,7 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
     loadSampler(root, *scene);
     loadMaterials(root, ctx);  // before surfaces, whatever the order in the file
     loadIntegrator(root, ctx, *scene);
-    loadBackground(root, *scene);
+    loadBackground(root, ctx, *scene);
     if (root.has({"accelerator"})) root.ignore({"accelerator"});  // Embree builds its own BVH
     if (root.has({"media"})) {
         root.ignore({"media"});

@@ -3,7 +3,9 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
+#include "lights/light.h"
 #include "render/camera.h"
 #include "render/sampler.h"
 #include "shapes/embree_scene.h"
@@ -18,12 +20,22 @@ public:
     Camera camera;
     std::unique_ptr<Sampler> sampler;
     std::shared_ptr<Integrator> integrator;
-    Color3 background{0};
+    Color3 background{0};        ///< colour background (used when there is no environment map)
+    LightPtr environment;        ///< environment map, if any
     std::vector<ShapePtr> shapes;
     std::vector<std::string> warnings;
 
-    /// Builds the acceleration structure; call after shapes are final.
-    void build() { accel_.build(shapes); }
+    /// Every light: emissive shapes, then the environment or colour background.
+    std::vector<LightPtr> lights;
+
+    /// Builds the acceleration structure and the lights; call after shapes are final.
+    void build();
+    /// The area light of an emissive shape, or nullptr.
+    const Light *areaLight(const Shape *s) const {
+        auto it = shapeLights_.find(s);
+        return it == shapeLights_.end() ? nullptr : it->second;
+    }
+    const std::vector<const Light *> &infiniteLights() const { return infinite_; }
 
     /// Nearest hit; on success also sets up the shading frame (around ns, following dpdu).
     bool intersect(const Ray &ray, SurfaceHit &hit) const {
@@ -33,7 +45,11 @@ public:
     }
     bool occluded(const Ray &ray) const { return accel_.occluded(ray); }
     /// Radiance arriving along a ray that leaves the scene in direction `dir`.
-    Color3 backgroundRadiance(const Vec3f &) const { return background; }
+    Color3 backgroundRadiance(const Vec3f &dir) const {
+        Color3 L(0);
+        for (const Light *l : infinite_) L += l->Le(dir);
+        return L;
+    }
     Bounds3 bounds() const {
         Bounds3 b;
         for (auto &s : shapes) b.expand(s->bounds());
@@ -42,6 +58,8 @@ public:
 
 private:
     EmbreeScene accel_;
+    std::unordered_map<const Shape *, const Light *> shapeLights_;
+    std::vector<const Light *> infinite_;
 };
 
 }  // namespace musa

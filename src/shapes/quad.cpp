@@ -18,7 +18,10 @@ public:
     }
 
     void fillHit(const Ray &ray, unsigned, float, float, float t, SurfaceHit &h) const override {
-        Vec3f pl = toLocal_.point(ray(t));
+        fillLocal(toLocal_.point(ray(t)), h);
+    }
+
+    void fillLocal(Vec3f pl, SurfaceHit &h) const {
         pl.z = 0;
         h.uv = Vec2f(pl.x / size_.x + 0.5f, pl.y / size_.y + 0.5f);
         h.p = toWorld_.point(pl);
@@ -26,7 +29,15 @@ public:
         h.ns = h.ng;
         h.dpdu = toWorld_.vector(Vec3f(size_.x, 0, 0));
         h.dpdv = toWorld_.vector(Vec3f(0, size_.y, 0));
+        h.primId = 0;
+        h.shading = Frame(h.ns, h.dpdu);
     }
+
+    float sampleArea(Vec2f u, float, SurfaceHit &pt) const override {
+        fillLocal(Vec3f((u.x - 0.5f) * size_.x, (u.y - 0.5f) * size_.y, 0), pt);
+        return 1 / area(0);  // an affine map keeps the density uniform
+    }
+    float pdfArea(const SurfaceHit &) const override { return 1 / area(0); }
 
     Bounds3 localBounds() const override { return {Vec3f(-half_.x, -half_.y, 0), Vec3f(half_.x, half_.y, 0)}; }
 

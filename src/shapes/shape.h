@@ -29,6 +29,23 @@ public:
     /// Surface area of one primitive (world space).
     virtual float area(unsigned primId) const = 0;
 
+    // Sampling, for shapes that emit light. Points come back with p, ng, ns, uv, dpdu,
+    // dpdv, primId and the shading frame set.
+
+    /// Uniform point on the surface (per unit area, over the primitives chosen by
+    /// setSamplingWeights); returns the area density, 0 on failure.
+    virtual float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const = 0;
+    /// Area density of sampleArea() at a point of primitive pt.primId.
+    virtual float pdfArea(const SurfaceHit &pt) const = 0;
+    /// A point as seen from `ref`; returns the solid-angle density at ref (0 on failure).
+    /// Default: area sampling converted by distance^2 / |cos|; shapes may do better.
+    virtual float sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const;
+    /// Solid-angle density with which sampleToward(ref) yields pt.
+    virtual float pdfToward(const Vec3f &ref, const SurfaceHit &pt) const;
+    /// Restricts and weights area sampling per primitive (meshes: only emissive
+    /// triangles); default weights are the areas.
+    virtual void setSamplingWeights(const std::vector<float> &) {}
+
     const Material *material(unsigned primId) const {
         return perPrimitive_.empty() ? material_.get() : materials_[perPrimitive_[primId]].get();
     }
@@ -45,6 +62,9 @@ public:
         for (auto &m : materials_) r.push_back(m.get());
         return r;
     }
+
+    /// Total sampled area.
+    virtual float sampledArea() const { return area(0); }
 
 private:
     MaterialPtr material_;

@@ -1,4 +1,5 @@
 #include <cmath>
+#include "core/warp.h"
 #include "shapes/user_geometry.h"
 
 namespace musa {
@@ -6,7 +7,15 @@ namespace musa {
 namespace {
 class Sphere final : public LocalShape {
 public:
-    Sphere(float r, const Transform &t) : LocalShape(t), r_(r) {}
+    Sphere(float r, const Transform &t) : LocalShape(t), r_(r) {
+        Vec3f ax = t.vector(Vec3f(1, 0, 0)), ay = t.vector(Vec3f(0, 1, 0)), az = t.vector(Vec3f(0, 0, 1));
+        float lx = length(ax), ly = length(ay), lz = length(az);
+        detAbs_ = std::abs(dot(ax, cross(ay, az)));
+        similarity_ = std::abs(lx - ly) < 1e-4f * lx && std::abs(lx - lz) < 1e-4f * lx &&
+                      std::abs(dot(ax, ay)) < 1e-4f * lx * ly && std::abs(dot(ax, az)) < 1e-4f * lx * lz &&
+                      std::abs(dot(ay, az)) < 1e-4f * ly * lz;
+        worldR_ = r * lx;
+    }
 
     double intersectLocal(const Vec3f &o, const Vec3f &d, double tmin, double tmax) const override {
         // |o + t d|^2 = r^2, solved in double with the numerically stable form.
@@ -29,7 +38,11 @@ public:
     }
 
     void fillHit(const Ray &ray, unsigned, float, float, float t, SurfaceHit &h) const override {
-        Vec3f pl = toLocal_.point(ray(t));
+        fillLocal(toLocal_.point(ray(t)), h);
+    }
+
+    /// Fills the hit for a local point (projected onto the sphere).
+    void fillLocal(Vec3f pl, SurfaceHit &h) const {
         float len = length(pl);
         pl = len > 0 ? pl * (r_ / len) : Vec3f(0, 0, r_);
         Vec3f nl = pl / r_;
@@ -45,6 +58,51 @@ public:
         h.ns = h.ng;
         h.dpdu = toWorld_.vector(dpdu);
         h.dpdv = toWorld_.vector(dpdv);
+        h.primId = 0;
+        h.shading = Frame(h.ns, h.dpdu);
+    }
+
+    float sampleArea(Vec2f u, float, SurfaceHit &pt) const override {
+        Vec3f nl = warp::squareToUniformSphere(u);
+        fillLocal(nl * r_, pt);
+        return pdfAreaLocal(nl);
+    }
+
+    float pdfArea(const SurfaceHit &pt) const override {
+        return pdfAreaLocal(normalize(toLocal_.point(pt.p)));
+    }
+
+    float sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const override {
+        Vec3f c = toWorld_.point(Vec3f(0));
+        float dc2 = lengthSquared(ref - c);
+        if (!similarity_ || dc2 <= worldR_ * worldR_ * 1.0001f) return Shape::sampleToward(ref, u, uc, pt);
+        // Sample the cone of directions the sphere subtends (pbrt-v4's formulation:
+        // choose the angle from the cone axis, then the point on the sphere).
+        float dc = std::sqrt(dc2);
+        float sin2Max = worldR_ * worldR_ / dc2, sinMax = std::sqrt(sin2Max), cosMax = safeSqrt(1 - sin2Max);
+        float oneMinusCosMax = 1 - cosMax;
+        float cosT = (cosMax - 1) * u.x + 1, sin2T = 1 - cosT * cosT;
+        if (sin2Max < 0.00068523f) {  // < 1.5 degrees: avoid cancellation in 1 - cos
+            sin2T = sin2Max * u.x;
+            cosT = std::sqrt(1 - sin2T);
+            oneMinusCosMax = sin2Max / 2;
+        }
+        float cosA = sin2T / sinMax + cosT * safeSqrt(1 - sin2T / std::min(1.0f, sin2Max));
+        float sinA = safeSqrt(1 - cosA * cosA);
+        float phi = 2 * kPi * u.y;
+        Frame f(normalize(ref - c));
+        Vec3f w = f.toWorld(Vec3f(sinA * std::cos(phi), sinA * std::sin(phi), cosA));
+        fillLocal(toLocal_.point(c + w * worldR_), pt);
+        return 1 / (2 * kPi * oneMinusCosMax);
+    }
+
+    float pdfToward(const Vec3f &ref, const SurfaceHit &pt) const override {
+        Vec3f c = toWorld_.point(Vec3f(0));
+        float dc2 = lengthSquared(ref - c);
+        if (!similarity_ || dc2 <= worldR_ * worldR_ * 1.0001f) return Shape::pdfToward(ref, pt);
+        float sin2Max = worldR_ * worldR_ / dc2, cosMax = safeSqrt(1 - sin2Max);
+        float oneMinusCosMax = sin2Max < 0.00068523f ? sin2Max / 2 : 1 - cosMax;
+        return 1 / (2 * kPi * oneMinusCosMax);
     }
 
     Bounds3 localBounds() const override { return {Vec3f(-r_), Vec3f(r_)}; }
@@ -59,7 +117,16 @@ public:
     }
 
 private:
+    /// Area density of the uniform local sample with normal nl: the local density
+    /// 1/(4 pi r^2) divided by how much the transform stretches area there,
+    /// |det M| |M^-T n|.
+    float pdfAreaLocal(const Vec3f &nl) const {
+        float stretch = detAbs_ * length(toWorld_.normal(nl));
+        return 1 / (4 * kPi * r_ * r_ * stretch);
+    }
     float r_;
+    bool similarity_ = false;
+    float worldR_ = 0, detAbs_ = 1;
 };
 }  // namespace
 

@@ -1,5 +1,6 @@
 #include "shapes/triangle_mesh.h"
 #include <cstring>
+#include "core/warp.h"
 
 namespace musa {
 
@@ -23,6 +24,33 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
     }
     d_.indices = std::move(kept);
     if (faceMaterial) *faceMaterial = std::move(keptMat);
+    setSamplingWeights(std::vector<float>(primitiveCount(), 1.0f));
+}
+
+void TriangleMesh::setSamplingWeights(const std::vector<float> &mask) {
+    std::vector<float> w(primitiveCount());
+    sampledArea_ = 0;
+    for (size_t i = 0; i < w.size(); ++i) {
+        w[i] = mask[i] > 0 ? area(unsigned(i)) : 0;
+        sampledArea_ += w[i];
+    }
+    triangles_ = Distribution1D(w);
+}
+
+float TriangleMesh::sampleArea(Vec2f u, float uc, SurfaceHit &pt) const {
+    if (!(sampledArea_ > 0)) return 0;
+    float pmf;
+    size_t prim = triangles_.sampleDiscrete(uc, &pmf);
+    Vec2f b = warp::squareToUniformTriangle(u);
+    fillHit(Ray(), unsigned(prim), b.x, b.y, 0, pt);
+    pt.primId = unsigned(prim);
+    pt.shading = Frame(pt.ns, pt.dpdu);
+    return pmf / area(unsigned(prim));
+}
+
+float TriangleMesh::pdfArea(const SurfaceHit &pt) const {
+    if (!(sampledArea_ > 0)) return 0;
+    return triangles_.pmf(pt.primId) / area(pt.primId);
 }
 
 unsigned TriangleMesh::attach(RTCDevice device, RTCScene scene) const {

@@ -2,6 +2,7 @@
 // and intersected by Embree's native triangle geometry.
 #pragma once
 #include <string>
+#include "core/distribution.h"
 #include "shapes/shape.h"
 
 namespace musa {
@@ -26,8 +27,15 @@ public:
     float area(unsigned primId) const override;
     const MeshData &data() const { return d_; }
 
+    float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override;
+    float pdfArea(const SurfaceHit &pt) const override;
+    void setSamplingWeights(const std::vector<float> &emissive) override;
+    float sampledArea() const override { return sampledArea_; }
+
 private:
     MeshData d_;
+    Distribution1D triangles_;  // area-weighted choice among sampled triangles
+    float sampledArea_ = 0;
 };
 
 }  // namespace musa

@@ -1,0 +1,141 @@
+// The path tracers. One loop, three strategies for finding light:
+//   mats - BSDF sampling only; emission counts where a path happens to hit it.
+//   nee  - a light sample (next-event estimation) at every non-specular vertex;
+//          emission hit by the BSDF sample counts only after a specular bounce.
+//   mis  - both, weighted by the power heuristic (Veach 1995).
+// Infinite lights (environment map, colour background) are lights like the others.
+// max_bounces as in darts: 1 = direct lighting only. Russian roulette from rr_depth.
+#include <cmath>
+#include "integrators/factories.h"
+#include "lights/light_sampler.h"
+#include "materials/material.h"
+#include "scene/scene.h"
+
+namespace musa {
+
+namespace {
+
+enum class Strategy { Mats, Nee, Mis };
+
+class PathIntegrator final : public Integrator {
+public:
+    PathIntegrator(Strategy s, PathSettings settings, float power, bool uniformLights)
+        : strategy_(s), settings_(settings), power_(power), uniformLights_(uniformLights) {}
+
+    void preprocess(const Scene &scene) override { lights_ = LightSampler(scene.lights, uniformLights_); }
+
+    Color3 Li(const Scene &scene, Sampler &sampler, const Ray &cameraRay) const override {
+        Color3 L(0), beta(1);
+        Ray ray = cameraRay;
+        bool specular = true;  // the camera ray counts as specular: nothing sampled it
+        float prevPdf = 0;
+        Vec3f prevP = ray.o;
+        for (int depth = 0;; ++depth) {
+            SurfaceHit h;
+            if (!scene.intersect(ray, h)) {
+                for (const Light *l : scene.infiniteLights()) {
+                    Color3 Le = l->Le(ray.d);
+                    if (!Le.isBlack()) L += beta * Le * emissionWeight(specular, prevPdf, l, prevP, ray.d, nullptr);
+                }
+                break;
+            }
+            const Material &m = *h.material;
+            if (m.twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
+            Vec3f wo = h.shading.toLocal(h.toViewer);
+
+            if (m.isEmissive()) {
+                Color3 Le = m.emitted(h, wo);
+                if (!Le.isBlack())
+                    L += beta * Le * emissionWeight(specular, prevPdf, scene.areaLight(h.shape), prevP, ray.d, &h);
+            }
+            if (depth >= settings_.maxBounces) break;
+
+            if (strategy_ != Strategy::Mats && !m.isDeltaOnly()) L += beta * sampleLight(scene, sampler, h, wo, m);
+
+            BSDFSample bs;
+            Vec2f u = sampler.next2D();
+            float uc = sampler.next1D();
+            if (!m.sample(h, wo, u, uc, bs)) break;
+            beta *= bs.weight;
+            if (beta.isBlack()) break;
+            specular = bs.delta;
+            prevPdf = bs.pdf;
+            prevP = h.p;
+
+            if (depth + 1 >= settings_.rrDepth) {
+                float q = std::min(0.95f, beta.maxComponent());
+                if (sampler.next1D() >= q) break;
+                beta *= 1 / q;
+            }
+            ray = spawnRay(h, h.shading.toWorld(bs.wi));
+        }
+        return L;
+    }
+
+private:
+    float mis(float a, float b) const {
+        if (power_ == 1) return a / (a + b);
+        float pa = std::pow(a, power_), pb = std::pow(b, power_);
+        if (!std::isfinite(pa)) return 1;
+        return pa / (pa + pb);
+    }
+
+    /// Weight of emission found by the BSDF sample from prevP (pdf prevPdf).
+    float emissionWeight(bool specular, float prevPdf, const Light *light, const Vec3f &prevP, const Vec3f &dir,
+                         const SurfaceHit *onLight) const {
+        if (strategy_ == Strategy::Mats || specular) return 1;
+        if (strategy_ == Strategy::Nee) return light ? 0 : 1;  // lights were sampled; others can't be
+        if (!light) return 1;
+        float lightPdf = lights_.pmf(light) * light->pdf(prevP, normalize(dir), onLight);
+        return mis(prevPdf, lightPdf);
+    }
+
+    /// One light sample at h: f * L * G / pdf, MIS-weighted for "mis".
+    Color3 sampleLight(const Scene &scene, Sampler &sampler, const SurfaceHit &h, const Vec3f &wo,
+                       const Material &m) const {
+        float pick = sampler.next1D();
+        Vec2f u = sampler.next2D();
+        float uc = sampler.next1D();
+        float pmf;
+        const Light *light = lights_.sample(pick, &pmf);
+        if (!light || !(pmf > 0)) return Color3(0);
+        LightSample ls;
+        if (!light->sample(h.p, u, uc, ls) || !(ls.pdf > 0) || ls.L.isBlack()) return Color3(0);
+        Vec3f wi = h.shading.toLocal(ls.wi);
+        Color3 f = m.eval(h, wo, wi);
+        if (f.isBlack()) return Color3(0);
+        Ray shadow = std::isinf(ls.dist) ? spawnRay(h, ls.wi) : spawnRayTo(h, ls.p);
+        if (scene.occluded(shadow)) return Color3(0);
+        float lightPdf = pmf * ls.pdf;
+        float w = (strategy_ == Strategy::Mis && !ls.delta) ? mis(lightPdf, m.pdf(h, wo, wi)) : 1;
+        return f * ls.L * (w / lightPdf);
+    }
+
+    Strategy strategy_;
+    PathSettings settings_;
+    float power_;
+    bool uniformLights_;
+    LightSampler lights_;
+};
+
+IntegratorPtr create(Strategy s, const Props &p) {
+    PathSettings settings = readPathSettings(p);
+    float power = 2;
+    bool uniform = false;
+    if (s == Strategy::Mis) power = p.getPositive({"power"}, 2);
+    if (s != Strategy::Mats) {
+        std::string ls = p.getString({"light_sampler"}, "power");
+        if (ls != "power" && ls != "uniform")
+            p.fail("expected light_sampler \"power\" or \"uniform\", got \"" + ls + "\"", {"light_sampler"});
+        uniform = ls == "uniform";
+    }
+    return std::make_shared<PathIntegrator>(s, settings, power, uniform);
+}
+
+}  // namespace
+
+IntegratorPtr createPathMatsIntegrator(const Props &p, LoadContext &) { return create(Strategy::Mats, p); }
+IntegratorPtr createPathNeeIntegrator(const Props &p, LoadContext &) { return create(Strategy::Nee, p); }
+IntegratorPtr createPathMisIntegrator(const Props &p, LoadContext &) { return create(Strategy::Mis, p); }
+
+}  // namespace musa

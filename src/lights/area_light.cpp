@@ -1,0 +1,50 @@
+#include "lights/light.h"
+#include "materials/material.h"
+#include "shapes/shape.h"
+
+namespace musa {
+
+namespace {
+class AreaLight final : public Light {
+public:
+    explicit AreaLight(const Shape *s) : shape_(s) {
+        float L = 0;
+        for (const Material *m : s->materials())
+            if (m && m->isEmissive()) L = std::max(L, m->emittedAverage().luminance());
+        power_ = L * s->sampledArea() * kPi;
+    }
+
+    bool sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s) const override {
+        SurfaceHit pt;
+        float pdf = shape_->sampleToward(ref, u, uc, pt);
+        if (!(pdf > 0)) return false;
+        Vec3f d = pt.p - ref;
+        float dist = length(d);
+        if (!(dist > 0)) return false;
+        s.wi = d / dist;
+        s.dist = dist;
+        s.p = pt.p;
+        s.pdf = pdf;
+        s.delta = false;
+        const Material *m = shape_->material(pt.primId);
+        pt.toViewer = -s.wi;
+        s.L = m ? m->emitted(pt, pt.shading.toLocal(-s.wi)) : Color3(0);
+        return true;
+    }
+
+    float pdf(const Vec3f &ref, const Vec3f &, const SurfaceHit *onLight) const override {
+        return onLight ? shape_->pdfToward(ref, *onLight) : 0;
+    }
+
+    float power() const override { return power_; }
+
+private:
+    const Shape *shape_;
+    float power_;
+};
+
+}  // namespace
+
+LightPtr makeAreaLight(const Shape *shape) { return std::make_shared<AreaLight>(shape); }
+
+}  // namespace musa

@@ -1,0 +1,47 @@
+// An environment map: radiance from every direction, read from a lat-long image.
+//
+// Convention (Mitsuba 3's envmap): for a direction d in the map's frame,
+// u = atan2(d.x, -d.z) / (2 pi) wrapped to [0,1), v = acos(d.y) / pi, with image row 0
+// at the zenith (+y) and the image centre (u = 0.5) facing +z... see docs/scene-format.md.
+// Lookups are bilinear on texel centres. Importance sampling follows a piecewise-
+// constant 2D distribution of luminance x sin(theta), dilated over each texel's
+// neighbours so that every direction the bilinear lookup lights has a non-zero pdf.
+#pragma once
+#include "core/distribution.h"
+#include "core/image.h"
+#include "core/transform.h"
+#include "lights/light.h"
+
+namespace musa {
+
+class EnvironmentMap final : public Light {
+public:
+    EnvironmentMap(std::shared_ptr<const Image> image, float scale, const Transform &toWorld);
+
+    bool sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s) const override;
+    float pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *onLight) const override;
+    float power() const override;
+    bool isInfinite() const override { return true; }
+    Color3 Le(const Vec3f &dir) const override;
+    void preprocess(const Vec3f &, float radius) override { radius_ = radius; }
+
+    /// Map-frame direction <-> (u, v).
+    static Vec2f directionToUV(const Vec3f &d);
+    static Vec3f uvToDirection(Vec2f uv);
+
+    /// The solid-angle density of each texel's centre direction, as an image.
+    Image pdfImage() const;
+    /// World direction of a sample, for diagnostics.
+    const Image &image() const { return *image_; }
+
+private:
+    Color3 lookup(Vec2f uv) const;
+    std::shared_ptr<const Image> image_;
+    float scale_;
+    Transform toWorld_, toLocal_;
+    Distribution2D dist_;
+    float radius_ = 1;
+    double totalLuminance_ = 0;  // integral of luminance over the sphere
+};
+
+}  // namespace musa

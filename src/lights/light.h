@@ -1,0 +1,46 @@
+// Lights: what next-event estimation samples. Emissive surfaces (area lights) and
+// infinite lights (environment map, constant background) share this interface, so
+// every light-sampling integrator treats them alike.
+#pragma once
+#include <memory>
+#include "core/interaction.h"
+#include "core/vector.h"
+
+namespace musa {
+
+class Shape;
+
+struct LightSample {
+    Vec3f wi;          ///< unit direction from the reference point toward the light
+    Color3 L;          ///< radiance arriving along -wi (before visibility)
+    float pdf = 0;     ///< solid-angle density of wi (of the light choice excluded)
+    float dist = INFINITY;  ///< distance to the sampled point (infinite lights: INFINITY)
+    Vec3f p;           ///< sampled point (area lights)
+    bool delta = false;
+};
+
+class Light {
+public:
+    virtual ~Light() = default;
+    /// Samples a direction toward the light from `ref`. False if nothing can be sampled.
+    virtual bool sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s) const = 0;
+    /// Solid-angle density with which sample(ref) picks the light point `onLight`
+    /// (area lights) or direction `wi` (infinite lights).
+    virtual float pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *onLight) const = 0;
+    /// Estimated emitted power (luminance), for choosing among lights.
+    virtual float power() const = 0;
+    virtual bool isInfinite() const { return false; }
+    /// Radiance arriving along a ray that escapes the scene in direction `dir` (infinite lights).
+    virtual Color3 Le(const Vec3f &) const { return Color3(0); }
+    /// Called once the scene bounds are known (infinite lights use the radius).
+    virtual void preprocess(const Vec3f & /*centre*/, float /*radius*/) {}
+};
+
+using LightPtr = std::shared_ptr<Light>;
+
+/// An emissive shape as a light.
+LightPtr makeAreaLight(const Shape *shape);
+/// A constant radiance from every direction (the colour background); uniform sampling.
+LightPtr makeConstantInfiniteLight(Color3 radiance);
+
+}  // namespace musa
