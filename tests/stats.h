@@ -57,11 +57,11 @@ struct Chi2Result {
 /// Draws `samples` directions with `sample` (nullopt = absorbed), bins them on a
 /// cos(theta) x phi grid over the whole sphere, and compares with the counts the pdf
 /// predicts (integrated per cell on a fine sub-grid). Cells expecting fewer than 5 are
-/// pooled. Passes if p >= significance (already corrected for `testCount` tests).
+/// pooled (sub x sub points per cell integrate the pdf). Passes if p >= significance (already corrected for `testCount` tests).
 inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 &)> &sample,
                                  const std::function<double(const Vec3f &)> &pdf, int samples = 1000000,
                                  int zRes = 20, int phiRes = 40, double significance = 0.01, int testCount = 1,
-                                 uint64_t seed = 1) {
+                                 uint64_t seed = 1, int sub = 24) {
     std::vector<double> observed(size_t(zRes * phiRes), 0), expected(size_t(zRes * phiRes), 0);
     PCG32 rng(seed, 7);
     double acceptedCount = 0;
@@ -77,7 +77,6 @@ inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 
         int pi = std::min(phiRes - 1, int(phi / (2 * M_PI) * phiRes));
         observed[size_t(zi * phiRes + pi)] += 1;
     }
-    const int sub = 24;
     double integral = 0;
     for (int zi = 0; zi < zRes; ++zi)
         for (int pi = 0; pi < phiRes; ++pi) {
@@ -102,16 +101,15 @@ inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 
     std::ostringstream msg;
     for (size_t idx : order) {
         double e = expected[idx], o = observed[idx];
-        if (e == 0) {
-            if (o > samples * 1e-5) {
-                msg << "cell " << idx << " has " << o << " samples where the pdf is zero; ";
-                Chi2Result r;
-                r.integral = integral;
-                r.message = msg.str();
-                return r;
-            }
-            continue;
+        if (e == 0 && o > samples * 1e-3) {
+            msg << "cell " << idx << " has " << o << " samples where the pdf is zero; ";
+            Chi2Result r;
+            r.integral = integral;
+            r.message = msg.str();
+            return r;
         }
+        // A few samples in cells whose sub-grid misses a sliver of the support are
+        // pooled with the low-expectation cells, where they count against expected 0.
         if (e < 5) {
             pooledE += e;
             pooledO += o;

@@ -1,6 +1,7 @@
 // Whole-image checks: furnaces with known answers, determinism across thread counts,
 // crops, samplers agreeing, and the camera convention.
 #include <gtest/gtest.h>
+#include "lights/environment_map.h"
 #include "render/renderer.h"
 #include "tests/helpers.h"
 
@@ -155,4 +156,117 @@ TEST(Camera, PixelZeroIsTopLeftAndFovIsVertical) {
     Vec3f pa = a.o + a.d * (-3 / a.d.z), pb = b.o + b.d * (-3 / b.d.z);
     EXPECT_NEAR(length(pa - pb), 0, 1e-4f);
     EXPECT_GT(length(a.o - b.o), 0.1f);
+}
+
+namespace {
+
+// An environment map with a smooth sky and a soft sun, written to a temp folder.
+std::filesystem::path writeSky(const std::string &name, bool constant) {
+    auto dir = test::tempDir(name);
+    Image sky(64, 32);
+    Vec3f sun = normalize(Vec3f(0.5f, 0.7f, 0.3f));
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x) {
+            Vec3f d = EnvironmentMap::uvToDirection({(x + 0.5f) / 64, (y + 0.5f) / 32});
+            float s = std::pow(std::max(0.0f, dot(d, sun)), 64.0f) * 40;
+            sky.at(x, y) = constant ? Color3(1) : Color3(0.3f + 0.4f * std::max(0.0f, d.y) + s, 0.4f + 0.5f * d.y * d.y + s,
+                                                         0.6f + 0.3f * std::max(0.0f, d.y) + 0.8f * s);
+        }
+    sky.write((dir / "sky.exr").string());
+    return dir;
+}
+
+Image renderFile(const std::filesystem::path &scene, uint64_t seed) {
+    auto s = loadScene(scene.string(), {false});
+    s->sampler->setSeed(seed);
+    RenderOptions o;
+    o.quiet = true;
+    RenderStats st;
+    return render(*s, o, st);
+}
+
+}  // namespace
+
+TEST(Furnace, ConstantEnvironmentMapWithMis) {
+    for (const char *integrator : {"path_tracer_mis", "path_tracer_nee", "path tracer env map"}) {
+        auto dir = writeSky("furnace_env", true);
+        test::writeFile(dir / "s.json", std::string(R"({"camera": {"transform": {"from": [0, 0, 4]}, "vfov": 40,
+            "resolution": [24, 24]}, "sampler": {"type": "independent", "samples": 16},
+            "background": {"type": "envmap", "filename": "sky.exr"},
+            "integrator": {"type": ")") + integrator + R"(", "max_bounces": 64},
+            "surfaces": [{"type": "sphere", "material": {"type": "lambertian", "albedo": 1}}]})");
+        Image img = renderFile(dir / "s.json", 53);
+        ImageStats s = stats(img, 1);
+        EXPECT_NEAR(s.mean, 1, 4 * s.stderr_ + 1e-4) << integrator;
+        EXPECT_LT(s.maxAbsDev, 6 * s.pixelSigma + 1e-3) << integrator;
+    }
+}
+
+TEST(Furnace, EmittingBoxWithLightSampling) {
+    for (const char *integrator : {R"({"type": "path_tracer_nee", "max_bounces": 200})",
+                                   R"({"type": "path_tracer_mis", "max_bounces": 200})",
+                                   R"({"type": "path_tracer_mis", "max_bounces": 200, "light_sampler": "uniform"})"}) {
+        Image img = renderText(furnaceBox(integrator));
+        ImageStats s = stats(img, 1);
+        EXPECT_NEAR(s.mean, 1, 4 * s.stderr_) << integrator << " sigma " << s.pixelSigma;
+        // NEE alone has heavy-tailed noise near the box's edges (area-sampled quads: the
+        // geometry term grows as 1/d^2), so only the MIS variants get a per-pixel bound.
+        if (std::string(integrator).find("mis") != std::string::npos)
+            EXPECT_LT(s.maxAbsDev, 6 * s.pixelSigma + 1e-3) << integrator;
+    }
+}
+
+// BSDF sampling, NEE and MIS are unbiased estimators of the same image: on a scene lit
+// by an environment map and an area light, 8x8-pixel blocks agree within noise
+// (standard errors from 4 independent seeds).
+TEST(Integrators, MatsNeeAndMisConverge) {
+    auto dir = writeSky("converge", false);
+    const char *names[] = {"path_tracer_mats", "path_tracer_nee", "path_tracer_mis"};
+    const int seeds = 4, B = 8;
+    std::vector<std::vector<double>> mean(3), var(3);
+    for (int k = 0; k < 3; ++k) {
+        test::writeFile(dir / "s.json", std::string(R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.4, 0]},
+            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
+            "background": {"type": "envmap", "filename": "sky.exr", "scale": 0.8},
+            "integrator": {"type": ")") + names[k] + R"(", "max_bounces": 4},
+            "materials": [{"name": "white", "type": "lambertian", "albedo": 0.7},
+                          {"name": "shiny", "type": "phong", "albedo": 0.8, "exponent": 30},
+                          {"name": "lamp", "type": "diffuse_light", "emit": 4}],
+            "surfaces": [{"type": "quad", "size": 8, "material": "white", "transform": {"rotate": [-90, 1, 0, 0]}},
+                         {"type": "sphere", "radius": 0.6, "material": "shiny", "transform": {"translate": [-0.5, 0.6, 0]}},
+                         {"type": "sphere", "radius": 0.4, "material": "white", "transform": {"translate": [0.8, 0.4, 0.3]}},
+                         {"type": "quad", "size": 1, "material": "lamp",
+                          "transform": [{"rotate": [120, 1, 0, 0]}, {"translate": [0.5, 2, 1]}]}]})");
+        std::vector<std::vector<double>> perSeed(seeds);
+        for (int s = 0; s < seeds; ++s) {
+            Image img = renderFile(dir / "s.json", 100 + s);
+            std::vector<double> blocks((32 / B) * (32 / B), 0);
+            for (int y = 0; y < 32; ++y)
+                for (int x = 0; x < 32; ++x) blocks[(y / B) * (32 / B) + x / B] += img.at(x, y).average() / (B * B);
+            perSeed[s] = blocks;
+        }
+        size_t nb = perSeed[0].size();
+        mean[k].assign(nb, 0);
+        var[k].assign(nb, 0);
+        for (size_t b = 0; b < nb; ++b) {
+            for (int s = 0; s < seeds; ++s) mean[k][b] += perSeed[s][b] / seeds;
+            for (int s = 0; s < seeds; ++s) var[k][b] += std::pow(perSeed[s][b] - mean[k][b], 2) / (seeds - 1);
+            var[k][b] /= seeds;  // variance of the mean
+        }
+    }
+    for (int a = 0; a < 3; ++a)
+        for (int b = a + 1; b < 3; ++b)
+            for (size_t i = 0; i < mean[a].size(); ++i) {
+                double se = std::sqrt(var[a][i] + var[b][i]);
+                // 48 comparisons; 5 sigma keeps false alarms rare even with 4-seed variance estimates.
+                EXPECT_LT(std::abs(mean[a][i] - mean[b][i]), 5 * se + 2e-3 * mean[a][i])
+                    << names[a] << " vs " << names[b] << " block " << i << ": " << mean[a][i] << " vs " << mean[b][i];
+            }
+    // MIS is less noisy than BSDF sampling alone on this scene.
+    double va = 0, vm = 0;
+    for (size_t i = 0; i < var[0].size(); ++i) {
+        va += var[0][i];
+        vm += var[2][i];
+    }
+    EXPECT_LT(vm, va);
 }

@@ -100,6 +100,8 @@ public:
         Vec3f c = toWorld_.point(Vec3f(0));
         float dc2 = lengthSquared(ref - c);
         if (!similarity_ || dc2 <= worldR_ * worldR_ * 1.0001f) return Shape::pdfToward(ref, pt);
+        // Only the cap visible from ref is sampled: there dot(p - c, ref - c) > R^2.
+        if (dot(pt.p - c, ref - c) < worldR_ * worldR_ * (1 - 1e-4f)) return 0;
         float sin2Max = worldR_ * worldR_ / dc2, cosMax = safeSqrt(1 - sin2Max);
         float oneMinusCosMax = sin2Max < 0.00068523f ? sin2Max / 2 : 1 - cosMax;
         return 1 / (2 * kPi * oneMinusCosMax);

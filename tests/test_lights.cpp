@@ -1,0 +1,197 @@
+// Light sampling: for sphere, quad and triangle lights and environment maps, drawn
+// directions follow the reported pdf (chi-square), the pdf integrates to one, and
+// pdf() agrees with the pdf reported at sampling; also under transforms.
+#include <gtest/gtest.h>
+#include "core/warp.h"
+#include "lights/environment_map.h"
+#include "lights/light.h"
+#include "lights/light_sampler.h"
+#include "scene/scene.h"
+#include "shapes/triangle_mesh.h"
+#include "tests/helpers.h"
+#include "tests/stats.h"
+
+using namespace musa;
+
+namespace {
+
+// Every point of the scene's geometry along a ray from ref (front to back).
+std::vector<SurfaceHit> allHits(const Scene &scene, const Vec3f &ref, const Vec3f &wi) {
+    std::vector<SurfaceHit> hits;
+    Ray r(ref, wi);
+    SurfaceHit h;
+    while (hits.size() < 8 && scene.intersect(r, h)) {
+        hits.push_back(h);
+        r.tmin = h.t * (1 + 1e-5f) + 1e-6f;
+        h = SurfaceHit();
+    }
+    return hits;
+}
+
+// Tests a light as seen from `ref`. Lights are placed near the grid's equator (along
+// x), where its cells are even; at the poles they are thin wedges. The density of a direction is the sum over the
+// light's points along it (area sampling also picks points hidden behind the front).
+void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const char *what, int sub = 24) {
+    auto r = test::chi2Directions(
+        [&](PCG32 &rng) -> std::optional<Vec3f> {
+            LightSample s;
+            Vec2f u = rng.next2D();
+            if (!light.sample(ref, u, rng.nextFloat(), s)) return std::nullopt;
+            return s.wi;
+        },
+        [&](const Vec3f &wi) -> double {
+            if (light.isInfinite()) return light.pdf(ref, wi, nullptr);
+            double sum = 0;
+            for (const SurfaceHit &h : allHits(scene, ref, wi)) sum += light.pdf(ref, wi, &h);
+            return sum;
+        },
+        400000, 40, 80, 0.01, 1, 1, sub);
+    EXPECT_TRUE(r.passed) << what << ": " << r.message;
+    EXPECT_NEAR(r.integral, 1, 1e-2) << what;
+    // pdf at the sampled direction equals the pdf reported by sample().
+    PCG32 rng(3, 9);
+    for (int i = 0; i < 500; ++i) {
+        LightSample s;
+        Vec2f u = rng.next2D();
+        if (!light.sample(ref, u, rng.nextFloat(), s)) continue;
+        float p;
+        if (light.isInfinite()) {
+            p = light.pdf(ref, s.wi, nullptr);
+        } else {
+            // The sampled point is one of the hits along the ray.
+            p = -1;
+            float best = 1e-3f * s.dist;  // near a silhouette, front and back hits almost coincide
+            for (const SurfaceHit &h : allHits(scene, ref, s.wi))
+                if (std::abs(h.t - s.dist) < best) {
+                    best = std::abs(h.t - s.dist);
+                    p = light.pdf(ref, s.wi, &h);
+                }
+            ASSERT_GE(p, 0) << what << ": the sampled point is not on the light";
+        }
+        EXPECT_NEAR(p, s.pdf, 2e-3f * s.pdf + 1e-6f) << what;
+    }
+}
+
+struct LightScene {
+    Scene scene;
+    explicit LightScene(ShapePtr s) {
+        auto m = test::makeMaterial(R"({"type": "diffuse_light", "emit": 1})");
+        std::const_pointer_cast<Shape>(s)->setMaterial(m);
+        scene.shapes.push_back(s);
+        scene.build();
+    }
+    const Light &light() const { return *scene.lights.at(0); }
+};
+
+}  // namespace
+
+TEST(AreaLight, SphereConeSampling) {
+    LightScene ls(makeSphere(0.7f, Transform::translate({-2, 0.2f, 0.3f})));
+    checkLight(ls.light(), ls.scene, {0, 0, 0}, "sphere");
+    checkLight(ls.light(), ls.scene, {-1.2f, 0, 0}, "sphere near");
+    checkLight(ls.light(), ls.scene, {-2.1f, 0.3f, 0.2f}, "sphere from inside");
+}
+
+TEST(AreaLight, ScaledRotatedSphereAndEllipsoid) {
+    LightScene uni(makeSphere(0.5f, Transform::translate({3, 0.2f, 0}) * Transform::rotate(40, {1, 1, 0}) *
+                                          Transform::scale(Vec3f(1.5f))));
+    checkLight(uni.light(), uni.scene, {0, 0, 0}, "uniformly scaled sphere");
+    // Ellipsoids are area sampled. Seen from outside, their density has a 1/cos
+    // singularity at the silhouette that the test's cell integration cannot resolve,
+    // so the direction test looks from inside, where every direction hits once.
+    LightScene ell(makeSphere(0.5f, Transform::translate({-2, 0, 0}) * Transform::rotate(30, {0, 0, 1}) *
+                                          Transform::scale({2, 0.5f, 1})));
+    checkLight(ell.light(), ell.scene, {-2.1f, 0.05f, 0.1f}, "ellipsoid from inside");
+}
+
+TEST(AreaLight, QuadUnderRotationAndScale) {
+    LightScene q(makeQuad({1, 2}, Transform::translate({-1.5f, 0.3f, 0}) * Transform::rotate(80, {0.3f, 1, 0}) *
+                                      Transform::scale({1.5f, 1, 1})));
+    checkLight(q.light(), q.scene, {0, 0, 0}, "quad");
+}
+
+TEST(AreaLight, TriangleMesh) {
+    MeshData d;
+    d.positions = {{-2, -1, -1}, {-2, -1, 1}, {-2, 1, 0}, {-1, 1, 1}};
+    d.indices = {0, 1, 2, 1, 3, 2};
+    LightScene m(std::make_shared<TriangleMesh>(d, Transform::rotate(10, {0, 1, 0})));
+    checkLight(m.light(), m.scene, {0.5f, 0, 0}, "mesh");
+}
+
+TEST(EnvironmentMap, RealHdriSamplesFollowThePdf) {
+    auto img = std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/tests/data/chinese_garden_1k.hdr"));
+    EnvironmentMap env(img, 1, Transform());
+    Scene empty;
+    // The sun covers a few of the map's 1024x512 texels: a fine integration grid.
+    checkLight(env, empty, {0, 0, 0}, "chinese garden", 96);
+    EnvironmentMap rotated(img, 1, Transform::rotate(70, {0.3f, 1, 0.2f}));
+    checkLight(rotated, empty, {0, 0, 0}, "rotated chinese garden", 96);
+    // The sun is where the map says: most samples within 2 degrees of the brightest texel.
+    int w = img->width(), h = img->height(), bx = 0, by = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (img->at(x, y).luminance() > img->at(bx, by).luminance()) bx = x, by = y;
+    Vec3f sun = EnvironmentMap::uvToDirection({(bx + 0.5f) / w, (by + 0.5f) / h});
+    PCG32 rng(1, 1);
+    int near = 0, n = 20000;
+    for (int i = 0; i < n; ++i) {
+        LightSample s;
+        if (env.sample({}, rng.next2D(), 0, s) && dot(s.wi, sun) > std::cos(radians(2))) ++near;
+    }
+    EXPECT_GT(near, n / 3);  // the sun holds about two thirds of this map's energy
+}
+
+TEST(EnvironmentMap, SyntheticTwoDegreeSun) {
+    auto img = std::make_shared<Image>(256, 128, Color3(0.05f));
+    Vec3f sunDir = normalize(Vec3f(0.4f, 0.6f, -0.7f));
+    for (int y = 0; y < 128; ++y)
+        for (int x = 0; x < 256; ++x) {
+            Vec3f d = EnvironmentMap::uvToDirection({(x + 0.5f) / 256, (y + 0.5f) / 128});
+            if (dot(d, sunDir) > std::cos(radians(2))) img->at(x, y) = Color3(5000);
+        }
+    EnvironmentMap env(img, 1, Transform());
+    Scene empty;
+    checkLight(env, empty, {0, 0, 0}, "2-degree sun");
+}
+
+TEST(EnvironmentMap, ConventionMatchesMitsuba) {
+    // u = atan2(x, -z) / 2pi, v = acos(y) / pi: the image centre faces +z... (u = 0.5 -> +z).
+    Vec2f c = EnvironmentMap::directionToUV({0, 0, 1});
+    EXPECT_NEAR(c.x, 0.5f, 1e-6f);
+    EXPECT_NEAR(c.y, 0.5f, 1e-6f);
+    EXPECT_NEAR(EnvironmentMap::directionToUV({0, 1, 0}).y, 0, 1e-6f);  // row 0 at the zenith
+    EXPECT_NEAR(EnvironmentMap::directionToUV({1, 0, 0}).x, 0.25f, 1e-6f);
+    EXPECT_NEAR(EnvironmentMap::directionToUV({0, 0, -1}).x, 0, 1e-6f);
+    for (Vec2f uv : {Vec2f(0.1f, 0.3f), Vec2f(0.7f, 0.9f), Vec2f(0.5f, 0.5f)}) {
+        Vec2f back = EnvironmentMap::directionToUV(EnvironmentMap::uvToDirection(uv));
+        EXPECT_NEAR(back.x, uv.x, 1e-5f);
+        EXPECT_NEAR(back.y, uv.y, 1e-5f);
+    }
+    // A map that is red in its left half and blue in its right half, seen along +x / -x.
+    auto img = std::make_shared<Image>(4, 2);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 4; ++x) img->at(x, y) = x < 2 ? Color3(1, 0, 0) : Color3(0, 0, 1);
+    EnvironmentMap env(img, 2, Transform());
+    EXPECT_NEAR(env.Le({1, 0, 0}).r, 2, 1e-5f);   // u = .25: texel centre of column 1
+    EXPECT_NEAR(env.Le({-1, 0, 0}).b, 2, 1e-5f);  // u = .75
+    // The transform rotates the map: rotating 180 degrees about y swaps the halves.
+    EnvironmentMap rot(img, 1, Transform::rotate(180, {0, 1, 0}));
+    EXPECT_NEAR(rot.Le({1, 0, 0}).b, 1, 1e-5f);
+}
+
+TEST(LightSampler, PowerProportional) {
+    Scene scene;
+    auto bright = test::makeMaterial(R"({"type": "diffuse_light", "emit": 3})");
+    auto dim = test::makeMaterial(R"({"type": "diffuse_light", "emit": 1})");
+    auto a = std::const_pointer_cast<Shape>(makeQuad({1, 1}, Transform()));
+    auto b = std::const_pointer_cast<Shape>(makeQuad({1, 1}, Transform::translate({3, 0, 0})));
+    a->setMaterial(bright);
+    b->setMaterial(dim);
+    scene.shapes = {a, b};
+    scene.build();
+    ASSERT_EQ(scene.lights.size(), 2u);
+    LightSampler power(scene.lights, false), uniform(scene.lights, true);
+    EXPECT_NEAR(power.pmf(scene.lights[0].get()), 0.75f, 1e-5f);
+    EXPECT_NEAR(uniform.pmf(scene.lights[1].get()), 0.5f, 1e-5f);
+    EXPECT_EQ(scene.areaLight(a.get()), scene.lights[0].get());
+}
