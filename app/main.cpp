@@ -9,6 +9,8 @@
 #include <unistd.h>
 #include "render/progress.h"
 #include "render/renderer.h"
+#include "core/rng.h"
+#include "lights/environment_map.h"
 #include "scene/loader.h"
 
 namespace {
@@ -61,7 +63,55 @@ int main(int argc, char **argv) {
     render->add_option("--exposure", exposure, "Exposure in stops applied to PNG output");
     render->add_flag("-q,--quiet", quiet, "No progress or summary output");
 
+    // Diagnostics of environment-map importance sampling (the spec's pictures).
+    auto *envPdf = app.add_subcommand("envmap-pdf", "Write an environment map's sampling density as an image");
+    std::string mapPath, diagOut;
+    float diagExposure = 0;
+    envPdf->add_option("map", mapPath, "Lat-long map (.exr, .hdr, .pfm)")->required();
+    envPdf->add_option("-o,--output", diagOut, "Output image")->required();
+    auto *envSamples = app.add_subcommand("envmap-samples", "Mark drawn samples (red) over an environment map");
+    int sampleCount = 1000;
+    envSamples->add_option("map", mapPath, "Lat-long map (.exr, .hdr, .pfm)")->required();
+    envSamples->add_option("-o,--output", diagOut, "Output image")->required();
+    envSamples->add_option("--count", sampleCount, "Number of samples")->check(CLI::Range(1, 100000000));
+    envSamples->add_option("--exposure", diagExposure, "Exposure (stops) of the map underneath");
+
     CLI11_PARSE(app, argc, argv);
+
+    if (envPdf->parsed() || envSamples->parsed()) {
+        try {
+            auto img = std::make_shared<musa::Image>(musa::Image::read(mapPath));
+            musa::EnvironmentMap env(img, 1, musa::Transform());
+            if (envPdf->parsed()) {
+                musa::Image pdf = env.pdfImage();
+                float mx = 0;
+                for (auto &c : pdf.pixels()) mx = std::max(mx, c.r);
+                // Normalised so the densest texel is 1 (PNG) - EXR keeps absolute values.
+                if (musa::fileExtension(diagOut) == ".png" && mx > 0)
+                    for (auto &c : pdf.pixels()) c = c / mx;
+                pdf.write(diagOut);
+            } else {
+                musa::Image out = *img;
+                float mult = std::exp2(diagExposure);
+                for (auto &c : out.pixels()) c = c * mult;
+                musa::PCG32 rng(53, 1);
+                for (int i = 0; i < sampleCount; ++i) {
+                    musa::LightSample ls;
+                    if (!env.sample(musa::Vec3f(0), rng.next2D(), 0, ls)) continue;
+                    musa::Vec2f uv = musa::EnvironmentMap::directionToUV(ls.wi);
+                    int x = std::min(out.width() - 1, int(uv.x * out.width()));
+                    int y = std::min(out.height() - 1, int(uv.y * out.height()));
+                    out.at(x, y) = musa::Color3(1, 0, 0);
+                }
+                out.write(diagOut);
+            }
+            std::fprintf(stderr, "wrote %s\n", diagOut.c_str());
+            return 0;
+        } catch (const std::exception &e) {
+            std::fprintf(stderr, "error: %s\n", e.what());
+            return 1;
+        }
+    }
 
     try {
         if (spp == 0 || spp < -1 || spp > (1 << 24)) throw std::runtime_error("--spp: expected 1 to 16777216, got " + std::to_string(spp));

@@ -119,7 +119,7 @@ TEST(AreaLight, TriangleMesh) {
 }
 
 TEST(EnvironmentMap, RealHdriSamplesFollowThePdf) {
-    auto img = std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/tests/data/chinese_garden_1k.hdr"));
+    auto img = std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/scenes/envmaps/chinese_garden_1k.hdr"));
     EnvironmentMap env(img, 1, Transform());
     Scene empty;
     // The sun covers a few of the map's 1024x512 texels: a fine integration grid.

@@ -163,8 +163,11 @@ void Image::write(const std::string &path, float exposure) const {
     if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
     // Temporary name in the same folder (so rename is atomic), keeping the extension
     // because some writers choose the format from it.
-    std::string tmp = (target.parent_path() / ("." + target.stem().string() + ".tmp" +
-                                               std::to_string(::getpid()) + ext)).string();
+    std::string tmpName(".");
+    tmpName += target.stem().string();
+    tmpName += ".tmp" + std::to_string(::getpid());
+    tmpName += ext;
+    std::string tmp = (target.parent_path() / tmpName).string();
     try {
         if (ext == ".exr") {
             writeExr(*this, tmp);

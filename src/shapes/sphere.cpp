@@ -78,7 +78,6 @@ public:
         if (!similarity_ || dc2 <= worldR_ * worldR_ * 1.0001f) return Shape::sampleToward(ref, u, uc, pt);
         // Sample the cone of directions the sphere subtends (pbrt-v4's formulation:
         // choose the angle from the cone axis, then the point on the sphere).
-        float dc = std::sqrt(dc2);
         float sin2Max = worldR_ * worldR_ / dc2, sinMax = std::sqrt(sin2Max), cosMax = safeSqrt(1 - sin2Max);
         float oneMinusCosMax = 1 - cosMax;
         float cosT = (cosMax - 1) * u.x + 1, sin2T = 1 - cosT * cosT;
