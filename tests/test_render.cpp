@@ -2,6 +2,7 @@
 // crops, samplers agreeing, and the camera convention.
 #include <gtest/gtest.h>
 #include "lights/environment_map.h"
+#include <array>
 #include "render/renderer.h"
 #include "tests/helpers.h"
 
@@ -216,33 +217,27 @@ TEST(Furnace, EmittingBoxWithLightSampling) {
     }
 }
 
-// BSDF sampling, NEE and MIS are unbiased estimators of the same image: on a scene lit
-// by an environment map and an area light, 8x8-pixel blocks agree within noise
-// (standard errors from 4 independent seeds).
-TEST(Integrators, MatsNeeAndMisConverge) {
-    auto dir = writeSky("converge", false);
+// Renders `scene` (its "integrator" type written as INTEGRATOR) with BSDF sampling, NEE
+// and MIS, 4 seeds each, and checks that 8x8-pixel blocks agree within noise (standard
+// errors from the seeds). Returns the summed block variance of each integrator.
+std::array<double, 3> expectEstimatorsAgree(const std::filesystem::path &dir, const std::string &scene) {
     const char *names[] = {"path_tracer_mats", "path_tracer_nee", "path_tracer_mis"};
     const int seeds = 4, B = 8;
     std::vector<std::vector<double>> mean(3), var(3);
+    std::array<double, 3> total{};
     for (int k = 0; k < 3; ++k) {
-        test::writeFile(dir / "s.json", std::string(R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.4, 0]},
-            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
-            "background": {"type": "envmap", "filename": "sky.exr", "scale": 0.8},
-            "integrator": {"type": ")") + names[k] + R"(", "max_bounces": 4},
-            "materials": [{"name": "white", "type": "lambertian", "albedo": 0.7},
-                          {"name": "shiny", "type": "phong", "albedo": 0.8, "exponent": 30},
-                          {"name": "lamp", "type": "diffuse_light", "emit": 4}],
-            "surfaces": [{"type": "quad", "size": 8, "material": "white", "transform": {"rotate": [-90, 1, 0, 0]}},
-                         {"type": "sphere", "radius": 0.6, "material": "shiny", "transform": {"translate": [-0.5, 0.6, 0]}},
-                         {"type": "sphere", "radius": 0.4, "material": "white", "transform": {"translate": [0.8, 0.4, 0.3]}},
-                         {"type": "quad", "size": 1, "material": "lamp",
-                          "transform": [{"rotate": [120, 1, 0, 0]}, {"translate": [0.5, 2, 1]}]}]})");
+        std::string text = scene;
+        text.replace(text.find("INTEGRATOR"), 10, names[k]);
+        test::writeFile(dir / "s.json", text);
         std::vector<std::vector<double>> perSeed(seeds);
+        int w = 0, h = 0;
         for (int s = 0; s < seeds; ++s) {
             Image img = renderFile(dir / "s.json", 100 + s);
-            std::vector<double> blocks((32 / B) * (32 / B), 0);
-            for (int y = 0; y < 32; ++y)
-                for (int x = 0; x < 32; ++x) blocks[(y / B) * (32 / B) + x / B] += img.at(x, y).average() / (B * B);
+            w = img.width();
+            h = img.height();
+            std::vector<double> blocks(size_t((w / B) * (h / B)), 0);
+            for (int y = 0; y < h / B * B; ++y)
+                for (int x = 0; x < w / B * B; ++x) blocks[size_t((y / B) * (w / B) + x / B)] += img.at(x, y).average() / (B * B);
             perSeed[s] = blocks;
         }
         size_t nb = perSeed[0].size();
@@ -252,21 +247,54 @@ TEST(Integrators, MatsNeeAndMisConverge) {
             for (int s = 0; s < seeds; ++s) mean[k][b] += perSeed[s][b] / seeds;
             for (int s = 0; s < seeds; ++s) var[k][b] += std::pow(perSeed[s][b] - mean[k][b], 2) / (seeds - 1);
             var[k][b] /= seeds;  // variance of the mean
+            total[k] += var[k][b];
         }
     }
     for (int a = 0; a < 3; ++a)
         for (int b = a + 1; b < 3; ++b)
             for (size_t i = 0; i < mean[a].size(); ++i) {
                 double se = std::sqrt(var[a][i] + var[b][i]);
-                // 48 comparisons; 5 sigma keeps false alarms rare even with 4-seed variance estimates.
-                EXPECT_LT(std::abs(mean[a][i] - mean[b][i]), 5 * se + 2e-3 * mean[a][i])
+                // Many comparisons with 4-seed variance estimates: 5 sigma keeps false alarms rare.
+                EXPECT_LE(std::abs(mean[a][i] - mean[b][i]), 5 * se + 2e-3 * mean[a][i])
                     << names[a] << " vs " << names[b] << " block " << i << ": " << mean[a][i] << " vs " << mean[b][i];
             }
+    return total;
+}
+
+// BSDF sampling, NEE and MIS are unbiased estimators of the same image: on a scene lit
+// by an environment map and an area light, they agree within noise.
+TEST(Integrators, MatsNeeAndMisConverge) {
+    auto dir = writeSky("converge", false);
+    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.4, 0]},
+            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
+            "background": {"type": "envmap", "filename": "sky.exr", "scale": 0.8},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 4},
+            "materials": [{"name": "white", "type": "lambertian", "albedo": 0.7},
+                          {"name": "shiny", "type": "phong", "albedo": 0.8, "exponent": 30},
+                          {"name": "lamp", "type": "diffuse_light", "emit": 4}],
+            "surfaces": [{"type": "quad", "size": 8, "material": "white", "transform": {"rotate": [-90, 1, 0, 0]}},
+                         {"type": "sphere", "radius": 0.6, "material": "shiny", "transform": {"translate": [-0.5, 0.6, 0]}},
+                         {"type": "sphere", "radius": 0.4, "material": "white", "transform": {"translate": [0.8, 0.4, 0.3]}},
+                         {"type": "quad", "size": 1, "material": "lamp",
+                          "transform": [{"rotate": [120, 1, 0, 0]}, {"translate": [0.5, 2, 1]}]}]})");
     // MIS is less noisy than BSDF sampling alone on this scene.
-    double va = 0, vm = 0;
-    for (size_t i = 0; i < var[0].size(); ++i) {
-        va += var[0][i];
-        vm += var[2][i];
-    }
-    EXPECT_LT(vm, va);
+    EXPECT_LT(var[2], var[0]);
+}
+
+// The same with narrow (20 degree) tilted directional_light cones on a quad and a sphere.
+TEST(Integrators, EstimatorsAgreeWithDirectionalLights) {
+    auto dir = test::tempDir("converge_dir");
+    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.5, 4], "at": [0, 0.3, 0]},
+            "vfov": 45, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 128},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 3},
+            "materials": [{"name": "white", "type": "lambertian", "albedo": 0.7},
+                          {"name": "lamp", "type": "directional_light", "emit": 20, "direction": [0.3, -1, 0.2], "angle": 20},
+                          {"name": "ball", "type": "directional_light", "emit": 15, "direction": [-0.5, -1, 0], "angle": 20,
+                           "falloff": 5}],
+            "surfaces": [{"type": "quad", "size": 8, "material": "white", "transform": {"rotate": [-90, 1, 0, 0]}},
+                         {"type": "sphere", "radius": 0.4, "material": "white", "transform": {"translate": [0, 0.4, 0]}},
+                         {"type": "quad", "size": 0.8, "material": "lamp",
+                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [-0.6, 2, 0]}]},
+                         {"type": "sphere", "radius": 0.25, "material": "ball", "transform": {"translate": [1, 1.5, 0.5]}}]})");
+    EXPECT_LT(var[2], var[0]);
 }

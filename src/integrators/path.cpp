@@ -22,6 +22,7 @@ public:
     PathIntegrator(Strategy s, PathSettings settings, float power, bool uniformLights)
         : strategy_(s), settings_(settings), power_(power), uniformLights_(uniformLights) {}
 
+    bool samplesLights() const override { return strategy_ != Strategy::Mats; }
     void preprocess(const Scene &scene) override { lights_ = LightSampler(scene.lights, uniformLights_); }
 
     Color3 Li(const Scene &scene, Sampler &sampler, const Ray &cameraRay) const override {

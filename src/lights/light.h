@@ -30,6 +30,8 @@ public:
     /// Estimated emitted power (luminance), for choosing among lights.
     virtual float power() const = 0;
     virtual bool isInfinite() const { return false; }
+    /// A point or direction with no extent: BSDF sampling can never hit it.
+    virtual bool isDelta() const { return false; }
     /// Radiance arriving along a ray that escapes the scene in direction `dir` (infinite lights).
     virtual Color3 Le(const Vec3f &) const { return Color3(0); }
     /// Called once the scene bounds are known (infinite lights use the radius).

@@ -15,6 +15,7 @@ MaterialPtr createLambertian(const Props &p, LoadContext &ctx);
 MaterialPtr createMetal(const Props &p, LoadContext &ctx);
 MaterialPtr createDielectric(const Props &p, LoadContext &ctx);
 MaterialPtr createDiffuseLight(const Props &p, LoadContext &ctx);
+MaterialPtr createDirectionalLight(const Props &p, LoadContext &ctx);
 MaterialPtr createPhong(const Props &p, LoadContext &ctx);
 MaterialPtr createBlinnPhong(const Props &p, LoadContext &ctx);
 MaterialPtr createBlend(const Props &p, LoadContext &ctx);

@@ -10,6 +10,7 @@ const Registry<const Material> &materialRegistry() {
         reg.add({"metal"}, createMetal);
         reg.add({"dielectric"}, createDielectric);
         reg.add({"diffuse_light", "area_light"}, createDiffuseLight);
+        reg.add({"directional_light", "cone_light"}, createDirectionalLight);
         reg.add({"phong"}, createPhong);
         reg.add({"blinn_phong"}, createBlinnPhong);
         reg.add({"blend"}, createBlend);

@@ -191,9 +191,18 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
         root.ignore({"media"});
         root.warn("\"media\" (participating media) are not supported yet and are ignored", {"media"});
     }
-    for (const Props &s : root.array({"surfaces"})) loadSurface(s, ctx, Transform(), nullptr, scene->shapes);
+    SurfaceOutput surfaces;
+    for (const Props &s : root.array({"surfaces"})) loadSurface(s, ctx, Transform(), nullptr, surfaces);
+    scene->shapes = std::move(surfaces.shapes);
+    scene->extraLights = std::move(surfaces.lights);
+    bool deltaLights = false;
+    for (auto &l : scene->extraLights) deltaLights |= l->isDelta();
+    if (deltaLights && !scene->integrator->samplesLights())
+        root.warn("the scene has point, spot or angle-0 sun lights, which only light sampling can see; "
+                  "this integrator will render them black (use path_tracer_nee or path_tracer_mis)",
+                  {"integrator"});
     root.warnUnused(kTopLevelKeys);
-    if (scene->shapes.empty()) root.warn("the scene has no surfaces");
+    if (scene->shapes.empty() && scene->extraLights.empty()) root.warn("the scene has no surfaces");
     scene->warnings = src->warnings;
     try {
         scene->build();

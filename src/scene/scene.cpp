@@ -23,15 +23,17 @@ void Scene::build() {
         lights.push_back(makeAreaLight(s.get()));
         shapeLights_[s.get()] = lights.back().get();
     }
+    Bounds3 b = bounds();
+    Vec3f c = b.valid() ? (b.lo + b.hi) * 0.5f : Vec3f(0);
+    float r = b.valid() ? std::max(1e-3f, length(b.hi - b.lo) * 0.5f) : 1.0f;
+    std::vector<LightPtr> others = extraLights;
     LightPtr sky = environment;
     if (!sky && !background.isBlack()) sky = makeConstantInfiniteLight(background);
-    if (sky) {
-        Bounds3 b = bounds();
-        Vec3f c = b.valid() ? (b.lo + b.hi) * 0.5f : Vec3f(0);
-        float r = b.valid() ? std::max(1e-3f, length(b.hi - b.lo) * 0.5f) : 1.0f;
-        sky->preprocess(c, r);
-        lights.push_back(sky);
-        infinite_.push_back(sky.get());
+    if (sky) others.push_back(sky);
+    for (auto &l : others) {
+        l->preprocess(c, r);
+        lights.push_back(l);
+        if (l->isInfinite()) infinite_.push_back(l.get());
     }
 }
 

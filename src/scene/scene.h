@@ -25,7 +25,9 @@ public:
     std::vector<ShapePtr> shapes;
     std::vector<std::string> warnings;
 
-    /// Every light: emissive shapes, then the environment or colour background.
+    /// Lights that are not shapes (point, spot, sun), from the scene file.
+    std::vector<LightPtr> extraLights;
+    /// Every light: emissive shapes, extra lights, then the environment or colour background.
     std::vector<LightPtr> lights;
 
     /// Builds the acceleration structure and the lights; call after shapes are final.

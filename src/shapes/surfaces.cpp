@@ -8,6 +8,7 @@
 #include "scene/registries.h"
 #include "shapes/obj_loader.h"
 #include "shapes/triangle_mesh.h"
+#include "lights/factories.h"
 #include "materials/factories.h"
 #include "textures/constant.h"
 #include "textures/factories.h"
@@ -16,8 +17,8 @@ namespace musa {
 
 namespace {
 
-using SurfaceFactory = std::function<void(const Props &, LoadContext &, const Transform &, MaterialPtr,
-                                          std::vector<ShapePtr> &)>;
+using SurfaceFactory =
+    std::function<void(const Props &, LoadContext &, const Transform &, MaterialPtr, SurfaceOutput &)>;
 
 MaterialPtr requireMaterial(const Props &p, MaterialPtr m, LoadContext &ctx) {
     if (m) return m;
@@ -25,18 +26,18 @@ MaterialPtr requireMaterial(const Props &p, MaterialPtr m, LoadContext &ctx) {
     return ctx.defaultMaterial;
 }
 
-void loadSphere(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, std::vector<ShapePtr> &out) {
+void loadSphere(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     auto s = std::const_pointer_cast<Shape>(makeSphere(p.getPositive({"radius"}, 1), xf));
     s->setMaterial(requireMaterial(p, mat, ctx));
-    out.push_back(s);
+    out.shapes.push_back(s);
 }
 
-void loadQuad(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, std::vector<ShapePtr> &out) {
+void loadQuad(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     Vec2f size = p.getVec2({"size"}, Vec2f(1, 1));
     if (!(size.x > 0 && size.y > 0)) p.fail("expected a positive size", {"size"});
     auto s = std::const_pointer_cast<Shape>(makeQuad(size, xf));
     s->setMaterial(requireMaterial(p, mat, ctx));
-    out.push_back(s);
+    out.shapes.push_back(s);
 }
 
 std::vector<Vec3f> readPoints(const Props &p, Keys keys, size_t n) {
@@ -54,7 +55,7 @@ std::vector<Vec3f> readPoints(const Props &p, Keys keys, size_t n) {
     return r;
 }
 
-void loadTriangle(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, std::vector<ShapePtr> &out) {
+void loadTriangle(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     if (!p.has({"positions"})) p.fail("missing required \"positions\" (3 points)");
     MeshData d;
     d.positions = readPoints(p, {"positions"}, 3);
@@ -75,10 +76,10 @@ void loadTriangle(const Props &p, LoadContext &ctx, const Transform &xf, Materia
     auto mesh = std::make_shared<TriangleMesh>(std::move(d), xf);
     if (mesh->primitiveCount() == 0) p.fail("the triangle is degenerate (zero area)", {"positions"});
     mesh->setMaterial(requireMaterial(p, mat, ctx));
-    out.push_back(mesh);
+    out.shapes.push_back(mesh);
 }
 
-void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, std::vector<ShapePtr> &out) {
+void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     std::string written = p.getString({"filename"});
     std::string resolved = ctx.source->resolve(written).string();
     if (!std::filesystem::exists(resolved))
@@ -139,18 +140,33 @@ void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
     for (size_t f = 0; f < faceMat.size(); ++f) per[f] = materialFor(faceMat[f]);
     if (list.size() == 1) mesh->setMaterial(list[0]);
     else mesh->setMaterials(list, per);
-    out.push_back(mesh);
+    out.shapes.push_back(mesh);
 }
 
-void loadGroup(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, std::vector<ShapePtr> &out) {
+void loadGroup(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     p.ignore({"split_method", "max_leaf_size"});  // a "bbh" surface: Embree builds the BVH
     for (const Props &c : p.array({"children", "surfaces"})) loadSurface(c, ctx, xf, mat, out);
 }
 
+// Lights that are entries of "surfaces" but not shapes.
+SurfaceFactory light(LightPtr (*f)(const Props &, LoadContext &, const Transform &)) {
+    return [f](const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr, SurfaceOutput &out) {
+        out.lights.push_back(f(p, ctx, xf));
+    };
+}
+
 const std::map<std::string, SurfaceFactory> &factories() {
     static const std::map<std::string, SurfaceFactory> f = {
-        {"sphere", loadSphere}, {"quad", loadQuad},   {"triangle", loadTriangle},
-        {"mesh", loadMesh},     {"group", loadGroup}, {"bbh", loadGroup},
+        {"sphere", loadSphere},
+        {"quad", loadQuad},
+        {"triangle", loadTriangle},
+        {"mesh", loadMesh},
+        {"group", loadGroup},
+        {"bbh", loadGroup},
+        {"point_light", light(createPointLight)},
+        {"spot_light", light(createSpotLight)},
+        {"sun_light", light(createSunLight)},
+        {"directional_emitter", light(createSunLight)},
     };
     return f;
 }
@@ -167,7 +183,7 @@ const std::vector<std::string> &surfaceTypeNames() {
 }
 
 void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, MaterialPtr inherited,
-                 std::vector<ShapePtr> &out) {
+                 SurfaceOutput &out) {
     if (!p.isObject()) p.fail("expected a surface object, got " + describeJson(p.raw()));
     std::string type = p.type();
     auto it = factories().find(type);
@@ -175,7 +191,8 @@ void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, Mate
         p.failAt(p.pathOf("type"), "unknown surface type \"" + p.raw()["type"].get<std::string>() + "\"" +
                                        didYouMean(type, surfaceTypeNames()));
     Transform xf = parent * p.getTransform({"transform"});
-    MaterialPtr mat = ctx.material(p, {"material"}, inherited);
+    bool isLight = type == "point_light" || type == "spot_light" || type == "sun_light" || type == "directional_emitter";
+    MaterialPtr mat = isLight ? nullptr : ctx.material(p, {"material"}, inherited);
     p.ignore({"name"});
     it->second(p, ctx, xf, mat, out);
     p.warnUnused();

@@ -1,6 +1,7 @@
 // "surfaces" entries of a scene: sphere, quad, triangle, mesh, group.
 #pragma once
 #include <vector>
+#include "lights/light.h"
 #include "scene/props.h"
 #include "shapes/shape.h"
 
@@ -8,10 +9,17 @@ namespace musa {
 
 class LoadContext;
 
+/// What "surfaces" entries produce: shapes, and lights that are not shapes (point,
+/// spot and sun lights of the darts exporter).
+struct SurfaceOutput {
+    std::vector<ShapePtr> shapes;
+    std::vector<LightPtr> lights;
+};
+
 /// Reads one surface (a group yields several shapes), placed by `parent` and using
 /// `inherited` when it names no material itself.
 void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, MaterialPtr inherited,
-                 std::vector<ShapePtr> &out);
+                 SurfaceOutput &out);
 
 /// The surface type names (for suggestions and docs).
 const std::vector<std::string> &surfaceTypeNames();

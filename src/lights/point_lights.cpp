@@ -1,0 +1,85 @@
+// Lights at a point: `point light` (isotropic) and `spot light` (a cone with a smooth
+// edge). Both are delta lights: only light sampling (NEE, MIS) can see them.
+#include "core/warp.h"
+#include "lights/factories.h"
+#include "scene/load_context.h"
+
+namespace musa {
+
+namespace {
+class PointLight final : public Light {
+public:
+    PointLight(Vec3f p, Color3 intensity, Vec3f axis, float cosOuter, float cosInner)
+        : p_(p), I_(intensity), axis_(axis), cosOuter_(cosOuter), cosInner_(cosInner) {}
+
+    bool sample(const Vec3f &ref, Vec2f, float, LightSample &s) const override {
+        Vec3f d = p_ - ref;
+        float d2 = lengthSquared(d);
+        if (!(d2 > 0)) return false;
+        float dist = std::sqrt(d2);
+        s.wi = d / dist;
+        s.dist = dist;
+        s.p = p_;
+        s.pdf = 1;
+        s.delta = true;
+        s.L = I_ * (falloff(-s.wi) / d2);
+        return !s.L.isBlack();
+    }
+    float pdf(const Vec3f &, const Vec3f &, const SurfaceHit *) const override { return 0; }
+    bool isDelta() const override { return true; }
+    float power() const override {
+        // 4 pi for a point; a spot keeps the solid angle of its cone (the soft edge halfway).
+        float c = 0.5f * (cosOuter_ + cosInner_);
+        return I_.luminance() * 2 * kPi * (1 - c);
+    }
+
+private:
+    float falloff(const Vec3f &w) const {
+        if (cosOuter_ <= -1) return 1;
+        float c = dot(w, axis_);
+        if (c < cosOuter_) return 0;
+        if (c >= cosInner_) return 1;
+        float x = (c - cosOuter_) / (cosInner_ - cosOuter_);
+        return x * x * (3 - 2 * x);
+    }
+    Vec3f p_;
+    Color3 I_;
+    Vec3f axis_;
+    float cosOuter_, cosInner_;
+};
+
+Vec3f lightPosition(const Props &p, const Transform &xf) {
+    return xf.point(p.getVec3({"position", "from"}, Vec3f(0)));
+}
+
+/// Intensity (W/sr) from `intensity`, or from `power` spread over `solidAngle`.
+Color3 lightIntensity(const Props &p, float solidAngle) {
+    if (p.has({"intensity"})) return p.getColor({"intensity"}, Color3(1));
+    Color3 P = p.getColor({"power"}, Color3(kPi * 4));
+    return P / solidAngle;
+}
+}  // namespace
+
+LightPtr createPointLight(const Props &p, LoadContext &, const Transform &xf) {
+    if (p.getPositive({"radius"}, 0, true) > 0)
+        p.warn("point light radius is ignored: the light is a point (use a sphere with diffuse_light for a ball)",
+               {"radius"});
+    Color3 I = lightIntensity(p, 4 * kPi);
+    return std::make_shared<PointLight>(lightPosition(p, xf), I, Vec3f(0, 0, -1), -2, -2);
+}
+
+LightPtr createSpotLight(const Props &p, LoadContext &, const Transform &xf) {
+    p.ignore({"radius"});
+    float cutoff = p.getPositive({"cutoff_angle", "angle"}, 30);
+    if (cutoff > 180) p.fail("expected a cutoff angle in (0, 180] degrees", {"cutoff_angle"});
+    float blur = p.getPositive({"cutoff_blur", "blur"}, 0, true);
+    if (blur > 1) p.fail("expected a cutoff blur in [0, 1]", {"cutoff_blur"});
+    Vec3f axis = p.has({"direction"}) ? p.getVec3({"direction"}) : xf.vector(Vec3f(0, 0, -1));
+    if (!(length(axis) > 0)) p.fail("expected a non-zero direction", {"direction"});
+    float cosOuter = std::cos(radians(cutoff)), cosInner = std::cos(radians(cutoff * (1 - blur)));
+    float c = 0.5f * (cosOuter + cosInner);
+    Color3 I = lightIntensity(p, 2 * kPi * (1 - c));
+    return std::make_shared<PointLight>(lightPosition(p, xf), I, normalize(axis), cosOuter, cosInner);
+}
+
+}  // namespace musa
