@@ -26,6 +26,14 @@ const Case kCases[] = {
     {"blinn_phong_40", R"({"type": "blinn-phong", "albedo": 1, "exponent": 40})"},
     {"blend", R"({"type": "blend", "amount": 0.3, "a": {"type": "lambertian", "albedo": 1},
                   "b": {"type": "phong", "albedo": 1, "exponent": 20}})"},
+    {"rough_conductor_03", R"({"type": "rough_conductor", "albedo": 1, "roughness": 0.3})"},
+    {"rough_conductor_07", R"({"type": "rough_conductor", "albedo": 1, "roughness": 0.7})"},
+    {"rough_conductor_aniso", R"({"type": "rough_conductor", "albedo": 1, "roughness": 0.5, "anisotropy": 0.8})"},
+    {"rough_conductor_gold", R"({"type": "rough_conductor", "material": "gold", "roughness": 0.4})"},
+    {"rough_plastic", R"({"type": "rough_plastic", "albedo": 1, "roughness": 0.4, "ior": 1.5})"},
+    {"rough_plastic_smooth", R"({"type": "rough_plastic", "albedo": 0.5, "roughness": 0.25, "ior": 1.8})"},
+    {"normal_mapped", R"({"type": "normal map", "normals": [0.6, 0.45, 0.9],
+                          "nested": {"type": "rough_plastic", "albedo": 1, "roughness": 0.5}})"},
 };
 const float kIncidence[] = {5, 45, 80};  // degrees from the normal
 

@@ -57,6 +57,8 @@ public:
             Vec2f u = sampler.next2D();
             float uc = sampler.next1D();
             if (!m.sample(h, wo, u, uc, bs)) break;
+            Vec3f wiWorld = h.shading.toWorld(bs.wi);
+            if (!geometricallyConsistent(h, m, wiWorld)) break;
             beta *= bs.weight;
             if (beta.isBlack()) break;
             specular = bs.delta;
@@ -68,12 +70,21 @@ public:
                 if (sampler.next1D() >= q) break;
                 beta *= 1 / q;
             }
-            ray = spawnRay(h, h.shading.toWorld(bs.wi));
+            ray = spawnRay(h, wiWorld);
         }
         return L;
     }
 
 private:
+    /// Shading normals (interpolated, normal- or bump-mapped) can put a reflected
+    /// direction on the other side of the actual surface. A reflective material's wi
+    /// must leave on the viewer's side of the geometric normal, or the light would leak
+    /// through the surface; such directions carry nothing.
+    static bool geometricallyConsistent(const SurfaceHit &h, const Material &m, const Vec3f &wi) {
+        if (!m.twoSided()) return true;  // transmissive materials choose their own side
+        return dot(wi, h.ng) * dot(h.toViewer, h.ng) > 0;
+    }
+
     float mis(float a, float b) const {
         if (power_ == 1) return a / (a + b);
         float pa = std::pow(a, power_), pb = std::pow(b, power_);
@@ -102,6 +113,7 @@ private:
         if (!light || !(pmf > 0)) return Color3(0);
         LightSample ls;
         if (!light->sample(h.p, u, uc, ls) || !(ls.pdf > 0) || ls.L.isBlack()) return Color3(0);
+        if (!geometricallyConsistent(h, m, ls.wi)) return Color3(0);
         Vec3f wi = h.shading.toLocal(ls.wi);
         Color3 f = m.eval(h, wo, wi);
         if (f.isBlack()) return Color3(0);

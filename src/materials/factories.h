@@ -20,5 +20,14 @@ MaterialPtr createPhong(const Props &p, LoadContext &ctx);
 MaterialPtr createBlinnPhong(const Props &p, LoadContext &ctx);
 MaterialPtr createBlend(const Props &p, LoadContext &ctx);
 MaterialPtr createFresnelBlend(const Props &p, LoadContext &ctx);
+MaterialPtr createNormalMapMaterial(const Props &p, LoadContext &ctx);
+MaterialPtr createBumpMapMaterial(const Props &p, LoadContext &ctx);
+MaterialPtr createRoughConductor(const Props &p, LoadContext &ctx);
+MaterialPtr createRoughPlastic(const Props &p, LoadContext &ctx);
+
+/// Wraps `nested` with a normal map read from `normalsKey` (+ "strength", "flip_green").
+MaterialPtr makeNormalMapped(MaterialPtr nested, const Props &p, LoadContext &ctx, Keys normalsKey);
+/// Wraps `nested` with a bump map read from `heightKey` (+ "bump_scale", "distance", "invert").
+MaterialPtr makeBumpMapped(MaterialPtr nested, const Props &p, LoadContext &ctx, Keys heightKey);
 
 }  // namespace musa

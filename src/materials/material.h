@@ -37,6 +37,8 @@ public:
     virtual Color3 emittedAverage() const { return Color3(0); }
     /// True when every lobe is a Dirac delta (light sampling is useless there).
     virtual bool isDeltaOnly() const { return false; }
+    /// Changes the shading frame of a hit before shading (normal and bump mapping).
+    virtual void adjustShading(SurfaceHit &) const {}
     /// Reflects the same from both sides: the integrator flips the frame toward wo.
     /// False for materials that tell inside from outside (glass, lights).
     virtual bool twoSided() const { return true; }

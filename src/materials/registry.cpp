@@ -3,18 +3,34 @@
 
 namespace musa {
 
+namespace {
+// Every material accepts "normal_map" and "bump_map" keys (with their settings).
+Registry<const Material>::Factory detailed(MaterialPtr (*f)(const Props &, LoadContext &)) {
+    return [f](const Props &p, LoadContext &ctx) -> MaterialPtr {
+        MaterialPtr m = f(p, ctx);
+        if (p.has({"bump_map"})) m = makeBumpMapped(m, p, ctx, {"bump_map"});
+        if (p.has({"normal_map"})) m = makeNormalMapped(m, p, ctx, {"normal_map"});
+        return m;
+    };
+}
+}  // namespace
+
 const Registry<const Material> &materialRegistry() {
     static const Registry<const Material> r = [] {
         Registry<const Material> reg("material");
-        reg.add({"lambertian", "diffuse"}, createLambertian);
-        reg.add({"metal"}, createMetal);
-        reg.add({"dielectric"}, createDielectric);
-        reg.add({"diffuse_light", "area_light"}, createDiffuseLight);
-        reg.add({"directional_light", "cone_light"}, createDirectionalLight);
-        reg.add({"phong"}, createPhong);
-        reg.add({"blinn_phong"}, createBlinnPhong);
-        reg.add({"blend"}, createBlend);
-        reg.add({"fresnel_blend"}, createFresnelBlend);
+        reg.add({"lambertian", "diffuse"}, detailed(createLambertian));
+        reg.add({"metal"}, detailed(createMetal));
+        reg.add({"dielectric"}, detailed(createDielectric));
+        reg.add({"diffuse_light", "area_light"}, detailed(createDiffuseLight));
+        reg.add({"directional_light", "cone_light"}, detailed(createDirectionalLight));
+        reg.add({"phong"}, detailed(createPhong));
+        reg.add({"blinn_phong"}, detailed(createBlinnPhong));
+        reg.add({"blend"}, detailed(createBlend));
+        reg.add({"fresnel_blend"}, detailed(createFresnelBlend));
+        reg.add({"normal_map"}, createNormalMapMaterial);
+        reg.add({"bump_map"}, createBumpMapMaterial);
+        reg.add({"rough_conductor", "roughconductor"}, detailed(createRoughConductor));
+        reg.add({"rough_plastic", "roughplastic"}, detailed(createRoughPlastic));
         return reg;
     }();
     return r;

@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <vector>
 #include "lights/light.h"
+#include "materials/material.h"
 #include "render/camera.h"
 #include "render/sampler.h"
 #include "shapes/embree_scene.h"
@@ -43,6 +44,7 @@ public:
     bool intersect(const Ray &ray, SurfaceHit &hit) const {
         if (!accel_.intersect(ray, hit)) return false;
         hit.shading = Frame(hit.ns, hit.dpdu);
+        if (hit.material) hit.material->adjustShading(hit);
         return true;
     }
     bool occluded(const Ray &ray) const { return accel_.occluded(ray); }

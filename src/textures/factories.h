@@ -27,5 +27,10 @@ TexturePtr createCheckerTexture(const Props &p, LoadContext &ctx);
 TexturePtr createMarbleTexture(const Props &p, LoadContext &ctx);
 TexturePtr createImageTexture(const Props &p, LoadContext &ctx);
 TexturePtr createFresnelTexture(const Props &p, LoadContext &ctx);
+TexturePtr createNoiseTexture(const Props &p, LoadContext &ctx);
+TexturePtr createFbmTexture(const Props &p, LoadContext &ctx);
+TexturePtr createTurbulenceTexture(const Props &p, LoadContext &ctx);
+TexturePtr createWoodTexture(const Props &p, LoadContext &ctx);
+TexturePtr createMixTexture(const Props &p, LoadContext &ctx);
 
 }  // namespace musa

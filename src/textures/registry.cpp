@@ -38,6 +38,11 @@ const Registry<const Texture> &textureRegistry() {
         reg.add({"marble"}, placed(createMarbleTexture));
         reg.add({"image"}, placed(createImageTexture));
         reg.add({"fresnel"}, placed(createFresnelTexture));
+        reg.add({"noise", "perlin"}, placed(createNoiseTexture));
+        reg.add({"fbm"}, placed(createFbmTexture));
+        reg.add({"turbulence"}, placed(createTurbulenceTexture));
+        reg.add({"wood"}, placed(createWoodTexture));
+        reg.add({"mix", "blend"}, placed(createMixTexture));
         return reg;
     }();
     return r;
