@@ -298,3 +298,20 @@ TEST(Integrators, EstimatorsAgreeWithDirectionalLights) {
                          {"type": "sphere", "radius": 0.25, "material": "ball", "transform": {"translate": [1, 1.5, 0.5]}}]})");
     EXPECT_LT(var[2], var[0]);
 }
+
+// With media: phase-function sampling alone, NEE and MIS converge to the same image
+// (a chromatic, forward-scattering medium in a sphere and a box-shaped interface).
+TEST(Integrators, EstimatorsAgreeInMedia) {
+    auto dir = test::tempDir("converge_media");
+    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.5, 0]},
+            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 6}, "background": 0.2,
+            "media": [{"name": "smoke", "type": "homogeneous", "total": [1.5, 1, 0.6], "albedo": 0.8,
+                       "phase_function": {"type": "hg", "g": 0.5}}],
+            "surfaces": [{"type": "quad", "size": 8, "transform": {"rotate": [-90, 1, 0, 0]},
+                          "material": {"type": "lambertian", "albedo": 0.6}},
+                         {"type": "sphere", "radius": 0.6, "interior": "smoke", "transform": {"translate": [0, 0.7, 0]}},
+                         {"type": "quad", "size": 1.5, "material": {"type": "diffuse_light", "emit": 5},
+                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.5, 2.5, 0.5]}]}]})");
+    EXPECT_LT(var[2], var[0]);
+}

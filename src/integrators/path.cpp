@@ -9,6 +9,7 @@
 #include "integrators/factories.h"
 #include "lights/light_sampler.h"
 #include "materials/material.h"
+#include "media/medium.h"
 #include "scene/scene.h"
 
 namespace musa {
@@ -31,9 +32,40 @@ public:
         bool specular = true;  // the camera ray counts as specular: nothing sampled it
         float prevPdf = 0;
         Vec3f prevP = ray.o;
-        for (int depth = 0;; ++depth) {
+        const Medium *medium = scene.cameraMedium;
+        int depth = 0;  // scattering events so far (surfaces and media)
+        for (int crossings = 0; crossings < 1024; ++crossings) {
             SurfaceHit h;
-            if (!scene.intersect(ray, h)) {
+            bool hit = scene.intersect(ray, h);
+
+            // Free flight through the current medium: scatter inside it, or reach the hit.
+            if (medium) {
+                MediumSample ms = medium->sample(hit ? h.t : INFINITY, sampler.next1D(), sampler.next1D());
+                beta *= ms.weight;
+                if (beta.isBlack()) break;
+                if (ms.scattered) {
+                    if (depth >= settings_.maxBounces) break;
+                    Vec3f p = ray(ms.t), wo = -ray.d;
+                    const HenyeyGreenstein &phase = medium->phase();
+                    if (strategy_ != Strategy::Mats)
+                        L += beta * sampleLight(scene, sampler, p, medium, [&](const Vec3f &wi, float &pdf) {
+                                 pdf = phase.eval(wo, wi);
+                                 return Color3(pdf);
+                             }, [&](const Vec3f &wi, float dist, const Vec3f &target) {
+                                 return std::isinf(dist) ? Ray(p, wi) : Ray(p, target - p, 0, 1 - 1e-4f);
+                             });
+                    Vec3f wi;
+                    prevPdf = phase.sample(wo, sampler.next2D(), wi);  // weight 1
+                    specular = false;
+                    prevP = p;
+                    ++depth;
+                    if (!russianRoulette(depth, beta, sampler)) break;
+                    ray = Ray(p, wi);
+                    continue;
+                }
+            }
+
+            if (!hit) {
                 for (const Light *l : scene.infiniteLights()) {
                     Color3 Le = l->Le(ray.d);
                     if (!Le.isBlack()) L += beta * Le * emissionWeight(specular, prevPdf, l, prevP, ray.d, nullptr);
@@ -41,6 +73,13 @@ public:
                 break;
             }
             const Material &m = *h.material;
+            if (m.isInterface()) {  // a medium boundary: pass straight through
+                medium = scene.mediumAfter(h, ray.d, medium);
+                // Start exactly at the crossing (tmin skips the surface itself), so the
+                // next medium segment is measured from the boundary.
+                ray = Ray(h.p, ray.d, 1e-4f * (1 + maxComponent(abs(h.p))), INFINITY);
+                continue;
+            }
             if (m.twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
             Vec3f wo = h.shading.toLocal(h.toViewer);
 
@@ -51,7 +90,19 @@ public:
             }
             if (depth >= settings_.maxBounces) break;
 
-            if (strategy_ != Strategy::Mats && !m.isDeltaOnly()) L += beta * sampleLight(scene, sampler, h, wo, m);
+            if (strategy_ != Strategy::Mats && !m.isDeltaOnly())
+                L += beta * sampleLight(scene, sampler, h.p, scene.mediumAfter(h, h.toViewer, medium),
+                                        [&](const Vec3f &wiWorld, float &pdf) {
+                                            if (!geometricallyConsistent(h, m, wiWorld)) {
+                                                pdf = 0;
+                                                return Color3(0);
+                                            }
+                                            Vec3f wi = h.shading.toLocal(wiWorld);
+                                            pdf = m.pdf(h, wo, wi);
+                                            return m.eval(h, wo, wi);
+                                        }, [&](const Vec3f &wi, float dist, const Vec3f &target) {
+                                            return std::isinf(dist) ? spawnRay(h, wi) : spawnRayTo(h, target);
+                                        });
 
             BSDFSample bs;
             Vec2f u = sampler.next2D();
@@ -64,12 +115,9 @@ public:
             specular = bs.delta;
             prevPdf = bs.pdf;
             prevP = h.p;
-
-            if (depth + 1 >= settings_.rrDepth) {
-                float q = std::min(0.95f, beta.maxComponent());
-                if (sampler.next1D() >= q) break;
-                beta *= 1 / q;
-            }
+            medium = scene.mediumAfter(h, wiWorld, medium);
+            ++depth;
+            if (!russianRoulette(depth, beta, sampler)) break;
             ray = spawnRay(h, wiWorld);
         }
         return L;
@@ -102,9 +150,21 @@ private:
         return mis(prevPdf, lightPdf);
     }
 
-    /// One light sample at h: f * L * G / pdf, MIS-weighted for "mis".
-    Color3 sampleLight(const Scene &scene, Sampler &sampler, const SurfaceHit &h, const Vec3f &wo,
-                       const Material &m) const {
+    /// Russian roulette on the throughput from rr_depth bounces on; false ends the path.
+    bool russianRoulette(int depth, Color3 &beta, Sampler &sampler) const {
+        if (depth < settings_.rrDepth) return true;
+        float q = std::min(0.95f, beta.maxComponent());
+        if (sampler.next1D() >= q) return false;
+        beta *= 1 / q;
+        return true;
+    }
+
+    /// One light sample from point p in `medium`: f * L * Tr / pdf, MIS-weighted for
+    /// "mis". `scatter(wi, pdf)` returns the BSDF or phase value (cosine included) and its
+    /// sampling density; `shadowRay(wi, dist, target)` builds the visibility ray.
+    template <class Scatter, class ShadowRay>
+    Color3 sampleLight(const Scene &scene, Sampler &sampler, const Vec3f &p, const Medium *medium, Scatter scatter,
+                       ShadowRay shadowRay) const {
         float pick = sampler.next1D();
         Vec2f u = sampler.next2D();
         float uc = sampler.next1D();
@@ -112,16 +172,21 @@ private:
         const Light *light = lights_.sample(pick, &pmf);
         if (!light || !(pmf > 0)) return Color3(0);
         LightSample ls;
-        if (!light->sample(h.p, u, uc, ls) || !(ls.pdf > 0) || ls.L.isBlack()) return Color3(0);
-        if (!geometricallyConsistent(h, m, ls.wi)) return Color3(0);
-        Vec3f wi = h.shading.toLocal(ls.wi);
-        Color3 f = m.eval(h, wo, wi);
+        if (!light->sample(p, u, uc, ls) || !(ls.pdf > 0) || ls.L.isBlack()) return Color3(0);
+        float scatterPdf;
+        Color3 f = scatter(ls.wi, scatterPdf);
         if (f.isBlack()) return Color3(0);
-        Ray shadow = std::isinf(ls.dist) ? spawnRay(h, ls.wi) : spawnRayTo(h, ls.p);
-        if (scene.occluded(shadow)) return Color3(0);
+        Ray shadow = shadowRay(ls.wi, ls.dist, ls.p);
+        Color3 Tr(1);
+        if (scene.hasMedia()) {
+            Tr = scene.transmittance(shadow, medium);
+            if (Tr.isBlack()) return Color3(0);
+        } else if (scene.occluded(shadow)) {
+            return Color3(0);
+        }
         float lightPdf = pmf * ls.pdf;
-        float w = (strategy_ == Strategy::Mis && !ls.delta) ? mis(lightPdf, m.pdf(h, wo, wi)) : 1;
-        return f * ls.L * (w / lightPdf);
+        float w = (strategy_ == Strategy::Mis && !ls.delta) ? mis(lightPdf, scatterPdf) : 1;
+        return f * ls.L * Tr * (w / lightPdf);
     }
 
     Strategy strategy_;

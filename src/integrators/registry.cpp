@@ -23,7 +23,8 @@ const Registry<Integrator> &integratorRegistry() {
         reg.add({"ao", "ambient_occlusion"}, createAOIntegrator);
         reg.add({"path_tracer_mats", "path_mats"}, createPathMatsIntegrator);
         reg.add({"path_tracer_nee", "path_nee"}, createPathNeeIntegrator);
-        reg.add({"path_tracer_mis", "path_mis", "path_tracer_env_map", "path_tracer", "path"}, createPathMisIntegrator);
+        reg.add({"path_tracer_mis", "path_mis", "path_tracer_env_map", "path_tracer", "path",
+                 "volpath", "path_tracer_volume"}, createPathMisIntegrator);
         return reg;
     }();
     return r;

@@ -8,6 +8,9 @@ namespace musa {
 class LoadContext;
 class Texture;
 
+/// The invisible material of medium boundaries.
+MaterialPtr interfaceMaterial();
+
 /// A lambertian with the given albedo texture.
 MaterialPtr makeLambertian(std::shared_ptr<const Texture> albedo);
 

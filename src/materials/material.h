@@ -37,6 +37,8 @@ public:
     virtual Color3 emittedAverage() const { return Color3(0); }
     /// True when every lobe is a Dirac delta (light sampling is useless there).
     virtual bool isDeltaOnly() const { return false; }
+    /// A pure medium boundary: rays pass straight through, only their medium changes.
+    virtual bool isInterface() const { return false; }
     /// Changes the shading frame of a hit before shading (normal and bump mapping).
     virtual void adjustShading(SurfaceHit &) const {}
     /// Reflects the same from both sides: the integrator flips the frame toward wo.

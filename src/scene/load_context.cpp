@@ -1,6 +1,8 @@
 #include "scene/load_context.h"
 #include <filesystem>
 #include "materials/material.h"
+#include "media/factories.h"
+#include "scene/names.h"
 #include "scene/registries.h"
 #include "textures/constant.h"
 
@@ -40,6 +42,33 @@ MaterialPtr LoadContext::material(const Props &p, Keys keys, MaterialPtr def) {
         return materialRegistry().create(mp, *this);
     }
     p.failAt(at, "expected a material name or an object with \"type\", got " + describeJson(*v));
+}
+
+const Medium *LoadContext::medium(const Props &p, Keys keys) {
+    const json *v = p.find(keys);
+    if (!v) return nullptr;
+    JsonPath at = p.pathOf(p.keyOf(keys));
+    if (v->is_string()) {
+        std::string name = v->get<std::string>();
+        auto it = namedMedia.find(name);
+        if (it == namedMedia.end()) {
+            std::vector<std::string> names;
+            for (auto &[n, m] : namedMedia) names.push_back(n);
+            p.failAt(at, "no medium named \"" + name + "\" in \"media\"" + didYouMean(name, names));
+        }
+        return it->second.get();
+    }
+    if (v->is_object()) {
+        Props mp(*v, p.sourcePtr(), at);
+        std::string type = mp.type("homogeneous");
+        if (type != "homogeneous")
+            mp.failAt(mp.pathOf("type"), "unknown medium type \"" + type + "\"" + didYouMean(type, {"homogeneous"}));
+        allMedia.push_back(createHomogeneousMedium(mp));
+        mp.ignore({"name"});
+        mp.warnUnused();
+        return allMedia.back().get();
+    }
+    p.failAt(at, "expected a medium name or an object, got " + describeJson(*v));
 }
 
 std::shared_ptr<const Image> LoadContext::imageFile(const std::string &resolved, bool raw) {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 #include "core/image.h"
+#include "media/medium.h"
 #include "scene/props.h"
 
 namespace musa {
@@ -21,6 +22,13 @@ public:
     std::shared_ptr<SceneSource> source;
     std::map<std::string, MaterialPtr> namedMaterials;
     MaterialPtr defaultMaterial;
+    std::map<std::string, MediumPtr> namedMedia;
+    std::vector<MediumPtr> allMedia;  ///< every medium created (the scene keeps them alive)
+    const Medium *haze = nullptr;     ///< the scene-wide medium ("medium" at the top level)
+
+    /// A medium parameter: a string names an entry of "media", an object is inline.
+    /// nullptr when absent.
+    const Medium *medium(const Props &p, Keys keys);
 
     /// A colour parameter: a number or array is a constant, an object with "type" a texture.
     TexturePtr texture(const Props &p, Keys keys, Color3 def);

@@ -6,6 +6,7 @@
 #include <sstream>
 #include "integrators/integrator.h"
 #include "lights/environment_map.h"
+#include "media/factories.h"
 #include "materials/factories.h"
 #include "scene/load_context.h"
 #include "scene/names.h"
@@ -17,8 +18,8 @@ namespace musa {
 
 namespace {
 
-const std::vector<std::string> kTopLevelKeys = {"camera",     "sampler",  "integrator", "accelerator",
-                                                "background", "materials", "surfaces",  "media"};
+const std::vector<std::string> kTopLevelKeys = {"camera",    "sampler",  "integrator", "accelerator", "background",
+                                                "materials", "surfaces", "media",      "medium"};
 
 // Start of the token that ends just before byte `end` (nlohmann reports token ends).
 size_t tokenStart(const std::string &text, size_t end) {
@@ -88,7 +89,7 @@ void loadCamera(const Props &root, Scene &scene) {
         w = int(res.x);
         h = int(res.y);
     }
-    c.ignore({"medium"});
+    c.ignore({"medium"});  // read once media exist (buildScene)
     scene.camera = Camera(xf, vfov, fdist, aperture, w, h);
     c.warnUnused();
 }
@@ -163,6 +164,22 @@ void loadBackground(const Props &root, LoadContext &ctx, Scene &scene) {
     scene.background = Color3(c.x, c.y, c.z);
 }
 
+void loadMedia(const Props &root, LoadContext &ctx) {
+    for (const Props &m : root.array({"media"})) {
+        if (!m.isObject()) m.fail("expected a medium object, got " + describeJson(m.raw()));
+        std::string name = m.getString({"name"});
+        if (ctx.namedMedia.count(name)) m.fail("a medium named \"" + name + "\" already exists", {"name"});
+        std::string type = m.type("homogeneous");
+        if (type != "homogeneous")
+            m.failAt(m.pathOf("type"), "unknown medium type \"" + m.raw()["type"].get<std::string>() + "\"" +
+                                           didYouMean(type, {"homogeneous"}));
+        ctx.allMedia.push_back(createHomogeneousMedium(m));
+        ctx.namedMedia[name] = ctx.allMedia.back();
+        m.warnUnused();
+    }
+    ctx.haze = ctx.medium(root, {"medium"});
+}
+
 void loadMaterials(const Props &root, LoadContext &ctx) {
     for (const Props &m : root.array({"materials"})) {
         if (!m.isObject()) m.fail("expected a material object, got " + describeJson(m.raw()));
@@ -183,14 +200,12 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
 
     loadCamera(root, *scene);
     loadSampler(root, *scene);
+    loadMedia(root, ctx);
     loadMaterials(root, ctx);  // before surfaces, whatever the order in the file
     loadIntegrator(root, ctx, *scene);
     loadBackground(root, ctx, *scene);
     if (root.has({"accelerator"})) root.ignore({"accelerator"});  // Embree builds its own BVH
-    if (root.has({"media"})) {
-        root.ignore({"media"});
-        root.warn("\"media\" (participating media) are not supported yet and are ignored", {"media"});
-    }
+    scene->media = ctx.allMedia;
     SurfaceOutput surfaces;
     for (const Props &s : root.array({"surfaces"})) loadSurface(s, ctx, Transform(), nullptr, surfaces);
     scene->shapes = std::move(surfaces.shapes);
@@ -203,12 +218,20 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
                   {"integrator"});
     root.warnUnused(kTopLevelKeys);
     if (scene->shapes.empty() && scene->extraLights.empty()) root.warn("the scene has no surfaces");
-    scene->warnings = src->warnings;
     try {
         scene->build();
     } catch (const std::exception &e) {
         throw SceneError(src->filename + ": " + e.what());
     }
+    scene->media = ctx.allMedia;
+    // The camera's medium: as given, else the one whose closed boundary contains it.
+    Props cam = root.child({"camera"});
+    if (cam.has({"medium"})) {
+        scene->cameraMedium = ctx.medium(cam, {"medium"});
+    } else if (!scene->media.empty()) {
+        scene->cameraMedium = scene->mediumAt(scene->camera.toWorld().point(Vec3f(0)), ctx.haze);
+    }
+    scene->warnings = src->warnings;
     return scene;
 }
 

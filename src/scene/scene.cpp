@@ -38,3 +38,45 @@ void Scene::build() {
 }
 
 }  // namespace musa
+
+namespace musa {
+
+Color3 Scene::transmittance(Ray ray, const Medium *m) const {
+    // Medium lengths are measured between actual crossing points, so the offsets that
+    // keep rays off the surfaces they start on do not shorten them.
+    Color3 Tr(1);
+    Vec3f segmentStart = ray(ray.tmin);
+    const Vec3f end = ray(std::isinf(ray.tmax) ? 0.0f : ray.tmax);
+    for (int i = 0; i < 256; ++i) {
+        SurfaceHit h;
+        bool hit = accel_.intersect(ray, h);
+        if (m) Tr *= m->transmittance(hit ? length(h.p - segmentStart)
+                                          : (std::isinf(ray.tmax) ? INFINITY : length(end - segmentStart)));
+        if (!hit) return Tr;
+        if (!h.material || !h.material->isInterface()) return Color3(0);
+        if (Tr.isBlack()) return Tr;
+        m = mediumAfter(h, ray.d, m);
+        segmentStart = h.p;
+        // Continue beyond the interface toward the same end point.
+        Vec3f o = offsetRayOrigin(h, ray.d);
+        float tRest = INFINITY;
+        if (!std::isinf(ray.tmax)) tRest = dot(end - o, ray.d) / lengthSquared(ray.d);
+        if (!(tRest > 0)) return Tr;
+        ray = Ray(o, ray.d, 0, tRest);
+    }
+    return Tr;
+}
+
+const Medium *Scene::mediumAt(const Vec3f &p, const Medium *fallback) const {
+    Ray ray(p, normalize(Vec3f(0.2113f, 0.9171f, 0.3380f)));
+    for (int i = 0; i < 256; ++i) {
+        SurfaceHit h;
+        if (!accel_.intersect(ray, h)) return fallback;
+        const MediumInterface &mi = h.shape->mediumInterface();
+        if (mi.set) return dot(ray.d, h.ng) > 0 ? mi.inside : mi.outside;
+        ray = Ray(offsetRayOrigin(h, ray.d), ray.d);
+    }
+    return fallback;
+}
+
+}  // namespace musa

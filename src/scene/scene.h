@@ -25,6 +25,22 @@ public:
     LightPtr environment;        ///< environment map, if any
     std::vector<ShapePtr> shapes;
     std::vector<std::string> warnings;
+    std::vector<MediumPtr> media;          ///< owns every medium the shapes refer to
+    const Medium *cameraMedium = nullptr;  ///< the medium the camera is in
+    bool hasMedia() const { return !media.empty(); }
+
+    /// The medium a ray is in after crossing surface `h` in direction `d` (unchanged if
+    /// the surface separates no media).
+    const Medium *mediumAfter(const SurfaceHit &h, const Vec3f &d, const Medium *current) const {
+        const MediumInterface &mi = h.shape->mediumInterface();
+        if (!mi.set) return current;
+        return dot(d, h.ng) < 0 ? mi.inside : mi.outside;
+    }
+    /// Transmittance along a shadow ray in medium `m`: through medium interfaces,
+    /// blocked (0) by any other surface.
+    Color3 transmittance(Ray ray, const Medium *m) const;
+    /// The medium at point p, found from the first medium boundary a ray from p meets.
+    const Medium *mediumAt(const Vec3f &p, const Medium *fallback) const;
 
     /// Lights that are not shapes (point, spot, sun), from the scene file.
     std::vector<LightPtr> extraLights;

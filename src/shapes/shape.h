@@ -7,6 +7,7 @@
 #include "core/interaction.h"
 #include "core/transform.h"
 #include "materials/material.h"
+#include "media/medium.h"
 
 namespace musa {
 
@@ -63,10 +64,14 @@ public:
         return r;
     }
 
+    const MediumInterface &mediumInterface() const { return media_; }
+    void setMediumInterface(const MediumInterface &mi) { media_ = mi; }
+
     /// Total sampled area.
     virtual float sampledArea() const { return area(0); }
 
 private:
+    MediumInterface media_;
     MaterialPtr material_;
     std::vector<MaterialPtr> materials_;
     std::vector<uint32_t> perPrimitive_;

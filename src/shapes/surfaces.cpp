@@ -10,6 +10,7 @@
 #include "shapes/triangle_mesh.h"
 #include "lights/factories.h"
 #include "materials/factories.h"
+#include "media/factories.h"
 #include "textures/constant.h"
 #include "textures/factories.h"
 
@@ -143,6 +144,31 @@ void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
     out.shapes.push_back(mesh);
 }
 
+// The spec's form of a medium: {"type": "constant_medium", "boundary": <surface>,
+// "density": sigma_t, "phase_function": {"type": "isotropic_phase_function", "albedo": a}}.
+// The boundary becomes an invisible interface with the medium inside.
+void loadConstantMedium(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr, SurfaceOutput &out) {
+    if (!p.has({"boundary"})) p.fail("missing required \"boundary\" (a closed surface)");
+    json mj = json::object();
+    if (const json *d = p.find({"density", "total", "sigma_t"})) mj["total"] = *d;
+    if (const json *ph = p.find({"phase_function", "phase", "material"})) mj["phase_function"] = *ph;
+    if (const json *a = p.find({"albedo"})) mj["albedo"] = *a;
+    Props mp(mj, p.sourcePtr(), p.path());
+    ctx.allMedia.push_back(createHomogeneousMedium(mp));
+    MediumInterface mi;
+    mi.inside = ctx.allMedia.back().get();
+    mi.outside = ctx.haze;
+    mi.set = true;
+    size_t first = out.shapes.size();
+    Props b = p.child({"boundary"});
+    loadSurface(b, ctx, xf, interfaceMaterial(), out);
+    for (size_t i = first; i < out.shapes.size(); ++i) {
+        auto s = std::const_pointer_cast<Shape>(out.shapes[i]);
+        s->setMaterial(interfaceMaterial());
+        s->setMediumInterface(mi);
+    }
+}
+
 void loadGroup(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     p.ignore({"split_method", "max_leaf_size"});  // a "bbh" surface: Embree builds the BVH
     for (const Props &c : p.array({"children", "surfaces"})) loadSurface(c, ctx, xf, mat, out);
@@ -163,6 +189,7 @@ const std::map<std::string, SurfaceFactory> &factories() {
         {"mesh", loadMesh},
         {"group", loadGroup},
         {"bbh", loadGroup},
+        {"constant_medium", loadConstantMedium},
         {"point_light", light(createPointLight)},
         {"spot_light", light(createSpotLight)},
         {"sun_light", light(createSunLight)},
@@ -192,9 +219,19 @@ void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, Mate
                                        didYouMean(type, surfaceTypeNames()));
     Transform xf = parent * p.getTransform({"transform"});
     bool isLight = type == "point_light" || type == "spot_light" || type == "sun_light" || type == "directional_emitter";
+    // Media on either side: a boundary without a material is an invisible interface.
+    const Medium *inside = ctx.medium(p, {"interior", "interior_medium"});
+    const Medium *outside = ctx.medium(p, {"exterior", "exterior_medium"});
+    bool hasMedia = p.has({"interior", "interior_medium"}) || p.has({"exterior", "exterior_medium"});
+    if (hasMedia && !outside) outside = ctx.haze;
+    if (hasMedia && !p.has({"material"}) && !inherited) inherited = interfaceMaterial();
     MaterialPtr mat = isLight ? nullptr : ctx.material(p, {"material"}, inherited);
     p.ignore({"name"});
+    size_t first = out.shapes.size();
     it->second(p, ctx, xf, mat, out);
+    if (hasMedia)
+        for (size_t i = first; i < out.shapes.size(); ++i)
+            std::const_pointer_cast<Shape>(out.shapes[i])->setMediumInterface({inside, outside, true});
     p.warnUnused();
 }
 

@@ -1,0 +1,167 @@
+// Participating media: phase functions, transmittance, furnaces (inside, outside,
+// inside glass, non-convex boundaries) and limits of density.
+#include <gtest/gtest.h>
+#include "media/phase.h"
+#include "render/renderer.h"
+#include "tests/helpers.h"
+#include "tests/stats.h"
+
+using namespace musa;
+
+namespace {
+
+Image renderText(const std::string &text, uint64_t seed = 53) {
+    auto scene = loadSceneFromString(text, test::tempDir("media").string() + "/m.json", {false});
+    scene->sampler->setSeed(seed);
+    RenderOptions o;
+    o.quiet = true;
+    RenderStats st;
+    Image img = render(*scene, o, st);
+    EXPECT_EQ(st.invalidSamples, 0u);
+    return img;
+}
+
+struct Stats {
+    double mean, se, sigma;
+};
+Stats stats(const Image &img) {
+    double s = 0, s2 = 0, n = double(img.pixels().size());
+    for (auto &c : img.pixels()) {
+        s += c.average();
+        s2 += c.average() * c.average();
+    }
+    double m = s / n, sig = std::sqrt(std::max(0.0, s2 / n - m * m));
+    return {m, sig / std::sqrt(n), sig};
+}
+
+std::string furnace(const std::string &surfaces, const std::string &extra = "", const std::string &camera = "[0, 0, 4]") {
+    return R"({"camera": {"transform": {"from": )" + camera + R"(, "at": [0, 0, 0]}, "vfov": 50, "resolution": [20, 20]},
+        "sampler": {"type": "independent", "samples": 32}, "background": 1,
+        "integrator": {"type": "volpath", "max_bounces": 1000}, )" + extra + R"(
+        "surfaces": [)" + surfaces + "]}";
+}
+
+// A closed U-shaped prism (non-convex): the outline in xy, extruded along z in [-0.5, 0.5].
+std::string writeUMesh(const std::filesystem::path &dir) {
+    // Outline (counter-clockwise): outer U with a notch from the top.
+    std::vector<Vec2f> o = {{-1, -1}, {1, -1}, {1, 1}, {0.5f, 1}, {0.5f, -0.5f}, {-0.5f, -0.5f}, {-0.5f, 1}, {-1, 1}};
+    std::string s;
+    for (auto &p : o) s += "v " + std::to_string(p.x) + " " + std::to_string(p.y) + " -0.5\n";
+    for (auto &p : o) s += "v " + std::to_string(p.x) + " " + std::to_string(p.y) + " 0.5\n";
+    int n = int(o.size());
+    for (int i = 0; i < n; ++i) {  // sides, outward for a counter-clockwise outline
+        int a = i + 1, b = (i + 1) % n + 1;
+        s += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(b + n) + " " + std::to_string(a + n) + "\n";
+    }
+    // Caps as triangles of the U (split into 3 convex quads).
+    int quads[3][4] = {{0, 1, 4, 5}, {1, 2, 3, 4}, {5, 6, 7, 0}};
+    for (auto &q : quads) {
+        s += "f " + std::to_string(q[3] + 1) + " " + std::to_string(q[2] + 1) + " " + std::to_string(q[1] + 1) + " " +
+             std::to_string(q[0] + 1) + "\n";
+        s += "f " + std::to_string(q[0] + 1 + n) + " " + std::to_string(q[1] + 1 + n) + " " + std::to_string(q[2] + 1 + n) +
+             " " + std::to_string(q[3] + 1 + n) + "\n";
+    }
+    test::writeFile(dir / "u.obj", s);
+    return (dir / "u.obj").string();
+}
+
+}  // namespace
+
+TEST(Phase, HenyeyGreensteinSamplesMatchEval) {
+    for (float g : {0.0f, 0.5f, -0.3f, 0.8f}) {
+        HenyeyGreenstein hg(g);
+        Vec3f wo = normalize(Vec3f(0.3f, -0.5f, 0.8f));
+        auto r = test::chi2Directions(
+            [&](PCG32 &rng) -> std::optional<Vec3f> {
+                Vec3f wi;
+                float pdf = hg.sample(wo, rng.next2D(), wi);
+                EXPECT_NEAR(pdf, hg.eval(wo, wi), 1e-3f * pdf);
+                return wi;
+            },
+            [&](const Vec3f &wi) { return double(hg.eval(wo, wi)); }, 300000, 20, 40, 0.01, 4, 1, 32);
+        EXPECT_TRUE(r.passed) << "g = " << g << ": " << r.message;
+        EXPECT_NEAR(r.integral, 1, 3e-3) << g;
+    }
+    // g > 0 scatters forward: wi continues along the ray (-wo).
+    HenyeyGreenstein fwd(0.7f);
+    EXPECT_GT(fwd.eval({0, 0, 1}, {0, 0, -1}), fwd.eval({0, 0, 1}, {0, 0, 1}));
+}
+
+TEST(Media, TransmittanceThroughSphereSlabAndU) {
+    auto dir = test::tempDir("tr");
+    std::string u = writeUMesh(dir);
+    auto s = loadSceneFromString(R"({"camera": {}, "media": [{"name": "m", "type": "homogeneous", "total": [1.3, 0.5, 2]}],
+        "surfaces": [
+            {"type": "sphere", "radius": 0.5, "interior": "m", "transform": {"translate": [0, 0, -3]}},
+            {"type": "mesh", "filename": ")" + u + R"(", "interior": "m", "transform": {"translate": [5, 0, 0]}}]})",
+                                 (dir / "t.json").string(), {false});
+    // Through the sphere's centre: chord 1.
+    Color3 t = s->transmittance(Ray({0, 0, 0}, {0, 0, -6}, 0, 1), nullptr);
+    EXPECT_NEAR(t.r, std::exp(-1.3f), 1e-4f);
+    EXPECT_NEAR(t.b, std::exp(-2.0f), 1e-4f);
+    // Off-centre: chord 2 sqrt(r^2 - 0.3^2) = 0.8.
+    t = s->transmittance(Ray({0.3f, 0, 0}, {0, 0, -6}, 0, 1), nullptr);
+    EXPECT_NEAR(t.g, std::exp(-0.5f * 0.8f), 1e-4f);
+    // Across both arms of the U at y = 0.5: two pieces of 0.5 each, a gap between.
+    t = s->transmittance(Ray({3, 0.5f, 0}, {4, 0, 0}, 0, 1), nullptr);
+    EXPECT_NEAR(t.r, std::exp(-1.3f * 1.0f), 1e-4f);
+    // Through the base at y = -0.75: 2 units of medium.
+    t = s->transmittance(Ray({3, -0.75f, 0}, {4, 0, 0}, 0, 1), nullptr);
+    EXPECT_NEAR(t.r, std::exp(-1.3f * 2.0f), 1e-4f);
+}
+
+TEST(Media, WhiteMediumUnderWhiteSkyIsWhite) {
+    // No absorption: every path leaves eventually, with weight 1 on average.
+    Image img = renderText(furnace(R"({"type": "sphere", "radius": 1, "interior": "fog"})",
+                                   R"("media": [{"name": "fog", "type": "homogeneous", "total": 3, "albedo": 1,
+                                       "phase_function": {"type": "hg", "g": 0.4}}],)"));
+    Stats s = stats(img);
+    EXPECT_NEAR(s.mean, 1, 4 * s.se + 1e-3) << s.sigma;
+}
+
+TEST(Media, CameraInsideTheMediumIsFound) {
+    std::string text = furnace(R"({"type": "sphere", "radius": 3, "interior": "fog"})",
+                               R"("media": [{"name": "fog", "type": "homogeneous", "total": [1, 2, 0.5], "albedo": 1}],)",
+                               "[0.5, 0.2, 0.3]");
+    auto scene = loadSceneFromString(text, "in.json", {false});
+    ASSERT_NE(scene->cameraMedium, nullptr);
+    Image img = renderText(text);
+    Stats s = stats(img);
+    EXPECT_NEAR(s.mean, 1, 4 * s.se + 1e-3) << s.sigma;  // chromatic sigma_t, still white
+}
+
+TEST(Media, MediumInsideGlassConservesEnergy) {
+    Image img = renderText(furnace(R"({"type": "sphere", "radius": 1, "interior": "murk",
+                                       "material": {"type": "dielectric", "ior": 1.33}})",
+                                   R"("media": [{"name": "murk", "type": "homogeneous", "total": 2, "albedo": 1}],)"));
+    Stats s = stats(img);
+    EXPECT_NEAR(s.mean, 1, 4 * s.se + 2e-3) << s.sigma;
+}
+
+TEST(Media, NonConvexBoundaryHasNoLeaks) {
+    auto dir = test::tempDir("u");
+    std::string u = writeUMesh(dir);
+    Image img = renderText(furnace(R"({"type": "mesh", "filename": ")" + u + R"(", "interior": "fog",
+                                       "transform": {"rotate": [30, 1, 1, 0]}})",
+                                   R"("media": [{"name": "fog", "type": "homogeneous", "total": 4, "albedo": 1}],)"));
+    Stats s = stats(img);
+    EXPECT_NEAR(s.mean, 1, 4 * s.se + 1e-3) << s.sigma;
+}
+
+TEST(Media, ThinIsInvisibleAndDenseIsOpaque) {
+    const char *base = R"({"camera": {"transform": {"from": [0, 0, 4], "at": [0, 0, 0]}, "vfov": 30, "resolution": [16, 16]},
+        "sampler": {"type": "independent", "samples": 16}, "background": 1, "integrator": {"type": "volpath"},
+        "surfaces": [{"type": "constant_medium", "density": DENSITY,
+                      "phase_function": {"type": "isotropic_phase_function", "albedo": 0},
+                      "boundary": {"type": "sphere", "radius": 1}}]})";
+    auto make = [&](const char *d) {
+        std::string t = base;
+        t.replace(t.find("DENSITY"), 7, d);
+        return t;
+    };
+    Stats thin = stats(renderText(make("1e-6")));
+    EXPECT_NEAR(thin.mean, 1, 1e-4);
+    Image dense = renderText(make("1e4"));
+    EXPECT_LT(dense.at(8, 8).average(), 1e-6f);  // the centre pixel sees only the black medium
+    EXPECT_NEAR(dense.at(0, 0).average(), 1, 1e-6f);  // the corner sees the sky
+}
