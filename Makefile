@@ -1,7 +1,14 @@
 # musa: `make render` renders the showcase, `make test` runs every test.
 # Both install missing Debian packages first (scripts/install-deps).
-SCENE ?= scenes/showcase.json
-JOBS  ?= $(shell nproc)
+# `make render QUALITY=final` renders the kitchen at 1920x1080 and high spp.
+QUALITY  ?= preview
+ifeq ($(QUALITY),final)
+SCENE    ?= scenes/kitchen/kitchen_final.json
+else
+SCENE    ?= scenes/kitchen/kitchen.json
+endif
+EXPOSURE ?= 1
+JOBS     ?= $(shell nproc)
 
 .PHONY: render test deps build-release build-test bench clean
 
@@ -17,8 +24,8 @@ build-test: deps
 	@cmake --build --preset test -j $(JOBS)
 
 render: build-release
-	@build/release/musa render $(SCENE) -o out/showcase.exr -o out/showcase.png
-	@echo "showcase written to out/showcase.exr and out/showcase.png"
+	@build/release/musa render $(SCENE) -o out/showcase.exr -o out/showcase.png --exposure $(EXPOSURE)
+	@echo "showcase written to $(CURDIR)/out/showcase.exr and $(CURDIR)/out/showcase.png"
 
 test: build-test
 	@cd build/test && ctest --output-on-failure -j $(JOBS)

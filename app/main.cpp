@@ -1,6 +1,7 @@
 // The musa command line: `musa render SCENE.json [options]`.
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -120,7 +121,12 @@ int main(int argc, char **argv) {
 
         musa::LoadOptions lo;
         lo.printWarnings = !quiet;
+        auto loadStart = std::chrono::steady_clock::now();
         auto scene = musa::loadScene(scenePath, lo);
+        double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loadStart).count();
+        if (!quiet)
+            std::fprintf(stderr, "loaded %s in %s (%zu shapes, %zu lights)\n", scenePath.c_str(),
+                         musa::formatDuration(loadSeconds).c_str(), scene->shapes.size(), scene->lights.size());
         if (spp > 0) scene->sampler->setSamplesPerPixel(spp);
         if (seed >= 0) scene->sampler->setSeed(uint64_t(seed));
         if (!resolution.empty()) {

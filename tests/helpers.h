@@ -4,7 +4,9 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <gtest/gtest.h>
 #include "materials/material.h"
+#include "render/renderer.h"
 #include "scene/load_context.h"
 #include "scene/loader.h"
 #include "scene/registries.h"
@@ -49,6 +51,32 @@ inline std::filesystem::path tempDir(const std::string &name) {
 
 inline void writeFile(const std::filesystem::path &p, const std::string &text) {
     std::ofstream(p) << text;
+}
+
+/// Loads scene text (as if from `filename`) and renders it quietly with all threads.
+inline Image renderScene(const std::string &text, const std::string &filename = "render.json", uint64_t seed = 53) {
+    auto scene = loadSceneFromString(text, filename, {false});
+    scene->sampler->setSeed(seed);
+    RenderOptions o;
+    o.quiet = true;
+    RenderStats st;
+    Image img = render(*scene, o, st);
+    EXPECT_EQ(st.invalidSamples, 0u);
+    return img;
+}
+
+inline void expectNear(const Vec3f &a, const Vec3f &b, float eps = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, eps);
+    EXPECT_NEAR(a.y, b.y, eps);
+    EXPECT_NEAR(a.z, b.z, eps);
+}
+
+/// A hit with only a position and UV, for evaluating textures.
+inline SurfaceHit hitAt(Vec3f p, Vec2f uv = {}) {
+    SurfaceHit h;
+    h.p = p;
+    h.uv = uv;
+    return h;
 }
 
 }  // namespace musa::test

@@ -7,13 +7,9 @@ using namespace musa;
 
 namespace {
 
-Image renderText(const std::string &text) {
-    auto scene = loadSceneFromString(text, "detail.json", {false});
-    RenderOptions o;
-    o.quiet = true;
-    RenderStats st;
-    return render(*scene, o, st);
-}
+using test::hitAt;
+
+Image renderText(const std::string &text) { return test::renderScene(text, "detail.json"); }
 
 std::string shapesScene(const std::string &material, const std::string &background = "0.5") {
     return R"({"camera": {"transform": {"from": [0, 1, 5], "at": [0, 0.3, 0]}, "vfov": 40, "resolution": [32, 24]},
@@ -31,13 +27,6 @@ std::string shapesScene(const std::string &material, const std::string &backgrou
 bool sameImage(const Image &a, const Image &b) {
     return a.pixels().size() == b.pixels().size() &&
            std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color3)) == 0;
-}
-
-SurfaceHit at(Vec3f p, Vec2f uv = {}) {
-    SurfaceHit h;
-    h.p = p;
-    h.uv = uv;
-    return h;
 }
 
 }  // namespace
@@ -136,14 +125,14 @@ TEST(Noise, RangeContinuityAndDeterminism) {
         float lo = 1, hi = 0;
         for (int i = 0; i < 2000; ++i) {
             Vec3f p(0.013f * i, 0.7f + 0.002f * i, -0.3f * std::sin(0.01f * i));
-            float v = t->eval(at(p)).r;
+            float v = t->eval(hitAt(p)).r;
             ASSERT_GE(v, 0) << type;
             ASSERT_LE(v, 1) << type;
-            EXPECT_EQ(v, t2->eval(at(p)).r);
+            EXPECT_EQ(v, t2->eval(hitAt(p)).r);
             lo = std::min(lo, v);
             hi = std::max(hi, v);
             // Continuity: a tiny step changes the value a little.
-            float v2 = t->eval(at(p + Vec3f(1e-4f, 0, 0))).r;
+            float v2 = t->eval(hitAt(p + Vec3f(1e-4f, 0, 0))).r;
             EXPECT_LT(std::abs(v2 - v), 0.02f) << type;
         }
         EXPECT_GT(hi - lo, 0.3f) << type;
@@ -154,23 +143,23 @@ TEST(Wood, RingsAlternateAcrossTheAxisAndAreDeterministic) {
     auto t = test::makeTexture(R"({"type": "wood", "light": 1, "dark": 0, "ring_frequency": 10, "distortion": 0, "grain": 0})");
     // Light early wood darkens toward each ring's end, then the next ring starts light
     // (ring boundaries at r = 0.1 k).
-    float a = t->eval(at({0.12f, 0, 0})).r, b = t->eval(at({0.18f, 0, 0})).r, c = t->eval(at({0.21f, 0, 0})).r;
+    float a = t->eval(hitAt({0.12f, 0, 0})).r, b = t->eval(hitAt({0.18f, 0, 0})).r, c = t->eval(hitAt({0.21f, 0, 0})).r;
     EXPECT_GT(a, b);
     EXPECT_LT(b, c);
     EXPECT_GT(a - b, 0.3f);
-    EXPECT_NEAR(t->eval(at({0.15f, 5, 0})).r, t->eval(at({0, -2, 0.15f})).r, 1e-5f);  // rings around y
+    EXPECT_NEAR(t->eval(hitAt({0.15f, 5, 0})).r, t->eval(hitAt({0, -2, 0.15f})).r, 1e-5f);  // rings around y
     auto d = test::makeTexture(R"({"type": "wood"})");
     auto e = test::makeTexture(R"({"type": "wood"})");
-    for (int i = 0; i < 100; ++i) EXPECT_EQ(d->eval(at({0.01f * i, 0.1f, 0.02f * i})), e->eval(at({0.01f * i, 0.1f, 0.02f * i})));
+    for (int i = 0; i < 100; ++i) EXPECT_EQ(d->eval(hitAt({0.01f * i, 0.1f, 0.02f * i})), e->eval(hitAt({0.01f * i, 0.1f, 0.02f * i})));
 }
 
 TEST(Mix, ThresholdMaskIsSoftEdged) {
     auto t = test::makeTexture(R"({"type": "mix", "a": [1, 1, 0], "b": [0.3, 0.2, 0.1], "amount": 0.5,
                                    "threshold": 0.5, "softness": 0.1})");
-    Color3 c = t->eval(at({}));
+    Color3 c = t->eval(hitAt({}));
     EXPECT_NEAR(c.r, 0.65f, 1e-5f);  // exactly at the threshold: half way
     auto below = test::makeTexture(R"({"type": "mix", "a": 1, "b": 0, "amount": 0.3, "threshold": 0.5, "softness": 0.1})");
-    EXPECT_EQ(below->eval(at({})).r, 1);
+    EXPECT_EQ(below->eval(hitAt({})).r, 1);
     auto plain = test::makeTexture(R"({"type": "mix", "a": 1, "b": 0, "amount": 0.25})");
-    EXPECT_NEAR(plain->eval(at({})).r, 0.75f, 1e-6f);
+    EXPECT_NEAR(plain->eval(hitAt({})).r, 0.75f, 1e-6f);
 }

@@ -8,13 +8,7 @@ using namespace musa;
 
 namespace {
 
-Image renderText(const std::string &text) {
-    auto scene = loadSceneFromString(text, "d.json", {false});
-    RenderOptions o;
-    o.quiet = true;
-    RenderStats st;
-    return render(*scene, o, st);
-}
+Image renderText(const std::string &text) { return test::renderScene(text, "d.json"); }
 
 std::string lampScene(const std::string &lampMaterial, const std::string &integrator = "path_tracer_mis") {
     return R"({"camera": {"transform": {"from": [0, 2, 4], "at": [0, 0.5, 0]}, "resolution": [24, 24]},

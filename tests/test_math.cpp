@@ -2,17 +2,12 @@
 #include "core/frame.h"
 #include "core/rng.h"
 #include "core/transform.h"
+#include "tests/helpers.h"
 #include "tests/stats.h"
 
 using namespace musa;
 
-namespace {
-void expectNear(const Vec3f &a, const Vec3f &b, float eps = 1e-5f) {
-    EXPECT_NEAR(a.x, b.x, eps);
-    EXPECT_NEAR(a.y, b.y, eps);
-    EXPECT_NEAR(a.z, b.z, eps);
-}
-}  // namespace
+using test::expectNear;
 
 TEST(Transform, InverseUndoesComposite) {
     Transform t = Transform::translate({1, 2, 3}) * Transform::rotate(37, {1, 2, -1}) * Transform::scale({2, 0.5f, 3});

@@ -10,16 +10,7 @@ using namespace musa;
 
 namespace {
 
-Image renderText(const std::string &text, uint64_t seed = 53) {
-    auto scene = loadSceneFromString(text, test::tempDir("media").string() + "/m.json", {false});
-    scene->sampler->setSeed(seed);
-    RenderOptions o;
-    o.quiet = true;
-    RenderStats st;
-    Image img = render(*scene, o, st);
-    EXPECT_EQ(st.invalidSamples, 0u);
-    return img;
-}
+Image renderText(const std::string &text) { return test::renderScene(text, test::tempDir("media").string() + "/m.json"); }
 
 struct Stats {
     double mean, se, sigma;

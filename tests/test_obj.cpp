@@ -98,3 +98,23 @@ TEST(MeshSurface, MtlColourWhenNoSceneMaterial) {
     EXPECT_NEAR(s.weight.r, 0.8f, 1e-6f);  // Kd of "red"
     EXPECT_NEAR(s.weight.g, 0.1f, 1e-6f);
 }
+
+TEST(MeshSurface, UsemtlWithoutMtlFileStillMapsToSceneMaterials) {
+    auto dir = test::tempDir("objnomtl");
+    test::writeFile(dir / "n.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nusemtl first\nf 1 2 3\nusemtl second\nf 1 3 4\n");
+    test::writeFile(dir / "s.json", R"({"camera": {}, "materials": [
+        {"name": "m_first", "type": "lambertian", "albedo": [1, 0, 0]},
+        {"name": "m_second", "type": "lambertian", "albedo": [0, 1, 0]}],
+        "surfaces": [{"type": "mesh", "filename": "n.obj", "material_prefix": "m_"}]})");
+    auto sc = loadScene((dir / "s.json").string(), {false});
+    EXPECT_TRUE(sc->warnings.empty()) << sc->warnings[0];
+    SurfaceHit h;
+    BSDFSample s;
+    ASSERT_TRUE(sc->intersect(Ray({0.9f, 0.1f, 1}, {0, 0, -1}), h));
+    ASSERT_TRUE(h.material->sample(h, Vec3f(0, 0, 1), {0.5f, 0.5f}, 0.5f, s));
+    EXPECT_EQ(s.weight.r, 1);
+    h = SurfaceHit();
+    ASSERT_TRUE(sc->intersect(Ray({0.1f, 0.9f, 1}, {0, 0, -1}), h));
+    ASSERT_TRUE(h.material->sample(h, Vec3f(0, 0, 1), {0.5f, 0.5f}, 0.5f, s));
+    EXPECT_EQ(s.weight.g, 1);
+}

@@ -212,8 +212,9 @@ TEST(Furnace, EmittingBoxWithLightSampling) {
         EXPECT_NEAR(s.mean, 1, 4 * s.stderr_) << integrator << " sigma " << s.pixelSigma;
         // NEE alone has heavy-tailed noise near the box's edges (area-sampled quads: the
         // geometry term grows as 1/d^2), so only the MIS variants get a per-pixel bound.
-        if (std::string(integrator).find("mis") != std::string::npos)
+        if (std::string(integrator).find("mis") != std::string::npos) {
             EXPECT_LT(s.maxAbsDev, 6 * s.pixelSigma + 1e-3) << integrator;
+        }
     }
 }
 

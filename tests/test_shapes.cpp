@@ -6,13 +6,10 @@
 
 using namespace musa;
 
-namespace {
+// Intersections are in float: positions agree to 1e-4.
+void expectNear(const Vec3f &a, const Vec3f &b, float eps = 1e-4f) { test::expectNear(a, b, eps); }
 
-void expectNear(const Vec3f &a, const Vec3f &b, float eps = 1e-4f) {
-    EXPECT_NEAR(a.x, b.x, eps);
-    EXPECT_NEAR(a.y, b.y, eps);
-    EXPECT_NEAR(a.z, b.z, eps);
-}
+namespace {
 
 struct OneShape {
     Scene scene;

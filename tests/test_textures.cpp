@@ -8,12 +8,7 @@
 using namespace musa;
 
 namespace {
-SurfaceHit at(Vec2f uv, Vec3f p = Vec3f(0)) {
-    SurfaceHit h;
-    h.uv = uv;
-    h.p = p;
-    return h;
-}
+SurfaceHit at(Vec2f uv, Vec3f p = Vec3f(0)) { return test::hitAt(p, uv); }
 }  // namespace
 
 TEST(Color, SrgbCurveRoundTrips) {

@@ -1,11 +1,58 @@
 #include "shapes/obj_loader.h"
 #include <tiny_obj_loader.h>
 #include <filesystem>
+#include <fstream>
+#include <set>
 #include <map>
 #include <sstream>
 #include <tuple>
 
 namespace musa {
+
+namespace {
+
+std::string readText(const std::filesystem::path &p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+/// The material library text for an OBJ: its mtllib files, plus an empty entry for every
+/// `usemtl` name they do not define, so that names survive (darts maps them to scene
+/// materials even when no .mtl exists).
+std::string materialText(const std::string &objText, const std::filesystem::path &dir,
+                         std::vector<std::string> &warnings) {
+    std::string mtl;
+    std::set<std::string> defined, used;
+    std::istringstream lines(objText);
+    for (std::string line; std::getline(lines, line);) {
+        std::istringstream ls(line);
+        std::string key, rest;
+        ls >> key;
+        std::getline(ls >> std::ws, rest);
+        while (!rest.empty() && (rest.back() == '\r' || rest.back() == ' ')) rest.pop_back();
+        if (key == "mtllib" && !rest.empty()) {
+            std::filesystem::path f = dir / rest;
+            if (std::filesystem::exists(f)) mtl += readText(f) + "\n";
+            else warnings.push_back("material library " + rest + " not found");
+        } else if (key == "usemtl" && !rest.empty()) {
+            used.insert(rest);
+        }
+    }
+    std::istringstream ml(mtl);
+    for (std::string line; std::getline(ml, line);) {
+        std::istringstream ls(line);
+        std::string key, name;
+        ls >> key >> name;
+        if (key == "newmtl") defined.insert(name);
+    }
+    for (const auto &u : used)
+        if (!defined.count(u)) mtl += "\nnewmtl " + u + "\nKd 0.8 0.8 0.8\n";
+    return mtl;
+}
+
+}  // namespace
 
 ObjData loadObj(const std::string &path) {
     tinyobj::ObjReaderConfig cfg;
@@ -13,13 +60,30 @@ ObjData loadObj(const std::string &path) {
     cfg.vertex_color = false;
     std::filesystem::path dir = std::filesystem::path(path).parent_path();
     cfg.mtl_search_path = dir.string();
+    if (!std::filesystem::is_regular_file(path)) throw std::runtime_error("not a file");
+    std::string objText = readText(path);
+    std::vector<std::string> preWarnings;
+    std::string mtlText = materialText(objText, dir, preWarnings);
+    // All libraries are now in mtlText: read it through one mtllib line (a commented-out
+    // original keeps the line count).
+    std::string text = "mtllib musa.mtl\n";
+    text.reserve(objText.size() + 64);
+    std::istringstream lines(objText);
+    for (std::string line; std::getline(lines, line);) {
+        size_t i = line.find_first_not_of(" \t");
+        if (i != std::string::npos && line.compare(i, 6, "mtllib") == 0) text += "# ";
+        text += line;
+        text += '\n';
+    }
+    objText = std::move(text);
     tinyobj::ObjReader reader;
-    if (!reader.ParseFromFile(path, cfg)) {
+    if (!reader.ParseFromString(objText, mtlText, cfg)) {
         std::string err = reader.Error();
         while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
         throw std::runtime_error(err.empty() ? "cannot parse OBJ file" : err);
     }
     ObjData out;
+    out.warnings = preWarnings;
     std::istringstream ws(reader.Warning());
     for (std::string line; std::getline(ws, line);)
         if (!line.empty()) out.warnings.push_back(line);
