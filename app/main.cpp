@@ -20,7 +20,7 @@ std::atomic<bool> gInterrupted{false};
 
 void onSigint(int) {
     if (gInterrupted.exchange(true)) _exit(130);  // second Ctrl-C: leave at once
-    const char msg[] = "\ninterrupted: finishing the tiles in progress and saving (Ctrl-C again to quit)\n";
+    const char msg[] = "\ninterrupted: saving what is rendered (Ctrl-C again to quit)\n";
     ssize_t r = write(STDERR_FILENO, msg, sizeof msg - 1);
     (void)r;
 }
@@ -63,6 +63,8 @@ int main(int argc, char **argv) {
     render->add_option("--crop", crop, "Render only pixels X0,Y0,X1,Y1 (X1, Y1 exclusive)");
     render->add_option("--exposure", exposure, "Exposure in stops applied to PNG output");
     render->add_flag("-q,--quiet", quiet, "No progress or summary output");
+    bool strict = false;
+    render->add_flag("--strict", strict, "Fail (exit 3, no image written) if any sample is NaN, infinite or negative");
 
     // Diagnostics of environment-map importance sampling (the spec's pictures).
     auto *envPdf = app.add_subcommand("envmap-pdf", "Write an environment map's sampling density as an image");
@@ -163,8 +165,14 @@ int main(int argc, char **argv) {
         }
 
         std::signal(SIGINT, onSigint);
+        std::signal(SIGTERM, onSigint);
         musa::RenderStats st;
         musa::Image img = musa::render(*scene, ro, st);
+        if (strict && st.invalidSamples) {
+            std::fprintf(stderr, "error: %llu invalid (NaN/inf/negative) samples, the first at pixel (%d, %d); no image written\n",
+                         (unsigned long long)st.invalidSamples, st.firstInvalidX, st.firstInvalidY);
+            return 3;
+        }
         for (const auto &o : outputs) img.write(o, exposure);
         if (!quiet) {
             double t = std::max(st.seconds, 1e-9);
@@ -173,8 +181,8 @@ int main(int argc, char **argv) {
                          musa::formatDuration(st.seconds).c_str(), musa::formatCount(double(st.samples) / t).c_str(),
                          musa::formatCount(double(st.rays) / t).c_str(), double(musa::peakMemoryBytes()) / (1 << 20));
             if (st.invalidSamples)
-                std::fprintf(stderr, "warning: %llu invalid (NaN/inf/negative) samples were dropped\n",
-                             (unsigned long long)st.invalidSamples);
+                std::fprintf(stderr, "warning: %llu invalid (NaN/inf/negative) samples were dropped, the first at pixel (%d, %d)\n",
+                             (unsigned long long)st.invalidSamples, st.firstInvalidX, st.firstInvalidY);
             for (const auto &o : outputs) std::fprintf(stderr, "wrote %s\n", o.c_str());
         }
         if (st.interrupted) {

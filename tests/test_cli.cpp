@@ -98,3 +98,22 @@ TEST(Cli, FailedRenderKeepsEarlierImage) {
     Image img = Image::read((dir / "o.exr").string());
     EXPECT_EQ(img.width(), 16);
 }
+
+TEST(Cli, InterruptSavesTheTilesRendered) {
+    auto dir = test::tempDir("cliint");
+    test::writeFile(dir / "slow.json", R"({"camera": {"resolution": [256, 256]}, "sampler": {"type": "independent", "samples": 100000},
+        "background": 0.5, "surfaces": [{"type": "sphere", "transform": {"translate": [0, 0, -3]},
+        "material": {"type": "lambertian", "albedo": 0.5}}]})");
+    std::string out = (dir / "i.exr").string();
+    std::string cmd = "sh -c '" + std::string(MUSA_BINARY) + " render " + (dir / "slow.json").string() + " --quiet --threads 2 -o " +
+                      out + " & pid=$!; sleep 1.5; kill -INT $pid; wait $pid; echo status=$?'";
+    FILE *p = popen(cmd.c_str(), "r");
+    std::array<char, 256> buf{};
+    std::string text;
+    while (size_t n = fread(buf.data(), 1, buf.size(), p)) text.append(buf.data(), n);
+    pclose(p);
+    EXPECT_NE(text.find("status=130"), std::string::npos) << text;
+    Image img = Image::read(out);  // a complete, valid EXR of the full size
+    EXPECT_EQ(img.width(), 256);
+    for (const auto &c : img.pixels()) ASSERT_TRUE(c.isFinite());
+}

@@ -30,6 +30,7 @@ Image render(const Scene &scene, const RenderOptions &opts, RenderStats &stats) 
     Progress progress(nTiles, opts.quiet);
     std::atomic<uint64_t> rays{0}, invalid{0}, samples{0};
     std::atomic<size_t> tilesDone{0};
+    std::atomic<size_t> firstInvalid{SIZE_MAX};  // pixel index in the output image
     tbb::enumerable_thread_specific<std::unique_ptr<Sampler>> samplers([&] { return scene.sampler->clone(); });
 
     auto renderTile = [&](size_t tile) {
@@ -38,8 +39,14 @@ Image render(const Scene &scene, const RenderOptions &opts, RenderStats &stats) 
         uint64_t raysBefore = EmbreeScene::rayCount;
         uint64_t bad = 0;
         int tx = int(tile % size_t(tilesX)) * kTile, ty = int(tile / size_t(tilesX)) * kTile;
-        for (int py = ty; py < std::min(ty + kTile, h); ++py)
+        bool stopped = false;
+        for (int py = ty; py < std::min(ty + kTile, h) && !stopped; ++py)
             for (int px = tx; px < std::min(tx + kTile, w); ++px) {
+                // An interrupt stops at the next pixel; the rest of the tile stays black.
+                if (opts.cancel && opts.cancel->load(std::memory_order_relaxed)) {
+                    stopped = true;
+                    break;
+                }
                 int x = px + x0, y = py + y0;
                 Color3 sum(0);
                 for (int s = 0; s < spp; ++s) {
@@ -50,6 +57,9 @@ Image render(const Scene &scene, const RenderOptions &opts, RenderStats &stats) 
                     Color3 L = scene.integrator->Li(scene, sampler, ray);
                     if (!L.isFinite() || L.r < 0 || L.g < 0 || L.b < 0) {
                         ++bad;  // dropped: counts as black, so the estimate stays consistent
+                        size_t idx = size_t(py) * size_t(w) + size_t(px), cur = firstInvalid.load();
+                        while (idx < cur && !firstInvalid.compare_exchange_weak(cur, idx)) {
+                        }
                         continue;
                     }
                     sum += L;
@@ -59,6 +69,7 @@ Image render(const Scene &scene, const RenderOptions &opts, RenderStats &stats) 
         size_t pixels = size_t(std::min(kTile, w - tx)) * size_t(std::min(kTile, h - ty));
         rays += EmbreeScene::rayCount - raysBefore;
         invalid += bad;
+        if (stopped) return;
         samples += pixels * size_t(spp);
         ++tilesDone;
         progress.advance(1, pixels * size_t(spp));
@@ -76,6 +87,10 @@ Image render(const Scene &scene, const RenderOptions &opts, RenderStats &stats) 
     stats.rays = rays;
     stats.samples = samples;
     stats.invalidSamples = invalid;
+    if (firstInvalid != SIZE_MAX) {
+        stats.firstInvalidX = int(firstInvalid % size_t(w)) + x0;
+        stats.firstInvalidY = int(firstInvalid / size_t(w)) + y0;
+    }
     stats.tilesDone = tilesDone;
     stats.interrupted = tilesDone < nTiles;
     return img;

@@ -23,6 +23,7 @@ struct RenderStats {
     uint64_t samples = 0;         ///< camera samples taken
     uint64_t rays = 0;            ///< rays traced (camera, bounce and shadow)
     uint64_t invalidSamples = 0;  ///< NaN / infinite / negative samples dropped
+    int firstInvalidX = -1, firstInvalidY = -1;  ///< a pixel (the first in scan order) with one
     bool interrupted = false;
     size_t tilesDone = 0, tilesTotal = 0;
 };
