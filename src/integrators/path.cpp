@@ -34,11 +34,33 @@ public:
         Vec3f prevP = ray.o;
         const Medium *medium = scene.cameraMedium;
         int depth = 0;  // scattering events so far (surfaces and media)
+        // Light scattered once in a medium toward this path is estimated separately at a
+        // transmittance-sampled point of every segment in a medium ("forced"
+        // in-scattering), so thin, sunlit haze is not left to rare scattering events. A real
+        // scattering vertex in such a segment skips its own light sample, and emission its
+        // phase sample finds directly is not counted: both belong to that estimate.
+        bool directFromScatterCovered = false;
         for (int crossings = 0; crossings < 1024; ++crossings) {
             SurfaceHit h;
             bool hit = scene.intersect(ray, h);
 
             // Free flight through the current medium: scatter inside it, or reach the hit.
+            bool forcedSegment = medium && depth < settings_.maxBounces && strategy_ != Strategy::Mats;
+            if (forcedSegment) {
+                float t, pdf;
+                float uc = sampler.next1D(), ud = sampler.next1D();
+                if (medium->sampleTruncated(hit ? h.t : INFINITY, uc, ud, t, pdf)) {
+                    Vec3f p = ray(t), wo = -ray.d;
+                    const HenyeyGreenstein &phase = medium->phase();
+                    Color3 Ld = sampleLight(scene, sampler, p, medium, [&](const Vec3f &wi, float &ppdf) {
+                        ppdf = phase.eval(wo, wi);
+                        return Color3(ppdf);
+                    }, [&](const Vec3f &wi, float dist, const Vec3f &target) {
+                        return std::isinf(dist) ? Ray(p, wi) : Ray(p, target - p, 0, 1 - 1e-4f);
+                    }, /*misWithScatter=*/false);
+                    L += beta * medium->transmittance(t) * medium->sigmaS() * Ld / pdf;
+                }
+            }
             if (medium) {
                 MediumSample ms = medium->sample(hit ? h.t : INFINITY, sampler.next1D(), sampler.next1D());
                 beta *= ms.weight;
@@ -47,7 +69,7 @@ public:
                     if (depth >= settings_.maxBounces) break;
                     Vec3f p = ray(ms.t), wo = -ray.d;
                     const HenyeyGreenstein &phase = medium->phase();
-                    if (strategy_ != Strategy::Mats)
+                    if (strategy_ != Strategy::Mats && !forcedSegment)
                         L += beta * sampleLight(scene, sampler, p, medium, [&](const Vec3f &wi, float &pdf) {
                                  pdf = phase.eval(wo, wi);
                                  return Color3(pdf);
@@ -56,6 +78,7 @@ public:
                              });
                     Vec3f wi;
                     prevPdf = phase.sample(wo, sampler.next2D(), wi);  // weight 1
+                    directFromScatterCovered = forcedSegment;
                     specular = false;
                     prevP = p;
                     ++depth;
@@ -68,7 +91,8 @@ public:
             if (!hit) {
                 for (const Light *l : scene.infiniteLights()) {
                     Color3 Le = l->Le(ray.d);
-                    if (!Le.isBlack()) L += beta * Le * emissionWeight(specular, prevPdf, l, prevP, ray.d, nullptr);
+                    if (!Le.isBlack() && !directFromScatterCovered)
+                        L += beta * Le * emissionWeight(specular, prevPdf, l, prevP, ray.d, nullptr);
                 }
                 break;
             }
@@ -83,11 +107,12 @@ public:
             if (m.twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
             Vec3f wo = h.shading.toLocal(h.toViewer);
 
-            if (m.isEmissive()) {
+            if (m.isEmissive() && !directFromScatterCovered) {
                 Color3 Le = m.emitted(h, wo);
                 if (!Le.isBlack())
                     L += beta * Le * emissionWeight(specular, prevPdf, scene.areaLight(h.shape), prevP, ray.d, &h);
             }
+            directFromScatterCovered = false;
             if (depth >= settings_.maxBounces) break;
 
             if (strategy_ != Strategy::Mats && !m.isDeltaOnly())
@@ -164,7 +189,7 @@ private:
     /// sampling density; `shadowRay(wi, dist, target)` builds the visibility ray.
     template <class Scatter, class ShadowRay>
     Color3 sampleLight(const Scene &scene, Sampler &sampler, const Vec3f &p, const Medium *medium, Scatter scatter,
-                       ShadowRay shadowRay) const {
+                       ShadowRay shadowRay, bool misWithScatter = true) const {
         float pick = sampler.next1D();
         Vec2f u = sampler.next2D();
         float uc = sampler.next1D();
@@ -185,7 +210,7 @@ private:
             return Color3(0);
         }
         float lightPdf = pmf * ls.pdf;
-        float w = (strategy_ == Strategy::Mis && !ls.delta) ? mis(lightPdf, scatterPdf) : 1;
+        float w = (strategy_ == Strategy::Mis && !ls.delta && misWithScatter) ? mis(lightPdf, scatterPdf) : 1;
         return f * ls.L * Tr * (w / lightPdf);
     }
 

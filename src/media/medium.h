@@ -41,6 +41,30 @@ public:
         return m;
     }
 
+    /// A distance in [0, tMax) with density proportional to transmittance (truncated
+    /// exponential of a channel picked by uChannel, one-sample MIS over channels).
+    /// Returns false if tMax is infinite and the medium does not attenuate.
+    bool sampleTruncated(float tMax, float uChannel, float uDist, float &t, float &pdf) const {
+        int c = std::min(2, int(uChannel * 3));
+        auto cdfMax = [&](float st) { return st > 0 ? -std::expm1(-st * tMax) : 0.0f; };
+        float st = sigmaT_[c];
+        if (st > 0) {
+            t = -std::log1p(-uDist * cdfMax(st)) / st;
+        } else if (std::isfinite(tMax)) {
+            t = uDist * tMax;
+        } else {
+            return false;
+        }
+        t = std::min(t, std::nextafter(tMax, 0.0f));
+        pdf = 0;
+        for (int k = 0; k < 3; ++k) {
+            float s = sigmaT_[k];
+            if (s > 0) pdf += s * std::exp(-s * t) / cdfMax(s) / 3;
+            else if (std::isfinite(tMax)) pdf += 1 / tMax / 3;
+        }
+        return pdf > 0 && std::isfinite(pdf);
+    }
+
     /// exp(-sigma_t d)
     Color3 transmittance(float d) const {
         if (!std::isfinite(d)) {
