@@ -28,12 +28,24 @@ std::string fileExtension(const std::string &path) {
 
 namespace {
 
+/// Refuses images whose pixels would not fit in memory, before allocating them.
+void checkImageSize(long long w, long long h) {
+    if (w <= 0 || h <= 0) throw std::runtime_error("image has no pixels");
+    long long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGESIZE);
+    long long limit = pages > 0 && pageSize > 0 ? pages * pageSize / 2 : (1LL << 33);
+    long long bytes = w * h * (long long)sizeof(Color3);
+    if (w > (1 << 20) || h > (1 << 20) || bytes > limit)
+        throw std::runtime_error("image is " + std::to_string(w) + "x" + std::to_string(h) + ", which needs " +
+                                 std::to_string(bytes >> 20) + " MiB (limit " + std::to_string(limit >> 20) + " MiB)");
+}
+
 Image readExr(const std::string &path) {
     try {
         Imf::InputFile file(path.c_str());
         Imath::Box2i dw = file.header().dataWindow();
-        int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+        long long w = (long long)dw.max.x - dw.min.x + 1, h = (long long)dw.max.y - dw.min.y + 1;
         if (w <= 0 || h <= 0) throw std::runtime_error("empty data window");
+        checkImageSize(w, h);
         const Imf::ChannelList &ch = file.header().channels();
         bool hasRgb = ch.findChannel("R") && ch.findChannel("G") && ch.findChannel("B");
         bool hasY = ch.findChannel("Y") != nullptr;
@@ -73,6 +85,7 @@ Image readPfm(const std::string &path) {
     in.get();
     if ((magic != "PF" && magic != "Pf") || w <= 0 || h <= 0 || w > 65536 || h > 65536 || scale == 0)
         throw std::runtime_error("not a valid PFM header");
+    checkImageSize(w, h);
     int nc = magic == "PF" ? 3 : 1;
     std::vector<float> data(size_t(w) * h * nc);
     in.read(reinterpret_cast<char *>(data.data()), std::streamsize(data.size() * sizeof(float)));
@@ -94,8 +107,82 @@ Image readPfm(const std::string &path) {
     return img;
 }
 
+// Radiance RGBE (.hdr), flat or run-length encoded scanlines, top row first. Written
+// here rather than taken from stb_image, whose reader (Debian 12) never returns on some
+// truncated files; every read here is bounds-checked.
+Image readHdr(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot open file");
+    std::string line;
+    if (!std::getline(in, line) || line.rfind("#?", 0) != 0) throw std::runtime_error("not a Radiance HDR file");
+    for (int i = 0;; ++i) {
+        if (!std::getline(in, line) || i > 1000) throw std::runtime_error("HDR header is truncated");
+        if (line.empty() || line == "\r") break;
+        if (line.rfind("FORMAT=", 0) == 0 && line.find("32-bit_rle_rgbe") == std::string::npos)
+            throw std::runtime_error("unsupported HDR format " + line.substr(7));
+    }
+    if (!std::getline(in, line)) throw std::runtime_error("HDR resolution line is missing");
+    char ya[3] = {}, xa[3] = {};
+    long long h = 0, w = 0;
+    if (std::sscanf(line.c_str(), "%2s %lld %2s %lld", ya, &h, xa, &w) != 4 || std::string(ya) != "-Y" ||
+        std::string(xa) != "+X")
+        throw std::runtime_error("unsupported HDR orientation \"" + line + "\" (expected -Y H +X W)");
+    checkImageSize(w, h);
+    std::vector<unsigned char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    size_t pos = 0;
+    auto byte = [&]() -> unsigned char {
+        if (pos >= data.size()) throw std::runtime_error("HDR pixel data is truncated");
+        return data[pos++];
+    };
+    Image img{int(w), int(h)};
+    std::vector<unsigned char> scan(size_t(w) * 4);
+    for (long long y = 0; y < h; ++y) {
+        unsigned char b0 = byte(), b1 = byte(), b2 = byte(), b3 = byte();
+        bool rle = b0 == 2 && b1 == 2 && !(b2 & 0x80) && w >= 8 && w < 32768;
+        if (rle) {
+            if (((long long)b2 << 8 | b3) != w) throw std::runtime_error("HDR scanline width mismatch");
+            for (int c = 0; c < 4; ++c) {
+                long long x = 0;
+                while (x < w) {
+                    unsigned char n = byte();
+                    if (n > 128) {  // a run
+                        n -= 128;
+                        unsigned char v = byte();
+                        if (x + n > w) throw std::runtime_error("HDR run overflows its scanline");
+                        for (int k = 0; k < n; ++k) scan[size_t(x++) * 4 + c] = v;
+                    } else {
+                        if (n == 0 || x + n > w) throw std::runtime_error("HDR scanline is corrupt");
+                        for (int k = 0; k < n; ++k) scan[size_t(x++) * 4 + c] = byte();
+                    }
+                }
+            }
+        } else {  // flat pixels (the 4 bytes already read are the first one)
+            scan[0] = b0, scan[1] = b1, scan[2] = b2, scan[3] = b3;
+            for (size_t i = 4; i < scan.size(); ++i) scan[i] = byte();
+        }
+        for (long long x = 0; x < w; ++x) {
+            const unsigned char *p = &scan[size_t(x) * 4];
+            float f = p[3] ? std::ldexp(1.0f, int(p[3]) - 136) : 0.0f;
+            img.at(int(x), int(y)) = Color3(p[0] * f, p[1] * f, p[2] * f);
+        }
+    }
+    return img;
+}
+
 Image readStb(const std::string &path, bool raw) {
+    {  // PNG: check the size in the header first (stb refuses big ones with a vague message)
+        std::ifstream in(path, std::ios::binary);
+        unsigned char hd[24] = {};
+        in.read(reinterpret_cast<char *>(hd), 24);
+        if (in && std::memcmp(hd, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(hd + 12, "IHDR", 4) == 0) {
+            auto be = [&](int o) { return (long long)hd[o] << 24 | hd[o + 1] << 16 | hd[o + 2] << 8 | hd[o + 3]; };
+            checkImageSize(be(16), be(20));
+        }
+    }
     int w, h, n;
+    if (!stbi_info(path.c_str(), &w, &h, &n))
+        throw std::runtime_error(std::string("cannot decode image: ") + stbi_failure_reason());
+    checkImageSize(w, h);
     bool hdr = stbi_is_hdr(path.c_str());
     if (hdr) {
         std::unique_ptr<float, void (*)(void *)> data(stbi_loadf(path.c_str(), &w, &h, &n, 3), stbi_image_free);
@@ -149,6 +236,7 @@ Image Image::read(const std::string &path, bool raw) {
     try {
         if (ext == ".exr") return readExr(path);
         if (ext == ".pfm") return readPfm(path);
+        if (ext == ".hdr" || ext == ".pic") return readHdr(path);
         return readStb(path, raw);
     } catch (const std::runtime_error &e) {
         throw std::runtime_error(path + ": " + e.what());

@@ -1,5 +1,7 @@
 #include "shapes/obj_loader.h"
 #include <tiny_obj_loader.h>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -26,10 +28,24 @@ std::string materialText(const std::string &objText, const std::filesystem::path
     std::string mtl;
     std::set<std::string> defined, used;
     std::istringstream lines(objText);
+    size_t lineNo = 0;
     for (std::string line; std::getline(lines, line);) {
+        ++lineNo;
         std::istringstream ls(line);
         std::string key, rest;
         ls >> key;
+        if (key == "v" || key == "vn" || key == "vt") {
+            // tinyobjloader reads a malformed number as 0; refuse it instead.
+            std::istringstream nums(line.substr(line.find(key) + key.size()));
+            for (std::string tok; nums >> tok;) {
+                char *end = nullptr;
+                double d = std::strtod(tok.c_str(), &end);
+                if (end != tok.c_str() + tok.size() || !std::isfinite(d))
+                    throw std::runtime_error("line " + std::to_string(lineNo) + ": \"" + tok +
+                                             "\" is not a finite number (" + key + ")");
+            }
+            continue;
+        }
         std::getline(ls >> std::ws, rest);
         while (!rest.empty() && (rest.back() == '\r' || rest.back() == ' ')) rest.pop_back();
         if (key == "mtllib" && !rest.empty()) {

@@ -1,0 +1,181 @@
+#!/usr/bin/env python3
+"""Writes the bad-input suite: one scene per case (plus the broken meshes and images they
+point at) and expected.tsv, which lists each scene with a substring its one-line error
+must contain. test_bad_inputs.cpp loads every scene and checks the message.
+
+Run from anywhere: python3 tests/bad-inputs/make_cases.py (needs the repo's scenes/).
+"""
+import os
+import struct
+import zlib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+CAM = '"camera": {"resolution": [8, 8]}'
+cases = []
+
+
+def case(name, text, expect):
+    cases.append((name + ".json", expect))
+    with open(os.path.join(HERE, name + ".json"), "w") as f:
+        f.write(text)
+
+
+def data(name, content):
+    path = os.path.join(HERE, "data", name)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "wb") as f:
+        f.write(content if isinstance(content, bytes) else content.encode())
+
+
+def surf(s):
+    return "{" + CAM + ', "surfaces": [' + s + "]}"
+
+
+def mat(m):
+    return surf('{"type": "sphere", "material": ' + m + "}")
+
+
+def tex(t):
+    return mat('{"type": "lambertian", "albedo": ' + t + "}")
+
+
+# --- JSON syntax
+case("syntax_missing_comma", '{"camera": {}\n "surfaces": []}', "syntax_missing_comma.json:2:2: syntax error")
+case("syntax_trailing_comma", '{"camera": {},}', "syntax error")
+case("syntax_truncated", '{"camera": {"resolution": [8, ', "syntax error")
+case("syntax_empty", "", "syntax error")
+case("syntax_unclosed_string", '{"camera": {"transform": "abc}}', "syntax error")
+case("syntax_unclosed_comment", '{"camera": {}} /* never closed', "syntax error")
+case("syntax_single_quotes", "{'camera': {}}", "syntax error")
+case("syntax_bare_word", '{"camera": {"vfov": ninety}}', "syntax error")
+case("syntax_nan_literal", '{"camera": {"vfov": NaN}}', "syntax error")
+case("syntax_huge_number", '{"camera": {"vfov": 1e400}}', "out of range")
+# --- top level
+case("top_array", "[1, 2, 3]", "expected a JSON object at the top level")
+case("top_string", '"scene"', "expected a JSON object at the top level")
+case("top_no_camera", '{"surfaces": []}', 'missing required "camera"')
+case("top_tests_file", '{"type": "tests", "tests": []}', "darts test file")
+case("top_camera_not_object", '{"camera": 5}', "camera: expected an object")
+case("top_surfaces_not_array", '{' + CAM + ', "surfaces": {"type": "sphere"}}', "surfaces: expected an array")
+case("top_materials_not_array", '{' + CAM + ', "materials": 3}', "materials: expected an array")
+# --- camera values
+case("camera_resolution_zero", '{"camera": {"resolution": [0, 8]}}', "between 1 and 16384")
+case("camera_resolution_huge", '{"camera": {"resolution": [100000, 100000]}}', "between 1 and 16384")
+case("camera_resolution_fraction", '{"camera": {"resolution": [8.5, 8]}}', "whole numbers")
+case("camera_resolution_negative", '{"camera": {"resolution": [-8, 8]}}', "between 1 and 16384")
+case("camera_resolution_three", '{"camera": {"resolution": [8, 8, 8]}}', "array of 2 numbers")
+case("camera_vfov_negative", '{"camera": {"vfov": -10}}', "expected a positive number")
+case("camera_vfov_180", '{"camera": {"vfov": 180}}', "below 180")
+case("camera_vfov_string", '{"camera": {"vfov": "wide"}}', 'expected a positive number, got "wide"')
+case("camera_fdist_zero", '{"camera": {"fdist": 0}}', "camera.fdist: expected a positive number")
+case("camera_aperture_negative", '{"camera": {"aperture": -1}}', "non-negative")
+case("camera_lookat_degenerate", '{"camera": {"transform": {"from": [1, 1, 1], "at": [1, 1, 1]}}}', "coincide")
+case("camera_up_parallel", '{"camera": {"transform": {"from": [0, 5, 0], "at": [0, 0, 0], "up": [0, 1, 0]}}}',
+     "parallel")
+# --- sampler and integrator
+case("sampler_negative", '{' + CAM + ', "sampler": {"type": "independent", "samples": -1}}', "samples between 1")
+case("sampler_fraction", '{' + CAM + ', "sampler": {"type": "independent", "samples": 2.5}}', "expected an integer")
+case("sampler_unknown", '{' + CAM + ', "sampler": {"type": "sobolx", "samples": 4}}', 'unknown sampler type "sobolx"')
+case("integrator_unknown", '{' + CAM + ', "integrator": {"type": "path_tracer_nea"}}',
+     'did you mean "path_tracer_nee"?')
+case("integrator_no_type", '{' + CAM + ', "integrator": {"max_bounces": 3}}', 'missing "type"')
+case("integrator_bounces_negative", '{' + CAM + ', "integrator": {"type": "path_tracer_mis", "max_bounces": -2}}',
+     "max_bounces")
+case("integrator_light_sampler", '{' + CAM + ', "integrator": {"type": "path_tracer_mis", "light_sampler": "best"}}',
+     'light_sampler "power" or "uniform"')
+# --- surfaces
+case("surface_unknown_type", surf('{"type": "shpere"}'), 'did you mean "sphere"?')
+case("surface_not_object", surf("42"), "expected a surface object")
+case("surface_radius_string", surf('{"type": "sphere", "radius": "big"}'), 'radius: expected a positive number, got "big"')
+case("surface_radius_zero", surf('{"type": "sphere", "radius": 0}'), "expected a positive number, got 0")
+case("surface_quad_size_negative", surf('{"type": "quad", "size": [-1, 2]}'), "expected a positive size")
+case("surface_triangle_missing", surf('{"type": "triangle"}'), 'missing required "positions"')
+case("surface_triangle_two_points", surf('{"type": "triangle", "positions": [[0, 0, 0], [1, 0, 0]]}'),
+     "expected an array of 3 points")
+case("surface_triangle_degenerate", surf('{"type": "triangle", "positions": [[0, 0, 0], [1, 0, 0], [2, 0, 0]]}'),
+     "degenerate")
+case("surface_scale_zero", surf('{"type": "sphere", "transform": {"scale": [1, 0, 1]}}'), "scale must not be zero")
+case("surface_rotate_bad", surf('{"type": "sphere", "transform": {"rotate": [30, 0, 0, 0]}}'), "zero length")
+case("surface_matrix_singular", surf('{"type": "sphere", "transform": {"matrix": [1,0,0,0, 0,1,0,0, 0,0,0,0, 0,0,0,1]}}'),
+     "singular")
+case("surface_matrix_short", surf('{"type": "sphere", "transform": {"matrix": [1, 0, 0]}}'), "expected 16 numbers")
+case("surface_transform_empty", surf('{"type": "sphere", "transform": {}}'), 'expected one of "translate"')
+case("surface_mesh_missing_file", surf('{"type": "mesh", "filename": "nowhere/none.obj"}'), 'file "nowhere/none.obj" not found')
+case("surface_mesh_directory", surf('{"type": "mesh", "filename": "data"}'), "not a file")
+# --- materials and textures
+case("material_unknown", mat('{"type": "lambertain"}'), 'did you mean "lambertian"?')
+case("material_missing_name", '{' + CAM + ', "materials": [{"type": "lambertian"}]}', 'missing required "name"')
+case("material_duplicate", '{' + CAM + ', "materials": [{"name": "a", "type": "metal"}, {"name": "a", "type": "metal"}]}',
+     "already exists")
+case("material_reference_missing", surf('{"type": "sphere", "material": "gold"}'), 'no material named "gold"')
+case("material_self_reference", '{' + CAM + ', "materials": [{"name": "loop", "type": "blend", "a": "loop", "b": "loop"}]}',
+     'no material named "loop"')
+case("material_blend_missing_b", mat('{"type": "blend", "a": {"type": "lambertian"}}'), 'missing required "b"')
+case("material_roughness_range", mat('{"type": "metal", "roughness": 3}'), "roughness in [0, 1]")
+case("material_albedo_length", mat('{"type": "lambertian", "albedo": [1, 2]}'), "expected a number or an array of 3 numbers")
+case("material_albedo_nested", mat('{"type": "lambertian", "albedo": [[1, 2], 2, 3]}'), "expected a number")
+case("material_cone_angle", mat('{"type": "directional_light", "angle": 270}'), "(0, 180]")
+case("material_conductor_unknown", mat('{"type": "rough_conductor", "material": "gould"}'), 'did you mean "gold"?')
+case("texture_unknown", tex('{"type": "checkers"}'), 'did you mean "checker"?')
+case("texture_image_missing", tex('{"type": "image", "filename": "missing.png"}'), 'file "missing.png" not found')
+case("texture_fbm_octaves", tex('{"type": "fbm", "octaves": 100}'), "octaves between 1 and 16")
+case("texture_mapping_type", tex('{"type": "checker", "mapping": {"type": "spherical"}}'), 'unknown mapping type "spherical"')
+# --- media and lights
+case("medium_unknown_reference", surf('{"type": "sphere", "interior": "fogg"}'), 'no medium named "fogg"')
+case("medium_negative_albedo", '{' + CAM + ', "media": [{"name": "m", "type": "homogeneous", "albedo": 2}]}',
+     "non-negative coefficients")
+case("medium_bad_phase", '{' + CAM + ', "media": [{"name": "m", "type": "homogeneous", "phase_function": {"type": "hg", "g": 1.5}}]}',
+     "g in (-1, 1)")
+case("medium_unknown_type", '{' + CAM + ', "media": [{"name": "m", "type": "heterogenous"}]}', "unknown medium type")
+case("constant_medium_no_boundary", surf('{"type": "constant_medium", "density": 1}'), 'missing required "boundary"')
+case("background_unknown_type", '{' + CAM + ', "background": {"type": "skybox"}}', 'unknown background type "skybox"')
+case("background_negative", '{' + CAM + ', "background": [-1, 0, 0]}', "non-negative colour")
+case("envmap_missing_file", '{' + CAM + ', "background": {"type": "envmap", "filename": "sky.exr"}}', 'file "sky.exr" not found')
+case("sun_angle", surf('{"type": "sun light", "angle": 120}'), "half-angle in [0, 90]")
+case("spot_blur", surf('{"type": "spot light", "cutoff blur": 2}'), "cutoff blur in [0, 1]")
+
+# --- broken meshes
+data("empty.obj", "# nothing here\n")
+data("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+data("out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n")
+data("degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n")
+data("garbage.obj", bytes(range(256)) * 4)
+case("mesh_empty", surf('{"type": "mesh", "filename": "data/empty.obj"}'), "no faces")
+case("mesh_nan_vertices", surf('{"type": "mesh", "filename": "data/nan.obj"}'), '"nan" is not a finite number')
+case("mesh_index_out_of_range", surf('{"type": "mesh", "filename": "data/out_of_range.obj"}'), "cannot read OBJ")
+case("mesh_degenerate", surf('{"type": "mesh", "filename": "data/degenerate.obj"}'), "only degenerate faces")
+case("mesh_garbage", surf('{"type": "mesh", "filename": "data/garbage.obj"}'), "data/garbage.obj")
+
+# --- broken images
+png = open(os.path.join(REPO, "scenes/textures/Bricks075B_1K-PNG_Color.png"), "rb").read()
+data("truncated.png", png[:3000])
+data("not_an_image.png", "this is text, not a PNG\n")
+hdr = open(os.path.join(REPO, "scenes/envmaps/chinese_garden_1k.hdr"), "rb").read()
+data("truncated.hdr", hdr[:5000])
+data("truncated.exr", b"\x76\x2f\x31\x01\x02\x00\x00\x00channels\x00chlist\x00")
+data("empty.pfm", "PF\n0 0\n-1\n")
+data("short.pfm", "PF\n4 4\n-1\n" + "x" * 10)
+
+
+def png_chunk(kind, payload):
+    return struct.pack(">I", len(payload)) + kind + payload + struct.pack(">I", zlib.crc32(kind + payload) & 0xFFFFFFFF)
+
+
+huge = b"\x89PNG\r\n\x1a\n" + png_chunk(b"IHDR", struct.pack(">IIBBBBB", 100000, 100000, 8, 2, 0, 0, 0)) + \
+    png_chunk(b"IDAT", zlib.compress(b"\x00" * 64)) + png_chunk(b"IEND", b"")
+data("huge_header.png", huge)
+case("image_truncated_png", tex('{"type": "image", "filename": "data/truncated.png"}'), "cannot read image")
+case("image_not_png", tex('{"type": "image", "filename": "data/not_an_image.png"}'), "cannot read image")
+case("image_truncated_hdr", '{' + CAM + ', "background": {"type": "envmap", "filename": "data/truncated.hdr"}}', "cannot read image")
+case("image_truncated_exr", tex('{"type": "image", "filename": "data/truncated.exr"}'), "cannot read EXR")
+case("image_empty_pfm", tex('{"type": "image", "filename": "data/empty.pfm"}'), "not a valid PFM header")
+case("image_short_pfm", tex('{"type": "image", "filename": "data/short.pfm"}'), "truncated")
+case("image_huge_header", tex('{"type": "image", "filename": "data/huge_header.png"}'), "100000x100000")
+case("image_is_directory", tex('{"type": "image", "filename": "data"}'), "cannot read image")
+
+with open(os.path.join(HERE, "expected.tsv"), "w") as f:
+    f.write("# scene\texpected substring of its one-line error\n")
+    for name, expect in cases:
+        f.write("%s\t%s\n" % (name, expect))
+print(len(cases), "cases")
