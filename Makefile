@@ -32,6 +32,11 @@ test: build-test
 
 bench: build-release
 	@bench/run.sh
+	@dpkg-query -W -f='$${Status}' libllvm19 2>/dev/null | grep -q "install ok installed" || \
+	  (apt-get install -y -q libllvm19 >/dev/null 2>&1 || sudo -n apt-get install -y -q libllvm19 >/dev/null 2>&1 || \
+	   echo "Mitsuba's llvm_ad_rgb needs libllvm19: apt-get install libllvm19")
+	@[ -x bench/.venv/bin/python ] || (python3 -m venv bench/.venv && bench/.venv/bin/pip install -q mitsuba numpy)
+	@bench/.venv/bin/python bench/compare_mitsuba.py
 
 clean:
 	rm -rf build out

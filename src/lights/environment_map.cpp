@@ -5,28 +5,29 @@ namespace musa {
 
 EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, const Transform &toWorld)
     : image_(std::move(image)), scale_(scale), toWorld_(toWorld), toLocal_(toWorld.inverse()) {
+    // The sampling grid has half-texel cells (2W x 2H). Each lies inside one patch of the
+    // bilinear lookup (the square between four texel centres), whose average over the cell
+    // is its value at the cell centre; that value is positive wherever the lookup is, so
+    // no lit direction has pdf 0, and the distribution follows the lookup closely.
     int w = image_->width(), h = image_->height();
-    std::vector<float> lum(size_t(w) * h);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            float l = image_->at(x, y).luminance();
-            lum[size_t(y) * w + x] = std::isfinite(l) && l > 0 ? l : 0;
+    int gw = 2 * w, gh = 2 * h;
+    std::vector<float> weights(size_t(gw) * gh);
+    for (int y = 0; y < gh; ++y) {
+        float v = (y + 0.5f) / gh;
+        float sinTheta = std::sin(kPi * v);
+        for (int x = 0; x < gw; ++x) {
+            float l = lookup(Vec2f((x + 0.5f) / gw, v)).luminance();
+            weights[size_t(y) * gw + x] = std::isfinite(l) && l > 0 ? l * sinTheta : 0;
         }
-    std::vector<float> weights(size_t(w) * h);
+    }
     for (int y = 0; y < h; ++y) {
         float sinTheta = std::sin(kPi * (y + 0.5f) / h);
         for (int x = 0; x < w; ++x) {
-            // The bilinear lookup inside this texel's cell reads its 3x3 neighbourhood.
-            float m = 0;
-            for (int dy = -1; dy <= 1; ++dy) {
-                int yy = std::clamp(y + dy, 0, h - 1);
-                for (int dx = -1; dx <= 1; ++dx) m = std::max(m, lum[size_t(yy) * w + size_t((x + dx + w) % w)]);
-            }
-            weights[size_t(y) * w + x] = m * sinTheta;
-            totalLuminance_ += double(lum[size_t(y) * w + x]) * sinTheta * (2 * M_PI / w) * (M_PI / h);
+            float l = image_->at(x, y).luminance();
+            if (std::isfinite(l) && l > 0) totalLuminance_ += double(l) * sinTheta * (2 * M_PI / w) * (M_PI / h);
         }
     }
-    dist_ = Distribution2D(weights, w, h);
+    dist_ = Distribution2D(weights, gw, gh);
 }
 
 Vec2f EnvironmentMap::directionToUV(const Vec3f &d) {
@@ -90,7 +91,7 @@ float EnvironmentMap::pdf(const Vec3f &, const Vec3f &wi, const SurfaceHit *) co
 float EnvironmentMap::power() const { return float(totalLuminance_) * scale_ * kPi * radius_ * radius_; }
 
 Image EnvironmentMap::pdfImage() const {
-    int w = image_->width(), h = image_->height();
+    int w = image_->width(), h = image_->height();  // one value per texel (at its centre)
     Image out(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {

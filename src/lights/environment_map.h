@@ -4,8 +4,8 @@
 // u = atan2(d.x, -d.z) / (2 pi) wrapped to [0,1), v = acos(d.y) / pi, with image row 0
 // at the zenith (+y) and the image centre (u = 0.5) facing +z... see docs/scene-format.md.
 // Lookups are bilinear on texel centres. Importance sampling follows a piecewise-
-// constant 2D distribution of luminance x sin(theta), dilated over each texel's
-// neighbours so that every direction the bilinear lookup lights has a non-zero pdf.
+// constant 2D distribution of the bilinear luminance x sin(theta) on half-texel cells, so
+// that every direction the lookup lights has a non-zero pdf.
 #pragma once
 #include "core/distribution.h"
 #include "core/image.h"
@@ -41,7 +41,7 @@ private:
     Transform toWorld_, toLocal_;
     Distribution2D dist_;
     float radius_ = 1;
-    double totalLuminance_ = 0;  // integral of luminance over the sphere
+    double totalLuminance_ = 0;  // integral of luminance over the sphere (scale excluded)
 };
 
 }  // namespace musa

@@ -1,0 +1,223 @@
+#!/usr/bin/env python3
+"""Side-by-side benchmark of musa and Mitsuba 3 on the same scenes.
+
+Each scene is described once (below) and turned into a musa JSON file and a Mitsuba dict,
+so the two cannot drift. Conventions that must match:
+  - camera: look-at from/at/up; vertical field of view (Mitsuba fov_axis "y");
+  - pixel filter: box (musa's only filter), one sample = one camera ray;
+  - depth: Mitsuba's max_depth counts path vertices, musa's max_bounces counts bounces:
+    max_depth = max_bounces + 1; Russian roulette from depth 5 in both;
+  - environment maps: the same lat-long convention (musa follows Mitsuba's envmap).
+For each scene and renderer (musa; Mitsuba scalar_rgb and, when it runs, llvm_ad_rgb) it
+renders `--runs` times at equal spp and reports the median samples/s and its range, peak
+memory, and the RMSE against a high-spp musa reference (rendered once, cached in
+bench/.cache). Mean pixel values show that both renderers agree.
+
+Usage: bench/compare_mitsuba.py [--musa build/release/musa] [--runs 3] [--spp 64]
+It needs Python with mitsuba and numpy: `make bench` creates bench/.venv with them.
+"""
+import argparse
+import json
+import re
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+CACHE = os.path.join(HERE, ".cache")
+CBOX = os.path.join(REPO, "scenes/meshes/cbox")
+HDRI = os.path.join(REPO, "scenes/envmaps/chinese_garden_1k.hdr")
+
+SCENES = {
+    "cornell_box": {
+        "camera": {"from": [278, 273, -800], "at": [278, 273, -799], "up": [0, 1, 0], "vfov": 39.3077},
+        "max_bounces": 7,
+        "env": None,
+        "shapes": [
+            {"obj": "cbox_luminaire.obj", "translate": [0, -0.5, 0], "emit": [18.387, 10.9873, 2.75357]},
+            {"obj": "cbox_floor.obj", "diffuse": [0.885809, 0.698859, 0.666422]},
+            {"obj": "cbox_ceiling.obj", "diffuse": [0.885809, 0.698859, 0.666422]},
+            {"obj": "cbox_back.obj", "diffuse": [0.885809, 0.698859, 0.666422]},
+            {"obj": "cbox_greenwall.obj", "diffuse": [0.105421, 0.37798, 0.076425]},
+            {"obj": "cbox_redwall.obj", "diffuse": [0.570068, 0.0430135, 0.0443706]},
+            {"obj": "cbox_smallbox.obj", "diffuse": [0.45, 0.30, 0.90]},
+            {"obj": "cbox_largebox.obj", "diffuse": [0.45, 0.30, 0.90]},
+        ],
+    },
+    "envmap_sphere": {
+        "camera": {"from": [0, 1.2, 4.5], "at": [0, 0.5, 0], "up": [0, 1, 0], "vfov": 35},
+        "max_bounces": 6,
+        "env": {"filename": HDRI, "rotate_y": 150},
+        "shapes": [
+            {"sphere": 0.6, "translate": [0, 0.6, 0], "diffuse": [0.8, 0.8, 0.8]},
+            {"rect": 10, "diffuse": [0.5, 0.5, 0.5]},
+        ],
+    },
+}
+
+
+def musa_scene(d, res, spp):
+    surfaces = []
+    for s in d["shapes"]:
+        mat = ({"type": "diffuse_light", "emit": s["emit"]} if "emit" in s else
+               {"type": "lambertian", "albedo": s["diffuse"]})
+        t = [{"translate": s.get("translate", [0, 0, 0])}]
+        if "obj" in s:
+            surfaces.append({"type": "mesh", "filename": os.path.join(CBOX, s["obj"]), "material": mat, "transform": t})
+        elif "sphere" in s:
+            surfaces.append({"type": "sphere", "radius": s["sphere"], "material": mat, "transform": t})
+        else:  # rect: Mitsuba's rectangle spans [-1,1]^2 scaled, facing +z, rotated to face +y
+            surfaces.append({"type": "quad", "size": 2 * s["rect"], "material": mat,
+                             "transform": [{"rotate": [-90, 1, 0, 0]}] + t})
+    c = d["camera"]
+    scene = {
+        "camera": {"transform": {"from": c["from"], "at": c["at"], "up": c["up"]}, "vfov": c["vfov"], "resolution": res},
+        "sampler": {"type": "independent", "samples": spp},
+        "integrator": {"type": "path_tracer_mis", "max_bounces": d["max_bounces"], "rr_depth": 5},
+        "surfaces": surfaces,
+    }
+    if d["env"]:
+        scene["background"] = {"type": "envmap", "filename": d["env"]["filename"],
+                               "transform": {"rotate": [d["env"]["rotate_y"], 0, 1, 0]}}
+    return scene
+
+
+def mitsuba_scene(mi, d, res, spp):
+    T = mi.ScalarTransform4f
+    c = d["camera"]
+    scene = {
+        "type": "scene",
+        "integrator": {"type": "path", "max_depth": d["max_bounces"] + 1, "rr_depth": 5},
+        "sensor": {"type": "perspective", "fov": c["vfov"], "fov_axis": "y",
+                   "to_world": T().look_at(origin=c["from"], target=c["at"], up=c["up"]),
+                   "sampler": {"type": "independent", "sample_count": spp},
+                   "film": {"type": "hdrfilm", "width": res[0], "height": res[1], "rfilter": {"type": "box"},
+                            "pixel_format": "rgb"}},
+    }
+    for i, s in enumerate(d["shapes"]):
+        t = T().translate(s.get("translate", [0, 0, 0]))
+        if "obj" in s:
+            sh = {"type": "obj", "filename": os.path.join(CBOX, s["obj"]), "to_world": t}
+        elif "sphere" in s:
+            sh = {"type": "sphere", "radius": s["sphere"], "to_world": t}
+        else:
+            sh = {"type": "rectangle", "to_world": t @ T().rotate([1, 0, 0], -90) @ T().scale(s["rect"])}
+        if "emit" in s:
+            sh["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": s["emit"]}}
+            sh["bsdf"] = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0, 0, 0]}}
+        else:
+            sh["bsdf"] = {"type": "diffuse", "reflectance": {"type": "rgb", "value": s["diffuse"]}}
+        scene["shape%d" % i] = sh
+    if d["env"]:
+        scene["env"] = {"type": "envmap", "filename": d["env"]["filename"],
+                        "to_world": T().rotate([0, 1, 0], d["env"]["rotate_y"])}
+    return scene
+
+
+def read_pfm(path):
+    with open(path, "rb") as f:
+        f.readline()
+        w, h = map(int, f.readline().split())
+        scale = float(f.readline())
+        a = np.frombuffer(f.read(), dtype="<f4" if scale < 0 else ">f4").reshape(h, w, 3)
+    return a[::-1].astype(np.float64)
+
+
+def run_musa(musa, scene_json, spp, out):
+    path = out + ".json"
+    with open(path, "w") as f:
+        json.dump(scene_json, f)
+    t0 = time.perf_counter()
+    r = subprocess.run(["/usr/bin/time", "-f", "%M", musa, "render", path, "--spp", str(spp), "-o", out + ".pfm"],
+                       capture_output=True, text=True)
+    dt = time.perf_counter() - t0
+    if r.returncode != 0:
+        raise RuntimeError(r.stderr)
+    line = [l for l in r.stderr.splitlines() if l.startswith("rendered")][0]
+    rays = re.search(r"samples/s, ([0-9.]+ ?[kMG]?)rays/s", line).group(1).replace(" ", "")
+    peak_kib = int(r.stderr.strip().splitlines()[-1])
+    return read_pfm(out + ".pfm"), dt, rays, peak_kib
+
+
+def run_mitsuba(variant, name, res, spp):
+    """Renders in a child process (one variant per process), returns image, seconds, peak KiB."""
+    code = (
+        "import sys, json, time, resource, numpy as np\n"
+        "sys.path.insert(0, %r)\n"
+        "import compare_mitsuba as cm, mitsuba as mi\n"
+        "mi.set_variant(%r)\n"
+        "d = cm.SCENES[%r]\n"
+        "scene = mi.load_dict(cm.mitsuba_scene(mi, d, %r, %d))\n"
+        "t0 = time.perf_counter(); img = np.array(mi.render(scene, spp=%d)); dt = time.perf_counter() - t0\n"
+        "np.save(sys.argv[1], img)\n"
+        "print(dt, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+    ) % (HERE, variant, name, res, spp, spp)
+    out = os.path.join(CACHE, "mi_%s.npy" % variant)
+    env = dict(os.environ)
+    llvm = "/usr/lib/x86_64-linux-gnu/libLLVM-19.so"
+    if "DRJIT_LIBLLVM_PATH" not in env and os.path.exists(llvm):
+        env["DRJIT_LIBLLVM_PATH"] = llvm
+    r = subprocess.run([sys.executable, "-c", code, out], capture_output=True, text=True, env=env)
+    if r.returncode != 0:
+        raise RuntimeError(r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "failed")
+    dt, peak = r.stdout.split()
+    return np.load(out).astype(np.float64), float(dt), int(peak)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--musa", default=os.path.join(REPO, "build/release/musa"))
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--spp", type=int, default=64)
+    ap.add_argument("--res", type=int, default=256)
+    ap.add_argument("--ref-spp", type=int, default=2048)
+    ap.add_argument("--json", default=os.path.join(HERE, "results.json"))
+    args = ap.parse_args()
+    os.makedirs(CACHE, exist_ok=True)
+    res = [args.res, args.res]
+    results = {}
+    print("%-14s %-18s %14s %12s %10s %10s %10s" % ("scene", "renderer", "samples/s", "range", "rays/s", "peak MiB",
+                                                     "RMSE"))
+    for name, d in SCENES.items():
+        ref_path = os.path.join(CACHE, "%s_ref_%d_%d" % (name, args.res, args.ref_spp))
+        if not os.path.exists(ref_path + ".pfm"):
+            run_musa(args.musa, musa_scene(d, res, args.ref_spp), args.ref_spp, ref_path)
+        ref = read_pfm(ref_path + ".pfm")
+        results[name] = {}
+        rows = [("musa", None)] + [("mitsuba " + v, v) for v in ("scalar_rgb", "llvm_ad_rgb")]
+        for label, variant in rows:
+            rates, rmses, peak, rays, means = [], [], 0, "-", []
+            try:
+                for k in range(args.runs):
+                    if variant is None:
+                        img, dt, rays, pk = run_musa(args.musa, musa_scene(d, res, args.spp), args.spp,
+                                                     os.path.join(CACHE, name + "_musa"))
+                    else:
+                        img, dt, pk = run_mitsuba(variant, name, res, args.spp)
+                    rates.append(res[0] * res[1] * args.spp / dt)
+                    rmses.append(float(np.sqrt(np.mean((img - ref) ** 2))))
+                    means.append(float(img.mean()))
+                    peak = max(peak, pk)
+            except Exception as e:  # e.g. llvm_ad_rgb without a usable libLLVM
+                print("%-14s %-18s unavailable: %s" % (name, label, str(e)[:80]))
+                continue
+            med = statistics.median(rates)
+            print("%-14s %-18s %14.0f %5.0f-%-6.0f %10s %10.1f %10.4f   (mean %.4f, reference %.4f)" % (
+                name, label, med, min(rates), max(rates), rays, peak / 1024, statistics.median(rmses),
+                statistics.median(means), ref.mean()))
+            results[name][label] = {"samples_per_s_median": med, "samples_per_s_range": [min(rates), max(rates)],
+                                    "rays_per_s": rays, "peak_mib": peak / 1024, "rmse_median": statistics.median(rmses),
+                                    "mean": statistics.median(means), "reference_mean": float(ref.mean())}
+    with open(args.json, "w") as f:
+        json.dump(results, f, indent=2)
+    print("wrote", args.json)
+
+
+if __name__ == "__main__":
+    main()
