@@ -10,7 +10,7 @@ endif
 EXPOSURE ?= 1
 JOBS     ?= $(shell nproc)
 
-.PHONY: render test deps build-release build-test bench clean
+.PHONY: render test test-sanitize deps build-release build-test bench clean
 
 deps:
 	@scripts/install-deps
@@ -29,6 +29,12 @@ render: build-release
 
 test: build-test
 	@cd build/test && ctest --output-on-failure -j $(JOBS)
+
+# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+test-sanitize: deps
+	@cmake --preset asan >/dev/null
+	@cmake --build --preset asan -j $(JOBS)
+	@cd build/asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 
 bench: build-release
 	@bench/run.sh

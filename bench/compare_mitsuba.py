@@ -59,6 +59,16 @@ SCENES = {
             {"rect": 10, "diffuse": [0.5, 0.5, 0.5]},
         ],
     },
+    "medium_cube": {
+        "camera": {"from": [0, 2.2, 4.5], "at": [0, 0.6, 0], "up": [0, 1, 0], "vfov": 38},
+        "max_bounces": 16,
+        "env": None,
+        "shapes": [
+            {"rect": 6, "diffuse": [0.5, 0.5, 0.5]},
+            {"rect": 0.6, "facing": "down", "translate": [0, 3, 0], "emit": [40, 40, 40]},
+            {"cube_medium": 0.5, "translate": [0, 0.5, 0], "sigma_t": 2, "albedo": 0.8},
+        ],
+    },
 }
 
 
@@ -68,13 +78,23 @@ def musa_scene(d, res, spp):
         mat = ({"type": "diffuse_light", "emit": s["emit"]} if "emit" in s else
                {"type": "lambertian", "albedo": s["diffuse"]})
         t = [{"translate": s.get("translate", [0, 0, 0])}]
+        if "cube_medium" in s:
+            h = s["cube_medium"]
+            faces = [[{"translate": [0, 0, h]}], [{"rotate": [180, 0, 1, 0]}, {"translate": [0, 0, -h]}],
+                     [{"rotate": [90, 0, 1, 0]}, {"translate": [h, 0, 0]}], [{"rotate": [-90, 0, 1, 0]}, {"translate": [-h, 0, 0]}],
+                     [{"rotate": [-90, 1, 0, 0]}, {"translate": [0, h, 0]}], [{"rotate": [90, 1, 0, 0]}, {"translate": [0, -h, 0]}]]
+            surfaces.append({"type": "group", "transform": t,
+                             "interior": {"type": "homogeneous", "total": s["sigma_t"], "albedo": s["albedo"]},
+                             "children": [{"type": "quad", "size": 2 * h, "transform": f} for f in faces]})
+            continue
         if "obj" in s:
             surfaces.append({"type": "mesh", "filename": os.path.join(CBOX, s["obj"]), "material": mat, "transform": t})
         elif "sphere" in s:
             surfaces.append({"type": "sphere", "radius": s["sphere"], "material": mat, "transform": t})
-        else:  # rect: Mitsuba's rectangle spans [-1,1]^2 scaled, facing +z, rotated to face +y
+        else:  # rect: Mitsuba's rectangle spans [-1,1]^2 scaled, facing +z, rotated to face +y (or down)
+            rx = 90 if s.get("facing") == "down" else -90
             surfaces.append({"type": "quad", "size": 2 * s["rect"], "material": mat,
-                             "transform": [{"rotate": [-90, 1, 0, 0]}] + t})
+                             "transform": [{"rotate": [rx, 1, 0, 0]}] + t})
     c = d["camera"]
     scene = {
         "camera": {"transform": {"from": c["from"], "at": c["at"], "up": c["up"]}, "vfov": c["vfov"], "resolution": res},
@@ -102,12 +122,18 @@ def mitsuba_scene(mi, d, res, spp):
     }
     for i, s in enumerate(d["shapes"]):
         t = T().translate(s.get("translate", [0, 0, 0]))
+        if "cube_medium" in s:
+            scene["shape%d" % i] = {"type": "cube", "to_world": t @ T().scale(s["cube_medium"]), "bsdf": {"type": "null"},
+                                    "interior": {"type": "homogeneous", "sigma_t": s["sigma_t"], "albedo": s["albedo"]}}
+            scene["integrator"]["type"] = "volpath"
+            continue
         if "obj" in s:
             sh = {"type": "obj", "filename": os.path.join(CBOX, s["obj"]), "to_world": t}
         elif "sphere" in s:
             sh = {"type": "sphere", "radius": s["sphere"], "to_world": t}
         else:
-            sh = {"type": "rectangle", "to_world": t @ T().rotate([1, 0, 0], -90) @ T().scale(s["rect"])}
+            rx = 90 if s.get("facing") == "down" else -90
+            sh = {"type": "rectangle", "to_world": t @ T().rotate([1, 0, 0], rx) @ T().scale(s["rect"])}
         if "emit" in s:
             sh["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": s["emit"]}}
             sh["bsdf"] = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0, 0, 0]}}

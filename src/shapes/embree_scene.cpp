@@ -4,7 +4,6 @@
 
 namespace musa {
 
-thread_local uint64_t EmbreeScene::rayCount = 0;
 
 namespace {
 // Embree calls this from its own code: record the message, report it after the call.

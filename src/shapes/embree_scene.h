@@ -20,7 +20,7 @@ public:
     bool occluded(const Ray &ray) const;
 
     /// Rays traced by the calling thread (all scenes), for statistics.
-    static thread_local uint64_t rayCount;
+    inline static thread_local uint64_t rayCount = 0;
 
 private:
     RTCDevice device_ = nullptr;
