@@ -75,8 +75,6 @@ SCENES = {
 def musa_scene(d, res, spp):
     surfaces = []
     for s in d["shapes"]:
-        mat = ({"type": "diffuse_light", "emit": s["emit"]} if "emit" in s else
-               {"type": "lambertian", "albedo": s["diffuse"]})
         t = [{"translate": s.get("translate", [0, 0, 0])}]
         if "cube_medium" in s:
             h = s["cube_medium"]
@@ -87,6 +85,8 @@ def musa_scene(d, res, spp):
                              "interior": {"type": "homogeneous", "total": s["sigma_t"], "albedo": s["albedo"]},
                              "children": [{"type": "quad", "size": 2 * h, "transform": f} for f in faces]})
             continue
+        mat = ({"type": "diffuse_light", "emit": s["emit"]} if "emit" in s else
+               {"type": "lambertian", "albedo": s["diffuse"]})
         if "obj" in s:
             surfaces.append({"type": "mesh", "filename": os.path.join(CBOX, s["obj"]), "material": mat, "transform": t})
         elif "sphere" in s:
@@ -124,7 +124,7 @@ def mitsuba_scene(mi, d, res, spp):
         t = T().translate(s.get("translate", [0, 0, 0]))
         if "cube_medium" in s:
             scene["shape%d" % i] = {"type": "cube", "to_world": t @ T().scale(s["cube_medium"]), "bsdf": {"type": "null"},
-                                    "interior": {"type": "homogeneous", "sigma_t": s["sigma_t"], "albedo": s["albedo"]}}
+                                    "interior": {"type": "homogeneous", "sigma_t": float(s["sigma_t"]), "albedo": float(s["albedo"])}}
             scene["integrator"]["type"] = "volpath"
             continue
         if "obj" in s:
@@ -204,13 +204,15 @@ def main():
     ap.add_argument("--res", type=int, default=256)
     ap.add_argument("--ref-spp", type=int, default=2048)
     ap.add_argument("--json", default=os.path.join(HERE, "results.json"))
+    ap.add_argument("--scenes", default=",".join(SCENES), help="comma-separated subset of " + ",".join(SCENES))
     args = ap.parse_args()
     os.makedirs(CACHE, exist_ok=True)
     res = [args.res, args.res]
     results = {}
     print("%-14s %-18s %14s %12s %10s %10s %10s" % ("scene", "renderer", "samples/s", "range", "rays/s", "peak MiB",
                                                      "RMSE"))
-    for name, d in SCENES.items():
+    for name in args.scenes.split(","):
+        d = SCENES[name]
         ref_path = os.path.join(CACHE, "%s_ref_%d_%d" % (name, args.res, args.ref_spp))
         if not os.path.exists(ref_path + ".pfm"):
             run_musa(args.musa, musa_scene(d, res, args.ref_spp), args.ref_spp, ref_path)
