@@ -61,12 +61,12 @@ SCENES = {
     },
     "medium_cube": {
         "camera": {"from": [0, 2.2, 4.5], "at": [0, 0.6, 0], "up": [0, 1, 0], "vfov": 38},
-        "max_bounces": 16,
+        "max_bounces": 100,
         "env": None,
         "shapes": [
             {"rect": 6, "diffuse": [0.5, 0.5, 0.5]},
             {"rect": 0.6, "facing": "down", "translate": [0, 3, 0], "emit": [40, 40, 40]},
-            {"cube_medium": 0.5, "translate": [0, 0.5, 0], "sigma_t": 2, "albedo": 0.8},
+            {"cube_medium": 0.5, "translate": [0, 0.52, 0], "sigma_t": 2, "albedo": 0.8},  # not touching the floor
         ],
     },
 }
@@ -155,12 +155,13 @@ def read_pfm(path):
     return a[::-1].astype(np.float64)
 
 
-def run_musa(musa, scene_json, spp, out):
+def run_musa(musa, scene_json, spp, out, seed=53):
     path = out + ".json"
     with open(path, "w") as f:
         json.dump(scene_json, f)
     t0 = time.perf_counter()
-    r = subprocess.run(["/usr/bin/time", "-f", "%M", musa, "render", path, "--spp", str(spp), "-o", out + ".pfm"],
+    r = subprocess.run(["/usr/bin/time", "-f", "%M", musa, "render", path, "--spp", str(spp), "--seed", str(seed),
+                        "-o", out + ".pfm"],
                        capture_output=True, text=True)
     dt = time.perf_counter() - t0
     if r.returncode != 0:
@@ -215,7 +216,8 @@ def main():
         d = SCENES[name]
         ref_path = os.path.join(CACHE, "%s_ref_%d_%d" % (name, args.res, args.ref_spp))
         if not os.path.exists(ref_path + ".pfm"):
-            run_musa(args.musa, musa_scene(d, res, args.ref_spp), args.ref_spp, ref_path)
+            # Another seed than the measured renders, so their noise is independent of it.
+            run_musa(args.musa, musa_scene(d, res, args.ref_spp), args.ref_spp, ref_path, seed=977)
         ref = read_pfm(ref_path + ".pfm")
         results[name] = {}
         rows = [("musa", None)] + [("mitsuba " + v, v) for v in ("scalar_rgb", "llvm_ad_rgb")]
