@@ -80,14 +80,19 @@ inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 
     double integral = 0;
     for (int zi = 0; zi < zRes; ++zi)
         for (int pi = 0; pi < phiRes; ++pi) {
+            // Sub-samples uniform in theta within the cell (d omega = sin theta d theta d phi),
+            // which resolves lobes peaked at the poles far better than steps in z.
             double sum = 0;
-            double dz = 2.0 / zRes / sub, dphi = 2 * M_PI / phiRes / sub;
+            double zLo = -1 + 2.0 * zi / zRes, zHi = -1 + 2.0 * (zi + 1) / zRes;
+            double thLo = std::acos(std::min(1.0, zHi)), thHi = std::acos(std::max(-1.0, zLo));
+            double dth = (thHi - thLo) / sub, dphi = 2 * M_PI / phiRes / sub;
             for (int a = 0; a < sub; ++a)
                 for (int b = 0; b < sub; ++b) {
-                    double z = -1 + (zi * sub + a + 0.5) * dz;
+                    double th = thLo + (a + 0.5) * dth;
                     double phi = (pi * sub + b + 0.5) * dphi;
-                    double r = std::sqrt(std::max(0.0, 1 - z * z));
-                    sum += pdf(Vec3f(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z))) * dz * dphi;
+                    double st = std::sin(th);
+                    sum += pdf(Vec3f(float(st * std::cos(phi)), float(st * std::sin(phi)), float(std::cos(th)))) * st * dth *
+                           dphi;
                 }
             expected[size_t(zi * phiRes + pi)] = sum * samples;
             integral += sum;

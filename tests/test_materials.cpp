@@ -32,6 +32,8 @@ const Case kCases[] = {
     {"rough_conductor_gold", R"({"type": "rough_conductor", "material": "gold", "roughness": 0.4})"},
     {"rough_plastic", R"({"type": "rough_plastic", "albedo": 1, "roughness": 0.4, "ior": 1.5})"},
     {"rough_plastic_smooth", R"({"type": "rough_plastic", "albedo": 0.5, "roughness": 0.25, "ior": 1.8})"},
+    {"rough_dielectric", R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.4})"},
+    {"rough_dielectric_water", R"({"type": "rough_dielectric", "ior": 1.33, "roughness": 0.35})"},
     {"normal_mapped", R"({"type": "normal map", "normals": [0.6, 0.45, 0.9],
                           "nested": {"type": "rough_plastic", "albedo": 1, "roughness": 0.5}})"},
 };
@@ -192,4 +194,36 @@ TEST(Blend, AmountPicksB) {
     BSDFSample s;
     ASSERT_TRUE(m->sample(h, dirAt(20), {0.4f, 0.4f}, 0.2f, s));
     EXPECT_NEAR(s.weight.r, 0.9f, 1e-5f);
+}
+
+TEST(RoughDielectric, SampleMatchesPdfFromInside) {
+    MaterialPtr m = test::makeMaterial(R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.4})");
+    SurfaceHit h;
+    for (float deg : {20.0f, 55.0f}) {  // below and beyond the critical angle (41.8 degrees)
+        Vec3f wo(std::sin(radians(deg)), 0, -std::cos(radians(deg)));
+        auto r = test::chi2Directions(
+            [&](PCG32 &rng) -> std::optional<Vec3f> {
+                BSDFSample s;
+                Vec2f u = rng.next2D();
+                if (!m->sample(h, wo, u, rng.nextFloat(), s)) return std::nullopt;
+                return s.wi;
+            },
+            [&](const Vec3f &wi) { return double(m->pdf(h, wo, wi)); }, 400000, 20, 40, 0.01, 2);
+        EXPECT_TRUE(r.passed) << deg << ": " << r.message;
+        double sigma = std::sqrt(r.accepted * (1 - r.accepted) / 400000);
+        EXPECT_NEAR(r.integral, r.accepted, 5 * sigma + 3e-3) << deg;
+    }
+}
+
+TEST(RoughDielectric, TransmitsAndReflects) {
+    MaterialPtr m = test::makeMaterial(R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.2})");
+    SurfaceHit h;
+    PCG32 rng(2, 2);
+    int down = 0, n = 20000;
+    for (int i = 0; i < n; ++i) {
+        BSDFSample s;
+        Vec2f u = rng.next2D();
+        if (m->sample(h, Vec3f(0, 0, 1), u, rng.nextFloat(), s) && s.wi.z < 0) ++down;
+    }
+    EXPECT_NEAR(double(down) / n, 0.96, 0.01);  // about 4 % is reflected at normal incidence
 }

@@ -213,7 +213,7 @@ def scene(width, height, spp):
     s.append({"type": "mesh", "filename": "assets/table/wooden_table_02.obj",
               "transform": [{"rotate": [90, 0, 1, 0]}, {"translate": [1.15, 0, 0.25]}]})
     s.append({"type": "mesh", "filename": "assets/tea_set/tea_set_01.obj", "material": "glaze",
-              "transform": [{"scale": 0.75}, {"rotate": [15, 0, 1, 0]}, {"translate": [-0.95, top, z + 0.3]}]})
+              "transform": [{"scale": 0.75}, {"rotate": [15, 0, 1, 0]}, {"translate": [-0.72, top, z + 0.22]}]})
     # The centrepiece: a wooden bowl, two bananas, and what is inside them.
     s.append({"type": "mesh", "filename": "../meshes/bowl/evo_bowl.obj", "material": "bowl_wood",
               "transform": [{"scale": 1.35}, {"translate": [-0.22, top + 0.0415, z + 0.3]}]})
@@ -234,7 +234,7 @@ def scene(width, height, spp):
     s.append({"type": "mesh", "filename": slice_, "material prefix": "B_",
               "transform": [{"rotate": [-90, 1, 0, 0]}, {"translate": [0.3, top, z + 0.52]}]})
     # A pendant lamp whose light falls in a cone on the counter, under a copper shade.
-    lamp = [-0.28, 1.42, z + 0.32]
+    lamp = [-0.12, 1.27, z + 0.32]
     s.append({"type": "sphere", "radius": 0.035, "material": "lamp", "transform": {"translate": lamp}})
     s.append({"type": "sphere", "radius": 0.09, "material": "lamp_shade",
               "transform": [{"scale": [1, 0.55, 1]}, {"translate": [lamp[0], lamp[1] + 0.07, lamp[2]]}]})

@@ -27,6 +27,7 @@ MaterialPtr createNormalMapMaterial(const Props &p, LoadContext &ctx);
 MaterialPtr createBumpMapMaterial(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughConductor(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughPlastic(const Props &p, LoadContext &ctx);
+MaterialPtr createRoughDielectric(const Props &p, LoadContext &ctx);
 
 /// Wraps `nested` with a normal map read from `normalsKey` (+ "strength", "flip_green").
 MaterialPtr makeNormalMapped(MaterialPtr nested, const Props &p, LoadContext &ctx, Keys normalsKey);

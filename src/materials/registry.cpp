@@ -31,6 +31,7 @@ const Registry<const Material> &materialRegistry() {
         reg.add({"bump_map"}, createBumpMapMaterial);
         reg.add({"rough_conductor", "roughconductor"}, detailed(createRoughConductor));
         reg.add({"rough_plastic", "roughplastic"}, detailed(createRoughPlastic));
+        reg.add({"rough_dielectric", "roughdielectric"}, detailed(createRoughDielectric));
         return reg;
     }();
     return r;
