@@ -153,3 +153,20 @@ TEST(Scene, OccludedAndNearestAmongShapes) {
     EXPECT_TRUE(scene.occluded(Ray({0, 0, 0}, {0, 0, -1}, 0, 100)));
     EXPECT_FALSE(scene.occluded(Ray({0, 0, 0}, {0, 0, -1}, 0, 2.9f)));
 }
+
+TEST(Triangle, ShadingTangentsAreContinuousAcrossEdges) {
+    // Two triangles sharing the edge (1,0,0)-(0,1,0), UVs stretched differently on each.
+    MeshData d;
+    d.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    d.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    d.uvs = {{0, 0}, {1, 0}, {0, 1}, {2, 0.5f}};
+    d.indices = {0, 1, 2, 1, 3, 2};
+    OneShape s(std::make_shared<TriangleMesh>(d, Transform()));
+    SurfaceHit a, b;
+    // Just either side of the shared edge's midpoint.
+    ASSERT_TRUE(s.hit({0.499f, 0.499f, 1}, {0, 0, -1}, a));
+    ASSERT_TRUE(s.hit({0.501f, 0.501f, 1}, {0, 0, -1}, b));
+    ASSERT_NE(a.primId, b.primId);
+    EXPECT_GT(dot(normalize(a.dpdu), normalize(b.dpdu)), 0.999f);
+    EXPECT_GT(dot(a.shading.s, b.shading.s), 0.999f);
+}

@@ -25,6 +25,20 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
     d_.indices = std::move(kept);
     if (faceMaterial) *faceMaterial = std::move(keptMat);
     setSamplingWeights(std::vector<float>(primitiveCount(), 1.0f));
+    // Smooth tangents for shading frames (normal maps): the area-weighted average of the
+    // faces' dp/du at each vertex, so frames do not jump at triangle edges.
+    if (!d_.uvs.empty() && !d_.normals.empty()) {
+        tangents_.assign(d_.positions.size(), Vec3f(0));
+        for (size_t f = 0; f < primitiveCount(); ++f) {
+            const uint32_t *i = &d_.indices[3 * f];
+            Vec3f e1 = d_.positions[i[1]] - d_.positions[i[0]], e2 = d_.positions[i[2]] - d_.positions[i[0]];
+            Vec2f d1 = d_.uvs[i[1]] - d_.uvs[i[0]], d2 = d_.uvs[i[2]] - d_.uvs[i[0]];
+            float det = d1.x * d2.y - d1.y * d2.x;
+            if (!(std::abs(det) > 1e-12f)) continue;
+            Vec3f dpdu = (e1 * d2.y - e2 * d1.y) * (std::copysign(1.0f, det));  // length ~ area
+            for (int k = 0; k < 3; ++k) tangents_[i[k]] += dpdu;
+        }
+    }
 }
 
 void TriangleMesh::setSamplingWeights(const std::vector<float> &mask) {
@@ -92,6 +106,11 @@ void TriangleMesh::fillHit(const Ray &, unsigned prim, float b1, float b2, float
         ok = lengthSquared(cross(h.dpdu, h.dpdv)) > 0 && std::isfinite(lengthSquared(h.dpdu));
     }
     if (!ok) coordinateSystem(h.ng, h.dpdu, h.dpdv);
+    if (!tangents_.empty()) {
+        Vec3f t = tangents_[i[0]] * b0 + tangents_[i[1]] * b1 + tangents_[i[2]] * b2;
+        float lt = length(t), lu = length(h.dpdu);
+        if (lt > 0 && std::isfinite(lt)) h.dpdu = t * (lu / lt);
+    }
     h.ns = h.ng;
     if (!d_.normals.empty()) {
         Vec3f n = d_.normals[i[0]] * b0 + d_.normals[i[1]] * b1 + d_.normals[i[2]] * b2;

@@ -34,7 +34,8 @@ public:
 
 private:
     MeshData d_;
-    Distribution1D triangles_;  // area-weighted choice among sampled triangles
+    std::vector<Vec3f> tangents_;  // per-vertex dp/du directions (meshes with UVs and normals)
+    Distribution1D triangles_;     // area-weighted choice among sampled triangles
     float sampledArea_ = 0;
 };
 
