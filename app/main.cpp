@@ -25,9 +25,9 @@ void onSigint(int) {
     (void)r;
 }
 
-bool parseInts(const std::string &s, const char *sep, std::vector<long> &out, size_t n) {
+/// "WxH" (n = 2) or "X0,Y0,X1,Y1" (n = 4) as non-negative integers.
+bool parseInts(const std::string &s, std::vector<long> &out, size_t n) {
     std::regex re(n == 2 ? "^\\s*(\\d+)\\s*[xX,]\\s*(\\d+)\\s*$" : "^\\s*(\\d+)\\s*,\\s*(\\d+)\\s*,\\s*(\\d+)\\s*,\\s*(\\d+)\\s*$");
-    (void)sep;
     std::smatch m;
     if (!std::regex_match(s, m, re)) return false;
     out.clear();
@@ -133,7 +133,7 @@ int main(int argc, char **argv) {
         if (seed >= 0) scene->sampler->setSeed(uint64_t(seed));
         if (!resolution.empty()) {
             std::vector<long> r;
-            if (!parseInts(resolution, "x", r, 2) || r[0] < 1 || r[1] < 1 || r[0] > musa::kMaxResolution ||
+            if (!parseInts(resolution, r, 2) || r[0] < 1 || r[1] < 1 || r[0] > musa::kMaxResolution ||
                 r[1] > musa::kMaxResolution)
                 throw std::runtime_error("--resolution: expected WxH with 1 to 16384 per side, got \"" + resolution + "\"");
             scene->camera.setResolution(int(r[0]), int(r[1]));
@@ -144,7 +144,7 @@ int main(int argc, char **argv) {
         ro.cancel = &gInterrupted;
         if (!crop.empty()) {
             std::vector<long> c;
-            if (!parseInts(crop, ",", c, 4) || c[0] >= c[2] || c[1] >= c[3] || c[2] > scene->camera.width() ||
+            if (!parseInts(crop, c, 4) || c[0] >= c[2] || c[1] >= c[3] || c[2] > scene->camera.width() ||
                 c[3] > scene->camera.height())
                 throw std::runtime_error("--crop: expected X0,Y0,X1,Y1 inside the " + std::to_string(scene->camera.width()) +
                                          "x" + std::to_string(scene->camera.height()) + " image with X0<X1, Y0<Y1, got \"" +

@@ -95,7 +95,7 @@ TEST(BumpMap, ProceduralHeightPerturbsTheNormal) {
 }
 
 TEST(TangentFrame, OrthonormalAndRightHandedOnEveryShape) {
-    Image img;  // shapes under rotations and non-uniform scale
+    // Shapes under rotations and non-uniform scale.
     auto s = loadSceneFromString(R"({"camera": {}, "surfaces": [
         {"type": "sphere", "transform": [{"scale": [1, 2, 0.5]}, {"rotate": [40, 1, 2, 3]}, {"translate": [-3, 0, -5]}]},
         {"type": "quad", "size": [1, 3], "transform": [{"scale": [2, 1, 1]}, {"rotate": [70, 0, 1, 1]}, {"translate": [0, 0, -5]}]},

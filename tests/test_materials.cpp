@@ -41,28 +41,36 @@ const float kIncidence[] = {5, 45, 80};  // degrees from the normal
 
 Vec3f dirAt(float deg) { return Vec3f(std::sin(radians(deg)), 0, std::cos(radians(deg))); }
 
+/// Chi-square of m's sampled directions for wo against m's pdf, over the whole sphere.
+test::Chi2Result chi2Bsdf(const Material &m, const Vec3f &wo, int testCount) {
+    SurfaceHit h;
+    return test::chi2Directions(
+        [&](PCG32 &rng) -> std::optional<Vec3f> {
+            BSDFSample s;
+            Vec2f u = rng.next2D();
+            if (!m.sample(h, wo, u, rng.nextFloat(), s)) return std::nullopt;
+            return s.wi;
+        },
+        [&](const Vec3f &wi) { return double(m.pdf(h, wo, wi)); }, 400000, 20, 40, 0.01, testCount);
+}
+
+/// The pdf integrates to the probability that sample() returns a direction.
+void expectIntegralIsAcceptance(const test::Chi2Result &r, const std::string &what) {
+    double sigma = std::sqrt(r.accepted * (1 - r.accepted) / 400000);
+    EXPECT_NEAR(r.integral, r.accepted, 5 * sigma + 3e-3) << what;
+}
+
 class MaterialTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(MaterialTest, SampleMatchesPdf) {
     MaterialPtr m = test::makeMaterial(GetParam().json);
-    SurfaceHit h;
     for (float deg : kIncidence) {
-        Vec3f wo = dirAt(deg);
-        auto r = test::chi2Directions(
-            [&](PCG32 &rng) -> std::optional<Vec3f> {
-                BSDFSample s;
-                Vec2f u = rng.next2D();
-                if (!m->sample(h, wo, u, rng.nextFloat(), s)) return std::nullopt;
-                return s.wi;
-            },
-            [&](const Vec3f &wi) { return double(m->pdf(h, wo, wi)); }, 400000, 20, 40, 0.01,
-            int(std::size(kCases) * std::size(kIncidence)));
+        auto r = chi2Bsdf(*m, dirAt(deg), int(std::size(kCases) * std::size(kIncidence)));
         EXPECT_TRUE(r.passed) << GetParam().name << " at " << deg << " deg: " << r.message;
         // The pdf integrates to the probability that sample() returns a direction
         // (1 minus what is absorbed below the surface), never above 1.
         EXPECT_LE(r.integral, 1.002) << GetParam().name << " at " << deg << " deg";
-        double sigma = std::sqrt(r.accepted * (1 - r.accepted) / 400000);
-        EXPECT_NEAR(r.integral, r.accepted, 5 * sigma + 3e-3) << GetParam().name << " at " << deg << " deg";
+        expectIntegralIsAcceptance(r, std::string(GetParam().name) + " at " + std::to_string(deg) + " deg");
     }
 }
 
@@ -198,20 +206,10 @@ TEST(Blend, AmountPicksB) {
 
 TEST(RoughDielectric, SampleMatchesPdfFromInside) {
     MaterialPtr m = test::makeMaterial(R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.4})");
-    SurfaceHit h;
     for (float deg : {20.0f, 55.0f}) {  // below and beyond the critical angle (41.8 degrees)
-        Vec3f wo(std::sin(radians(deg)), 0, -std::cos(radians(deg)));
-        auto r = test::chi2Directions(
-            [&](PCG32 &rng) -> std::optional<Vec3f> {
-                BSDFSample s;
-                Vec2f u = rng.next2D();
-                if (!m->sample(h, wo, u, rng.nextFloat(), s)) return std::nullopt;
-                return s.wi;
-            },
-            [&](const Vec3f &wi) { return double(m->pdf(h, wo, wi)); }, 400000, 20, 40, 0.01, 2);
+        auto r = chi2Bsdf(*m, Vec3f(std::sin(radians(deg)), 0, -std::cos(radians(deg))), 2);
         EXPECT_TRUE(r.passed) << deg << ": " << r.message;
-        double sigma = std::sqrt(r.accepted * (1 - r.accepted) / 400000);
-        EXPECT_NEAR(r.integral, r.accepted, 5 * sigma + 3e-3) << deg;
+        expectIntegralIsAcceptance(r, "from inside at " + std::to_string(deg));
     }
 }
 

@@ -59,3 +59,19 @@ MediumPtr createHomogeneousMedium(const Props &p, Color3 albedoDefault) {
 }
 
 }  // namespace musa
+
+namespace musa {
+
+MediumPtr createMedium(const Props &p) {
+    std::string type = p.type("homogeneous");
+    if (type != "homogeneous") {
+        std::string raw = p.has({"type"}) ? p.raw()["type"].get<std::string>() : type;
+        p.failAt(p.pathOf("type"), "unknown medium type \"" + raw + "\"" + didYouMean(type, {"homogeneous"}));
+    }
+    p.ignore({"name"});
+    MediumPtr m = createHomogeneousMedium(p);
+    p.warnUnused();
+    return m;
+}
+
+}  // namespace musa

@@ -17,6 +17,21 @@ TexturePtr LoadContext::textureAt(const Props &parent, const json &v, const Json
     return std::make_shared<ConstantTexture>(Color3(c.x, c.y, c.z));
 }
 
+namespace {
+/// The entry `name` of a named list, or a located error with the nearest name.
+template <class Map>
+const typename Map::mapped_type &findNamed(const Map &map, const Props &p, const JsonPath &at, const std::string &name,
+                                           const char *kind, const char *list) {
+    auto it = map.find(name);
+    if (it == map.end()) {
+        std::vector<std::string> names;
+        for (auto &entry : map) names.push_back(entry.first);
+        p.failAt(at, std::string("no ") + kind + " named \"" + name + "\" in \"" + list + "\"" + didYouMean(name, names));
+    }
+    return it->second;
+}
+}  // namespace
+
 TexturePtr LoadContext::texture(const Props &p, Keys keys, Color3 def) {
     const json *v = p.find(keys);
     if (!v) return std::make_shared<ConstantTexture>(def);
@@ -27,16 +42,7 @@ MaterialPtr LoadContext::material(const Props &p, Keys keys, MaterialPtr def) {
     const json *v = p.find(keys);
     if (!v) return def;
     JsonPath at = p.pathOf(p.keyOf(keys));
-    if (v->is_string()) {
-        std::string name = v->get<std::string>();
-        auto it = namedMaterials.find(name);
-        if (it == namedMaterials.end()) {
-            std::vector<std::string> names;
-            for (auto &[n, m] : namedMaterials) names.push_back(n);
-            p.failAt(at, "no material named \"" + name + "\" in \"materials\"" + didYouMean(name, names));
-        }
-        return it->second;
-    }
+    if (v->is_string()) return findNamed(namedMaterials, p, at, v->get<std::string>(), "material", "materials");
     if (v->is_object()) {
         Props mp(*v, p.sourcePtr(), at);
         return materialRegistry().create(mp, *this);
@@ -48,24 +54,10 @@ const Medium *LoadContext::medium(const Props &p, Keys keys) {
     const json *v = p.find(keys);
     if (!v) return nullptr;
     JsonPath at = p.pathOf(p.keyOf(keys));
-    if (v->is_string()) {
-        std::string name = v->get<std::string>();
-        auto it = namedMedia.find(name);
-        if (it == namedMedia.end()) {
-            std::vector<std::string> names;
-            for (auto &[n, m] : namedMedia) names.push_back(n);
-            p.failAt(at, "no medium named \"" + name + "\" in \"media\"" + didYouMean(name, names));
-        }
-        return it->second.get();
-    }
+    if (v->is_string()) return findNamed(namedMedia, p, at, v->get<std::string>(), "medium", "media").get();
     if (v->is_object()) {
         Props mp(*v, p.sourcePtr(), at);
-        std::string type = mp.type("homogeneous");
-        if (type != "homogeneous")
-            mp.failAt(mp.pathOf("type"), "unknown medium type \"" + type + "\"" + didYouMean(type, {"homogeneous"}));
-        allMedia.push_back(createHomogeneousMedium(mp));
-        mp.ignore({"name"});
-        mp.warnUnused();
+        allMedia.push_back(createMedium(mp));
         return allMedia.back().get();
     }
     p.failAt(at, "expected a medium name or an object, got " + describeJson(*v));

@@ -169,13 +169,8 @@ void loadMedia(const Props &root, LoadContext &ctx) {
         if (!m.isObject()) m.fail("expected a medium object, got " + describeJson(m.raw()));
         std::string name = m.getString({"name"});
         if (ctx.namedMedia.count(name)) m.fail("a medium named \"" + name + "\" already exists", {"name"});
-        std::string type = m.type("homogeneous");
-        if (type != "homogeneous")
-            m.failAt(m.pathOf("type"), "unknown medium type \"" + m.raw()["type"].get<std::string>() + "\"" +
-                                           didYouMean(type, {"homogeneous"}));
-        ctx.allMedia.push_back(createHomogeneousMedium(m));
+        ctx.allMedia.push_back(createMedium(m));
         ctx.namedMedia[name] = ctx.allMedia.back();
-        m.warnUnused();
     }
     ctx.haze = ctx.medium(root, {"medium"});
 }
