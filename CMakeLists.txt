@@ -7,6 +7,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(MUSA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MUSA_ASSERTIONS "Keep assert() in optimised builds" OFF)
+option(MUSA_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
@@ -31,6 +32,10 @@ target_link_libraries(musa_lib PUBLIC embree TBB::tbb nlohmann_json::nlohmann_js
 add_executable(musa app/main.cpp)
 target_compile_options(musa PRIVATE -Wall -Wextra)
 target_link_libraries(musa PRIVATE musa_lib CLI11::CLI11)
+
+if(MUSA_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(MUSA_BUILD_TESTS)
   enable_testing()

@@ -1,18 +1,12 @@
 // The musa command line: `musa render SCENE.json [options]`.
 #include <CLI/CLI.hpp>
 #include <atomic>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <filesystem>
-#include <iostream>
-#include <regex>
 #include <unistd.h>
-#include "render/progress.h"
-#include "render/renderer.h"
+#include "render/render_job.h"
 #include "core/rng.h"
 #include "lights/environment_map.h"
-#include "scene/loader.h"
 
 namespace {
 
@@ -25,19 +19,6 @@ void onSigint(int) {
     (void)r;
 }
 
-/// "WxH" (n = 2) or "X0,Y0,X1,Y1" (n = 4) as non-negative integers.
-bool parseInts(const std::string &s, std::vector<long> &out, size_t n) {
-    std::regex re(n == 2 ? "^\\s*(\\d+)\\s*[xX,]\\s*(\\d+)\\s*$" : "^\\s*(\\d+)\\s*,\\s*(\\d+)\\s*,\\s*(\\d+)\\s*,\\s*(\\d+)\\s*$");
-    std::smatch m;
-    if (!std::regex_match(s, m, re)) return false;
-    out.clear();
-    for (size_t i = 1; i <= n; ++i) {
-        if (m[i].length() > 6) return false;
-        out.push_back(std::stol(m[i]));
-    }
-    return true;
-}
-
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -46,25 +27,21 @@ int main(int argc, char **argv) {
     app.require_subcommand(1);
 
     auto *render = app.add_subcommand("render", "Render a scene");
-    std::string scenePath;
-    std::vector<std::string> outputs;
-    int spp = -1, threads = 0;
-    long long seed = -1;
-    std::string resolution, crop;
-    bool quiet = false;
-    float exposure = 0;
-    render->add_option("scene", scenePath, "Scene file (JSON)")->required();
-    render->add_option("-o,--output", outputs,
-                       "Output image(s); format by extension: .exr .png .hdr .pfm (default: SCENE.exr and SCENE.png)");
-    render->add_option("--spp", spp, "Samples per pixel (overrides the scene's sampler)");
-    render->add_option("--threads", threads, "Worker threads (default: all cores)");
-    render->add_option("--seed", seed, "Random seed (default 53, as darts)");
-    render->add_option("--resolution", resolution, "Image size WxH (overrides the camera's)");
-    render->add_option("--crop", crop, "Render only pixels X0,Y0,X1,Y1 (X1, Y1 exclusive)");
-    render->add_option("--exposure", exposure, "Exposure in stops applied to PNG output");
-    render->add_flag("-q,--quiet", quiet, "No progress or summary output");
-    bool strict = false;
-    render->add_flag("--strict", strict, "Fail (exit 3, no image written) if any sample is NaN, infinite or negative");
+    musa::RenderJob job;
+    render->add_option("scene", job.scenePath, "Scene file (JSON)")->required();
+    render->add_option("-o,--output", job.outputs,
+                       "Output image(s); format by extension: .exr .png .jpg .hdr .pfm (default: SCENE.exr and SCENE.png)");
+    render->add_option("--spp", job.spp, "Samples per pixel (overrides the scene's sampler)");
+    render->add_option("--threads", job.threads, "Worker threads (default: all cores)");
+    render->add_option("--seed", job.seed, "Random seed (default 53, as darts)");
+    render->add_option("--resolution", job.resolution, "Image size WxH (overrides the camera's)");
+    render->add_option("--crop", job.crop, "Render only pixels X0,Y0,X1,Y1 (X1, Y1 exclusive)");
+    render->add_option("--exposure", job.exposure, "Exposure in stops applied to PNG/JPEG output");
+    render->add_flag("-q,--quiet", job.quiet, "No progress or summary output");
+    render->add_flag("--strict", job.strict, "Fail (exit 3, no image written) if any sample is NaN, infinite or negative");
+    render->add_option("--checkpoint", job.checkpointSeconds, "Write the outputs every SECONDS while rendering");
+    render->add_option("--resume", job.resume,
+                       "Continue the render saved in this EXR (a checkpoint or an interrupted render) to the spp asked for");
 
     // Diagnostics of environment-map importance sampling (the spec's pictures).
     auto *envPdf = app.add_subcommand("envmap-pdf", "Write an environment map's sampling density as an image");
@@ -116,82 +93,8 @@ int main(int argc, char **argv) {
         }
     }
 
-    try {
-        if (spp == 0 || spp < -1 || spp > (1 << 24)) throw std::runtime_error("--spp: expected 1 to 16777216, got " + std::to_string(spp));
-        if (threads < 0 || threads > 1024) throw std::runtime_error("--threads: expected 0 to 1024");
-        if (!std::isfinite(exposure)) throw std::runtime_error("--exposure: expected a finite number");
-
-        musa::LoadOptions lo;
-        lo.printWarnings = !quiet;
-        auto loadStart = std::chrono::steady_clock::now();
-        auto scene = musa::loadScene(scenePath, lo);
-        double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loadStart).count();
-        if (!quiet)
-            std::fprintf(stderr, "loaded %s in %s (%zu shapes, %zu lights)\n", scenePath.c_str(),
-                         musa::formatDuration(loadSeconds).c_str(), scene->shapes.size(), scene->lights.size());
-        if (spp > 0) scene->sampler->setSamplesPerPixel(spp);
-        if (seed >= 0) scene->sampler->setSeed(uint64_t(seed));
-        if (!resolution.empty()) {
-            std::vector<long> r;
-            if (!parseInts(resolution, r, 2) || r[0] < 1 || r[1] < 1 || r[0] > musa::kMaxResolution ||
-                r[1] > musa::kMaxResolution)
-                throw std::runtime_error("--resolution: expected WxH with 1 to 16384 per side, got \"" + resolution + "\"");
-            scene->camera.setResolution(int(r[0]), int(r[1]));
-        }
-        musa::RenderOptions ro;
-        ro.threads = threads;
-        ro.quiet = quiet;
-        ro.cancel = &gInterrupted;
-        if (!crop.empty()) {
-            std::vector<long> c;
-            if (!parseInts(crop, c, 4) || c[0] >= c[2] || c[1] >= c[3] || c[2] > scene->camera.width() ||
-                c[3] > scene->camera.height())
-                throw std::runtime_error("--crop: expected X0,Y0,X1,Y1 inside the " + std::to_string(scene->camera.width()) +
-                                         "x" + std::to_string(scene->camera.height()) + " image with X0<X1, Y0<Y1, got \"" +
-                                         crop + "\"");
-            ro.cropX0 = int(c[0]);
-            ro.cropY0 = int(c[1]);
-            ro.cropX1 = int(c[2]);
-            ro.cropY1 = int(c[3]);
-        }
-        if (outputs.empty()) {
-            std::filesystem::path base = std::filesystem::path(scenePath).replace_extension();
-            outputs = {base.string() + ".exr", base.string() + ".png"};
-        }
-        for (const auto &o : outputs) {
-            std::string ext = musa::fileExtension(o);
-            if (ext != ".exr" && ext != ".png" && ext != ".hdr" && ext != ".pfm")
-                throw std::runtime_error("-o " + o + ": unknown image format \"" + ext + "\" (expected .exr, .png, .hdr or .pfm)");
-        }
-
-        std::signal(SIGINT, onSigint);
-        std::signal(SIGTERM, onSigint);
-        musa::RenderStats st;
-        musa::Image img = musa::render(*scene, ro, st);
-        if (strict && st.invalidSamples) {
-            std::fprintf(stderr, "error: %llu invalid (NaN/inf/negative) samples, the first at pixel (%d, %d); no image written\n",
-                         (unsigned long long)st.invalidSamples, st.firstInvalidX, st.firstInvalidY);
-            return 3;
-        }
-        for (const auto &o : outputs) img.write(o, exposure);
-        if (!quiet) {
-            double t = std::max(st.seconds, 1e-9);
-            std::fprintf(stderr, "rendered %dx%d at %d spp in %s: %ssamples/s, %srays/s, peak memory %.1f MiB\n",
-                         img.width(), img.height(), scene->sampler->samplesPerPixel(),
-                         musa::formatDuration(st.seconds).c_str(), musa::formatCount(double(st.samples) / t).c_str(),
-                         musa::formatCount(double(st.rays) / t).c_str(), double(musa::peakMemoryBytes()) / (1 << 20));
-            if (st.invalidSamples)
-                std::fprintf(stderr, "warning: %llu invalid (NaN/inf/negative) samples were dropped, the first at pixel (%d, %d)\n",
-                             (unsigned long long)st.invalidSamples, st.firstInvalidX, st.firstInvalidY);
-            for (const auto &o : outputs) std::fprintf(stderr, "wrote %s\n", o.c_str());
-        }
-        if (st.interrupted) {
-            std::fprintf(stderr, "interrupted: saved %zu of %zu tiles\n", st.tilesDone, st.tilesTotal);
-            return 130;
-        }
-        return 0;
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "error: %s\n", e.what());
-        return 1;
-    }
+    std::signal(SIGINT, onSigint);
+    std::signal(SIGTERM, onSigint);
+    job.cancel = &gInterrupted;
+    return musa::runRenderJob(job);
 }

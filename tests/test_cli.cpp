@@ -99,21 +99,72 @@ TEST(Cli, FailedRenderKeepsEarlierImage) {
     EXPECT_EQ(img.width(), 16);
 }
 
-TEST(Cli, InterruptSavesTheTilesRendered) {
-    auto dir = test::tempDir("cliint");
-    test::writeFile(dir / "slow.json", R"({"camera": {"resolution": [256, 256]}, "sampler": {"type": "independent", "samples": 100000},
-        "background": 0.5, "surfaces": [{"type": "sphere", "transform": {"translate": [0, 0, -3]},
-        "material": {"type": "lambertian", "albedo": 0.5}}]})");
-    std::string out = (dir / "i.exr").string();
-    std::string cmd = "sh -c '" + std::string(MUSA_BINARY) + " render " + (dir / "slow.json").string() + " --quiet --threads 2 -o " +
-                      out + " & pid=$!; sleep 1.5; kill -INT $pid; wait $pid; echo status=$?'";
+namespace {
+const char *kSlowScene = R"({"camera": {"resolution": [128, 96]}, "sampler": {"type": "independent", "samples": 4000},
+    "integrator": {"type": "path_tracer_mis", "max_bounces": 3}, "background": 0.5,
+    "surfaces": [{"type": "sphere", "transform": {"translate": [0, 0, -3]},
+    "material": {"type": "lambertian", "albedo": 0.5}}]})";
+
+/// Runs `musa render ARGS` in the background, sends `signal` after `seconds`, and
+/// returns the exit status ("status=N") and output.
+std::string runAndSignal(const std::string &args, double seconds, const char *signal) {
+    std::string cmd = "sh -c '" + std::string(MUSA_BINARY) + " render " + args + " & pid=$!; sleep " +
+                      std::to_string(seconds) + "; kill -" + signal + " $pid; wait $pid; echo status=$?' 2>&1";
     FILE *p = popen(cmd.c_str(), "r");
     std::array<char, 256> buf{};
     std::string text;
     while (size_t n = fread(buf.data(), 1, buf.size(), p)) text.append(buf.data(), n);
     pclose(p);
+    return text;
+}
+}  // namespace
+
+TEST(Cli, InterruptSavesWhatIsRenderedAndResumeFinishesIt) {
+    auto dir = test::tempDir("cliint");
+    test::writeFile(dir / "slow.json", kSlowScene);
+    std::string scene = (dir / "slow.json").string(), out = (dir / "i.exr").string();
+    std::string text = runAndSignal(scene + " --threads 2 --spp 3000 -o " + out, 1.0, "INT");
     EXPECT_NE(text.find("status=130"), std::string::npos) << text;
-    Image img = Image::read(out);  // a complete, valid EXR of the full size
-    EXPECT_EQ(img.width(), 256);
-    for (const auto &c : img.pixels()) ASSERT_TRUE(c.isFinite());
+    EXPECT_NE(text.find("continue with --resume " + out), std::string::npos) << text;
+    Image partial = Image::read(out);  // a complete, valid EXR of the full size
+    EXPECT_EQ(partial.width(), 128);
+    for (const auto &c : partial.pixels()) ASSERT_TRUE(c.isFinite());
+    EXPECT_GT(partial.at(64, 48).r, 0.05f);  // every pixel has samples (passes, not tiles)
+
+    // Resuming gives the image of an uninterrupted render, bit for bit.
+    Result r = run("render " + scene + " --quiet --threads 1 --spp 3000 --resume " + out + " -o " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    std::string ref = (dir / "ref.exr").string();
+    ASSERT_EQ(run("render " + scene + " --quiet --spp 3000 -o " + ref).code, 0);
+    Image a = Image::read(out), b = Image::read(ref);
+    ASSERT_EQ(a.pixels().size(), b.pixels().size());
+    EXPECT_EQ(std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color3)), 0);
+
+    // A resume that does not match is refused with a reason.
+    Result m = run("render " + scene + " --quiet --seed 9 --resume " + out);
+    EXPECT_EQ(m.code, 1);
+    EXPECT_NE(m.out.find("rendered with seed 53, not 9"), std::string::npos) << m.out;
+    m = run("render " + scene + " --quiet --resolution 64x48 --resume " + out);
+    EXPECT_NE(m.out.find("it is 128x96, the camera now 64x48"), std::string::npos) << m.out;
+    test::writeFile(dir / "other.json", std::string(kSlowScene) + " ");
+    m = run("render " + (dir / "other.json").string() + " --quiet --resume " + out);
+    EXPECT_NE(m.out.find("different scene file"), std::string::npos) << m.out;
+}
+
+TEST(Cli, CheckpointsNeverLeaveABrokenImage) {
+    auto dir = test::tempDir("clicp");
+    test::writeFile(dir / "slow.json", kSlowScene);
+    std::string scene = (dir / "slow.json").string(), out = (dir / "c.exr").string();
+    ASSERT_EQ(run("render " + scene + " --quiet --spp 1 -o " + out).code, 0);
+    // Killed (no chance to clean up) at moments that fall inside checkpoint writes: the
+    // output is always the old image or a newer complete one.
+    for (double t : {0.3, 0.55, 0.8, 1.05}) {
+        std::string text = runAndSignal(scene + " --quiet --checkpoint 0.02 -o " + out, t, "KILL");
+        Image img = Image::read(out);
+        EXPECT_EQ(img.width(), 128) << t;
+        for (const auto &c : img.pixels()) ASSERT_TRUE(c.isFinite());
+    }
+    // The last checkpoint can be resumed.
+    Result r = run("render " + scene + " --quiet --spp 2500 --resume " + out + " -o " + out);
+    EXPECT_EQ(r.code, 0) << r.out;
 }

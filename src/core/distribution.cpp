@@ -45,7 +45,7 @@ float Distribution1D::pdfContinuous(float x) const {
     return integral_ > 0 ? float(func_[i] / integral_) : 1.0f;
 }
 
-Distribution2D::Distribution2D(const std::vector<float> &weights, int width, int height) : w_(width), h_(height) {
+Distribution2D::Distribution2D(const std::vector<float> &weights, int width, int height) : h_(height) {
     std::vector<float> rowSums(static_cast<size_t>(height));
     conditional_.reserve(size_t(height));
     for (int y = 0; y < height; ++y) {

@@ -41,7 +41,7 @@ public:
     double integral() const { return marginal_.integral(); }
 
 private:
-    int w_ = 0, h_ = 0;
+    int h_ = 0;
     std::vector<Distribution1D> conditional_;
     Distribution1D marginal_;
 };

@@ -2,6 +2,7 @@
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <stb_image.h>
@@ -17,6 +18,7 @@
 #include <sstream>
 #include <stdexcept>
 #include "core/color.h"
+#include "core/resources.h"
 
 namespace musa {
 
@@ -31,17 +33,36 @@ namespace {
 /// Refuses images whose pixels would not fit in memory, before allocating them.
 void checkImageSize(long long w, long long h) {
     if (w <= 0 || h <= 0) throw std::runtime_error("image has no pixels");
-    long long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGESIZE);
-    long long limit = pages > 0 && pageSize > 0 ? pages * pageSize / 2 : (1LL << 33);
-    long long bytes = w * h * (long long)sizeof(Color3);
-    if (w > (1 << 20) || h > (1 << 20) || bytes > limit)
-        throw std::runtime_error("image is " + std::to_string(w) + "x" + std::to_string(h) + ", which needs " +
-                                 std::to_string(bytes >> 20) + " MiB (limit " + std::to_string(limit >> 20) + " MiB)");
+    if (w > (1 << 20) || h > (1 << 20))
+        throw std::runtime_error("image is " + std::to_string(w) + "x" + std::to_string(h) +
+                                 ", more than 1048576 pixels on a side");
+    checkMemory(uint64_t(w) * uint64_t(h) * 2 * sizeof(Color3),
+                "a " + std::to_string(w) + "x" + std::to_string(h) + " image");
 }
 
-Image readExr(const std::string &path) {
+/// OpenEXR input from bytes in memory.
+class MemoryIStream : public Imf::IStream {
+public:
+    explicit MemoryIStream(const std::string &data) : Imf::IStream("memory"), data_(data) {}
+    bool read(char c[], int n) override {
+        if (n < 0 || pos_ + uint64_t(n) > data_.size()) throw std::runtime_error("EXR file is truncated");
+        std::memcpy(c, data_.data() + pos_, size_t(n));
+        pos_ += uint64_t(n);
+        return pos_ < data_.size();
+    }
+    uint64_t tellg() override { return pos_; }
+    void seekg(uint64_t pos) override { pos_ = pos; }
+    void clear() override {}
+
+private:
+    const std::string &data_;
+    uint64_t pos_ = 0;
+};
+
+Image readExr(const std::string &data) {
     try {
-        Imf::InputFile file(path.c_str());
+        MemoryIStream stream(data);
+        Imf::InputFile file(stream);
         Imath::Box2i dw = file.header().dataWindow();
         long long w = (long long)dw.max.x - dw.min.x + 1, h = (long long)dw.max.y - dw.min.y + 1;
         if (w <= 0 || h <= 0) throw std::runtime_error("empty data window");
@@ -75,9 +96,8 @@ Image readExr(const std::string &path) {
     }
 }
 
-Image readPfm(const std::string &path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot open file");
+Image readPfm(const std::string &bytes) {
+    std::istringstream in(bytes);
     std::string magic;
     int w = 0, h = 0;
     double scale = 0;
@@ -87,6 +107,8 @@ Image readPfm(const std::string &path) {
         throw std::runtime_error("not a valid PFM header");
     checkImageSize(w, h);
     int nc = magic == "PF" ? 3 : 1;
+    if (!in || bytes.size() - size_t(in.tellg()) < size_t(w) * h * nc * sizeof(float))
+        throw std::runtime_error("PFM file is truncated");
     std::vector<float> data(size_t(w) * h * nc);
     in.read(reinterpret_cast<char *>(data.data()), std::streamsize(data.size() * sizeof(float)));
     if (!in) throw std::runtime_error("PFM file is truncated");
@@ -110,9 +132,8 @@ Image readPfm(const std::string &path) {
 // Radiance RGBE (.hdr), flat or run-length encoded scanlines, top row first. Written
 // here rather than taken from stb_image, whose reader (Debian 12) never returns on some
 // truncated files; every read here is bounds-checked.
-Image readHdr(const std::string &path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot open file");
+Image readHdr(const std::string &bytes) {
+    std::istringstream in(bytes);
     std::string line;
     if (!std::getline(in, line) || line.rfind("#?", 0) != 0) throw std::runtime_error("not a Radiance HDR file");
     for (int i = 0;; ++i) {
@@ -128,11 +149,11 @@ Image readHdr(const std::string &path) {
         std::string(xa) != "+X")
         throw std::runtime_error("unsupported HDR orientation \"" + line + "\" (expected -Y H +X W)");
     checkImageSize(w, h);
-    std::vector<unsigned char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    size_t pos = 0;
+    size_t pos = size_t(in.tellg());
+    const std::string &data = bytes;
     auto byte = [&]() -> unsigned char {
         if (pos >= data.size()) throw std::runtime_error("HDR pixel data is truncated");
-        return data[pos++];
+        return (unsigned char)data[pos++];
     };
     Image img{int(w), int(h)};
     std::vector<unsigned char> scan(size_t(w) * 4);
@@ -169,30 +190,28 @@ Image readHdr(const std::string &path) {
     return img;
 }
 
-Image readStb(const std::string &path, bool raw) {
-    {  // PNG: check the size in the header first (stb refuses big ones with a vague message)
-        std::ifstream in(path, std::ios::binary);
-        unsigned char hd[24] = {};
-        in.read(reinterpret_cast<char *>(hd), 24);
-        if (in && std::memcmp(hd, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(hd + 12, "IHDR", 4) == 0) {
-            auto be = [&](int o) { return (long long)hd[o] << 24 | hd[o + 1] << 16 | hd[o + 2] << 8 | hd[o + 3]; };
-            checkImageSize(be(16), be(20));
-        }
+/// PNG, JPEG and BMP through stb_image (recognised by their magic bytes; stb's other
+/// decoders are not used).
+Image readStb(const std::string &bytes, bool raw) {
+    auto magic = [&](const char *m, size_t n) { return bytes.size() >= n && std::memcmp(bytes.data(), m, n) == 0; };
+    bool png = magic("\x89PNG\r\n\x1a\n", 8), jpeg = magic("\xff\xd8\xff", 3), bmp = magic("BM", 2);
+    if (!png && !jpeg && !bmp) throw std::runtime_error("not a PNG, JPEG, BMP, HDR, EXR or PFM image");
+    if (png && bytes.size() >= 24 && std::memcmp(bytes.data() + 12, "IHDR", 4) == 0) {
+        // check the size in the header first (stb refuses big ones with a vague message)
+        auto be = [&](size_t o) {
+            auto b = [&](size_t i) { return (long long)(unsigned char)bytes[o + i]; };
+            return b(0) << 24 | b(1) << 16 | b(2) << 8 | b(3);
+        };
+        checkImageSize(be(16), be(20));
     }
+    if (bytes.size() > size_t(INT32_MAX)) throw std::runtime_error("image file is too large");
+    const auto *buf = reinterpret_cast<const stbi_uc *>(bytes.data());
+    int len = int(bytes.size());
     int w, h, n;
-    if (!stbi_info(path.c_str(), &w, &h, &n))
+    if (!stbi_info_from_memory(buf, len, &w, &h, &n))
         throw std::runtime_error(std::string("cannot decode image: ") + stbi_failure_reason());
     checkImageSize(w, h);
-    bool hdr = stbi_is_hdr(path.c_str());
-    if (hdr) {
-        std::unique_ptr<float, void (*)(void *)> data(stbi_loadf(path.c_str(), &w, &h, &n, 3), stbi_image_free);
-        if (!data) throw std::runtime_error(std::string("cannot decode image: ") + stbi_failure_reason());
-        Image img(w, h);
-        const float *p = data.get();
-        for (size_t i = 0; i < size_t(w) * h; ++i) img.pixels()[i] = Color3(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
-        return img;
-    }
-    std::unique_ptr<unsigned char, void (*)(void *)> data(stbi_load(path.c_str(), &w, &h, &n, 3), stbi_image_free);
+    std::unique_ptr<unsigned char, void (*)(void *)> data(stbi_load_from_memory(buf, len, &w, &h, &n, 3), stbi_image_free);
     if (!data) throw std::runtime_error(std::string("cannot decode image: ") + stbi_failure_reason());
     float lut[256];
     for (int i = 0; i < 256; ++i) lut[i] = raw ? i / 255.0f : srgbToLinear(i / 255.0f);
@@ -230,57 +249,67 @@ void writePfm(const Image &img, const std::string &path) {
 
 }  // namespace
 
+Image Image::decode(const std::string &bytes, const std::string &ext, bool raw) {
+    // By content where it is unambiguous, else by extension.
+    if (bytes.rfind("\x76\x2f\x31\x01", 0) == 0) return readExr(bytes);
+    if (bytes.rfind("#?", 0) == 0) return readHdr(bytes);
+    if (bytes.rfind("PF", 0) == 0 || bytes.rfind("Pf", 0) == 0) return readPfm(bytes);
+    if (ext == ".exr") return readExr(bytes);
+    if (ext == ".pfm") return readPfm(bytes);
+    if (ext == ".hdr" || ext == ".pic") return readHdr(bytes);
+    return readStb(bytes, raw);
+}
+
 Image Image::read(const std::string &path, bool raw) {
-    if (!std::filesystem::exists(path)) throw std::runtime_error("file not found: " + path);
-    std::string ext = fileExtension(path);
     try {
-        if (ext == ".exr") return readExr(path);
-        if (ext == ".pfm") return readPfm(path);
-        if (ext == ".hdr" || ext == ".pic") return readHdr(path);
-        return readStb(path, raw);
-    } catch (const std::runtime_error &e) {
-        throw std::runtime_error(path + ": " + e.what());
+        return decode(readFileBytes(path), fileExtension(path), raw);
+    } catch (const std::exception &e) {
+        std::string msg = e.what();
+        if (msg == "file not found") throw std::runtime_error("file not found: " + path);
+        throw std::runtime_error(path + ": " + msg);
     }
+}
+
+bool isWritableImageExtension(const std::string &ext) {
+    return ext == ".exr" || ext == ".png" || ext == ".hdr" || ext == ".pfm" || ext == ".jpg" || ext == ".jpeg";
+}
+
+std::vector<unsigned char> Image::toSrgb8(float exposure) const {
+    float mult = std::exp2(exposure);
+    std::vector<unsigned char> bytes(pixels_.size() * 3);
+    for (size_t i = 0; i < pixels_.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            float v = pixels_[i][c] * mult;
+            if (!std::isfinite(v)) v = 0;
+            v = clamp(linearToSrgb(clamp(v, 0, 1)), 0, 1);
+            bytes[3 * i + c] = (unsigned char)std::lround(v * 255);
+        }
+    return bytes;
 }
 
 void Image::write(const std::string &path, float exposure) const {
     std::string ext = fileExtension(path);
-    if (ext != ".exr" && ext != ".png" && ext != ".hdr" && ext != ".pfm")
-        throw std::runtime_error(path + ": unknown image format '" + ext + "' (expected .exr, .png, .hdr or .pfm)");
-    std::filesystem::path target(path);
-    if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
-    // Temporary name in the same folder (so rename is atomic), keeping the extension
-    // because some writers choose the format from it.
-    std::string tmpName(".");
-    tmpName += target.stem().string();
-    tmpName += ".tmp" + std::to_string(::getpid());
-    tmpName += ext;
-    std::string tmp = (target.parent_path() / tmpName).string();
+    if (!isWritableImageExtension(ext))
+        throw std::runtime_error(path + ": unknown image format '" + ext + "' (expected .exr, .png, .jpg, .hdr or .pfm)");
     try {
-        if (ext == ".exr") {
-            writeExr(*this, tmp);
-        } else if (ext == ".pfm") {
-            writePfm(*this, tmp);
-        } else if (ext == ".hdr") {
-            if (!stbi_write_hdr(tmp.c_str(), width_, height_, 3, reinterpret_cast<const float *>(pixels_.data())))
-                throw std::runtime_error("write failed");
-        } else {
-            float mult = std::exp2(exposure);
-            std::vector<unsigned char> bytes(pixels_.size() * 3);
-            for (size_t i = 0; i < pixels_.size(); ++i)
-                for (int c = 0; c < 3; ++c) {
-                    float v = pixels_[i][c] * mult;
-                    if (!std::isfinite(v)) v = 0;
-                    v = clamp(linearToSrgb(clamp(v, 0, 1)), 0, 1);
-                    bytes[3 * i + c] = (unsigned char)std::lround(v * 255);
-                }
-            if (!stbi_write_png(tmp.c_str(), width_, height_, 3, bytes.data(), width_ * 3))
-                throw std::runtime_error("write failed");
-        }
-        std::filesystem::rename(tmp, target);
+        writeAtomically(path, [&](const std::string &tmp) {
+            if (ext == ".exr") {
+                writeExr(*this, tmp);
+            } else if (ext == ".pfm") {
+                writePfm(*this, tmp);
+            } else if (ext == ".hdr") {
+                if (!stbi_write_hdr(tmp.c_str(), width_, height_, 3, reinterpret_cast<const float *>(pixels_.data())))
+                    throw std::runtime_error("write failed");
+            } else if (ext == ".png") {
+                std::vector<unsigned char> bytes = toSrgb8(exposure);
+                if (!stbi_write_png(tmp.c_str(), width_, height_, 3, bytes.data(), width_ * 3))
+                    throw std::runtime_error("write failed");
+            } else {
+                std::vector<unsigned char> bytes = toSrgb8(exposure);
+                if (!stbi_write_jpg(tmp.c_str(), width_, height_, 3, bytes.data(), 95)) throw std::runtime_error("write failed");
+            }
+        });
     } catch (const std::exception &e) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
         throw std::runtime_error(path + ": cannot write image: " + e.what());
     }
 }

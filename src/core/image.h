@@ -23,15 +23,23 @@ public:
     /// Reads an image; 8-bit formats are decoded from sRGB to linear unless `raw`.
     /// Throws std::runtime_error naming the file on failure.
     static Image read(const std::string &path, bool raw = false);
-    /// Writes by extension (.exr linear float, .png sRGB 8-bit clamped, .hdr, .pfm).
+    /// Decodes image file bytes; the format is recognised by its magic bytes, else by
+    /// `ext` (".exr", ".pfm", ".hdr", ".png", ...). Throws std::runtime_error.
+    static Image decode(const std::string &bytes, const std::string &ext, bool raw = false);
+    /// Writes by extension (.exr linear float, .png/.jpg sRGB 8-bit clamped, .hdr, .pfm).
     /// The file is written to a temporary name and renamed, so an existing image
     /// is replaced only by a complete one. `exposure` (stops) scales PNG output only.
     void write(const std::string &path, float exposure = 0) const;
+    /// sRGB-encoded 8-bit RGB, clamped, after scaling by 2^exposure; NaN/Inf become 0.
+    std::vector<unsigned char> toSrgb8(float exposure = 0) const;
 
 private:
     int width_ = 0, height_ = 0;
     std::vector<Color3> pixels_;  // row 0 at the top
 };
+
+/// .exr, .png, .jpg/.jpeg, .hdr or .pfm.
+bool isWritableImageExtension(const std::string &ext);
 
 /// Lower-case extension of a path including the dot ("" if none).
 std::string fileExtension(const std::string &path);

@@ -15,8 +15,9 @@ Registry<const Material>::Factory detailed(MaterialPtr (*f)(const Props &, LoadC
 }
 }  // namespace
 
-const Registry<const Material> &materialRegistry() {
-    static const Registry<const Material> r = [] {
+namespace {
+Registry<const Material> &registry() {
+    static Registry<const Material> r = [] {
         Registry<const Material> reg("material");
         reg.add({"lambertian", "diffuse"}, detailed(createLambertian));
         reg.add({"metal"}, detailed(createMetal));
@@ -35,6 +36,13 @@ const Registry<const Material> &materialRegistry() {
         return reg;
     }();
     return r;
+}
+}  // namespace
+
+const Registry<const Material> &materialRegistry() { return registry(); }
+
+void registerMaterial(std::initializer_list<const char *> names, Registry<const Material>::Factory factory) {
+    registry().add(names, std::move(factory));
 }
 
 }  // namespace musa

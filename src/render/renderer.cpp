@@ -3,6 +3,8 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <algorithm>
+#include <cmath>
 #include "integrators/integrator.h"
 #include "render/progress.h"
 #include "scene/scene.h"
@@ -13,75 +15,102 @@ namespace {
 constexpr int kTile = 16;
 }
 
-Image render(const Scene &scene, const RenderOptions &opts, RenderStats &stats) {
-    const Camera &cam = scene.camera;
+Film makeFilm(const Camera &cam, const RenderOptions &opts) {
     int x0 = std::max(0, opts.cropX0), y0 = std::max(0, opts.cropY0);
     int x1 = opts.cropX1 < 0 ? cam.width() : std::min(cam.width(), opts.cropX1);
     int y1 = opts.cropY1 < 0 ? cam.height() : std::min(cam.height(), opts.cropY1);
-    int w = std::max(0, x1 - x0), h = std::max(0, y1 - y0);
-    Image img(w, h);
-    int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
-    size_t nTiles = size_t(tilesX) * tilesY;
+    return Film(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
+}
+
+void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderStats &stats) {
+    const Camera &cam = scene.camera;
+    const int w = film.width(), h = film.height(), x0 = film.x0(), y0 = film.y0();
+    const int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
+    const size_t nTiles = size_t(tilesX) * tilesY;
+    const uint32_t spp = uint32_t(scene.sampler->samplesPerPixel());
     stats = RenderStats();
-    stats.tilesTotal = nTiles;
-    const int spp = scene.sampler->samplesPerPixel();
     scene.integrator->preprocess(scene);
 
-    Progress progress(nTiles, opts.quiet);
+    uint64_t remaining = 0;
+    for (size_t i = 0; i < film.pixelCount(); ++i) remaining += spp - std::min(spp, film.count(i));
+    Progress progress(remaining, opts.quiet);
     std::atomic<uint64_t> rays{0}, invalid{0}, samples{0};
-    std::atomic<size_t> tilesDone{0};
-    std::atomic<size_t> firstInvalid{SIZE_MAX};  // pixel index in the output image
+    std::atomic<size_t> firstInvalid{SIZE_MAX};  // pixel index in the film
     tbb::enumerable_thread_specific<std::unique_ptr<Sampler>> samplers([&] { return scene.sampler->clone(); });
+    auto cancelled = [&] { return opts.cancel && opts.cancel->load(std::memory_order_relaxed); };
 
-    auto renderTile = [&](size_t tile) {
-        if (opts.cancel && opts.cancel->load(std::memory_order_relaxed)) return;
+    // Every pixel of the tile gets samples up to index `passEnd` (exclusive).
+    auto renderTile = [&](size_t tile, uint32_t passEnd) {
+        if (cancelled()) return;
         Sampler &sampler = *samplers.local();
         uint64_t raysBefore = EmbreeScene::rayCount;
-        uint64_t bad = 0;
+        uint64_t bad = 0, taken = 0;
         int tx = int(tile % size_t(tilesX)) * kTile, ty = int(tile / size_t(tilesX)) * kTile;
-        bool stopped = false;
-        for (int py = ty; py < std::min(ty + kTile, h) && !stopped; ++py)
+        for (int py = ty; py < std::min(ty + kTile, h); ++py)
             for (int px = tx; px < std::min(tx + kTile, w); ++px) {
-                // An interrupt stops at the next pixel; the rest of the tile stays black.
-                if (opts.cancel && opts.cancel->load(std::memory_order_relaxed)) {
-                    stopped = true;
-                    break;
-                }
                 int x = px + x0, y = py + y0;
-                Color3 sum(0);
-                for (int s = 0; s < spp; ++s) {
-                    sampler.startPixelSample(x, y, s);
-                    Vec2f film = Vec2f(float(x), float(y)) + sampler.next2D();
+                size_t i = film.index(px, py);
+                Color3 sum = film.sum(i);
+                uint32_t s = film.count(i);
+                for (; s < passEnd; ++s) {
+                    sampler.startPixelSample(x, y, int(s));
+                    Vec2f filmPos = Vec2f(float(x), float(y)) + sampler.next2D();
                     Vec2f lens = sampler.next2D();
-                    Ray ray = cam.generateRay(film, lens);
+                    Ray ray = cam.generateRay(filmPos, lens);
                     Color3 L = scene.integrator->Li(scene, sampler, ray);
+                    ++taken;
                     if (!L.isFinite() || L.r < 0 || L.g < 0 || L.b < 0) {
                         ++bad;  // dropped: counts as black, so the estimate stays consistent
-                        size_t idx = size_t(py) * size_t(w) + size_t(px), cur = firstInvalid.load();
-                        while (idx < cur && !firstInvalid.compare_exchange_weak(cur, idx)) {
+                        size_t cur = firstInvalid.load();
+                        while (i < cur && !firstInvalid.compare_exchange_weak(cur, i)) {
                         }
                         continue;
                     }
                     sum += L;
                 }
-                img.at(px, py) = sum / float(spp);
+                film.sum(i) = sum;
+                film.count(i) = std::max(film.count(i), passEnd);
             }
-        size_t pixels = size_t(std::min(kTile, w - tx)) * size_t(std::min(kTile, h - ty));
         rays += EmbreeScene::rayCount - raysBefore;
         invalid += bad;
-        if (stopped) return;
-        samples += pixels * size_t(spp);
-        ++tilesDone;
-        progress.advance(1, pixels * size_t(spp));
+        samples += taken;
+        progress.advance(taken, taken);
     };
 
     int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, nTiles, 1), [&](const tbb::blocked_range<size_t> &r) {
-            for (size_t t = r.begin(); t != r.end(); ++t) renderTile(t);
+    uint32_t done = film.minCount();
+    double lastCheckpoint = 0;
+    // Passes (waves) of 1, 2, 4, ... up to 64 spp, as pbrt-v4: an interrupted render has
+    // every pixel at about the same spp, and a tile in flight is never long. With
+    // checkpoints, passes are sized from the measured speed to fit the interval.
+    uint32_t passSpp = 1;
+    while (done < spp && !cancelled()) {
+        uint32_t passEnd = std::min(spp, done + passSpp);
+        double passStart = progress.elapsed();
+        arena.execute([&] {
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, nTiles, 1), [&](const tbb::blocked_range<size_t> &r) {
+                for (size_t t = r.begin(); t != r.end(); ++t) renderTile(t, passEnd);
+            });
         });
-    });
+        ++stats.passes;
+        if (cancelled()) break;
+        double passSeconds = progress.elapsed() - passStart;
+        uint32_t passTaken = passEnd - done;
+        done = passEnd;
+        constexpr uint32_t kMaxPass = 64;
+        if (opts.checkpoint && done < spp) {
+            if (progress.elapsed() - lastCheckpoint >= opts.checkpointSeconds) {
+                opts.checkpoint(film);
+                lastCheckpoint = progress.elapsed();
+            }
+            double perSpp = std::max(passSeconds, 1e-6) / double(passTaken);
+            double want = std::max(0.5 * opts.checkpointSeconds, 1e-3) / perSpp;
+            passSpp = uint32_t(std::clamp(want, 1.0, double(kMaxPass)));
+        } else {
+            passSpp = std::min(kMaxPass, 2 * passSpp);
+        }
+    }
     progress.finish();
     stats.seconds = progress.elapsed();
     stats.rays = rays;
@@ -91,9 +120,13 @@ Image render(const Scene &scene, const RenderOptions &opts, RenderStats &stats) 
         stats.firstInvalidX = int(firstInvalid % size_t(w)) + x0;
         stats.firstInvalidY = int(firstInvalid / size_t(w)) + y0;
     }
-    stats.tilesDone = tilesDone;
-    stats.interrupted = tilesDone < nTiles;
-    return img;
+    stats.interrupted = film.minCount() < spp;
+}
+
+Image render(const Scene &scene, const RenderOptions &opts, RenderStats &stats) {
+    Film film = makeFilm(scene.camera, opts);
+    render(scene, opts, film, stats);
+    return film.image();
 }
 
 }  // namespace musa

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <regex>
 #include <sstream>
+#include "core/resources.h"
 #include "integrators/integrator.h"
 #include "lights/environment_map.h"
 #include "media/factories.h"
@@ -244,14 +245,16 @@ std::unique_ptr<Scene> loadSceneFromString(const std::string &text, const std::s
 }
 
 std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opts) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw SceneError(path + ": scene file not found");
-    if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": is a directory, not a scene file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw SceneError(path + ": cannot open scene file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return loadSceneFromString(ss.str(), path, opts);
+    std::string text;
+    try {
+        text = readFileBytes(path, uint64_t(1) << 30);
+    } catch (const std::exception &e) {
+        std::string msg = e.what();
+        if (msg == "file not found") throw SceneError(path + ": scene file not found");
+        if (msg == "is a directory, not a file") throw SceneError(path + ": is a directory, not a scene file");
+        throw SceneError(path + ": " + msg);
+    }
+    return loadSceneFromString(text, path, opts);
 }
 
 }  // namespace musa

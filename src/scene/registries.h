@@ -13,4 +13,8 @@ const Registry<const Texture> &textureRegistry();
 const Registry<const Material> &materialRegistry();
 const Registry<Integrator> &integratorRegistry();
 
+/// Adds a material type (a plugin: an embedding program's own BSDF, or a test's). Call
+/// before loading scenes; not thread-safe with loading.
+void registerMaterial(std::initializer_list<const char *> names, Registry<const Material>::Factory factory);
+
 }  // namespace musa

@@ -1,4 +1,5 @@
 #include "shapes/obj_loader.h"
+#include "core/resources.h"
 #include <tiny_obj_loader.h>
 #include <cmath>
 #include <cstdlib>
@@ -13,12 +14,6 @@ namespace musa {
 
 namespace {
 
-std::string readText(const std::filesystem::path &p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 /// The material library text for an OBJ: its mtllib files, plus an empty entry for every
 /// `usemtl` name they do not define, so that names survive (darts maps them to scene
@@ -50,8 +45,16 @@ std::string materialText(const std::string &objText, const std::filesystem::path
         while (!rest.empty() && (rest.back() == '\r' || rest.back() == ' ')) rest.pop_back();
         if (key == "mtllib" && !rest.empty()) {
             std::filesystem::path f = dir / rest;
-            if (std::filesystem::exists(f)) mtl += readText(f) + "\n";
-            else warnings.push_back("material library " + rest + " not found");
+            std::error_code ec;
+            if (!std::filesystem::exists(f, ec)) {
+                warnings.push_back("material library " + rest + " not found");
+            } else {
+                try {
+                    mtl += readFileBytes(f.string(), uint64_t(1) << 28) + "\n";
+                } catch (const std::exception &e) {
+                    throw std::runtime_error("material library " + rest + ": " + e.what());
+                }
+            }
         } else if (key == "usemtl" && !rest.empty()) {
             used.insert(rest);
         }
@@ -71,13 +74,17 @@ std::string materialText(const std::string &objText, const std::filesystem::path
 }  // namespace
 
 ObjData loadObj(const std::string &path) {
+    std::string text = readFileBytes(path);
+    // Parsed, an OBJ takes a few times its text size (vertex arrays, index remapping).
+    checkMemory(uint64_t(text.size()) * 8, "an OBJ file of " + formatBytes(text.size()));
+    return parseObj(std::move(text), std::filesystem::path(path).parent_path());
+}
+
+ObjData parseObj(std::string objText, const std::filesystem::path &dir) {
     tinyobj::ObjReaderConfig cfg;
     cfg.triangulate = true;
     cfg.vertex_color = false;
-    std::filesystem::path dir = std::filesystem::path(path).parent_path();
     cfg.mtl_search_path = dir.string();
-    if (!std::filesystem::is_regular_file(path)) throw std::runtime_error("not a file");
-    std::string objText = readText(path);
     std::vector<std::string> preWarnings;
     std::string mtlText = materialText(objText, dir, preWarnings);
     // All libraries are now in mtlText: read it through one mtllib line (a commented-out

@@ -1,6 +1,7 @@
 // Wavefront OBJ reading (tinyobjloader): positions, normals, UVs, usemtl groups and
 // the .mtl diffuse colour and texture of each material.
 #pragma once
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include "shapes/triangle_mesh.h"
@@ -22,6 +23,8 @@ struct ObjData {
 
 /// Reads an OBJ file; polygons are triangulated. Throws std::runtime_error on failure.
 ObjData loadObj(const std::string &path);
+/// Parses OBJ text; `dir` is where its mtllib files and textures are looked up.
+ObjData parseObj(std::string text, const std::filesystem::path &dir);
 
 constexpr uint32_t kNoObjMaterial = ~0u;
 

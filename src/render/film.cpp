@@ -1,0 +1,162 @@
+#include "render/film.h"
+#include <OpenEXR/ImfBoxAttribute.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfVecAttribute.h>
+#include <unistd.h>
+#include <algorithm>
+#include <filesystem>
+#include <stdexcept>
+#include "core/resources.h"
+
+namespace musa {
+
+Film::Film(int x0, int y0, int width, int height) : x0_(x0), y0_(y0), width_(width), height_(height) {
+    if (width < 0 || height < 0) throw std::runtime_error("film has a negative size");
+    size_t n = size_t(width) * size_t(height);
+    // sums and counts here, plus the mean image and encoded outputs when writing
+    checkMemory(uint64_t(n) * (2 * sizeof(Color3) + sizeof(uint32_t) + 4),
+                "a " + std::to_string(width) + "x" + std::to_string(height) + " image");
+    sum_.assign(n, Color3(0));
+    count_.assign(n, 0);
+}
+
+uint32_t Film::minCount() const { return count_.empty() ? 0 : *std::min_element(count_.begin(), count_.end()); }
+uint32_t Film::maxCount() const { return count_.empty() ? 0 : *std::max_element(count_.begin(), count_.end()); }
+
+uint64_t Film::totalSamples() const {
+    uint64_t t = 0;
+    for (uint32_t c : count_) t += c;
+    return t;
+}
+
+Image Film::image() const {
+    Image img(width_, height_);
+    for (size_t i = 0; i < count_.size(); ++i)
+        if (count_[i]) img.pixels()[i] = sum_[i] / float(count_[i]);
+    return img;
+}
+
+namespace {
+
+const char *const kSeed = "musaSeed", *const kTarget = "musaTargetSpp", *const kSpp = "musaSpp",
+                  *const kScene = "musaSceneHash", *const kFull = "musaResolution";
+
+void writeExrAtomically(const std::string &path, const Film &film, const Image &mean, const RenderRecord &rec) {
+    int w = film.width(), h = film.height();
+    bool complete = film.minCount() >= uint32_t(rec.targetSpp);
+    Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(std::max(rec.fullWidth, 1) - 1, std::max(rec.fullHeight, 1) - 1));
+    Imath::Box2i data(Imath::V2i(film.x0(), film.y0()), Imath::V2i(film.x0() + w - 1, film.y0() + h - 1));
+    Imf::Header header(display, data);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    header.insert(kSeed, Imf::StringAttribute(std::to_string(rec.seed)));
+    header.insert(kTarget, Imf::IntAttribute(rec.targetSpp));
+    header.insert(kSpp, Imf::IntAttribute(int(film.minCount())));
+    header.insert(kScene, Imf::StringAttribute(rec.sceneHash));
+    header.insert(kFull, Imf::V2iAttribute(Imath::V2i(rec.fullWidth, rec.fullHeight)));
+    const char *rgb[] = {"R", "G", "B"}, *sums[] = {"musa.sum.R", "musa.sum.G", "musa.sum.B"};
+    for (const char *c : rgb) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+    if (!complete) {
+        for (const char *c : sums) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+        header.channels().insert("musa.spp", Imf::Channel(Imf::UINT));
+    }
+    Imf::FrameBuffer fb;
+    ptrdiff_t origin = ptrdiff_t(film.x0()) + ptrdiff_t(film.y0()) * w;
+    auto slice = [&](const void *base, Imf::PixelType t, size_t xs, size_t off) {
+        const char *p = static_cast<const char *>(base) + off - origin * ptrdiff_t(xs);
+        return Imf::Slice(t, const_cast<char *>(p), xs, xs * size_t(w));
+    };
+    for (int c = 0; c < 3; ++c) {
+        fb.insert(rgb[c], slice(mean.pixels().data(), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
+        if (!complete) fb.insert(sums[c], slice(&film.sum(0), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
+    }
+    std::vector<uint32_t> counts;
+    if (!complete) {
+        counts.resize(film.pixelCount());
+        for (size_t i = 0; i < counts.size(); ++i) counts[i] = film.count(i);
+        fb.insert("musa.spp", slice(counts.data(), Imf::UINT, sizeof(uint32_t), 0));
+    }
+    writeAtomically(path, [&](const std::string &tmp) {
+        Imf::OutputFile file(tmp.c_str(), header);
+        file.setFrameBuffer(fb);
+        file.writePixels(h);
+    });
+}
+
+}  // namespace
+
+void Film::write(const std::vector<std::string> &outputs, const RenderRecord &record, float exposure) const {
+    Image mean = image();
+    for (const auto &o : outputs) {
+        if (fileExtension(o) != ".exr") {
+            mean.write(o, exposure);
+            continue;
+        }
+        try {
+            writeExrAtomically(o, *this, mean, record);
+        } catch (const std::exception &e) {
+            throw std::runtime_error(o + ": cannot write image: " + e.what());
+        }
+    }
+}
+
+Film Film::readCheckpoint(const std::string &path, RenderRecord &rec) {
+    try {
+        checkRegularFile(path);
+    } catch (const std::exception &e) {
+        throw std::runtime_error(path + ": " + e.what());
+    }
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imf::Header &hd = file.header();
+        auto *seed = hd.findTypedAttribute<Imf::StringAttribute>(kSeed);
+        auto *target = hd.findTypedAttribute<Imf::IntAttribute>(kTarget);
+        auto *spp = hd.findTypedAttribute<Imf::IntAttribute>(kSpp);
+        auto *scene = hd.findTypedAttribute<Imf::StringAttribute>(kScene);
+        auto *full = hd.findTypedAttribute<Imf::V2iAttribute>(kFull);
+        if (!seed || !target || !spp || !scene || !full)
+            throw std::runtime_error("not an EXR written by musa render (no musa header attributes)");
+        rec.seed = std::stoull(seed->value());
+        rec.targetSpp = target->value();
+        rec.sceneHash = scene->value();
+        rec.fullWidth = full->value().x;
+        rec.fullHeight = full->value().y;
+        Imath::Box2i dw = hd.dataWindow();
+        long long w = (long long)dw.max.x - dw.min.x + 1, h = (long long)dw.max.y - dw.min.y + 1;
+        if (w <= 0 || h <= 0 || dw.min.x < 0 || dw.min.y < 0 || dw.max.x >= rec.fullWidth || dw.max.y >= rec.fullHeight)
+            throw std::runtime_error("data window outside the recorded resolution");
+        Film film(dw.min.x, dw.min.y, int(w), int(h));
+        bool exact = hd.channels().findChannel("musa.sum.R") && hd.channels().findChannel("musa.spp");
+        std::vector<Color3> mean(film.pixelCount());
+        std::vector<uint32_t> counts(film.pixelCount(), uint32_t(std::max(0, spp->value())));
+        Imf::FrameBuffer fb;
+        ptrdiff_t origin = ptrdiff_t(dw.min.x) + ptrdiff_t(dw.min.y) * ptrdiff_t(w);
+        auto slice = [&](void *base, Imf::PixelType t, size_t xs, size_t off) {
+            char *p = static_cast<char *>(base) + off - origin * ptrdiff_t(xs);
+            return Imf::Slice(t, p, xs, xs * size_t(w));
+        };
+        const char *rgb[] = {"R", "G", "B"}, *sums[] = {"musa.sum.R", "musa.sum.G", "musa.sum.B"};
+        for (int c = 0; c < 3; ++c) {
+            fb.insert(rgb[c], slice(mean.data(), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
+            if (exact) fb.insert(sums[c], slice(&film.sum(0), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
+        }
+        if (exact) fb.insert("musa.spp", slice(counts.data(), Imf::UINT, sizeof(uint32_t), 0));
+        file.setFrameBuffer(fb);
+        file.readPixels(dw.min.y, dw.max.y);
+        for (size_t i = 0; i < film.pixelCount(); ++i) {
+            film.count(i) = counts[i];
+            if (!exact) film.sum(i) = mean[i] * float(counts[i]);
+            if (!film.sum(i).isFinite()) throw std::runtime_error("stored radiance is not finite");
+        }
+        return film;
+    } catch (const std::exception &e) {
+        throw std::runtime_error(path + ": cannot resume from it: " + e.what());
+    }
+}
+
+}  // namespace musa

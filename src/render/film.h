@@ -1,0 +1,61 @@
+// The film: accumulated radiance of a pixel window (the whole image or a crop) as
+// per-pixel RGB sums and sample counts. Samples are added to a pixel's running sum in
+// sample-index order, so the sums do not depend on how the render was split into passes
+// or threads, and a render resumed from a checkpoint that stored them ends bit-identical
+// to one that ran straight through.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+#include "core/image.h"
+
+namespace musa {
+
+/// What a film was rendered from; stored in EXR headers so a render can be resumed.
+struct RenderRecord {
+    uint64_t seed = 0;
+    int targetSpp = 0;        ///< samples per pixel asked for
+    std::string sceneHash;    ///< FNV-1a of the scene file's bytes, hex
+    int fullWidth = 0, fullHeight = 0;  ///< camera resolution
+};
+
+class Film {
+public:
+    Film() = default;
+    /// Window [x0, x0 + width) x [y0, y0 + height) of the camera image. Throws if it
+    /// would not fit in memory.
+    Film(int x0, int y0, int width, int height);
+
+    int x0() const { return x0_; }
+    int y0() const { return y0_; }
+    int width() const { return width_; }
+    int height() const { return height_; }
+    size_t index(int px, int py) const { return size_t(py) * size_t(width_) + size_t(px); }
+    Color3 &sum(size_t i) { return sum_[i]; }
+    const Color3 &sum(size_t i) const { return sum_[i]; }
+    uint32_t &count(size_t i) { return count_[i]; }
+    uint32_t count(size_t i) const { return count_[i]; }
+    size_t pixelCount() const { return count_.size(); }
+
+    uint32_t minCount() const;
+    uint32_t maxCount() const;
+    uint64_t totalSamples() const;
+    /// Mean radiance per pixel (black where no sample was taken).
+    Image image() const;
+
+    /// Writes every output (format by extension). EXR files carry the record in their
+    /// header and, while the film is incomplete (fewer than `record.targetSpp` samples
+    /// somewhere), the exact sums and per-pixel counts needed to resume.
+    void write(const std::vector<std::string> &outputs, const RenderRecord &record, float exposure) const;
+
+    /// Reads an EXR written by write(); the film's window and record come from the file.
+    /// A finished image (no sums stored) resumes from mean x spp, equal up to rounding.
+    static Film readCheckpoint(const std::string &path, RenderRecord &record);
+
+private:
+    int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;
+    std::vector<Color3> sum_;
+    std::vector<uint32_t> count_;
+};
+
+}  // namespace musa

@@ -1,0 +1,36 @@
+// One `musa render` run: load the scene, apply the command line's overrides, render
+// (optionally resuming a checkpoint and writing checkpoints), write the outputs and
+// report. Kept out of app/ so tests can run it in-process.
+#pragma once
+#include <atomic>
+#include <string>
+#include <vector>
+
+namespace musa {
+
+struct RenderJob {
+    std::string scenePath;
+    std::vector<std::string> outputs;  ///< empty: SCENE.exr and SCENE.png (or the resumed file)
+    int spp = -1;                      ///< -1: the scene's sampler
+    int threads = 0;
+    long long seed = -1;               ///< -1: the scene's (or the checkpoint's)
+    std::string resolution;            ///< "WxH" or ""
+    std::string crop;                  ///< "X0,Y0,X1,Y1" or ""
+    float exposure = 0;
+    bool quiet = false;
+    bool strict = false;
+    double checkpointSeconds = 0;      ///< 0: no periodic checkpoints
+    std::string resume;                ///< EXR to continue from, or ""
+    const std::atomic<bool> *cancel = nullptr;
+};
+
+/// Exit codes of a render.
+enum RenderExit { kExitOk = 0, kExitError = 1, kExitInvalidSamples = 3, kExitInterrupted = 130 };
+
+/// Runs the job, printing progress, the summary and one-line errors on stderr.
+int runRenderJob(const RenderJob &job);
+
+/// FNV-1a 64-bit hash of bytes, as 16 hex digits (identifies a scene file in checkpoints).
+std::string contentHash(const std::string &bytes);
+
+}  // namespace musa

@@ -1,0 +1,8 @@
+# libFuzzer targets (clang only: configure with the `fuzz` preset).
+foreach(t fuzz_scene fuzz_obj fuzz_image)
+  add_executable(${t} ${t}.cpp)
+  target_compile_options(${t} PRIVATE -Wall -Wextra)
+  target_link_libraries(${t} PRIVATE musa_lib)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${t} PRIVATE MUSA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endforeach()

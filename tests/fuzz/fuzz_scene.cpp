@@ -1,0 +1,19 @@
+// libFuzzer target: JSON scene text -> scene objects (loading, validation, Embree build),
+// without rendering. Relative paths resolve against scenes/, so seed scenes find their
+// meshes and textures. Any exception is a clean rejection; a crash, sanitizer report,
+// hang or leak is a bug.
+#include <cstdint>
+#include <exception>
+#include <string>
+#include "scene/loader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+    std::string text(reinterpret_cast<const char *>(data), size);
+    musa::LoadOptions opts;
+    opts.printWarnings = false;
+    try {
+        auto scene = musa::loadSceneFromString(text, MUSA_SOURCE_DIR "/scenes/fuzz-input.json", opts);
+    } catch (const std::exception &) {
+    }
+    return 0;
+}
