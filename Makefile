@@ -10,7 +10,10 @@ endif
 EXPOSURE ?= 1
 JOBS     ?= $(shell nproc)
 
-.PHONY: render test test-sanitize deps build-release build-test bench clean
+SECONDS  ?= 60
+TSAN_TESTS := test_render test_film test_media test_directional
+
+.PHONY: render test test-sanitize fuzz deps build-release build-test bench clean
 
 deps:
 	@scripts/install-deps
@@ -30,11 +33,33 @@ render: build-release
 test: build-test
 	@cd build/test && ctest --output-on-failure -j $(JOBS)
 
-# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer, then the
+# threaded renderer tests under ThreadSanitizer.
 test-sanitize: deps
 	@cmake --preset asan >/dev/null
 	@cmake --build --preset asan -j $(JOBS)
 	@cd build/asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+	@cmake --preset tsan >/dev/null
+	@cmake --build --preset tsan -j $(JOBS) --target $(TSAN_TESTS)
+	@cd build/tsan && for t in $(TSAN_TESTS); do \
+	  TSAN_OPTIONS="suppressions=$(CURDIR)/tests/tsan.supp halt_on_error=1" tests/$$t --gtest_brief=1 || exit 1; done
+	@echo "ThreadSanitizer: $(TSAN_TESTS) passed"
+
+# libFuzzer (clang, ASan + UBSan): each target for SECONDS seconds from the seed corpus
+# in tests/fuzz/corpus/; new inputs go to build/fuzz/corpus/, crashes to build/fuzz/crashes/.
+fuzz:
+	@scripts/install-deps --fuzz
+	@cmake --preset fuzz >/dev/null
+	@cmake --build --preset fuzz -j $(JOBS)
+	@mkdir -p build/fuzz/crashes
+	@for t in scene obj image; do \
+	  mkdir -p build/fuzz/corpus/$$t; \
+	  echo "fuzzing $$t for $(SECONDS) s"; \
+	  build/fuzz/tests/fuzz/fuzz_$$t -max_total_time=$(SECONDS) -timeout=30 -rss_limit_mb=6144 -print_final_stats=1 \
+	    -artifact_prefix=build/fuzz/crashes/$$t- build/fuzz/corpus/$$t tests/fuzz/corpus/$$t \
+	    >build/fuzz/$$t.log 2>&1 || { tail -50 build/fuzz/$$t.log; echo "fuzz_$$t failed: see build/fuzz/crashes/"; exit 1; }; \
+	  grep -E "^(Done|stat::number_of_executed_units)" build/fuzz/$$t.log | head -1; \
+	done
 
 bench: build-release
 	@bench/run.sh

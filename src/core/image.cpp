@@ -105,10 +105,10 @@ Image readPfm(const std::string &bytes) {
     in.get();
     if ((magic != "PF" && magic != "Pf") || w <= 0 || h <= 0 || w > 65536 || h > 65536 || scale == 0)
         throw std::runtime_error("not a valid PFM header");
-    checkImageSize(w, h);
     int nc = magic == "PF" ? 3 : 1;
     if (!in || bytes.size() - size_t(in.tellg()) < size_t(w) * h * nc * sizeof(float))
         throw std::runtime_error("PFM file is truncated");
+    checkImageSize(w, h);
     std::vector<float> data(size_t(w) * h * nc);
     in.read(reinterpret_cast<char *>(data.data()), std::streamsize(data.size() * sizeof(float)));
     if (!in) throw std::runtime_error("PFM file is truncated");

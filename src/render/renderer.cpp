@@ -1,11 +1,8 @@
 #include "render/renderer.h"
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <algorithm>
 #include <cmath>
 #include "integrators/integrator.h"
+#include "render/parallel.h"
 #include "render/progress.h"
 #include "scene/scene.h"
 
@@ -36,13 +33,11 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
     Progress progress(remaining, opts.quiet);
     std::atomic<uint64_t> rays{0}, invalid{0}, samples{0};
     std::atomic<size_t> firstInvalid{SIZE_MAX};  // pixel index in the film
-    tbb::enumerable_thread_specific<std::unique_ptr<Sampler>> samplers([&] { return scene.sampler->clone(); });
     auto cancelled = [&] { return opts.cancel && opts.cancel->load(std::memory_order_relaxed); };
 
     // Every pixel of the tile gets samples up to index `passEnd` (exclusive).
-    auto renderTile = [&](size_t tile, uint32_t passEnd) {
+    auto renderTile = [&](size_t tile, uint32_t passEnd, Sampler &sampler) {
         if (cancelled()) return;
-        Sampler &sampler = *samplers.local();
         uint64_t raysBefore = EmbreeScene::rayCount;
         uint64_t bad = 0, taken = 0;
         int tx = int(tile % size_t(tilesX)) * kTile, ty = int(tile / size_t(tilesX)) * kTile;
@@ -77,8 +72,6 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
         progress.advance(taken, taken);
     };
 
-    int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
-    tbb::task_arena arena(threads);
     uint32_t done = film.minCount();
     double lastCheckpoint = 0;
     // Passes (waves) of 1, 2, 4, ... up to 64 spp, as pbrt-v4: an interrupted render has
@@ -88,11 +81,9 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
     while (done < spp && !cancelled()) {
         uint32_t passEnd = std::min(spp, done + passSpp);
         double passStart = progress.elapsed();
-        arena.execute([&] {
-            tbb::parallel_for(tbb::blocked_range<size_t>(0, nTiles, 1), [&](const tbb::blocked_range<size_t> &r) {
-                for (size_t t = r.begin(); t != r.end(); ++t) renderTile(t, passEnd);
-            });
-        });
+        parallelFor<Sampler>(
+            nTiles, opts.threads, [&] { return std::shared_ptr<Sampler>(scene.sampler->clone()); },
+            [&](size_t t, Sampler &sampler) { renderTile(t, passEnd, sampler); });
         ++stats.passes;
         if (cancelled()) break;
         double passSeconds = progress.elapsed() - passStart;

@@ -173,6 +173,21 @@ case("image_empty_pfm", tex('{"type": "image", "filename": "data/empty.pfm"}'), 
 case("image_short_pfm", tex('{"type": "image", "filename": "data/short.pfm"}'), "truncated")
 case("image_huge_header", tex('{"type": "image", "filename": "data/huge_header.png"}'), "100000x100000")
 case("image_is_directory", tex('{"type": "image", "filename": "data"}'), "cannot read image")
+# Devices and pipes are never read (an endless /dev/zero would hang the loader).
+case("image_device", tex('{"type": "image", "filename": "/dev/zero"}'), "is not a regular file")
+case("envmap_device", '{' + CAM + ', "background": {"type": "envmap", "filename": "/dev/urandom"}}', "is not a regular file")
+case("surface_mesh_device", surf('{"type": "mesh", "filename": "/dev/zero"}'), "is not a regular file")
+data("mtllib_device.obj", "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+case("mesh_mtllib_device", surf('{"type": "mesh", "filename": "data/mtllib_device.obj"}'),
+     "material library /dev/zero: is not a regular file")
+# Sizes that would not fit in memory are refused from the header, before allocating.
+data("huge_header.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n" + "\x02\x02\x00\x10" * 4)
+case("image_huge_hdr_header", tex('{"type": "image", "filename": "data/huge_header.hdr"}'), "a 100000x100000 image needs")
+data("huge_header.pfm", b"PF\n60000 60000\n-1\n" + b"\0" * 64)
+case("image_huge_pfm_header", tex('{"type": "image", "filename": "data/huge_header.pfm"}'), "PFM file is truncated")
+data("unknown_format.tga", b"\0\0\2\0\0\0\0\0" + b"\0" * 40)
+case("image_unknown_format", tex('{"type": "image", "filename": "data/unknown_format.tga"}'),
+     "not a PNG, JPEG, BMP, HDR, EXR or PFM image")
 
 with open(os.path.join(HERE, "expected.tsv"), "w") as f:
     f.write("# scene\texpected substring of its one-line error\n")

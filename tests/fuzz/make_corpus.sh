@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Rebuilds the fuzz seed corpus in tests/fuzz/corpus/ from the project's scenes, meshes
+# and small images rendered by musa itself. Usage: tests/fuzz/make_corpus.sh [MUSA]
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+musa="${1:-$root/build/release/musa}"
+out="$root/tests/fuzz/corpus"
+rm -rf "$out" && mkdir -p "$out"/{scene,obj,image}
+cd "$root"
+
+# Scenes: every example scene and every bad input.
+for f in $(find scenes -name '*.json' | sort) tests/bad-inputs/*.json; do
+  cp "$f" "$out/scene/$(echo "$f" | tr '/' '_')"
+done
+
+# Meshes under 64 KiB, and the bad OBJ files.
+for f in $(find scenes -name '*.obj' -size -64k | sort) tests/bad-inputs/data/*.obj; do
+  cp "$f" "$out/obj/$(echo "$f" | tr '/' '_')"
+done
+
+# Images: a tiny render in every format; the fuzz target's first byte picks the
+# extension (0 .png, 1 .jpg, 2 .hdr, 3 .exr, 4 .pfm, 5 .bmp).
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+cat > "$tmp/tiny.json" <<'JSON'
+{"camera": {"resolution": [12, 9]}, "sampler": {"samples": 4}, "background": [0.2, 0.4, 0.9],
+ "surfaces": [{"type": "sphere", "transform": {"translate": [0, 0, -3]},
+   "material": {"type": "lambertian", "albedo": [0.9, 0.5, 0.2]}}]}
+JSON
+"$musa" render "$tmp/tiny.json" --quiet -o "$tmp/t.png" -o "$tmp/t.jpg" -o "$tmp/t.hdr" -o "$tmp/t.exr" -o "$tmp/t.pfm"
+prefix() { { printf "\\$(printf '%03o' "$1")"; cat "$2"; } > "$3"; }
+i=0
+for ext in png jpg hdr exr pfm; do prefix $i "$tmp/t.$ext" "$out/image/tiny_$ext"; i=$((i + 1)); done
+# A 2x2 24-bit BMP, written by hand.
+python3 - "$tmp/t.bmp" <<'PY'
+import struct, sys
+rows = b''.join(bytes([0, 0, 255, 0, 255, 0]) + b'\0\0' for _ in range(2))
+hdr = struct.pack('<2sIHHI', b'BM', 54 + len(rows), 0, 0, 54)
+info = struct.pack('<IiiHHIIiiII', 40, 2, 2, 1, 24, 0, len(rows), 2835, 2835, 0, 0)
+open(sys.argv[1], 'wb').write(hdr + info + rows)
+PY
+prefix 5 "$tmp/t.bmp" "$out/image/tiny_bmp"
+for f in tests/bad-inputs/data/*.{png,pfm,exr,hdr}; do
+  case "$f" in *.png) n=0;; *.hdr) n=2;; *.exr) n=3;; *.pfm) n=4;; esac
+  prefix $n "$f" "$out/image/bad_$(basename "$f")"
+done
+echo "corpus: $(ls "$out/scene" | wc -l) scenes, $(ls "$out/obj" | wc -l) meshes, $(ls "$out/image" | wc -l) images"
