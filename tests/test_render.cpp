@@ -221,12 +221,17 @@ TEST(Furnace, EmittingBoxWithLightSampling) {
 // Renders `scene` (its "integrator" type written as INTEGRATOR) with BSDF sampling, NEE
 // and MIS, 4 seeds each, and checks that 8x8-pixel blocks agree within noise (standard
 // errors from the seeds). Returns the summed block variance of each integrator.
-std::array<double, 3> expectEstimatorsAgree(const std::filesystem::path &dir, const std::string &scene) {
-    const char *names[] = {"path_tracer_mats", "path_tracer_nee", "path_tracer_mis"};
+/// Renders `scene` with each integrator (its text replaces INTEGRATOR, so it may add keys:
+/// `volpath", "in_scatter": "forced`) and 4 seeds; every pair must agree per 8x8 block
+/// within 5 standard errors. Returns each integrator's summed variance of the mean.
+std::vector<double> expectEstimatorsAgree(const std::filesystem::path &dir, const std::string &scene,
+                                          std::vector<std::string> names = {"path_tracer_mats", "path_tracer_nee",
+                                                                            "path_tracer_mis"}) {
     const int seeds = 4, B = 8;
-    std::vector<std::vector<double>> mean(3), var(3);
-    std::array<double, 3> total{};
-    for (int k = 0; k < 3; ++k) {
+    const size_t n = names.size();
+    std::vector<std::vector<double>> mean(n), var(n);
+    std::vector<double> total(n, 0);
+    for (size_t k = 0; k < n; ++k) {
         std::string text = scene;
         text.replace(text.find("INTEGRATOR"), 10, names[k]);
         test::writeFile(dir / "s.json", text);
@@ -251,8 +256,8 @@ std::array<double, 3> expectEstimatorsAgree(const std::filesystem::path &dir, co
             total[k] += var[k][b];
         }
     }
-    for (int a = 0; a < 3; ++a)
-        for (int b = a + 1; b < 3; ++b)
+    for (size_t a = 0; a < n; ++a)
+        for (size_t b = a + 1; b < n; ++b)
             for (size_t i = 0; i < mean[a].size(); ++i) {
                 double se = std::sqrt(var[a][i] + var[b][i]);
                 // Many comparisons with 4-seed variance estimates: 5 sigma keeps false alarms rare.
@@ -300,8 +305,9 @@ TEST(Integrators, EstimatorsAgreeWithDirectionalLights) {
     EXPECT_LT(var[2], var[0]);
 }
 
-// With media: phase-function sampling alone, NEE and MIS converge to the same image
-// (a chromatic, forward-scattering medium in a sphere and a box-shaped interface).
+// With media: phase-function sampling alone, NEE and MIS (light sampling at scattering
+// events, or forced once per medium segment) converge to the same image (a chromatic,
+// forward-scattering medium in a sphere and a box-shaped interface).
 TEST(Integrators, EstimatorsAgreeInMedia) {
     auto dir = test::tempDir("converge_media");
     auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.5, 0]},
@@ -313,6 +319,9 @@ TEST(Integrators, EstimatorsAgreeInMedia) {
                           "material": {"type": "lambertian", "albedo": 0.6}},
                          {"type": "sphere", "radius": 0.6, "interior": "smoke", "transform": {"translate": [0, 0.7, 0]}},
                          {"type": "quad", "size": 1.5, "material": {"type": "diffuse_light", "emit": 5},
-                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.5, 2.5, 0.5]}]}]})");
+                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.5, 2.5, 0.5]}]}]})",
+        {"path_tracer_mats", "path_tracer_nee", "volpath", "path_tracer_nee\", \"in_scatter\": \"forced",
+         "volpath\", \"in_scatter\": \"forced"});
     EXPECT_LT(var[2], var[0]);
+    EXPECT_LT(var[4], var[0]);
 }

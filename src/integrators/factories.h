@@ -9,10 +9,12 @@ class LoadContext;
 
 /// Settings shared by the path tracers.
 struct PathSettings {
-    int maxBounces = 64;  ///< darts: 1 = direct lighting only
+    int maxBounces = 64;  ///< surface bounces; darts: 1 = direct lighting only
+    int maxMediumBounces = 1 << 20;  ///< scattering events in media (Russian roulette ends walks)
     int rrDepth = 5;      ///< Russian roulette from this bounce on (a huge value turns it off)
 };
-/// Reads "max_bounces" (default 64), "russian_roulette" (bool, default true) and "rr_depth".
+/// Reads "max_bounces" (default 64), "max_medium_bounces" (default unlimited),
+/// "russian_roulette" (bool, default true) and "rr_depth".
 PathSettings readPathSettings(const Props &p);
 
 IntegratorPtr createNormalsIntegrator(const Props &p, LoadContext &ctx);

@@ -5,6 +5,17 @@
 //   mis  - both, weighted by the power heuristic (Veach 1995).
 // Infinite lights (environment map, colour background) are lights like the others.
 // max_bounces as in darts: 1 = direct lighting only. Russian roulette from rr_depth.
+//
+// In media (volpath), rays carry their medium and switch it at interfaces; free-flight
+// sampling decides between scattering and reaching the next surface. Direct light at a
+// point in a medium comes, by default ("in_scatter": "mis"), as in pbrt-v4: a light sample
+// at every real scattering event, combined by MIS with the phase-function sample, whose
+// emission found later (through any number of interfaces) is weighted against the light
+// sample taken at that scattering vertex. "in_scatter": "forced" instead takes one light
+// sample per medium segment at a transmittance-distributed point (better for thin, sunlit
+// haze, where real scattering events are rare). Scattering events in media do not count
+// toward max_bounces: Russian roulette ends long walks in dense media without the bias of a
+// depth cap (max_medium_bounces sets a cap if wanted).
 #include <cmath>
 #include "integrators/factories.h"
 #include "lights/light_sampler.h"
@@ -20,8 +31,9 @@ enum class Strategy { Mats, Nee, Mis };
 
 class PathIntegrator final : public Integrator {
 public:
-    PathIntegrator(Strategy s, PathSettings settings, float power, bool uniformLights)
-        : strategy_(s), settings_(settings), power_(power), uniformLights_(uniformLights) {}
+    PathIntegrator(Strategy s, PathSettings settings, float power, bool uniformLights, bool forcedInScatter)
+        : strategy_(s), settings_(settings), power_(power), uniformLights_(uniformLights),
+          forcedInScatter_(forcedInScatter && s != Strategy::Mats) {}
 
     bool samplesLights() const override { return strategy_ != Strategy::Mats; }
     void preprocess(const Scene &scene) override { lights_ = LightSampler(scene.lights, uniformLights_); }
@@ -33,19 +45,18 @@ public:
         float prevPdf = 0;
         Vec3f prevP = ray.o;
         const Medium *medium = scene.cameraMedium;
-        int depth = 0;  // scattering events so far (surfaces and media)
-        // Light scattered once in a medium toward this path is estimated separately at a
-        // transmittance-sampled point of every segment in a medium ("forced"
-        // in-scattering), so thin, sunlit haze is not left to rare scattering events. A real
-        // scattering vertex in such a segment skips its own light sample, and emission its
-        // phase sample finds directly is not counted: both belong to that estimate.
+        int depth = 0;        // surface bounces so far
+        int mediumDepth = 0;  // scattering events in media so far
+        // With forced in-scattering, a real scattering vertex in a segment that had the
+        // forced light sample skips its own light sample, and emission its phase sample
+        // finds directly is not counted: both belong to the forced estimate.
         bool directFromScatterCovered = false;
-        for (int crossings = 0; crossings < 1024; ++crossings) {
+        for (int events = 0; events < kMaxEvents; ++events) {
             SurfaceHit h;
             bool hit = scene.intersect(ray, h);
 
             // Free flight through the current medium: scatter inside it, or reach the hit.
-            bool forcedSegment = medium && depth < settings_.maxBounces && strategy_ != Strategy::Mats;
+            bool forcedSegment = forcedInScatter_ && medium && mediumDepth < settings_.maxMediumBounces;
             if (forcedSegment) {
                 float t, pdf;
                 float uc = sampler.next1D(), ud = sampler.next1D();
@@ -66,7 +77,7 @@ public:
                 beta *= ms.weight;
                 if (beta.isBlack()) break;
                 if (ms.scattered) {
-                    if (depth >= settings_.maxBounces) break;
+                    if (mediumDepth >= settings_.maxMediumBounces) break;
                     Vec3f p = ray(ms.t), wo = -ray.d;
                     const HenyeyGreenstein &phase = medium->phase();
                     if (strategy_ != Strategy::Mats && !forcedSegment)
@@ -81,8 +92,8 @@ public:
                     directFromScatterCovered = forcedSegment;
                     specular = false;
                     prevP = p;
-                    ++depth;
-                    if (!russianRoulette(depth, beta, sampler)) break;
+                    ++mediumDepth;
+                    if (!mediumRoulette(mediumDepth, beta, sampler)) break;
                     ray = Ray(p, wi);
                     continue;
                 }
@@ -175,6 +186,18 @@ private:
         return mis(prevPdf, lightPdf);
     }
 
+    /// Russian roulette after a scattering event in a medium (pbrt-v4's rule): only a
+    /// throughput below 1 can end the walk, so walks in dense, bright media are not cut
+    /// short and then over-weighted.
+    bool mediumRoulette(int mediumDepth, Color3 &beta, Sampler &sampler) const {
+        if (mediumDepth < settings_.rrDepth) return true;
+        float q = beta.maxComponent();
+        if (q >= 1) return true;
+        if (sampler.next1D() >= q) return false;
+        beta *= 1 / q;
+        return true;
+    }
+
     /// Russian roulette on the throughput from rr_depth bounces on; false ends the path.
     bool russianRoulette(int depth, Color3 &beta, Sampler &sampler) const {
         if (depth < settings_.rrDepth) return true;
@@ -214,10 +237,12 @@ private:
         return f * ls.L * Tr * (w / lightPdf);
     }
 
+    static constexpr int kMaxEvents = 1 << 22;  // a guard against endless walks (e.g. lossless unbounded haze)
     Strategy strategy_;
     PathSettings settings_;
     float power_;
     bool uniformLights_;
+    bool forcedInScatter_;
     LightSampler lights_;
 };
 
@@ -232,7 +257,10 @@ IntegratorPtr create(Strategy s, const Props &p) {
             p.fail("expected light_sampler \"power\" or \"uniform\", got \"" + ls + "\"", {"light_sampler"});
         uniform = ls == "uniform";
     }
-    return std::make_shared<PathIntegrator>(s, settings, power, uniform);
+    std::string inScatter = p.getString({"in_scatter"}, "mis");
+    if (inScatter != "mis" && inScatter != "forced")
+        p.fail("expected in_scatter \"mis\" or \"forced\", got \"" + inScatter + "\"", {"in_scatter"});
+    return std::make_shared<PathIntegrator>(s, settings, power, uniform, inScatter == "forced");
 }
 
 }  // namespace

@@ -9,6 +9,8 @@ PathSettings readPathSettings(const Props &p) {
     s.maxBounces = p.getInt({"max_bounces", "max_depth"}, 64);
     if (s.maxBounces < 0 || s.maxBounces > 100000)
         p.fail("expected max_bounces between 0 and 100000, got " + std::to_string(s.maxBounces), {"max_bounces"});
+    s.maxMediumBounces = p.getInt({"max_medium_bounces"}, 1 << 20);
+    if (s.maxMediumBounces < 0) p.fail("expected max_medium_bounces >= 0", {"max_medium_bounces"});
     s.rrDepth = p.getInt({"rr_depth"}, 5);
     if (s.rrDepth < 1) p.fail("expected rr_depth >= 1", {"rr_depth"});
     if (!p.getBool({"russian_roulette"}, true)) s.rrDepth = INT_MAX;
