@@ -110,6 +110,20 @@ TEST(Media, WhiteMediumUnderWhiteSkyIsWhite) {
     EXPECT_NEAR(s.mean, 1, 4 * s.se + 1e-3) << s.sigma;
 }
 
+TEST(Media, DenseWhiteMediumIsWhiteWithoutADepthCap) {
+    // sigma_t * radius = 15: walks of hundreds of scattering events. Russian roulette (not
+    // max_bounces, here 2) ends them, so the furnace stays white; a cap on medium bounces
+    // visibly darkens it, which shows the test can tell.
+    std::string text = furnace(R"({"type": "sphere", "radius": 1, "interior": "fog"})",
+                               R"("media": [{"name": "fog", "type": "homogeneous", "total": 15, "albedo": 1}],)");
+    text.replace(text.find(R"("max_bounces": 1000)"), 19, R"("max_bounces": 2)");
+    Stats s = stats(renderText(text));
+    EXPECT_NEAR(s.mean, 1, 4 * s.se + 1e-3) << s.sigma;
+    text.replace(text.find(R"("max_bounces": 2)"), 16, R"("max_bounces": 2, "max_medium_bounces": 4)");
+    Stats capped = stats(renderText(text));
+    EXPECT_LT(capped.mean, 0.9) << capped.sigma;
+}
+
 TEST(Media, CameraInsideTheMediumIsFound) {
     std::string text = furnace(R"({"type": "sphere", "radius": 3, "interior": "fog"})",
                                R"("media": [{"name": "fog", "type": "homogeneous", "total": [1, 2, 0.5], "albedo": 1}],)",
