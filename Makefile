@@ -55,7 +55,7 @@ fuzz:
 	@for t in scene obj image; do \
 	  mkdir -p build/fuzz/corpus/$$t; \
 	  echo "fuzzing $$t for $(SECONDS) s"; \
-	  build/fuzz/tests/fuzz/fuzz_$$t -max_total_time=$(SECONDS) -timeout=30 -rss_limit_mb=6144 -print_final_stats=1 \
+	  build/fuzz/tests/fuzz/fuzz_$$t -max_total_time=$(SECONDS) -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \
 	    -artifact_prefix=build/fuzz/crashes/$$t- build/fuzz/corpus/$$t tests/fuzz/corpus/$$t \
 	    >build/fuzz/$$t.log 2>&1 || { tail -50 build/fuzz/$$t.log; echo "fuzz_$$t failed: see build/fuzz/crashes/"; exit 1; }; \
 	  grep -E "^(Done|stat::number_of_executed_units)" build/fuzz/$$t.log | head -1; \

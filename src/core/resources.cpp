@@ -1,5 +1,6 @@
 #include "core/resources.h"
 #include <unistd.h>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,11 +23,18 @@ std::string formatBytes(uint64_t bytes) {
     return buf;
 }
 
+namespace {
+std::atomic<uint64_t> gMemoryLimit{0};
+}
+
+void setMemoryLimit(uint64_t bytes) { gMemoryLimit = bytes; }
+
 void checkMemory(uint64_t bytes, const std::string &what) {
-    uint64_t limit = physicalMemoryBytes() / 2;
+    uint64_t set = gMemoryLimit.load();
+    uint64_t limit = set ? set : physicalMemoryBytes() / 2;
     if (bytes > limit)
         throw std::runtime_error(what + " needs " + formatBytes(bytes) + ", more than the " + formatBytes(limit) +
-                                 " this machine can spare (half its memory)");
+                                 (set ? " allowed" : " this machine can spare (half its memory)"));
 }
 
 void checkRegularFile(const std::string &path) {

@@ -12,8 +12,12 @@ namespace musa {
 uint64_t physicalMemoryBytes();
 
 /// Throws std::runtime_error "<what> needs N MiB, more than the M MiB this machine can
-/// spare" when `bytes` exceeds half the physical memory.
+/// spare" when `bytes` exceeds the memory limit (half the physical memory by default).
 void checkMemory(uint64_t bytes, const std::string &what);
+
+/// Sets the limit checkMemory() uses (0 restores the default), e.g. for an embedding
+/// program with its own budget, or the fuzz targets.
+void setMemoryLimit(uint64_t bytes);
 
 /// Throws std::runtime_error ("file not found", "is a directory, not a file", "is not a
 /// regular file") unless `path` names a regular file.

@@ -3,7 +3,13 @@
 #include <cstdint>
 #include <exception>
 #include <string>
+#include "core/resources.h"
 #include "core/image.h"
+
+extern "C" int LLVMFuzzerInitialize(int *, char ***) {
+    musa::setMemoryLimit(uint64_t(256) << 20);  // big allocations are refused, not fuzzed
+    return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     static const char *const kExt[] = {".png", ".jpg", ".hdr", ".exr", ".pfm", ".bmp"};

@@ -5,7 +5,13 @@
 #include <cstdint>
 #include <exception>
 #include <string>
+#include "core/resources.h"
 #include "scene/loader.h"
+
+extern "C" int LLVMFuzzerInitialize(int *, char ***) {
+    musa::setMemoryLimit(uint64_t(256) << 20);  // big allocations are refused, not fuzzed
+    return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     std::string text(reinterpret_cast<const char *>(data), size);
