@@ -105,9 +105,55 @@ TEST(AreaLight, ScaledRotatedSphereAndEllipsoid) {
 }
 
 TEST(AreaLight, QuadUnderRotationAndScale) {
+    // A rectangle: spherical-rectangle sampling, from a distance, close up (where area
+    // sampling would be poor), from behind, nearly edge-on and far away.
     LightScene q(makeQuad({1, 2}, Transform::translate({-1.5f, 0.3f, 0}) * Transform::rotate(80, {0.3f, 1, 0}) *
                                       Transform::scale({1.5f, 1, 1})));
     checkLight(q.light(), q.scene, {0, 0, 0}, "quad");
+    checkLight(q.light(), q.scene, {-1.35f, 0.2f, 0.15f}, "quad close up");
+    checkLight(q.light(), q.scene, {-1.9f, 0.2f, -0.1f}, "quad from behind");
+    // Sheared into a parallelogram: area sampling converted to solid angle.
+    Mat4 shear = Mat4::identity();
+    shear.m[0][1] = 0.6f;
+    LightScene sheared(makeQuad({1, 2}, Transform::translate({-1.5f, 0.3f, 0}) * Transform::rotate(80, {0.3f, 1, 0}) *
+                                            Transform::fromMatrix(shear)));
+    checkLight(sheared.light(), sheared.scene, {0, 0, 0}, "parallelogram");
+}
+
+TEST(AreaLight, RectangleSamplingIsUniformInSolidAngle) {
+    // Every sample of a rectangle has the same density 1/S, where S (the solid angle)
+    // matches the integral of the area density over the rectangle.
+    LightScene q(makeQuad({2, 1}, Transform::translate({0, 0, -0.5f})));
+    const Light &l = q.light();
+    Vec3f ref(0.3f, -0.2f, 0);
+    PCG32 rng(5, 6);
+    float first = -1;
+    double S = 0;  // midpoint rule over the rectangle of dA cos / d^2
+    const int n = 400;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            Vec3f p((i + 0.5f) / n * 2 - 1, (j + 0.5f) / n - 0.5f, -0.5f);
+            Vec3f d = p - ref;
+            S += (2.0 / n) * (1.0 / n) * 0.5 / std::pow(double(length(d)), 3);
+        }
+    for (int k = 0; k < 200; ++k) {
+        LightSample s;
+        ASSERT_TRUE(l.sample(ref, rng.next2D(), rng.nextFloat(), s));
+        if (first < 0) first = s.pdf;
+        EXPECT_NEAR(s.pdf, first, 1e-4f * first);
+    }
+    EXPECT_NEAR(1 / first, S, 1e-4 * S);
+    // Far away (1.6e-6 sr) the solid angle stays accurate, and samples land on the quad.
+    LightScene far(makeQuad({0.05f, 0.05f}, Transform::translate({0, 0, -40})));
+    double farS = 0.05 * 0.05 / (40.0 * 40.0);
+    for (int k = 0; k < 100; ++k) {
+        LightSample s;
+        ASSERT_TRUE(far.light().sample({0, 0, 0}, rng.next2D(), rng.nextFloat(), s));
+        EXPECT_NEAR(1 / s.pdf, farS, 1e-3 * farS);
+        EXPECT_NEAR(s.p.z, -40, 1e-4f);
+        EXPECT_LE(std::abs(s.p.x), 0.025f + 1e-6f);
+        EXPECT_LE(std::abs(s.p.y), 0.025f + 1e-6f);
+    }
 }
 
 TEST(AreaLight, TriangleMesh) {
