@@ -141,7 +141,7 @@ ObjData parseObj(std::string objText, const std::filesystem::path &dir) {
             }
             for (size_t k = 0; k < 3; ++k) {
                 const auto &idx = mesh.indices[offset + k];
-                if (idx.vertex_index < 0 || size_t(3 * idx.vertex_index + 2) >= a.vertices.size())
+                if (idx.vertex_index < 0 || 3 * size_t(idx.vertex_index) + 2 >= a.vertices.size())
                     throw std::runtime_error("face refers to a vertex that does not exist");
                 auto key = std::make_tuple(idx.vertex_index, allN ? idx.normal_index : -1,
                                            allT ? idx.texcoord_index : -1);
@@ -155,13 +155,13 @@ ObjData parseObj(std::string objText, const std::filesystem::path &dir) {
                     const float *p = &a.vertices[3 * size_t(idx.vertex_index)];
                     md.positions.emplace_back(p[0], p[1], p[2]);
                     if (allN) {
-                        if (size_t(3 * idx.normal_index + 2) >= a.normals.size())
+                        if (idx.normal_index < 0 || 3 * size_t(idx.normal_index) + 2 >= a.normals.size())
                             throw std::runtime_error("face refers to a normal that does not exist");
                         const float *n = &a.normals[3 * size_t(idx.normal_index)];
                         md.normals.emplace_back(n[0], n[1], n[2]);
                     }
                     if (allT) {
-                        if (size_t(2 * idx.texcoord_index + 1) >= a.texcoords.size())
+                        if (idx.texcoord_index < 0 || 2 * size_t(idx.texcoord_index) + 1 >= a.texcoords.size())
                             throw std::runtime_error("face refers to a texture coordinate that does not exist");
                         const float *t = &a.texcoords[2 * size_t(idx.texcoord_index)];
                         md.uvs.emplace_back(t[0], t[1]);

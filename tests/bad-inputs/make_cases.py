@@ -173,6 +173,12 @@ case("image_empty_pfm", tex('{"type": "image", "filename": "data/empty.pfm"}'), 
 case("image_short_pfm", tex('{"type": "image", "filename": "data/short.pfm"}'), "truncated")
 case("image_huge_header", tex('{"type": "image", "filename": "data/huge_header.png"}'), "100000x100000")
 case("image_is_directory", tex('{"type": "image", "filename": "data"}'), "cannot read image")
+# Found by fuzz_obj: an index whose 3x overflowed int (undefined behaviour, then a wild read).
+data("index_huge.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 1382236160\n")
+case("mesh_index_huge", surf('{"type": "mesh", "filename": "data/index_huge.obj"}'), "face refers to a vertex that does not exist")
+data("normal_index_huge.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1382236160\n")
+case("mesh_normal_index_huge", surf('{"type": "mesh", "filename": "data/normal_index_huge.obj"}'),
+     "face refers to a normal that does not exist")
 # Devices and pipes are never read (an endless /dev/zero would hang the loader).
 case("image_device", tex('{"type": "image", "filename": "/dev/zero"}'), "is not a regular file")
 case("envmap_device", '{' + CAM + ', "background": {"type": "envmap", "filename": "/dev/urandom"}}', "is not a regular file")

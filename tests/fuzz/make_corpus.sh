@@ -5,7 +5,9 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 musa="${1:-$root/build/release/musa}"
 out="$root/tests/fuzz/corpus"
-rm -rf "$out" && mkdir -p "$out"/{scene,obj,image}
+# Inputs that once crashed a target (regression_*) are kept.
+mkdir -p "$out"/{scene,obj,image}
+find "$out" -type f ! -name 'regression_*' -delete
 cd "$root"
 
 # Scenes: every example scene and every bad input.
