@@ -4,7 +4,10 @@
 #include <csignal>
 #include <cstdio>
 #include <unistd.h>
+#include "render/progress.h"
+#include "render/ray_probe.h"
 #include "render/render_job.h"
+#include "scene/loader.h"
 #include "core/rng.h"
 #include "lights/environment_map.h"
 
@@ -56,7 +59,32 @@ int main(int argc, char **argv) {
     envSamples->add_option("--count", sampleCount, "Number of samples")->check(CLI::Range(1, 100000000));
     envSamples->add_option("--exposure", diagExposure, "Exposure (stops) of the map underneath");
 
+    auto *rayBench = app.add_subcommand("raybench", "Measure the raw incoherent rays/s Embree reaches on a scene's geometry");
+    std::string probeScene;
+    long long probeRays = 8 << 20;
+    int probeThreads = 0;
+    rayBench->add_option("scene", probeScene, "Scene file (JSON)")->required();
+    rayBench->add_option("--rays", probeRays, "Number of random rays")->check(CLI::Range(1LL, 1LL << 34));
+    rayBench->add_option("--threads", probeThreads, "Worker threads (default: all cores)")->check(CLI::Range(0, 1024));
+
     CLI11_PARSE(app, argc, argv);
+
+    if (rayBench->parsed()) {
+        try {
+            musa::LoadOptions lo;
+            lo.printWarnings = false;
+            auto scene = musa::loadScene(probeScene, lo);
+            musa::RayProbeResult r = musa::probeRayThroughput(*scene, uint64_t(probeRays), probeThreads);
+            if (r.rays == 0) throw std::runtime_error(probeScene + ": the scene has no bounded geometry to probe");
+            std::printf("raw Embree throughput: %s rays/s (%llu random rays in %.2f s, %.0f%% hit)\n",
+                        musa::formatCount(r.raysPerSecond()).c_str(), (unsigned long long)r.rays, r.seconds,
+                        100 * r.hitFraction);
+            return 0;
+        } catch (const std::exception &e) {
+            std::fprintf(stderr, "error: %s\n", e.what());
+            return 1;
+        }
+    }
 
     if (envPdf->parsed() || envSamples->parsed()) {
         try {

@@ -14,6 +14,7 @@ for t in 1 2; do
   line=$("$musa" render scenes/cornell_box.json --spp 64 --threads "$t" -o "$out/cbox.exr" 2>&1 | grep '^rendered')
   echo "threads=$t: ${line#rendered }"
 done
+echo "raw Embree probe, 2 threads: $("$musa" raybench scenes/cornell_box.json --threads 2)"
 
 echo "== Environment map (chinese_garden_1k), diffuse sphere on a plane, 256x256"
 # Reference: MIS at 1024 spp (its own noise is far below that of 16 spp).
@@ -25,4 +26,23 @@ for integ in mats nee mis; do
   line=$("$musa" render "$out/s_$integ.json" --spp 16 -o "$out/$integ.pfm" 2>&1 | grep '^rendered')
   rmse=$(python3 bench/rmse.py "$out/$integ.pfm" "$out/ref.pfm")
   echo "$integ: 16 spp RMSE $rmse; ${line#rendered }"
+done
+
+echo "== Samplers: RMSE at equal spp against a 4096-spp reference (256x256, MIS)"
+# The references use a different seed from the renders they judge.
+sed 's/"type": "independent"/"type": "sobol"/' "$out/ref.json" > "$out/env_ref.json"
+sed 's/"type": "independent"/"type": "sobol"/' scenes/cornell_box.json |
+  sed "s|\"meshes/|\"$(pwd)/scenes/meshes/|g" > "$out/cbox_ref.json"
+"$musa" render "$out/env_ref.json" --spp 4096 --seed 977 --quiet -o "$out/env_ref.pfm"
+"$musa" render "$out/cbox_ref.json" --spp 4096 --seed 977 --quiet -o "$out/cbox_ref.pfm"
+for scene in env cbox; do
+  for sampler in independent cmj sobol; do
+    sed "s/\"type\": \"sobol\"/\"type\": \"$sampler\"/" "$out/${scene}_ref.json" > "$out/${scene}_$sampler.json"
+    row="$scene $sampler:"
+    for spp in 16 64; do
+      "$musa" render "$out/${scene}_$sampler.json" --spp $spp --quiet -o "$out/${scene}_$sampler.pfm"
+      row="$row  ${spp} spp RMSE $(python3 bench/rmse.py "$out/${scene}_$sampler.pfm" "$out/${scene}_ref.pfm")"
+    done
+    echo "$row"
+  done
 done

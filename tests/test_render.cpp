@@ -93,10 +93,12 @@ TEST(Furnace, MaxBouncesTruncatesTheSeries) {
     EXPECT_NEAR(s.mean, 0.75, 4 * s.stderr_ + 1e-4);
 }
 
-TEST(Samplers, CMJAndIndependentAgree) {
-    Image a = renderText(furnaceBox(R"({"type": "path_tracer_mats", "max_bounces": 1})", "cmj", 64));
-    ImageStats s = stats(a, 0.75);
-    EXPECT_NEAR(s.mean, 0.75, 4 * s.stderr_ + 1e-4);
+TEST(Samplers, CMJAndSobolAreUnbiased) {
+    for (const char *sampler : {"cmj", "sobol"}) {
+        Image a = renderText(furnaceBox(R"({"type": "path_tracer_mats", "max_bounces": 1})", sampler, 64));
+        ImageStats s = stats(a, 0.75);
+        EXPECT_NEAR(s.mean, 0.75, 4 * s.stderr_ + 1e-4) << sampler;
+    }
 }
 
 TEST(Determinism, SameImageForAnyThreadCount) {

@@ -118,11 +118,79 @@ TEST(Sampler, CMJIsStratified) {
     for (int c : strata) EXPECT_EQ(c, 1);
 }
 
-TEST(Sampler, IndependentAndCMJAreUniform) {
-    for (int kind = 0; kind < 2; ++kind) {
+TEST(Sampler, SobolIsANetInEveryDimension) {
+    // The raw sequence first: Sobol' dimensions 0 and 1 of 2^m points are a (0,m,2)-net.
+    for (int m : {4, 5, 6}) {
+        int n = 1 << m;
+        for (int a = 0; a <= m; ++a) {  // elementary intervals 2^-a wide, 2^-(m-a) tall
+            std::vector<int> cells(size_t(n), 0);
+            for (int i = 0; i < n; ++i) {
+                uint32_t x = sobol::dim0(uint32_t(i)), y = sobol::dim1(uint32_t(i));
+                size_t cx = a ? size_t(x >> (32 - a)) : 0, cy = a < m ? size_t(y >> (32 - (m - a))) : 0;
+                ++cells[cx + (size_t(1) << a) * cy];
+            }
+            for (int c : cells) ASSERT_EQ(c, 1) << "m " << m << " a " << a;
+        }
+    }
+    // Scrambled and shuffled, per pixel and dimension: still nets, for 2^m spp (m odd and
+    // even), in every 2D dimension; 1D dimensions have one point per stratum.
+    for (int m : {4, 5, 6}) {
+        int n = 1 << m;
+        SobolSampler s(n, 11);
+        for (int px : {0, 17}) {
+            for (int dim = 0; dim < 5; ++dim) {
+                for (int a = 0; a <= m; ++a) {
+                    std::vector<int> cells(size_t(n), 0);
+                    for (int i = 0; i < n; ++i) {
+                        s.startPixelSample(px, 3, i);
+                        for (int d = 0; d < dim; ++d) s.next2D();
+                        Vec2f u = s.next2D();
+                        ASSERT_GE(u.x, 0);
+                        ASSERT_LT(u.y, 1);
+                        size_t cx = size_t(u.x * float(1 << a)), cy = size_t(u.y * float(1 << (m - a)));
+                        ++cells[cx + (size_t(1) << a) * cy];
+                    }
+                    for (int c : cells) ASSERT_EQ(c, 1) << "m " << m << " pixel " << px << " dim " << dim << " a " << a;
+                }
+                std::vector<int> strata(size_t(n), 0);
+                for (int i = 0; i < n; ++i) {
+                    s.startPixelSample(px, 3, i);
+                    for (int d = 0; d < dim; ++d) s.next1D();
+                    ++strata[size_t(s.next1D() * float(n))];
+                }
+                for (int c : strata) ASSERT_EQ(c, 1) << "1D dim " << dim;
+            }
+        }
+    }
+}
+
+TEST(Sampler, SobolDimensionsAndPixelsAreDecorrelated) {
+    // Padding: the x of dimension 0 and of dimension 1 of the same samples are
+    // uncorrelated (no repeated pattern); two pixels' points differ.
+    SobolSampler s(64, 2);
+    double sx = 0, sy = 0, sxy = 0, sxx = 0, syy = 0;
+    int n = 0;
+    for (int px = 0; px < 200; ++px)
+        for (int i = 0; i < 64; ++i) {
+            s.startPixelSample(px, 1, i);
+            double a = s.next2D().x, b = s.next2D().x;
+            sx += a, sy += b, sxy += a * b, sxx += a * a, syy += b * b, ++n;
+        }
+    double cov = sxy / n - sx / n * sy / n, r = cov / std::sqrt((sxx / n - sx * sx / n / n) * (syy / n - sy * sy / n / n));
+    EXPECT_LT(std::abs(r), 4 / std::sqrt(double(n))) << r;
+    s.startPixelSample(0, 0, 5);
+    Vec2f p0 = s.next2D();
+    s.startPixelSample(1, 0, 5);
+    Vec2f p1 = s.next2D();
+    EXPECT_NE(p0.x, p1.x);
+}
+
+TEST(Sampler, IndependentCMJAndSobolAreUniform) {
+    for (int kind = 0; kind < 3; ++kind) {
         std::unique_ptr<Sampler> s;
         if (kind == 0) s = std::make_unique<IndependentSampler>(16, 1);
-        else s = std::make_unique<CMJSampler>(16, 1);
+        else if (kind == 1) s = std::make_unique<CMJSampler>(16, 1);
+        else s = std::make_unique<SobolSampler>(16, 1);
         const int res = 8;
         std::vector<int> bins(res * res, 0);
         int n = 0;

@@ -1,6 +1,7 @@
 // Scene loading: both darts spellings, and one clear located message per class of bad input.
 #include <gtest/gtest.h>
 #include "integrators/integrator.h"
+#include "render/ray_probe.h"
 #include "tests/helpers.h"
 
 using namespace musa;
@@ -169,4 +170,31 @@ TEST(SceneFormat, DefaultsFollowDarts) {
     EXPECT_EQ(s->sampler->samplesPerPixel(), 1);
     EXPECT_EQ(s->sampler->seed(), 53u);
     EXPECT_TRUE(s->background.isBlack());
+}
+
+TEST(RayProbe, TracesRandomRaysThroughTheGeometry) {
+    // Inside a closed cube of quads every random ray hits; with the top face gone, some
+    // escape.
+    auto faces = [](bool top) {
+        std::string s;
+        const char *xf[] = {R"({"rotate": [90, 1, 0, 0]}, {"translate": [0, -1, 0]})",
+                            R"({"rotate": [-90, 1, 0, 0]}, {"translate": [0, 1, 0]})",
+                            R"({"translate": [0, 0, -1]})", R"({"rotate": [180, 0, 1, 0]}, {"translate": [0, 0, 1]})",
+                            R"({"rotate": [90, 0, 1, 0]}, {"translate": [-1, 0, 0]})",
+                            R"({"rotate": [-90, 0, 1, 0]}, {"translate": [1, 0, 0]})"};
+        for (int i = 0; i < 6; ++i) {
+            if (i == 1 && !top) continue;
+            s += std::string(s.empty() ? "" : ",") + R"({"type": "quad", "size": 2, "transform": [)" + xf[i] + "]}";
+        }
+        return R"({"camera": {}, "surfaces": [)" + s + "]}";
+    };
+    auto closed = loadSceneFromString(faces(true), "probe.json", {false});
+    RayProbeResult r = probeRayThroughput(*closed, 20000, 2);
+    EXPECT_GE(r.rays, 20000u);
+    EXPECT_GT(r.seconds, 0);
+    EXPECT_EQ(r.hitFraction, 1.0);
+    auto open = loadSceneFromString(faces(false), "probe.json", {false});
+    RayProbeResult o = probeRayThroughput(*open, 20000, 1);
+    EXPECT_LT(o.hitFraction, 0.95);
+    EXPECT_GT(o.hitFraction, 0.5);
 }

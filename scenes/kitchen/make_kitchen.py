@@ -253,7 +253,7 @@ def scene(width, height, spp):
     return {
         "camera": {"transform": {"from": cam_from, "at": cam_at, "up": [0, 1, 0]}, "vfov": 42,
                    "fdist": round(focus, 4), "aperture": 0.004, "resolution": [width, height]},
-        "sampler": {"type": "cmj", "samples": spp},
+        "sampler": {"type": "sobol", "samples": spp},
         "integrator": {"type": "volpath", "max_bounces": 8, "light_sampler": "uniform", "in_scatter": "forced"},
         "background": {"type": "envmap", "filename": "../envmaps/chinese_garden_1k.hdr", "scale": 1.0,
                        "transform": {"rotate": [162.7, 0, 1, 0]}},

@@ -8,6 +8,7 @@
 #include "core/resources.h"
 #include "render/progress.h"
 #include "render/renderer.h"
+#include "render/sampler.h"
 #include "scene/loader.h"
 
 namespace musa {
@@ -127,6 +128,12 @@ int runRenderJob(const RenderJob &job) {
                 mismatch("it already has " + std::to_string(film.maxCount()) + " spp, more than the " +
                          std::to_string(scene->sampler->samplesPerPixel()) + " asked for");
             scene->sampler->setSeed(was.seed);
+            if (!job.quiet && was.targetSpp != scene->sampler->samplesPerPixel() &&
+                dynamic_cast<const CMJSampler *>(scene->sampler.get()))
+                std::fprintf(stderr,
+                             "warning: the cmj pattern depends on spp (%d before, %d now): the samples added are not "
+                             "stratified with the earlier ones (the sobol sampler extends cleanly)\n",
+                             was.targetSpp, scene->sampler->samplesPerPixel());
             if (!job.quiet)
                 std::fprintf(stderr, "resuming %s: %u to %u spp per pixel done\n", job.resume.c_str(), film.minCount(),
                              film.maxCount());

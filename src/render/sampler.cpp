@@ -8,6 +8,69 @@ void IndependentSampler::startPixelSample(int x, int y, int index) {
     rng_.seed(hashCombine(seed_, pixel), uint64_t(index));
 }
 
+namespace sobol {
+
+namespace {
+uint32_t reverseBits(uint32_t v) {
+    v = ((v >> 1) & 0x55555555u) | ((v & 0x55555555u) << 1);
+    v = ((v >> 2) & 0x33333333u) | ((v & 0x33333333u) << 2);
+    v = ((v >> 4) & 0x0f0f0f0fu) | ((v & 0x0f0f0f0fu) << 4);
+    v = ((v >> 8) & 0x00ff00ffu) | ((v & 0x00ff00ffu) << 8);
+    return (v >> 16) | (v << 16);
+}
+}  // namespace
+
+uint32_t dim0(uint32_t i) { return reverseBits(i); }
+
+uint32_t dim1(uint32_t i) {
+    // Direction numbers of Sobol' dimension 1: each one is the previous xor itself
+    // shifted right (the rows of Pascal's triangle mod 2).
+    uint32_t r = 0;
+    for (uint32_t v = 1u << 31; i; i >>= 1, v ^= v >> 1)
+        if (i & 1) r ^= v;
+    return r;
+}
+
+uint32_t owenScramble(uint32_t x, uint32_t seed) {
+    // Laine and Karras' hash permutes bits so that each depends only on less
+    // significant ones; applied to the reversed bits, each bit is flipped by a function of
+    // the more significant ones: a nested uniform scramble (Burley 2020's constants).
+    x = reverseBits(x);
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return reverseBits(x);
+}
+
+}  // namespace sobol
+
+namespace {
+uint32_t hash32(uint64_t a, uint64_t b) { return uint32_t(hashCombine(a, b) >> 16); }
+float toUnit(uint32_t bits) { return std::min(float(bits >> 8) * 0x1p-24f, 0x1.fffffep-1f); }
+}  // namespace
+
+void SobolSampler::startPixelSample(int x, int y, int index) {
+    uint64_t pixel = (uint64_t(uint32_t(y)) << 32) | uint32_t(x);
+    pixelHash_ = hashCombine(seed_ ^ 0x50b01u, pixel);
+    index_ = uint32_t(index);
+    dim_ = 0;
+}
+
+Vec2f SobolSampler::next2D() {
+    uint64_t d = hashCombine(pixelHash_, dim_++);
+    uint32_t i = sobol::owenScramble(index_, hash32(d, 0));
+    return {toUnit(sobol::owenScramble(sobol::dim0(i), hash32(d, 1))),
+            toUnit(sobol::owenScramble(sobol::dim1(i), hash32(d, 2)))};
+}
+
+float SobolSampler::next1D() {
+    uint64_t d = hashCombine(pixelHash_, dim_++);
+    uint32_t i = sobol::owenScramble(index_, hash32(d, 0));
+    return toUnit(sobol::owenScramble(sobol::dim0(i), hash32(d, 1)));
+}
+
 namespace cmj {
 
 uint32_t permute(uint32_t i, uint32_t l, uint32_t p) {

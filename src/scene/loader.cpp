@@ -97,7 +97,7 @@ void loadCamera(const Props &root, Scene &scene) {
 
 void loadSampler(const Props &root, Scene &scene) {
     if (!root.has({"sampler"})) {
-        scene.sampler = std::make_unique<IndependentSampler>(1, 53);
+        scene.sampler = std::make_unique<SobolSampler>(1, 53);
         return;
     }
     Props s = root.child({"sampler"});
@@ -105,23 +105,26 @@ void loadSampler(const Props &root, Scene &scene) {
     if (spp < 1 || spp > (1 << 24)) s.fail("expected samples between 1 and 16777216, got " + std::to_string(spp), {"samples"});
     std::string type;
     if (!s.has({"type"})) {
-        s.warn("sampler has no \"type\"; using \"independent\"");
-        type = "independent";
+        type = "sobol";
     } else {
         type = s.type();
     }
-    static const std::vector<std::string> known = {"independent", "cmj", "stratified", "oa", "psobol2d", "ssobol",
-                                                   "stochastic_sobol"};
+    static const std::vector<std::string> known = {"stratified", "oa", "psobol2d", "stochastic_sobol"};
     if (type == "independent") {
         scene.sampler = std::make_unique<IndependentSampler>(spp, 53);
+    } else if (type == "sobol" || type == "padded_sobol" || type == "ssobol") {
+        scene.sampler = std::make_unique<SobolSampler>(spp, 53);
+    } else if (type == "zsobol") {
+        s.warn("sampler \"zsobol\": the Z-order pixel shuffle is not implemented; using \"sobol\"", {"type"});
+        scene.sampler = std::make_unique<SobolSampler>(spp, 53);
     } else if (type == "cmj") {
         scene.sampler = std::make_unique<CMJSampler>(spp, 53);
     } else if (std::find(known.begin(), known.end(), type) != known.end()) {
-        s.warn("sampler \"" + type + "\" is not implemented; using \"cmj\" (also stratified in 2D)", {"type"});
-        scene.sampler = std::make_unique<CMJSampler>(spp, 53);
+        s.warn("sampler \"" + type + "\" is not implemented; using \"sobol\" (also stratified in 2D)", {"type"});
+        scene.sampler = std::make_unique<SobolSampler>(spp, 53);
     } else {
         s.failAt(s.pathOf("type"), "unknown sampler type \"" + s.raw()["type"].get<std::string>() + "\"" +
-                                       didYouMean(type, {"independent", "cmj"}));
+                                       didYouMean(type, {"independent", "cmj", "sobol"}));
     }
     s.ignore({"dimension", "randomize", "seed"});
     s.warnUnused();

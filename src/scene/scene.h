@@ -64,6 +64,7 @@ public:
         return true;
     }
     bool occluded(const Ray &ray) const { return accel_.occluded(ray); }
+    const EmbreeScene &accelerator() const { return accel_; }
     /// Radiance arriving along a ray that leaves the scene in direction `dir`.
     Color3 backgroundRadiance(const Vec3f &dir) const {
         Color3 L(0);

@@ -43,9 +43,8 @@ void EmbreeScene::build(const std::vector<ShapePtr> &shapes) {
     checkEmbree(device_, "build the scene");
 }
 
-bool EmbreeScene::intersect(const Ray &ray, SurfaceHit &hit) const {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
+namespace {
+RTCRayHit toEmbree(const Ray &ray) {
     RTCRayHit rh;
     rh.ray.org_x = ray.o.x;
     rh.ray.org_y = ray.o.y;
@@ -61,6 +60,22 @@ bool EmbreeScene::intersect(const Ray &ray, SurfaceHit &hit) const {
     rh.ray.flags = 0;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+}  // namespace
+
+float EmbreeScene::nearestHitDistance(const Ray &ray) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh = toEmbree(ray);
+    rtcIntersect1(scene_, &ctx, &rh);
+    return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? INFINITY : rh.ray.tfar;
+}
+
+bool EmbreeScene::intersect(const Ray &ray, SurfaceHit &hit) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh = toEmbree(ray);
     ++rayCount;
     rtcIntersect1(scene_, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;

@@ -16,6 +16,9 @@ public:
     void build(const std::vector<ShapePtr> &shapes);
     /// Nearest hit in (ray.tmin, ray.tmax); fills `hit` (except material frame work).
     bool intersect(const Ray &ray, SurfaceHit &hit) const;
+    /// Distance to the nearest hit (infinity if none), and nothing else: Embree's raw
+    /// traversal cost, for the throughput probe.
+    float nearestHitDistance(const Ray &ray) const;
     /// Any hit in (ray.tmin, ray.tmax).
     bool occluded(const Ray &ray) const;
 
