@@ -62,14 +62,8 @@ public:
                 float uc = sampler.next1D(), ud = sampler.next1D();
                 if (medium->sampleTruncated(hit ? h.t : INFINITY, uc, ud, t, pdf)) {
                     Vec3f p = ray(t), wo = -ray.d;
-                    const HenyeyGreenstein &phase = medium->phase();
-                    Color3 Ld = sampleLight(scene, sampler, p, medium, [&](const Vec3f &wi, float &ppdf) {
-                        ppdf = phase.eval(wo, wi);
-                        return Color3(ppdf);
-                    }, [&](const Vec3f &wi, float dist, const Vec3f &target) {
-                        return std::isinf(dist) ? Ray(p, wi) : Ray(p, target - p, 0, 1 - 1e-4f);
-                    }, /*misWithScatter=*/false);
-                    L += beta * medium->transmittance(t) * medium->sigmaS() * Ld / pdf;
+                    L += beta * medium->transmittance(t) * medium->sigmaS() * directInMedium(scene, sampler, p, wo, medium) /
+                         pdf;
                 }
             }
             if (medium) {
@@ -160,6 +154,44 @@ public:
     }
 
 private:
+    /// Direct light scattered at p in `medium` toward wo: a light sample, and for "mis"
+    /// also a phase-function sample whose ray is followed through medium interfaces to
+    /// the emitter it reaches, combined by the power heuristic. (Phase sampling finds the
+    /// sky through a window that light sampling, drawn toward the sun, rarely does.)
+    Color3 directInMedium(const Scene &scene, Sampler &sampler, const Vec3f &p, const Vec3f &wo,
+                          const Medium *medium) const {
+        const HenyeyGreenstein &phase = medium->phase();
+        bool useMis = strategy_ == Strategy::Mis;
+        Color3 Ld = sampleLight(scene, sampler, p, medium, [&](const Vec3f &wi, float &ppdf) {
+            ppdf = phase.eval(wo, wi);
+            return Color3(ppdf);
+        }, [&](const Vec3f &wi, float dist, const Vec3f &target) {
+            return std::isinf(dist) ? Ray(p, wi) : Ray(p, target - p, 0, 1 - 1e-4f);
+        }, useMis);
+        if (!useMis) return Ld;
+        Vec3f wi;
+        float phasePdf = phase.sample(wo, sampler.next2D(), wi);  // weight 1
+        if (!(phasePdf > 0)) return Ld;
+        SurfaceHit h;
+        Color3 Tr;
+        Ray r(p, wi);
+        if (!scene.intersectThroughInterfaces(r, medium, h, Tr)) {
+            if (Tr.isBlack()) return Ld;
+            for (const Light *l : scene.infiniteLights()) {
+                Color3 Le = l->Le(wi);
+                if (!Le.isBlack()) Ld += Tr * Le * mis(phasePdf, lights_.pmf(l) * l->pdf(p, wi, nullptr));
+            }
+            return Ld;
+        }
+        const Material &m = *h.material;
+        if (Tr.isBlack() || !m.isEmissive()) return Ld;
+        if (m.twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
+        Color3 Le = m.emitted(h, h.shading.toLocal(h.toViewer));
+        const Light *light = scene.areaLight(h.shape);
+        if (!Le.isBlack() && light) Ld += Tr * Le * mis(phasePdf, lights_.pmf(light) * light->pdf(p, wi, &h));
+        return Ld;
+    }
+
     /// Shading normals (interpolated, normal- or bump-mapped) can put a reflected
     /// direction on the other side of the actual surface. A reflective material's wi
     /// must leave on the viewer's side of the geometric normal, or the light would leak

@@ -67,6 +67,23 @@ Color3 Scene::transmittance(Ray ray, const Medium *m) const {
     return Tr;
 }
 
+bool Scene::intersectThroughInterfaces(Ray ray, const Medium *m, SurfaceHit &hit, Color3 &Tr) const {
+    Tr = Color3(1);
+    Vec3f segmentStart = ray(ray.tmin);
+    for (int i = 0; i < 256; ++i) {
+        hit = SurfaceHit();
+        bool found = accel_.intersect(ray, hit);
+        if (m) Tr *= m->transmittance(found ? length(hit.p - segmentStart) : INFINITY);
+        if (!found) return false;
+        if (!hit.material || !hit.material->isInterface() || Tr.isBlack()) return true;
+        m = mediumAfter(hit, ray.d, m);
+        segmentStart = hit.p;
+        ray = Ray(offsetRayOrigin(hit, ray.d), ray.d);
+    }
+    Tr = Color3(0);
+    return true;
+}
+
 const Medium *Scene::mediumAt(const Vec3f &p, const Medium *fallback) const {
     Ray ray(p, normalize(Vec3f(0.2113f, 0.9171f, 0.3380f)));
     for (int i = 0; i < 256; ++i) {

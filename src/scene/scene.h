@@ -39,6 +39,9 @@ public:
     /// Transmittance along a shadow ray in medium `m`: through medium interfaces,
     /// blocked (0) by any other surface.
     Color3 transmittance(Ray ray, const Medium *m) const;
+    /// The first surface along the ray that is not a medium interface, and the
+    /// transmittance up to it (or to infinity: false when the ray leaves the scene).
+    bool intersectThroughInterfaces(Ray ray, const Medium *m, SurfaceHit &hit, Color3 &Tr) const;
     /// The medium at point p, found from the first medium boundary a ray from p meets.
     const Medium *mediumAt(const Vec3f &p, const Medium *fallback) const;
 
