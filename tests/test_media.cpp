@@ -170,3 +170,33 @@ TEST(Media, ThinIsInvisibleAndDenseIsOpaque) {
     EXPECT_LT(dense.at(8, 8).average(), 1e-6f);  // the centre pixel sees only the black medium
     EXPECT_NEAR(dense.at(0, 0).average(), 1, 1e-6f);  // the corner sees the sky
 }
+
+TEST(Media, InwardFacingBoundaryStillHoldsTheMedium) {
+    // A box of quads whose normals point inward (easy to write by hand): the medium goes
+    // inside it, not into the unbounded outside.
+    auto box = [](bool outward) {
+        const char *in[] = {R"([{"rotate": [-90, 1, 0, 0]}, {"translate": [0, -1, 0]}])",
+                            R"([{"rotate": [90, 1, 0, 0]}, {"translate": [0, 1, 0]}])",
+                            R"([{"rotate": [90, 0, 1, 0]}, {"translate": [-1, 0, 0]}])",
+                            R"([{"rotate": [-90, 0, 1, 0]}, {"translate": [1, 0, 0]}])",
+                            R"([{"rotate": [180, 0, 1, 0]}, {"translate": [0, 0, 1]}])",
+                            R"([{"translate": [0, 0, -1]}])"};
+        const char *out[] = {R"([{"rotate": [90, 1, 0, 0]}, {"translate": [0, -1, 0]}])",
+                             R"([{"rotate": [-90, 1, 0, 0]}, {"translate": [0, 1, 0]}])",
+                             R"([{"rotate": [-90, 0, 1, 0]}, {"translate": [-1, 0, 0]}])",
+                             R"([{"rotate": [90, 0, 1, 0]}, {"translate": [1, 0, 0]}])",
+                             R"([{"translate": [0, 0, 1]}])",
+                             R"([{"rotate": [180, 0, 1, 0]}, {"translate": [0, 0, -1]}])"};
+        std::string s;
+        for (int i = 0; i < 6; ++i)
+            s += std::string(i ? "," : "") + R"({"type": "quad", "size": 2, "transform": )" + (outward ? out : in)[i] + "}";
+        return R"({"camera": {"transform": {"from": [0, 0, 5]}}, "surfaces": [{"type": "constant_medium", "density": 1,
+                   "boundary": {"type": "group", "children": [)" + s + "]}}]}";
+    };
+    for (bool outward : {true, false}) {
+        auto scene = loadSceneFromString(box(outward), "inward.json", {false});
+        EXPECT_EQ(scene->cameraMedium, nullptr) << outward;
+        EXPECT_NE(scene->mediumAt({0.1f, 0.2f, 0.3f}, nullptr), nullptr) << outward;
+        EXPECT_EQ(scene->mediumAt({3, 0.2f, 0.3f}, nullptr), nullptr) << outward;
+    }
+}

@@ -11,9 +11,10 @@
 // point in a medium comes, by default ("in_scatter": "mis"), as in pbrt-v4: a light sample
 // at every real scattering event, combined by MIS with the phase-function sample, whose
 // emission found later (through any number of interfaces) is weighted against the light
-// sample taken at that scattering vertex. "in_scatter": "forced" instead takes one light
-// sample per medium segment at a transmittance-distributed point (better for thin, sunlit
-// haze, where real scattering events are rare). Scattering events in media do not count
+// sample taken at that scattering vertex. "in_scatter": "forced" instead estimates direct
+// light once per medium segment at a transmittance-distributed point, from a light sample
+// and a phase sample combined by MIS (better for thin, sunlit haze, where real scattering
+// events are rare). Scattering events in media do not count
 // toward max_bounces: Russian roulette ends long walks in dense media without the bias of a
 // depth cap (max_medium_bounces sets a cap if wanted).
 #include <cmath>

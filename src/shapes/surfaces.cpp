@@ -1,4 +1,5 @@
 #include "shapes/surfaces.h"
+#include "core/rng.h"
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -162,6 +163,29 @@ void loadConstantMedium(const Props &p, LoadContext &ctx, const Transform &xf, M
     size_t first = out.shapes.size();
     Props b = p.child({"boundary"});
     loadSurface(b, ctx, xf, interfaceMaterial(), out);
+    // Inside is where the normals point away from. A boundary built from quads can easily
+    // face inward (as in Ray Tracing: The Next Week's boxes, which did not care): its signed
+    // volume (divergence theorem, integral of p.n dA / 3) is then negative, and the medium
+    // would fill the unbounded outside. Such a boundary is turned around, with a warning.
+    Bounds3 bounds;
+    for (size_t i = first; i < out.shapes.size(); ++i) bounds.expand(out.shapes[i]->bounds());
+    Vec3f centre = (bounds.lo + bounds.hi) * 0.5f;
+    double volume = 0;
+    for (size_t i = first; i < out.shapes.size(); ++i) {
+        const Shape &sh = *out.shapes[i];
+        const int n = 64;
+        PCG32 rng(7, i);
+        for (int k = 0; k < n; ++k) {
+            SurfaceHit pt;
+            float pdf = sh.sampleArea(rng.next2D(), rng.nextFloat(), pt);
+            if (pdf > 0) volume += dot(pt.p - centre, pt.ng) / (3.0 * pdf * n);
+        }
+    }
+    if (volume < 0) {
+        p.warn("the boundary's normals point into the region it encloses; the medium is put inside it anyway",
+               {"boundary"});
+        std::swap(mi.inside, mi.outside);
+    }
     for (size_t i = first; i < out.shapes.size(); ++i) {
         auto s = std::const_pointer_cast<Shape>(out.shapes[i]);
         s->setMaterial(interfaceMaterial());
