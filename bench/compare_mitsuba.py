@@ -6,7 +6,11 @@ so the two cannot drift. Conventions that must match:
   - camera: look-at from/at/up; vertical field of view (Mitsuba fov_axis "y");
   - pixel filter: box (musa's only filter), one sample = one camera ray;
   - depth: Mitsuba's max_depth counts path vertices, musa's max_bounces counts bounces:
-    max_depth = max_bounces + 1; Russian roulette from depth 5 in both;
+    max_depth = max_bounces + 1; Russian roulette from depth 5 in both; musa's max_bounces
+    does not count scattering in media, so the medium scene uses a depth neither reaches;
+  - materials: rough metal is GGX with Fresnel 1 (musa Schlick with albedo 1, Mitsuba
+    roughconductor "none"), glass is a smooth dielectric of IOR 1.5, and the checker
+    floor is made of quads, so no texture-coordinate conventions need to match;
   - environment maps: the same lat-long convention (musa follows Mitsuba's envmap).
 For each scene and renderer (musa; Mitsuba scalar_rgb and, when it runs, llvm_ad_rgb) it
 renders `--runs` times at equal spp and reports the median samples/s and its range, peak
@@ -59,6 +63,25 @@ SCENES = {
             {"rect": 10, "diffuse": [0.5, 0.5, 0.5]},
         ],
     },
+    "rough_metal_sphere": {
+        "camera": {"from": [0, 1.2, 4.5], "at": [0, 0.5, 0], "up": [0, 1, 0], "vfov": 35},
+        "max_bounces": 6,
+        "env": {"filename": HDRI, "rotate_y": 150},
+        "shapes": [
+            {"sphere": 0.6, "translate": [0, 0.6, 0], "metal_alpha": 0.1},  # GGX, Fresnel 1
+            {"rect": 10, "diffuse": [0.5, 0.5, 0.5]},
+        ],
+    },
+    "glass_sphere": {
+        "camera": {"from": [0, 1.4, 4.5], "at": [0, 0.5, 0], "up": [0, 1, 0], "vfov": 35},
+        "max_bounces": 8,
+        "env": {"filename": HDRI, "rotate_y": 150},
+        "shapes": [{"sphere": 0.6, "translate": [0, 0.6, 0], "glass_ior": 1.5}] + [
+            # a checker floor of 0.5 x 0.5 tiles (quads in both renderers, so no texture conventions to match)
+            {"rect": 0.25, "translate": [-4 + 0.5 * i + 0.25, 0, -4 + 0.5 * j + 0.25],
+             "diffuse": [0.8, 0.8, 0.8] if (i + j) % 2 else [0.15, 0.15, 0.15]}
+            for i in range(16) for j in range(16)],
+    },
     "medium_cube": {
         "camera": {"from": [0, 2.2, 4.5], "at": [0, 0.6, 0], "up": [0, 1, 0], "vfov": 38},
         "max_bounces": 100,
@@ -85,8 +108,14 @@ def musa_scene(d, res, spp):
                              "interior": {"type": "homogeneous", "total": s["sigma_t"], "albedo": s["albedo"]},
                              "children": [{"type": "quad", "size": 2 * h, "transform": f} for f in faces]})
             continue
-        mat = ({"type": "diffuse_light", "emit": s["emit"]} if "emit" in s else
-               {"type": "lambertian", "albedo": s["diffuse"]})
+        if "emit" in s:
+            mat = {"type": "diffuse_light", "emit": s["emit"]}
+        elif "metal_alpha" in s:
+            mat = {"type": "rough_conductor", "alpha": s["metal_alpha"], "albedo": 1}
+        elif "glass_ior" in s:
+            mat = {"type": "dielectric", "ior": s["glass_ior"]}
+        else:
+            mat = {"type": "lambertian", "albedo": s["diffuse"]}
         if "obj" in s:
             surfaces.append({"type": "mesh", "filename": os.path.join(CBOX, s["obj"]), "material": mat, "transform": t})
         elif "sphere" in s:
@@ -137,6 +166,10 @@ def mitsuba_scene(mi, d, res, spp):
         if "emit" in s:
             sh["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": s["emit"]}}
             sh["bsdf"] = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0, 0, 0]}}
+        elif "metal_alpha" in s:
+            sh["bsdf"] = {"type": "roughconductor", "distribution": "ggx", "alpha": s["metal_alpha"], "material": "none"}
+        elif "glass_ior" in s:
+            sh["bsdf"] = {"type": "dielectric", "int_ior": s["glass_ior"], "ext_ior": 1.0}
         else:
             sh["bsdf"] = {"type": "diffuse", "reflectance": {"type": "rgb", "value": s["diffuse"]}}
         scene["shape%d" % i] = sh
