@@ -105,6 +105,7 @@ ObjData parseObj(std::string objText, const std::filesystem::path &dir) {
         while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
         throw std::runtime_error(err.empty() ? "cannot parse OBJ file" : err);
     }
+    std::string().swap(objText);  // the text is no longer needed: free it before building the mesh
     ObjData out;
     out.warnings = preWarnings;
     std::istringstream ws(reader.Warning());
@@ -128,7 +129,11 @@ ObjData parseObj(std::string objText, const std::filesystem::path &dir) {
             if (idx.texcoord_index < 0) allT = false;
         }
 
+    // Corners sharing (vertex, normal, uv) become one vertex. With positions only (no
+    // normals or UVs used), a flat table per OBJ vertex does it in 4 bytes per vertex.
     std::map<std::tuple<int, int, int>, uint32_t> remap;
+    const bool flat = !allN && !allT;
+    std::vector<uint32_t> flatRemap(flat ? a.vertices.size() / 3 : 0, ~0u);
     MeshData &md = out.mesh;
     for (const auto &s : reader.GetShapes()) {
         const auto &mesh = s.mesh;
@@ -145,13 +150,15 @@ ObjData parseObj(std::string objText, const std::filesystem::path &dir) {
                     throw std::runtime_error("face refers to a vertex that does not exist");
                 auto key = std::make_tuple(idx.vertex_index, allN ? idx.normal_index : -1,
                                            allT ? idx.texcoord_index : -1);
-                auto it = remap.find(key);
-                uint32_t vi;
-                if (it != remap.end()) {
-                    vi = it->second;
-                } else {
+                uint32_t vi = flat ? flatRemap[size_t(idx.vertex_index)] : ~0u;
+                if (!flat) {
+                    auto it = remap.find(key);
+                    if (it != remap.end()) vi = it->second;
+                }
+                if (vi == ~0u) {
                     vi = uint32_t(md.positions.size());
-                    remap.emplace(key, vi);
+                    if (flat) flatRemap[size_t(idx.vertex_index)] = vi;
+                    else remap.emplace(key, vi);
                     const float *p = &a.vertices[3 * size_t(idx.vertex_index)];
                     md.positions.emplace_back(p[0], p[1], p[2]);
                     if (allN) {

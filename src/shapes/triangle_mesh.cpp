@@ -6,6 +6,7 @@ namespace musa {
 
 TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial)
     : d_(std::move(data)) {
+    d_.positions.reserve(d_.positions.size() + 1);  // the spare element Embree may read (attach())
     for (auto &p : d_.positions) p = toWorld.point(p);
     for (auto &n : d_.normals) {
         n = toWorld.normal(n);
@@ -68,13 +69,13 @@ float TriangleMesh::pdfArea(const SurfaceHit &pt) const {
 }
 
 unsigned TriangleMesh::attach(RTCDevice device, RTCScene scene) const {
+    // Embree reads the mesh's own arrays (no copy); the vertex array has one spare element
+    // because Embree may load 16 bytes at the last vertex.
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto *v = static_cast<float *>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                           3 * sizeof(float), d_.positions.size()));
-    std::memcpy(v, d_.positions.data(), d_.positions.size() * sizeof(Vec3f));
-    auto *idx = static_cast<uint32_t *>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                3 * sizeof(uint32_t), d_.indices.size() / 3));
-    std::memcpy(idx, d_.indices.data(), d_.indices.size() * sizeof(uint32_t));
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, d_.positions.data(), 0, sizeof(Vec3f),
+                               d_.positions.size());
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, d_.indices.data(), 0, 3 * sizeof(uint32_t),
+                               d_.indices.size() / 3);
     rtcCommitGeometry(g);
     unsigned id = rtcAttachGeometry(scene, g);
     rtcReleaseGeometry(g);
