@@ -4,6 +4,7 @@
 QUALITY  ?= preview
 ifeq ($(QUALITY),final)
 SCENE    ?= scenes/kitchen/kitchen_final.json
+RENDER_FLAGS ?= --checkpoint 300
 else
 SCENE    ?= scenes/kitchen/kitchen.json
 endif
@@ -26,8 +27,10 @@ build-test: deps
 	@cmake --preset test >/dev/null
 	@cmake --build --preset test -j $(JOBS)
 
+# RESUME=1 continues an interrupted (or checkpointed) render of the same scene.
 render: build-release
-	@build/release/musa render $(SCENE) -o out/showcase.exr -o out/showcase.png --exposure $(EXPOSURE)
+	@build/release/musa render $(SCENE) -o out/showcase.exr -o out/showcase.png --exposure $(EXPOSURE) \
+	  $(RENDER_FLAGS) $(if $(RESUME),--resume out/showcase.exr)
 	@echo "showcase written to $(CURDIR)/out/showcase.exr and $(CURDIR)/out/showcase.png"
 
 test: build-test
