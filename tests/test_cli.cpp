@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include "core/image.h"
+#include "render/film.h"
 #include "tests/helpers.h"
 
 using namespace musa;
@@ -123,7 +124,8 @@ TEST(Cli, InterruptSavesWhatIsRenderedAndResumeFinishesIt) {
     auto dir = test::tempDir("cliint");
     test::writeFile(dir / "slow.json", kSlowScene);
     std::string scene = (dir / "slow.json").string(), out = (dir / "i.exr").string();
-    std::string text = runAndSignal(scene + " --threads 2 --spp 3000 -o " + out, 1.0, "INT");
+    // Far more samples than any machine finishes before the signal.
+    std::string text = runAndSignal(scene + " --threads 2 --spp 1000000 -o " + out, 1.0, "INT");
     EXPECT_NE(text.find("status=130"), std::string::npos) << text;
     EXPECT_NE(text.find("continue with --resume " + out), std::string::npos) << text;
     Image partial = Image::read(out);  // a complete, valid EXR of the full size
@@ -131,11 +133,17 @@ TEST(Cli, InterruptSavesWhatIsRenderedAndResumeFinishesIt) {
     for (const auto &c : partial.pixels()) ASSERT_TRUE(c.isFinite());
     EXPECT_GT(partial.at(64, 48).r, 0.05f);  // every pixel has samples (passes, not tiles)
 
-    // Resuming gives the image of an uninterrupted render, bit for bit.
-    Result r = run("render " + scene + " --quiet --threads 1 --spp 3000 --resume " + out + " -o " + out);
+    // Resuming (to a few passes beyond what was saved) gives the image of an uninterrupted
+    // render, bit for bit.
+    RenderRecord rec;
+    Film saved = Film::readCheckpoint(out, rec);
+    EXPECT_EQ(rec.targetSpp, 1000000);
+    EXPECT_GT(saved.minCount(), 0u);  // passes, not tiles: every pixel has samples
+    std::string spp = std::to_string(saved.maxCount() + 100);
+    Result r = run("render " + scene + " --quiet --threads 1 --spp " + spp + " --resume " + out + " -o " + out);
     ASSERT_EQ(r.code, 0) << r.out;
     std::string ref = (dir / "ref.exr").string();
-    ASSERT_EQ(run("render " + scene + " --quiet --spp 3000 -o " + ref).code, 0);
+    ASSERT_EQ(run("render " + scene + " --quiet --spp " + spp + " -o " + ref).code, 0);
     Image a = Image::read(out), b = Image::read(ref);
     ASSERT_EQ(a.pixels().size(), b.pixels().size());
     EXPECT_EQ(std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color3)), 0);
@@ -159,12 +167,15 @@ TEST(Cli, CheckpointsNeverLeaveABrokenImage) {
     // Killed (no chance to clean up) at moments that fall inside checkpoint writes: the
     // output is always the old image or a newer complete one.
     for (double t : {0.3, 0.55, 0.8, 1.05}) {
-        std::string text = runAndSignal(scene + " --quiet --checkpoint 0.02 -o " + out, t, "KILL");
+        std::string text = runAndSignal(scene + " --quiet --spp 1000000 --checkpoint 0.02 -o " + out, t, "KILL");
         Image img = Image::read(out);
         EXPECT_EQ(img.width(), 128) << t;
         for (const auto &c : img.pixels()) ASSERT_TRUE(c.isFinite());
     }
     // The last checkpoint can be resumed.
-    Result r = run("render " + scene + " --quiet --spp 2500 --resume " + out + " -o " + out);
+    RenderRecord rec;
+    Film saved = Film::readCheckpoint(out, rec);
+    Result r = run("render " + scene + " --quiet --spp " + std::to_string(saved.maxCount() + 8) + " --resume " + out +
+                   " -o " + out);
     EXPECT_EQ(r.code, 0) << r.out;
 }
