@@ -263,10 +263,11 @@ Image Image::decode(const std::string &bytes, const std::string &ext, bool raw) 
 Image Image::read(const std::string &path, bool raw) {
     try {
         return decode(readFileBytes(path), fileExtension(path), raw);
+    } catch (const FileError &e) {
+        if (e.kind == FileError::NotFound) throw std::runtime_error("file not found: " + path);
+        throw std::runtime_error(path + ": " + e.what());
     } catch (const std::exception &e) {
-        std::string msg = e.what();
-        if (msg == "file not found") throw std::runtime_error("file not found: " + path);
-        throw std::runtime_error(path + ": " + msg);
+        throw std::runtime_error(path + ": " + e.what());
     }
 }
 

@@ -41,24 +41,24 @@ void checkRegularFile(const std::string &path) {
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::file_status st = fs::status(path, ec);
-    if (ec || !fs::exists(st)) throw std::runtime_error("file not found");
-    if (fs::is_directory(st)) throw std::runtime_error("is a directory, not a file");
-    if (!fs::is_regular_file(st)) throw std::runtime_error("is not a regular file");
+    if (ec || !fs::exists(st)) throw FileError(FileError::NotFound, "file not found");
+    if (fs::is_directory(st)) throw FileError(FileError::Directory, "is a directory, not a file");
+    if (!fs::is_regular_file(st)) throw FileError(FileError::NotRegular, "is not a regular file");
 }
 
 std::string readFileBytes(const std::string &path, uint64_t maxBytes) {
     checkRegularFile(path);
     std::error_code ec;
     uint64_t size = std::filesystem::file_size(path, ec);
-    if (ec) throw std::runtime_error("cannot read file size");
+    if (ec) throw FileError(FileError::Other, "cannot read file size");
     if (size > maxBytes)
-        throw std::runtime_error("file is " + formatBytes(size) + ", more than the " + formatBytes(maxBytes) + " allowed");
+        throw FileError(FileError::Other, "file is " + formatBytes(size) + ", more than the " + formatBytes(maxBytes) + " allowed");
     checkMemory(size, "reading the file");
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot open file");
+    if (!in) throw FileError(FileError::Other, "cannot open file");
     std::string data(size_t(size), '\0');
     in.read(data.data(), std::streamsize(size));
-    if (in.gcount() != std::streamsize(size)) throw std::runtime_error("cannot read file");
+    if (in.gcount() != std::streamsize(size)) throw FileError(FileError::Other, "cannot read file");
     return data;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 namespace musa {
@@ -19,12 +20,19 @@ void checkMemory(uint64_t bytes, const std::string &what);
 /// program with its own budget, or the fuzz targets.
 void setMemoryLimit(uint64_t bytes);
 
-/// Throws std::runtime_error ("file not found", "is a directory, not a file", "is not a
-/// regular file") unless `path` names a regular file.
+/// Why a file could not be read; the message does not repeat the path.
+struct FileError : std::runtime_error {
+    enum Kind { NotFound, Directory, NotRegular, Other };
+    FileError(Kind k, const std::string &what) : std::runtime_error(what), kind(k) {}
+    Kind kind;
+};
+
+/// Throws FileError ("file not found", "is a directory, not a file", "is not a regular
+/// file") unless `path` names a regular file.
 void checkRegularFile(const std::string &path);
 
 /// Reads a whole regular file (not a directory, device or pipe) of at most `maxBytes`.
-/// Throws std::runtime_error with a message that does not repeat the path.
+/// Throws FileError.
 std::string readFileBytes(const std::string &path, uint64_t maxBytes = uint64_t(1) << 32);
 
 /// Calls `write` with a temporary path beside `path` (same folder and extension, so the

@@ -251,11 +251,12 @@ std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opt
     std::string text;
     try {
         text = readFileBytes(path, uint64_t(1) << 30);
-    } catch (const std::exception &e) {
-        std::string msg = e.what();
-        if (msg == "file not found") throw SceneError(path + ": scene file not found");
-        if (msg == "is a directory, not a file") throw SceneError(path + ": is a directory, not a scene file");
-        throw SceneError(path + ": " + msg);
+    } catch (const FileError &e) {
+        if (e.kind == FileError::NotFound) throw SceneError(path + ": scene file not found");
+        if (e.kind == FileError::Directory) throw SceneError(path + ": is a directory, not a scene file");
+        throw SceneError(path + ": " + e.what());
+    } catch (const std::exception &e) {  // (checkMemory)
+        throw SceneError(path + ": " + e.what());
     }
     return loadSceneFromString(text, path, opts);
 }
