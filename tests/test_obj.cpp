@@ -2,6 +2,7 @@
 // mesh surfaces map them to scene materials.
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
+#include <set>
 #include "shapes/obj_loader.h"
 #include "tests/helpers.h"
 
@@ -117,4 +118,68 @@ TEST(MeshSurface, UsemtlWithoutMtlFileStillMapsToSceneMaterials) {
     ASSERT_TRUE(sc->intersect(Ray({0.1f, 0.9f, 1}, {0, 0, -1}), h));
     ASSERT_TRUE(h.material->sample(h, Vec3f(0, 0, 1), {0.5f, 0.5f}, 0.5f, s));
     EXPECT_EQ(s.weight.g, 1);
+}
+
+namespace {
+float meshArea(const MeshData &m) {
+    float a = 0;
+    for (size_t f = 0; f * 3 < m.indices.size(); ++f) {
+        const uint32_t *i = &m.indices[3 * f];
+        a += 0.5f * length(cross(m.positions[i[1]] - m.positions[i[0]], m.positions[i[2]] - m.positions[i[0]]));
+    }
+    return a;
+}
+}  // namespace
+
+TEST(Obj, ConcavePolygonIsEarClippedWithoutCoveringItsNotch) {
+    // An L-shaped hexagon of area 3: a fan from its first corner would cover the notch.
+    ObjData d = parseObj("v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 3 4 5 6 1 2\n", ".");
+    ASSERT_EQ(d.mesh.indices.size(), 12u);
+    EXPECT_NEAR(meshArea(d.mesh), 3.0f, 1e-5f);
+    for (size_t f = 0; f < 4; ++f) {  // no triangle's centroid lies in the notch [1,2]^2
+        Vec3f c(0);
+        for (int k = 0; k < 3; ++k) c += d.mesh.positions[d.mesh.indices[3 * f + k]] / 3.0f;
+        EXPECT_FALSE(c.x > 1 && c.y > 1) << "triangle " << f;
+    }
+}
+
+TEST(Obj, QuadSplitsAlongItsShorterDiagonal) {
+    // A thin rhombus: its diagonal 1-3 is short, 0-2 long.
+    ObjData d = parseObj("v 0 0 0\nv 2 0.2 0\nv 4 0 0\nv 2 -0.2 0\nf 1 2 3 4\n", ".");
+    ASSERT_EQ(d.mesh.indices.size(), 6u);
+    for (size_t f = 0; f < 2; ++f) {
+        std::set<uint32_t> tri(d.mesh.indices.begin() + 3 * f, d.mesh.indices.begin() + 3 * f + 3);
+        EXPECT_TRUE(tri.count(1) && tri.count(3)) << "triangle " << f << " does not use the short diagonal";
+    }
+}
+
+TEST(Obj, NegativeIndicesCountBackAndForwardReferencesAreRefused) {
+    ObjData d = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n", ".");
+    ASSERT_EQ(d.mesh.indices.size(), 3u);
+    EXPECT_EQ(d.mesh.positions[d.mesh.indices[1]].x, 1.0f);
+    EXPECT_THROW(parseObj("v 0 0 0\nv 1 0 0\nf 1 2 3\nv 0 1 0\n", "."), std::runtime_error);
+    EXPECT_THROW(parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "."), std::runtime_error);
+    EXPECT_THROW(parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n", "."), std::runtime_error);
+}
+
+TEST(Obj, NormalsAndUVsAreKeptOnlyIfEveryCornerHasThem) {
+    ObjData some = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\n"
+                            "f 1//1 2//1 3//1\nf 2 4 3\n", ".");
+    EXPECT_TRUE(some.mesh.normals.empty());
+    EXPECT_TRUE(some.mesh.uvs.empty());
+    EXPECT_EQ(some.mesh.indices.size(), 6u);
+    ObjData all = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\nf 1/2 2/2 3/3\n", ".");
+    EXPECT_TRUE(all.mesh.normals.empty());
+    ASSERT_EQ(all.mesh.uvs.size(), all.mesh.positions.size());
+    EXPECT_EQ(all.mesh.positions.size(), 4u);  // corner 1 with two different uvs is two vertices
+}
+
+TEST(Obj, FaceMaterialsOnlyWhenAUsemtlNamesOne) {
+    EXPECT_TRUE(parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", ".").faceMaterial.empty());
+    // Faces before the first usemtl get no material.
+    ObjData d = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nusemtl a\nf 1 2 3\nf 3 2 1\n", ".");
+    ASSERT_EQ(d.faceMaterial.size(), 3u);
+    EXPECT_EQ(d.faceMaterial[0], kNoObjMaterial);
+    EXPECT_EQ(d.faceMaterial[1], 0u);
+    EXPECT_EQ(d.faceMaterial[2], 0u);
 }

@@ -172,6 +172,17 @@ TEST(SceneFormat, DefaultsFollowDarts) {
     EXPECT_TRUE(s->background.isBlack());
 }
 
+TEST(SceneFormat, AcceleratorKeepsDartsKeysAndPicksTheBvhLayout) {
+    auto s = loadSceneFromString(R"({"camera": {}, "accelerator": {"type": "bbh", "split_method": "sah", "compact": true},
+        "surfaces": [{"type": "sphere", "material": {"type": "lambertian"}}]})", "a.json", {false});
+    EXPECT_TRUE(s->warnings.empty());
+    EXPECT_TRUE(s->accelerator().compact());
+    s = loadSceneFromString(R"({"camera": {}, "accelerator": {"compact": "auto"}, "surfaces": []})", "a.json", {false});
+    EXPECT_FALSE(s->accelerator().compact());
+    EXPECT_NE(loadError(R"({"camera": {}, "accelerator": {"compact": "yes"}})").find("expected true, false or \"auto\""),
+              std::string::npos);
+}
+
 TEST(RayProbe, TracesRandomRaysThroughTheGeometry) {
     // Inside a closed cube of quads every random ray hits; with the top face gone, some
     // escape.

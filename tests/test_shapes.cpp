@@ -170,3 +170,46 @@ TEST(Triangle, ShadingTangentsAreContinuousAcrossEdges) {
     EXPECT_GT(dot(normalize(a.dpdu), normalize(b.dpdu)), 0.999f);
     EXPECT_GT(dot(a.shading.s, b.shading.s), 0.999f);
 }
+
+namespace {
+// A k x k grid of quads (2 k^2 triangles) over [0,1]^2 at z = 0.
+std::shared_ptr<TriangleMesh> gridMesh(int k) {
+    MeshData d;
+    for (int j = 0; j <= k; ++j)
+        for (int i = 0; i <= k; ++i) d.positions.emplace_back(float(i) / k, float(j) / k, 0.0f);
+    for (int j = 0; j < k; ++j)
+        for (int i = 0; i < k; ++i) {
+            uint32_t a = uint32_t(j * (k + 1) + i), b = a + 1, c = a + uint32_t(k) + 2, e = a + uint32_t(k) + 1;
+            d.indices.insert(d.indices.end(), {a, b, c, a, c, e});
+        }
+    return std::make_shared<TriangleMesh>(std::move(d), Transform());
+}
+
+float hitDistance(Scene &s, Vec3f o, Vec3f d) {
+    SurfaceHit h;
+    return s.intersect(Ray(o, d), h) ? h.t : -1;
+}
+}  // namespace
+
+TEST(Accelerator, CompactLayoutAboveAMillionPrimitivesAndSameHits) {
+    Scene small;
+    small.shapes.push_back(gridMesh(8));
+    small.build();
+    EXPECT_FALSE(small.accelerator().compact());
+    Scene forced;
+    forced.shapes = small.shapes;
+    forced.bvhLayout = EmbreeScene::Layout::Compact;
+    forced.build();
+    EXPECT_TRUE(forced.accelerator().compact());
+    for (float x : {0.1f, 0.37f, 0.9f})
+        EXPECT_EQ(hitDistance(small, {x, 0.4f, 2}, {0.1f, 0, -1}), hitDistance(forced, {x, 0.4f, 2}, {0.1f, 0, -1}));
+
+    Scene big;  // 2 * 708^2 = 1002528 triangles
+    big.shapes.push_back(gridMesh(708));
+    big.build();
+    EXPECT_TRUE(big.accelerator().compact());
+    EXPECT_NEAR(hitDistance(big, {0.5f, 0.5f, 1}, {0, 0, -1}), 1.0f, 1e-5f);
+    big.bvhLayout = EmbreeScene::Layout::Fast;
+    big.build();
+    EXPECT_FALSE(big.accelerator().compact());
+}

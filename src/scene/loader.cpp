@@ -130,6 +130,20 @@ void loadSampler(const Props &root, Scene &scene) {
     s.warnUnused();
 }
 
+// darts' "accelerator" picks its own BVH ("bbh", split method, leaf size): Embree builds
+// musa's, so those keys are accepted and ignored; "compact" picks the BVH's memory layout.
+void loadAccelerator(const Props &root, Scene &scene) {
+    if (!root.has({"accelerator"})) return;
+    Props a = root.child({"accelerator"});
+    a.ignore({"type", "split_method", "max_leaf_size", "max_prims_in_node", "max_depth"});
+    if (const json *c = a.find({"compact"})) {
+        if (c->is_string() && c->get<std::string>() == "auto") scene.bvhLayout = EmbreeScene::Layout::Auto;
+        else if (c->is_boolean()) scene.bvhLayout = c->get<bool>() ? EmbreeScene::Layout::Compact : EmbreeScene::Layout::Fast;
+        else a.failAt(a.pathOf(a.keyOf({"compact"})), "expected true, false or \"auto\", got " + describeJson(*c));
+    }
+    a.warnUnused();
+}
+
 void loadIntegrator(const Props &root, LoadContext &ctx, Scene &scene) {
     if (!root.has({"integrator"})) {
         json def = {{"type", "path_tracer_mats"}, {"max_bounces", 64}};
@@ -203,7 +217,7 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
     loadMaterials(root, ctx);  // before surfaces, whatever the order in the file
     loadIntegrator(root, ctx, *scene);
     loadBackground(root, ctx, *scene);
-    if (root.has({"accelerator"})) root.ignore({"accelerator"});  // Embree builds its own BVH
+    loadAccelerator(root, *scene);
     scene->media = ctx.allMedia;
     SurfaceOutput surfaces;
     for (const Props &s : root.array({"surfaces"})) loadSurface(s, ctx, Transform(), nullptr, surfaces);

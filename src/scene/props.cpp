@@ -67,7 +67,9 @@ const json *Props::find(Keys keys) const {
     return &(*j_)[k];
 }
 
-void Props::ignore(Keys keys) const { find(keys); }
+void Props::ignore(Keys keys) const {
+    for (const char *k : keys) find({k});  // each key on its own, not as spellings of one
+}
 
 void Props::failAt(const JsonPath &at, const std::string &message) const {
     std::string p = formatJsonPath(at);

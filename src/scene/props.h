@@ -58,7 +58,7 @@ public:
     bool has(Keys keys) const;
     /// Raw value of the key, marking it read; nullptr if absent.
     const json *find(Keys keys) const;
-    /// Marks keys as read without using them (accepted but ignored).
+    /// Marks each of the keys (and its spellings) as read without using it (accepted but ignored).
     void ignore(Keys keys) const;
 
     /// The canonical "type" string; error if missing and no default is given.

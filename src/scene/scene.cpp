@@ -4,21 +4,21 @@
 namespace musa {
 
 void Scene::build() {
-    accel_.build(shapes);
+    accel_.build(shapes, bvhLayout);
     lights.clear();
     shapeLights_.clear();
     infinite_.clear();
     for (const auto &s : shapes) {
-        std::vector<float> emissive(s->primitiveCount(), 0.0f);
+        // A per-primitive emission mask only for shapes that emit at all (a mask for every
+        // triangle of a big mesh would be wasted memory).
         bool any = false;
+        for (const Material *m : s->materials()) any = any || (m && m->isEmissive());
+        if (!any) continue;
+        std::vector<float> emissive(s->primitiveCount(), 0.0f);
         for (size_t i = 0; i < emissive.size(); ++i) {
             const Material *m = s->material(unsigned(i));
-            if (m && m->isEmissive()) {
-                emissive[i] = 1;
-                any = true;
-            }
+            emissive[i] = m && m->isEmissive() ? 1.0f : 0.0f;
         }
-        if (!any) continue;
         const_cast<Shape &>(*s).setSamplingWeights(emissive);
         lights.push_back(makeAreaLight(s.get()));
         shapeLights_[s.get()] = lights.back().get();

@@ -50,6 +50,9 @@ public:
     /// Every light: emissive shapes, extra lights, then the environment or colour background.
     std::vector<LightPtr> lights;
 
+    /// The BVH layout build() asks for (the scene's "accelerator": {"compact": ...}).
+    EmbreeScene::Layout bvhLayout = EmbreeScene::Layout::Auto;
+
     /// Builds the acceleration structure and the lights; call after shapes are final.
     void build();
     /// The area light of an emissive shape, or nullptr.

@@ -28,10 +28,13 @@ EmbreeScene::~EmbreeScene() {
     if (device_) rtcReleaseDevice(device_);
 }
 
-void EmbreeScene::build(const std::vector<ShapePtr> &shapes) {
+void EmbreeScene::build(const std::vector<ShapePtr> &shapes, Layout layout) {
     if (scene_) rtcReleaseScene(scene_);
     scene_ = rtcNewScene(device_);
-    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+    size_t primitives = 0;  // triangles, plus one per sphere or quad
+    for (const auto &s : shapes) primitives += s->primitiveCount();
+    compact_ = layout == Layout::Compact || (layout == Layout::Auto && primitives > kCompactAbove);
+    rtcSetSceneFlags(scene_, compact_ ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT : RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
     byGeomId_.clear();
     for (const auto &s : shapes) {

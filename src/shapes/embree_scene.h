@@ -13,7 +13,15 @@ public:
     EmbreeScene(const EmbreeScene &) = delete;
     EmbreeScene &operator=(const EmbreeScene &) = delete;
 
-    void build(const std::vector<ShapePtr> &shapes);
+    /// How the BVH is stored: Embree's compact layout (triangles by index, about half the
+    /// memory, about 20% slower traversal), or its fast one; Auto is compact above
+    /// kCompactAbove triangles, where memory starts to matter more than speed.
+    enum class Layout { Auto, Fast, Compact };
+    static constexpr size_t kCompactAbove = 1000000;
+
+    void build(const std::vector<ShapePtr> &shapes, Layout layout = Layout::Auto);
+    /// Whether the last build used the compact layout.
+    bool compact() const { return compact_; }
     /// Nearest hit in (ray.tmin, ray.tmax); fills `hit` (except material frame work).
     bool intersect(const Ray &ray, SurfaceHit &hit) const;
     /// Distance to the nearest hit (infinity if none), and nothing else: Embree's raw
@@ -29,6 +37,7 @@ private:
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
     std::vector<const Shape *> byGeomId_;
+    bool compact_ = false;
 };
 
 }  // namespace musa

@@ -16,7 +16,7 @@ struct ObjMaterial {
 
 struct ObjData {
     MeshData mesh;
-    std::vector<uint32_t> faceMaterial;  ///< index into materials per triangle (or ~0u)
+    std::vector<uint32_t> faceMaterial;  ///< index into materials per triangle (or ~0u); empty if no usemtl names one
     std::vector<ObjMaterial> materials;
     std::vector<std::string> warnings;
 };

@@ -44,7 +44,7 @@ public:
     /// Solid-angle density with which sampleToward(ref) yields pt.
     virtual float pdfToward(const Vec3f &ref, const SurfaceHit &pt) const;
     /// Restricts and weights area sampling per primitive (meshes: only emissive
-    /// triangles); default weights are the areas.
+    /// triangles; an empty list means all); default weights are the areas.
     virtual void setSamplingWeights(const std::vector<float> &) {}
 
     const Material *material(unsigned primId) const {

@@ -135,13 +135,13 @@ void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
         slot[objMat] = s;
         return s;
     };
-    std::vector<uint32_t> faceMat = obj.faceMaterial;
-    auto mesh = std::make_shared<TriangleMesh>(std::move(obj.mesh), xf, &faceMat);
+    std::vector<uint32_t> per = std::move(obj.faceMaterial);  // OBJ material, then scene material, per face
+    auto mesh = std::make_shared<TriangleMesh>(std::move(obj.mesh), xf, &per);
     if (mesh->primitiveCount() == 0) p.fail("mesh \"" + written + "\" has only degenerate faces", {"filename"});
-    std::vector<uint32_t> per(faceMat.size());
-    for (size_t f = 0; f < faceMat.size(); ++f) per[f] = materialFor(faceMat[f]);
+    for (auto &f : per) f = materialFor(f);
+    if (per.empty()) materialFor(kNoObjMaterial);
     if (list.size() == 1) mesh->setMaterial(list[0]);
-    else mesh->setMaterials(list, per);
+    else mesh->setMaterials(list, std::move(per));
     out.shapes.push_back(mesh);
 }
 

@@ -13,19 +13,21 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
         float l = length(n);
         n = l > 0 ? n / l : Vec3f(0);
     }
-    // Drop degenerate triangles: they have no normal and Embree never needs them.
-    std::vector<uint32_t> kept;
-    std::vector<uint32_t> keptMat;
+    // Drop degenerate triangles (in place): they have no normal and Embree never needs them.
+    if (faceMaterial && faceMaterial->empty()) faceMaterial = nullptr;
+    size_t kept = 0;
     for (size_t f = 0; f * 3 < d_.indices.size(); ++f) {
         const uint32_t *i = &d_.indices[3 * f];
         Vec3f c = cross(d_.positions[i[1]] - d_.positions[i[0]], d_.positions[i[2]] - d_.positions[i[0]]);
         if (!(lengthSquared(c) > 0) || !std::isfinite(lengthSquared(c))) continue;
-        kept.insert(kept.end(), i, i + 3);
-        if (faceMaterial) keptMat.push_back((*faceMaterial)[f]);
+        if (kept != f) {
+            std::copy(i, i + 3, &d_.indices[3 * kept]);
+            if (faceMaterial) (*faceMaterial)[kept] = (*faceMaterial)[f];
+        }
+        ++kept;
     }
-    d_.indices = std::move(kept);
-    if (faceMaterial) *faceMaterial = std::move(keptMat);
-    setSamplingWeights(std::vector<float>(primitiveCount(), 1.0f));
+    d_.indices.resize(3 * kept);
+    if (faceMaterial) faceMaterial->resize(kept);
     // Smooth tangents for shading frames (normal maps): the area-weighted average of the
     // faces' dp/du at each vertex, so frames do not jump at triangle edges.
     if (!d_.uvs.empty() && !d_.normals.empty()) {
@@ -44,15 +46,26 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
 
 void TriangleMesh::setSamplingWeights(const std::vector<float> &mask) {
     std::vector<float> w(primitiveCount());
-    sampledArea_ = 0;
+    float total = 0;
     for (size_t i = 0; i < w.size(); ++i) {
-        w[i] = mask[i] > 0 ? area(unsigned(i)) : 0;
-        sampledArea_ += w[i];
+        w[i] = mask.empty() || mask[i] > 0 ? area(unsigned(i)) : 0;
+        total += w[i];
     }
     triangles_ = Distribution1D(w);
+    sampledArea_ = total;
+}
+
+void TriangleMesh::ensureSampling() const {
+    // Only emitters need the area distribution (12 bytes per triangle); a mesh sampled
+    // before any weights were set (a medium boundary's orientation check) gets the
+    // uniform one on first use.
+    std::call_once(samplingOnce_, [this] {
+        if (triangles_.size() == 0) const_cast<TriangleMesh *>(this)->setSamplingWeights({});
+    });
 }
 
 float TriangleMesh::sampleArea(Vec2f u, float uc, SurfaceHit &pt) const {
+    ensureSampling();
     if (!(sampledArea_ > 0)) return 0;
     float pmf;
     size_t prim = triangles_.sampleDiscrete(uc, &pmf);
@@ -64,6 +77,7 @@ float TriangleMesh::sampleArea(Vec2f u, float uc, SurfaceHit &pt) const {
 }
 
 float TriangleMesh::pdfArea(const SurfaceHit &pt) const {
+    ensureSampling();
     if (!(sampledArea_ > 0)) return 0;
     return triangles_.pmf(pt.primId) / area(pt.primId);
 }

@@ -1,6 +1,7 @@
 // Triangle meshes (OBJ files and single "triangle" surfaces), stored in world space
 // and intersected by Embree's native triangle geometry.
 #pragma once
+#include <mutex>
 #include <string>
 #include "core/distribution.h"
 #include "shapes/shape.h"
@@ -17,7 +18,7 @@ struct MeshData {
 class TriangleMesh final : public Shape {
 public:
     /// Takes local-space data and bakes `toWorld` in. Degenerate triangles are dropped
-    /// (their per-triangle entries in `faceMaterial`, if given, too).
+    /// (their per-triangle entries in `faceMaterial`, if given and not empty, too).
     TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial = nullptr);
 
     unsigned attach(RTCDevice device, RTCScene scene) const override;
@@ -30,13 +31,19 @@ public:
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override;
     float pdfArea(const SurfaceHit &pt) const override;
     void setSamplingWeights(const std::vector<float> &emissive) override;
-    float sampledArea() const override { return sampledArea_; }
+    float sampledArea() const override {
+        ensureSampling();
+        return sampledArea_;
+    }
 
 private:
+    void ensureSampling() const;
+
     MeshData d_;
     std::vector<Vec3f> tangents_;  // per-vertex dp/du directions (meshes with UVs and normals)
     Distribution1D triangles_;     // area-weighted choice among sampled triangles
     float sampledArea_ = 0;
+    mutable std::once_flag samplingOnce_;
 };
 
 }  // namespace musa
