@@ -1,6 +1,7 @@
 // Every warp and sampler against its density: chi-square on the sphere, and the
 // density integrating to one.
 #include <gtest/gtest.h>
+#include "core/distribution.h"
 #include "core/warp.h"
 #include "render/sampler.h"
 #include "tests/stats.h"
@@ -223,4 +224,79 @@ TEST(Sampler, SameInputsSameNumbers) {
         EXPECT_EQ(x.y, y.y);
         EXPECT_EQ(c.next1D(), d.next1D());
     }
+}
+
+namespace {
+// Chi-square of Distribution2D samples over its own cells against weight / total, with
+// cells expected to get fewer than 5 samples pooled.
+void checkDistribution2D(const std::vector<float> &w, int width, int height, int samples) {
+    Distribution2D d(w, width, height);
+    double total = 0;
+    for (float x : w) total += x;
+    std::vector<double> counts(w.size(), 0);
+    PCG32 rng(3, 7);
+    for (int s = 0; s < samples; ++s) {
+        float pdf;
+        Vec2f uv = d.sample(rng.next2D(), &pdf);
+        ASSERT_TRUE(uv.x >= 0 && uv.x < 1 && uv.y >= 0 && uv.y < 1);
+        size_t cell = size_t(uv.y * height) * size_t(width) + size_t(uv.x * width);
+        ASSERT_GT(w[cell], 0) << "a zero-weight cell was sampled";
+        ASSERT_FLOAT_EQ(pdf, d.pdf(uv)) << "sampled pdf and pdf() disagree at cell " << cell;
+        counts[cell] += 1;
+    }
+    double chi2 = 0, pooledObs = 0, pooledExp = 0, integral = 0;
+    int dof = -1;
+    for (size_t c = 0; c < w.size(); ++c) {
+        Vec2f centre((float(c % size_t(width)) + 0.5f) / width, (float(c / size_t(width)) + 0.5f) / height);
+        integral += d.pdf(centre) / (double(width) * height);
+        if (w[c] == 0) {
+            EXPECT_EQ(d.pdf(centre), 0) << "cell " << c;
+        }
+        double expected = samples * w[c] / total;
+        if (expected < 5) {
+            pooledObs += counts[c];
+            pooledExp += expected;
+            continue;
+        }
+        chi2 += (counts[c] - expected) * (counts[c] - expected) / expected;
+        ++dof;
+    }
+    if (pooledExp > 0) {
+        chi2 += (pooledObs - pooledExp) * (pooledObs - pooledExp) / pooledExp;
+        ++dof;
+    }
+    EXPECT_NEAR(integral, 1, 1e-4);
+    EXPECT_GT(test::chi2PValue(chi2, dof), 1e-3) << "chi2 " << chi2 << " dof " << dof;
+}
+}  // namespace
+
+TEST(Distribution, TwoDimensionalFollowsItsWeightsAtAnyWidth) {
+    // Widths below one cache line of cdf values, between, and above 256 (several lines at
+    // the top level of the row search), with zero rows, zero cells and a bright spot.
+    for (auto [width, height] : {std::pair{5, 3}, std::pair{37, 6}, std::pair{300, 4}}) {
+        std::vector<float> w(size_t(width) * height);
+        PCG32 rng(11, uint64_t(width));
+        for (size_t c = 0; c < w.size(); ++c) w[c] = rng.nextFloat() < 0.2f ? 0 : rng.nextFloat();
+        for (int x = 0; x < width; ++x) w[size_t(width) + size_t(x)] = 0;  // row 1 is black
+        w[w.size() - 2] = 50;                                                   // a sun
+        SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height));
+        checkDistribution2D(w, width, height, 200000);
+    }
+}
+
+TEST(Distribution, OneDimensionalSkipsZeroWeights) {
+    Distribution1D d({0, 1, 0, 0, 3, 0});
+    std::vector<int> counts(6, 0);
+    for (int k = 0; k < 4000; ++k) {
+        float pmf;
+        size_t i = d.sampleDiscrete((k + 0.5f) / 4000, &pmf);
+        ASSERT_LT(i, 6u);
+        ++counts[i];
+        EXPECT_FLOAT_EQ(pmf, d.pmf(i));
+    }
+    EXPECT_EQ(counts[0] + counts[2] + counts[3] + counts[5], 0);
+    EXPECT_EQ(counts[1], 1000);
+    EXPECT_EQ(counts[4], 3000);
+    EXPECT_EQ(d.sampleDiscrete(0.0f), 1u);
+    EXPECT_EQ(d.sampleDiscrete(0x1.fffffep-1f), 4u);
 }

@@ -30,7 +30,10 @@ private:
 };
 
 /// 2D distribution on [0,1]^2 from a grid of weights (rows = v, columns = u):
-/// a marginal over rows and one conditional per row.
+/// a marginal over rows and one conditional per row. The conditionals' cdfs are stored
+/// in float in one flat array (the environment map's grid has millions of cells); a cell
+/// whose weight is below float resolution of its row's total has probability 0, and
+/// pdf() says so too.
 class Distribution2D {
 public:
     Distribution2D() = default;
@@ -41,8 +44,12 @@ public:
     double integral() const { return marginal_.integral(); }
 
 private:
-    int h_ = 0;
-    std::vector<Distribution1D> conditional_;
+    size_t searchRow(size_t row, float u) const;
+
+    int w_ = 0, h_ = 0;
+    size_t n0_ = 0, n1_ = 0, n2_ = 0;  // per-row lengths of the three levels
+    std::vector<float> level0_;        // per row: the w + 1 cdf values from 0 to 1, padded
+    std::vector<float> level1_, level2_;  // every 16th value of the level below
     Distribution1D marginal_;
 };
 
