@@ -119,6 +119,19 @@ TEST(Sampler, CMJIsStratified) {
     for (int c : strata) EXPECT_EQ(c, 1);
 }
 
+TEST(Sampler, SobolDimensionOneMatchesItsDirectionNumbersAtEveryIndexBit) {
+    // The tabulated dimension 1 against its definition: xor of the direction numbers
+    // v_0 = 2^31, v_k = v_(k-1) ^ (v_(k-1) >> 1) for the index's set bits.
+    PCG32 rng(5, 5);
+    for (int k = 0; k < 2000; ++k) {
+        uint32_t i = k < 32 ? 1u << k : rng.nextUInt();
+        uint32_t r = 0, v = 1u << 31;
+        for (uint32_t b = i; b; b >>= 1, v ^= v >> 1)
+            if (b & 1) r ^= v;
+        ASSERT_EQ(sobol::dim1(i), r) << "index " << i;
+    }
+}
+
 TEST(Sampler, SobolIsANetInEveryDimension) {
     // The raw sequence first: Sobol' dimensions 0 and 1 of 2^m points are a (0,m,2)-net.
     for (int m : {4, 5, 6}) {

@@ -1,4 +1,5 @@
 #include "render/sampler.h"
+#include <array>
 #include <cmath>
 
 namespace musa {
@@ -22,13 +23,30 @@ uint32_t reverseBits(uint32_t v) {
 
 uint32_t dim0(uint32_t i) { return reverseBits(i); }
 
+namespace {
+// Direction numbers of Sobol' dimension 1: each one is the previous xor itself shifted
+// right (the rows of Pascal's triangle mod 2). The point is the xor of those whose bit is
+// set in the index; tabulated per byte of the index, that is four lookups instead of a
+// loop over 32 unpredictable bits.
+constexpr std::array<std::array<uint32_t, 256>, 4> dim1Table() {
+    std::array<uint32_t, 32> v{};
+    v[0] = 1u << 31;
+    for (int k = 1; k < 32; ++k) v[size_t(k)] = v[size_t(k - 1)] ^ (v[size_t(k - 1)] >> 1);
+    std::array<std::array<uint32_t, 256>, 4> t{};
+    for (size_t b = 0; b < 4; ++b)
+        for (uint32_t byte = 0; byte < 256; ++byte) {
+            uint32_t r = 0;
+            for (size_t j = 0; j < 8; ++j)
+                if (byte & (1u << j)) r ^= v[8 * b + j];
+            t[b][byte] = r;
+        }
+    return t;
+}
+constexpr auto kDim1 = dim1Table();
+}  // namespace
+
 uint32_t dim1(uint32_t i) {
-    // Direction numbers of Sobol' dimension 1: each one is the previous xor itself
-    // shifted right (the rows of Pascal's triangle mod 2).
-    uint32_t r = 0;
-    for (uint32_t v = 1u << 31; i; i >>= 1, v ^= v >> 1)
-        if (i & 1) r ^= v;
-    return r;
+    return kDim1[0][i & 0xff] ^ kDim1[1][(i >> 8) & 0xff] ^ kDim1[2][(i >> 16) & 0xff] ^ kDim1[3][i >> 24];
 }
 
 uint32_t owenScramble(uint32_t x, uint32_t seed) {
@@ -47,7 +65,6 @@ uint32_t owenScramble(uint32_t x, uint32_t seed) {
 }  // namespace sobol
 
 namespace {
-uint32_t hash32(uint64_t a, uint64_t b) { return uint32_t(hashCombine(a, b) >> 16); }
 float toUnit(uint32_t bits) { return std::min(float(bits >> 8) * 0x1p-24f, 0x1.fffffep-1f); }
 }  // namespace
 
@@ -58,17 +75,19 @@ void SobolSampler::startPixelSample(int x, int y, int index) {
     dim_ = 0;
 }
 
+// The three 32-bit scramble seeds of a dimension (index shuffle, x, y) come from one
+// 64-bit hash of (pixel, dimension) and one more mix of it.
 Vec2f SobolSampler::next2D() {
-    uint64_t d = hashCombine(pixelHash_, dim_++);
-    uint32_t i = sobol::owenScramble(index_, hash32(d, 0));
-    return {toUnit(sobol::owenScramble(sobol::dim0(i), hash32(d, 1))),
-            toUnit(sobol::owenScramble(sobol::dim1(i), hash32(d, 2)))};
+    uint64_t d = hashCombine(pixelHash_, dim_++), e = mixBits(d);
+    uint32_t i = sobol::owenScramble(index_, uint32_t(d));
+    return {toUnit(sobol::owenScramble(sobol::dim0(i), uint32_t(d >> 32))),
+            toUnit(sobol::owenScramble(sobol::dim1(i), uint32_t(e)))};
 }
 
 float SobolSampler::next1D() {
     uint64_t d = hashCombine(pixelHash_, dim_++);
-    uint32_t i = sobol::owenScramble(index_, hash32(d, 0));
-    return toUnit(sobol::owenScramble(sobol::dim0(i), hash32(d, 1)));
+    uint32_t i = sobol::owenScramble(index_, uint32_t(d));
+    return toUnit(sobol::owenScramble(sobol::dim0(i), uint32_t(d >> 32)));
 }
 
 namespace cmj {
