@@ -2,6 +2,7 @@
 // mesh surfaces map them to scene materials.
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
+#include <cmath>
 #include <set>
 #include "shapes/obj_loader.h"
 #include "tests/helpers.h"
@@ -141,6 +142,20 @@ TEST(Obj, ConcavePolygonIsEarClippedWithoutCoveringItsNotch) {
         for (int k = 0; k < 3; ++k) c += d.mesh.positions[d.mesh.indices[3 * f + k]] / 3.0f;
         EXPECT_FALSE(c.x > 1 && c.y > 1) << "triangle " << f;
     }
+}
+
+TEST(Obj, HugePolygonsBecomeFansWithAWarning) {
+    // A convex 100-gon (a circle): a fan of 98 triangles with the polygon's area.
+    std::string text;
+    for (int k = 0; k < 100; ++k)
+        text += "v " + std::to_string(std::cos(2 * M_PI * k / 100)) + " " + std::to_string(std::sin(2 * M_PI * k / 100)) + " 0\n";
+    text += "f";
+    for (int k = 1; k <= 100; ++k) text += " " + std::to_string(k);
+    ObjData d = parseObj(text + "\n", ".");
+    EXPECT_EQ(d.mesh.indices.size(), 3u * 98);
+    EXPECT_NEAR(meshArea(d.mesh), 50 * std::sin(2 * M_PI / 100), 1e-3);
+    ASSERT_EQ(d.warnings.size(), 1u);
+    EXPECT_NE(d.warnings[0].find("fans"), std::string::npos);
 }
 
 TEST(Obj, QuadSplitsAlongItsShorterDiagonal) {

@@ -148,6 +148,8 @@ struct Builder {
     const std::map<std::string, uint32_t> *materialIndex = nullptr;
     uint32_t material = kNoObjMaterial;
     bool allN = true, allT = true;
+    static constexpr int kMaxEarClip = 64;
+    bool hugePolygons = false;  // some polygon had more corners than that, and became a fan
     std::string error;
     std::vector<Key> face;
     std::vector<uint32_t> polygon;
@@ -235,8 +237,11 @@ struct Builder {
                 triangle(polygon[0], polygon[1], polygon[3]);
                 triangle(polygon[1], polygon[2], polygon[3]);
             }
-        } else {
+        } else if (n <= kMaxEarClip) {
             earClip();
+        } else {  // ear clipping is quadratic to cubic in the corner count
+            hugePolygons = true;
+            for (int k = 1; k + 1 < n; ++k) triangle(polygon[0], polygon[size_t(k)], polygon[size_t(k + 1)]);
         }
     }
 
@@ -367,6 +372,9 @@ ObjData parseObjStream(const OpenStream &open, const std::filesystem::path &dir)
             throw std::runtime_error(err.empty() ? "cannot parse OBJ file" : err);
     }
     if (!b.error.empty()) throw std::runtime_error(b.error);
+    if (b.hugePolygons)
+        out.warnings.push_back("polygons with more than " + std::to_string(Builder::kMaxEarClip) +
+                               " corners were split as fans, which is only right if they are convex");
     if (b.mesh.indices.empty()) throw std::runtime_error("OBJ file has no faces");
     // Normals and UVs are used only if every corner has them.
     if (!b.allN) std::vector<Vec3f>().swap(b.mesh.normals);
