@@ -200,3 +200,21 @@ TEST(Media, InwardFacingBoundaryStillHoldsTheMedium) {
         EXPECT_EQ(scene->mediumAt({3, 0.2f, 0.3f}, nullptr), nullptr) << outward;
     }
 }
+
+TEST(Media, InwardFacingMeshBoundaryStillHoldsTheMedium) {
+    // The same check for an OBJ box whose faces wind inward: the mesh's area sampling
+    // must work before the scene is built (meshes that emit nothing get no distribution).
+    auto dir = test::tempDir("inwardmesh");
+    std::string obj = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n";
+    const char *outwardFaces = "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n";
+    const char *inwardFaces = "f 1 2 3 4\nf 5 8 7 6\nf 1 5 6 2\nf 4 3 7 8\nf 1 4 8 5\nf 2 6 7 3\n";
+    for (bool outward : {true, false}) {
+        test::writeFile(dir / "box.obj", obj + (outward ? outwardFaces : inwardFaces));
+        test::writeFile(dir / "s.json", R"({"camera": {"transform": {"from": [0, 0, 5]}}, "surfaces": [
+            {"type": "constant_medium", "density": 1, "boundary": {"type": "mesh", "filename": "box.obj"}}]})");
+        auto scene = loadScene((dir / "s.json").string(), {false});
+        EXPECT_EQ(scene->warnings.size(), outward ? 0u : 1u);
+        EXPECT_NE(scene->mediumAt({0.1f, 0.2f, 0.3f}, nullptr), nullptr) << outward;
+        EXPECT_EQ(scene->mediumAt({3, 0.2f, 0.3f}, nullptr), nullptr) << outward;
+    }
+}

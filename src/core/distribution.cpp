@@ -17,8 +17,6 @@ Distribution1D::Distribution1D(const std::vector<float> &w) : func_(w), cdf_(w.s
 }
 
 namespace {
-/// Largest i in [0, n) with cdf[i] <= u, for cdf[0] <= u: a binary search without
-/// branches on the data (they would be mispredicted half the time).
 /// (i + t) / n in float, nudged so that it maps back to cell i (pdf lookups multiply by
 /// n and truncate; rounding could otherwise land on a neighbour with another density).
 float cellPoint(size_t i, float t, size_t n) {
@@ -28,6 +26,8 @@ float cellPoint(size_t i, float t, size_t n) {
     return x;
 }
 
+/// Largest i in [0, n) with cdf[i] <= u, for cdf[0] <= u: a binary search without
+/// branches on the data (they would be mispredicted half the time).
 template <typename T, typename U>
 size_t lastNotAbove(const T *cdf, size_t n, U u) {
     const T *base = cdf;

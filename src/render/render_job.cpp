@@ -77,13 +77,10 @@ int runRenderJob(const RenderJob &job) {
         auto loadStart = std::chrono::steady_clock::now();
         auto scene = loadScene(job.scenePath, lo);
         double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loadStart).count();
-        if (!job.quiet) {
-            size_t primitives = 0;
-            for (const auto &s : scene->shapes) primitives += s->primitiveCount();
+        if (!job.quiet)
             std::fprintf(stderr, "loaded %s in %s (%zu shapes, %zu primitives, %zu lights%s)\n", job.scenePath.c_str(),
-                         formatDuration(loadSeconds).c_str(), scene->shapes.size(), primitives,
+                         formatDuration(loadSeconds).c_str(), scene->shapes.size(), scene->accelerator().primitives(),
                          scene->lights.size(), scene->accelerator().compact() ? ", compact BVH" : "");
-        }
         if (job.spp > 0) scene->sampler->setSamplesPerPixel(job.spp);
         if (!job.resolution.empty()) {
             std::vector<long> r;

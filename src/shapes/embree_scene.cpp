@@ -31,9 +31,9 @@ EmbreeScene::~EmbreeScene() {
 void EmbreeScene::build(const std::vector<ShapePtr> &shapes, Layout layout) {
     if (scene_) rtcReleaseScene(scene_);
     scene_ = rtcNewScene(device_);
-    size_t primitives = 0;  // triangles, plus one per sphere or quad
-    for (const auto &s : shapes) primitives += s->primitiveCount();
-    compact_ = layout == Layout::Compact || (layout == Layout::Auto && primitives > kCompactAbove);
+    primitives_ = 0;  // triangles, plus one per sphere or quad
+    for (const auto &s : shapes) primitives_ += s->primitiveCount();
+    compact_ = layout == Layout::Compact || (layout == Layout::Auto && primitives_ > kCompactAbove);
     rtcSetSceneFlags(scene_, compact_ ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT : RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
     byGeomId_.clear();

@@ -20,8 +20,9 @@ public:
     static constexpr size_t kCompactAbove = 1000000;
 
     void build(const std::vector<ShapePtr> &shapes, Layout layout = Layout::Auto);
-    /// Whether the last build used the compact layout.
+    /// Whether the last build used the compact layout, and how many primitives it holds.
     bool compact() const { return compact_; }
+    size_t primitives() const { return primitives_; }
     /// Nearest hit in (ray.tmin, ray.tmax); fills `hit` (except material frame work).
     bool intersect(const Ray &ray, SurfaceHit &hit) const;
     /// Distance to the nearest hit (infinity if none), and nothing else: Embree's raw
@@ -38,6 +39,7 @@ private:
     RTCScene scene_ = nullptr;
     std::vector<const Shape *> byGeomId_;
     bool compact_ = false;
+    size_t primitives_ = 0;
 };
 
 }  // namespace musa

@@ -1,5 +1,6 @@
 #include "shapes/obj_loader.h"
 #include "core/resources.h"
+#include "core/rng.h"
 #include <tiny_obj_loader.h>
 #include <array>
 #include <cmath>
@@ -136,10 +137,7 @@ struct Builder {
     };
     struct KeyHash {
         size_t operator()(const Key &k) const {
-            uint64_t h = uint64_t(uint32_t(k.v)) * 0x9E3779B97F4A7C15ull;
-            h ^= (uint64_t(uint32_t(k.n)) + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full;
-            h ^= (uint64_t(uint32_t(k.t)) + 0x165667B19E3779F9ull) * 0x85EBCA77C2B2AE63ull;
-            return size_t(h ^ (h >> 29));
+            return size_t(hashCombine((uint64_t(uint32_t(k.v)) << 32) | uint32_t(k.n), uint32_t(k.t)));
         }
     };
     std::unordered_map<Key, uint32_t, KeyHash> remap;

@@ -139,7 +139,7 @@ void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
     auto mesh = std::make_shared<TriangleMesh>(std::move(obj.mesh), xf, &per);
     if (mesh->primitiveCount() == 0) p.fail("mesh \"" + written + "\" has only degenerate faces", {"filename"});
     for (auto &f : per) f = materialFor(f);
-    if (per.empty()) materialFor(kNoObjMaterial);
+    if (per.empty()) materialFor(kNoObjMaterial);  // no usemtl: the one material for every face
     if (list.size() == 1) mesh->setMaterial(list[0]);
     else mesh->setMaterials(list, std::move(per));
     out.shapes.push_back(mesh);
@@ -172,12 +172,13 @@ void loadConstantMedium(const Props &p, LoadContext &ctx, const Transform &xf, M
     Vec3f centre = (bounds.lo + bounds.hi) * 0.5f;
     double volume = 0;
     for (size_t i = first; i < out.shapes.size(); ++i) {
-        const Shape &sh = *out.shapes[i];
+        auto sh = std::const_pointer_cast<Shape>(out.shapes[i]);
+        sh->setSamplingWeights({});  // uniform over the whole boundary
         const int n = 64;
         PCG32 rng(7, i);
         for (int k = 0; k < n; ++k) {
             SurfaceHit pt;
-            float pdf = sh.sampleArea(rng.next2D(), rng.nextFloat(), pt);
+            float pdf = sh->sampleArea(rng.next2D(), rng.nextFloat(), pt);
             if (pdf > 0) volume += dot(pt.p - centre, pt.ng) / (3.0 * pdf * n);
         }
     }

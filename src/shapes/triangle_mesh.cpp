@@ -55,17 +55,7 @@ void TriangleMesh::setSamplingWeights(const std::vector<float> &mask) {
     sampledArea_ = total;
 }
 
-void TriangleMesh::ensureSampling() const {
-    // Only emitters need the area distribution (12 bytes per triangle); a mesh sampled
-    // before any weights were set (a medium boundary's orientation check) gets the
-    // uniform one on first use.
-    std::call_once(samplingOnce_, [this] {
-        if (triangles_.size() == 0) const_cast<TriangleMesh *>(this)->setSamplingWeights({});
-    });
-}
-
 float TriangleMesh::sampleArea(Vec2f u, float uc, SurfaceHit &pt) const {
-    ensureSampling();
     if (!(sampledArea_ > 0)) return 0;
     float pmf;
     size_t prim = triangles_.sampleDiscrete(uc, &pmf);
@@ -77,7 +67,6 @@ float TriangleMesh::sampleArea(Vec2f u, float uc, SurfaceHit &pt) const {
 }
 
 float TriangleMesh::pdfArea(const SurfaceHit &pt) const {
-    ensureSampling();
     if (!(sampledArea_ > 0)) return 0;
     return triangles_.pmf(pt.primId) / area(pt.primId);
 }

@@ -1,7 +1,6 @@
 // Triangle meshes (OBJ files and single "triangle" surfaces), stored in world space
 // and intersected by Embree's native triangle geometry.
 #pragma once
-#include <mutex>
 #include <string>
 #include "core/distribution.h"
 #include "shapes/shape.h"
@@ -18,7 +17,9 @@ struct MeshData {
 class TriangleMesh final : public Shape {
 public:
     /// Takes local-space data and bakes `toWorld` in. Degenerate triangles are dropped
-    /// (their per-triangle entries in `faceMaterial`, if given and not empty, too).
+    /// (their per-triangle entries in `faceMaterial`, if given and not empty, too). Area
+    /// sampling needs setSamplingWeights() first (Scene::build does it for emitters only:
+    /// the distribution costs 12 bytes per triangle).
     TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial = nullptr);
 
     unsigned attach(RTCDevice device, RTCScene scene) const override;
@@ -31,19 +32,13 @@ public:
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override;
     float pdfArea(const SurfaceHit &pt) const override;
     void setSamplingWeights(const std::vector<float> &emissive) override;
-    float sampledArea() const override {
-        ensureSampling();
-        return sampledArea_;
-    }
+    float sampledArea() const override { return sampledArea_; }
 
 private:
-    void ensureSampling() const;
-
     MeshData d_;
     std::vector<Vec3f> tangents_;  // per-vertex dp/du directions (meshes with UVs and normals)
     Distribution1D triangles_;     // area-weighted choice among sampled triangles
     float sampledArea_ = 0;
-    mutable std::once_flag samplingOnce_;
 };
 
 }  // namespace musa
