@@ -200,6 +200,72 @@ TEST(EnvironmentMap, SyntheticTwoDegreeSun) {
     checkLight(env, empty, {0, 0, 0}, "2-degree sun");
 }
 
+// Portals: most samples follow the map's luminance restricted to what the point sees
+// through the portals, the rest the whole map; the reported pdf is that mixture's, from a
+// distance, close up, beside the portal, from both sides, under a rotated map, with two
+// portals, and in the plane of one.
+TEST(EnvironmentMap, PortalSamplingFollowsThePdf) {
+    auto img = std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/scenes/envmaps/chinese_garden_1k.hdr"));
+    EnvironmentMap::Portal window{{-2, -0.4f, -0.6f}, {0, 0, 1.2f}, {0, 0.8f, 0}};  // facing +x, at x = -2
+    EnvironmentMap env(img, 1, Transform(), {window});
+    Scene empty;
+    const int SUB = 48;
+    checkLight(env, empty, {0, 0, 0}, "portal", SUB);
+    checkLight(env, empty, {-1.7f, 0.1f, 0.2f}, "portal close up", SUB);
+    checkLight(env, empty, {-1.9f, 0.6f, 1.1f}, "beside the portal", SUB);
+    checkLight(env, empty, {-2.5f, 0.1f, -0.2f}, "from the other side", SUB);
+    EnvironmentMap::Portal skylight{{-0.5f, 1.5f, -0.5f}, {1, 0, 0}, {0, 0, 0.7f}};
+    EnvironmentMap two(img, 1, Transform::rotate(70, {0.3f, 1, 0.2f}), {window, skylight});
+    checkLight(two, empty, {0.1f, 0.2f, 0}, "two portals, rotated map", SUB);
+    checkLight(two, empty, {0.3f, 1.5f, 0.1f}, "in the plane of one portal", SUB);
+    // 80% of the samples pass through the window; without portals, few do.
+    EnvironmentMap plain(img, 1, Transform());
+    PCG32 rng(2, 4);
+    int through = 0, plainThrough = 0, n = 20000;
+    auto crosses = [&](const Vec3f &wi) {
+        float t = -2 / wi.x;
+        Vec3f q = wi * t;
+        return t > 0 && q.y >= -0.4f && q.y <= 0.4f && q.z >= -0.6f && q.z <= 0.6f;
+    };
+    for (int i = 0; i < n; ++i) {
+        Vec2f u = rng.next2D();
+        float uc = rng.nextFloat();
+        LightSample s;
+        if (env.sample({}, u, uc, s) && crosses(s.wi)) ++through;
+        if (plain.sample({}, u, uc, s) && crosses(s.wi)) ++plainThrough;
+    }
+    EXPECT_GT(through, n * 78 / 100);
+    EXPECT_LT(plainThrough, n / 20);
+    // Through a window facing the sun, samples find the sun more often than the map's own
+    // distribution does (about two thirds of the map's energy is the sun's).
+    int w = img->width(), h = img->height(), bx = 0, by = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (img->at(x, y).luminance() > img->at(bx, by).luminance()) bx = x, by = y;
+    Vec3f sun = EnvironmentMap::uvToDirection({(bx + 0.5f) / w, (by + 0.5f) / h});
+    Vec3f a = normalize(cross(sun, Vec3f(0, 1, 0))), b = cross(a, sun);
+    EnvironmentMap::Portal sunny{sun * 2 - a * 0.4f - b * 0.3f, a * 0.8f, b * 0.6f};
+    EnvironmentMap facing(img, 1, Transform(), {sunny});
+    checkLight(facing, empty, {0.1f, 0, 0}, "a window facing the sun", SUB);
+    int sunSamples = 0, plainSun = 0;
+    for (int i = 0; i < n; ++i) {
+        Vec2f u = rng.next2D();
+        float uc = rng.nextFloat();
+        LightSample s;
+        if (facing.sample({}, u, uc, s) && dot(s.wi, sun) > std::cos(radians(2))) ++sunSamples;
+        if (plain.sample({}, u, uc, s) && dot(s.wi, sun) > std::cos(radians(2))) ++plainSun;
+    }
+    EXPECT_GT(sunSamples, n * 85 / 100);
+    EXPECT_LT(plainSun, n * 75 / 100);
+    // Radiance is the map's: a portal changes sampling, never the light.
+    for (int i = 0; i < 100; ++i) {
+        LightSample s;
+        if (!env.sample({0.2f, 0, 0}, rng.next2D(), rng.nextFloat(), s)) continue;
+        Color3 L = plain.Le(s.wi);
+        EXPECT_NEAR(s.L.g, L.g, 1e-2f * L.g + 1e-7f);  // (the sun is steep: rounding of the direction)
+    }
+}
+
 TEST(EnvironmentMap, ConventionMatchesMitsuba) {
     // u = atan2(x, -z) / 2pi, v = acos(y) / pi: the image centre faces +z... (u = 0.5 -> +z).
     Vec2f c = EnvironmentMap::directionToUV({0, 0, 1});

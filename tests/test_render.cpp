@@ -223,19 +223,20 @@ TEST(Furnace, EmittingBoxWithLightSampling) {
 // Renders `scene` (its "integrator" type written as INTEGRATOR) with BSDF sampling, NEE
 // and MIS, 4 seeds each, and checks that 8x8-pixel blocks agree within noise (standard
 // errors from the seeds). Returns the summed block variance of each integrator.
-/// Renders `scene` with each integrator (its text replaces INTEGRATOR, so it may add keys:
-/// `volpath", "in_scatter": "forced`) and 4 seeds; every pair must agree per 8x8 block
+/// Renders `scene` with each integrator (its text replaces INTEGRATOR, or `token`, so it may
+/// add keys: `volpath", "in_scatter": "forced`) and 4 seeds; every pair must agree per 8x8 block
 /// within 5 standard errors. Returns each integrator's summed variance of the mean.
 std::vector<double> expectEstimatorsAgree(const std::filesystem::path &dir, const std::string &scene,
                                           std::vector<std::string> names = {"path_tracer_mats", "path_tracer_nee",
-                                                                            "path_tracer_mis"}) {
+                                                                            "path_tracer_mis"},
+                                          const std::string &token = "INTEGRATOR") {
     const int seeds = 4, B = 8;
     const size_t n = names.size();
     std::vector<std::vector<double>> mean(n), var(n);
     std::vector<double> total(n, 0);
     for (size_t k = 0; k < n; ++k) {
         std::string text = scene;
-        text.replace(text.find("INTEGRATOR"), 10, names[k]);
+        text.replace(text.find(token), token.size(), names[k]);
         test::writeFile(dir / "s.json", text);
         std::vector<std::vector<double>> perSeed(seeds);
         int w = 0, h = 0;
@@ -326,4 +327,27 @@ TEST(Integrators, EstimatorsAgreeInMedia) {
          "volpath\", \"in_scatter\": \"forced"});
     EXPECT_LT(var[2], var[0]);
     EXPECT_LT(var[4], var[0]);
+}
+
+// A room lit by the sky through a window: with the window as a portal of the environment
+// map, the image is the same within noise, and less noisy.
+TEST(Integrators, EnvironmentPortalChangesNoiseNotTheImage) {
+    auto dir = writeSky("converge_portal", false);
+    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1, -0.9], "at": [0, 0.8, 1]},
+            "vfov": 75, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
+            "background": {"type": "envmap", "filename": "sky.exr"PORTAL},
+            "integrator": {"type": "path_tracer_mis", "max_bounces": 4},
+            "materials": [{"name": "white", "type": "lambertian", "albedo": 0.7}],
+            "surfaces": [
+              {"type": "quad", "size": 2, "material": "white", "transform": [{"rotate": [-90, 1, 0, 0]}]},
+              {"type": "quad", "size": 2, "material": "white", "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0, 2, 0]}]},
+              {"type": "quad", "size": 2, "material": "white", "transform": [{"rotate": [90, 0, 1, 0]}, {"translate": [-1, 1, 0]}]},
+              {"type": "quad", "size": 2, "material": "white", "transform": [{"rotate": [-90, 0, 1, 0]}, {"translate": [1, 1, 0]}]},
+              {"type": "quad", "size": 2, "material": "white", "transform": {"translate": [0, 1, -1]}},
+              {"type": "quad", "size": [0.5, 2], "material": "white", "transform": {"translate": [-0.75, 1, 1]}},
+              {"type": "quad", "size": [0.5, 2], "material": "white", "transform": {"translate": [0.75, 1, 1]}},
+              {"type": "quad", "size": [1, 0.8], "material": "white", "transform": {"translate": [0, 0.4, 1]}},
+              {"type": "quad", "size": [1, 0.4], "material": "white", "transform": {"translate": [0, 1.8, 1]}}]})",
+        {"", R"(, "portal": [[-0.5, 0.8, 1], [0.5, 0.8, 1], [0.5, 1.6, 1], [-0.5, 1.6, 1]])"}, "PORTAL");
+    EXPECT_LT(var[1], 0.5 * var[0]) << var[1] / var[0];
 }

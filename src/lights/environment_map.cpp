@@ -1,10 +1,17 @@
 #include "lights/environment_map.h"
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <algorithm>
 
 namespace musa {
 
-EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, const Transform &toWorld)
-    : image_(std::move(image)), scale_(scale), toWorld_(toWorld), toLocal_(toWorld.inverse()) {
+EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, const Transform &toWorld,
+                               std::vector<Portal> portals)
+    : image_(std::move(image)), scale_(scale), toWorld_(toWorld), toLocal_(toWorld.inverse()),
+      portals_(std::move(portals)) {
+    if (portals_.size() > size_t(kMaxPortals))
+        throw std::invalid_argument("at most " + std::to_string(kMaxPortals) + " portals");
     // The sampling grid has half-texel cells (2W x 2H). Each lies inside one patch of the
     // bilinear lookup (the square between four texel centres), whose average over the cell
     // is its value at the cell centre; that value is positive wherever the lookup is, so
@@ -28,6 +35,13 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
         }
     }
     dist_ = Distribution2D(weights, gw, gh);
+    // Portal tables at the resolution of the sampling grid (two cells per texel): coarser
+    // tables spread a small sun over too wide a cell (measured: 3.4x the variance of
+    // direct sunlight at 512 cells, for a 1k map, than at 1024).
+    int n = std::clamp(2 * h, 64, 1024);
+    for (const Portal &p : portals_)
+        for (bool flip : {false, true})
+            portalSides_.emplace_back(p.corner, p.ex, p.ey, flip, [&](const Vec3f &d) { return Le(d).luminance(); }, n);
 }
 
 Vec2f EnvironmentMap::directionToUV(const Vec3f &d) {
@@ -63,7 +77,7 @@ Color3 EnvironmentMap::Le(const Vec3f &dir) const {
     return lookup(directionToUV(d / l));
 }
 
-bool EnvironmentMap::sample(const Vec3f &, Vec2f u, float, LightSample &s) const {
+bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
     float pdfUV;
     Vec2f uv = dist_.sample(u, &pdfUV);
     if (!(pdfUV > 0)) return false;
@@ -78,7 +92,7 @@ bool EnvironmentMap::sample(const Vec3f &, Vec2f u, float, LightSample &s) const
     return true;
 }
 
-float EnvironmentMap::pdf(const Vec3f &, const Vec3f &wi, const SurfaceHit *) const {
+float EnvironmentMap::pdfMap(const Vec3f &wi) const {
     Vec3f d = toLocal_.vector(wi);
     float l = length(d);
     if (!(l > 0)) return 0;
@@ -86,6 +100,54 @@ float EnvironmentMap::pdf(const Vec3f &, const Vec3f &wi, const SurfaceHit *) co
     float sinTheta = safeSqrt(1 - d.y * d.y);
     if (!(sinTheta > 1e-6f)) return 0;
     return dist_.pdf(directionToUV(d)) / (2 * kPi * kPi * sinTheta);
+}
+
+double EnvironmentMap::portalWindows(const Vec3f &ref, PortalDistribution::Window *w) const {
+    double total = 0;
+    for (size_t i = 0; i < portalSides_.size(); ++i) {
+        if (!portalSides_[i].window(ref, w[i])) w[i].mass = 0;
+        total += w[i].mass;
+    }
+    return total;
+}
+
+float EnvironmentMap::mixturePdf(const Vec3f &wi, const PortalDistribution::Window *w, double total) const {
+    // Side i is chosen with probability mass_i / total and samples with pdf_i.
+    double portal = 0;
+    for (size_t i = 0; i < portalSides_.size(); ++i)
+        if (w[i].mass > 0) portal += w[i].mass / total * portalSides_[i].pdf(w[i], wi);
+    return float(kMapFraction * pdfMap(wi) + (1 - kMapFraction) * portal);
+}
+
+bool EnvironmentMap::sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s) const {
+    if (portalSides_.empty()) return sampleMap(u, s);
+    PortalDistribution::Window w[2 * kMaxPortals];
+    double total = portalWindows(ref, w);
+    if (!(total > 0)) return sampleMap(u, s);
+    if (uc < kMapFraction) {
+        if (!sampleMap(u, s)) return false;
+    } else {
+        double pick = double(uc - kMapFraction) / (1 - kMapFraction) * total;
+        size_t i = 0, last = 0;  // the side whose interval holds pick (one with mass > 0)
+        for (size_t j = 0; j < portalSides_.size(); ++j)
+            if (w[j].mass > 0) last = j;
+        while (i < last && !(pick < w[i].mass && w[i].mass > 0)) pick -= w[i++].mass;
+        float pdfSide;
+        if (!portalSides_[i].sample(w[i], u, s.wi, &pdfSide)) return false;
+        s.L = Le(s.wi);
+        s.dist = INFINITY;
+        s.delta = false;
+    }
+    s.pdf = mixturePdf(s.wi, w, total);
+    return s.pdf > 0;
+}
+
+float EnvironmentMap::pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *) const {
+    if (portalSides_.empty()) return pdfMap(wi);
+    PortalDistribution::Window w[2 * kMaxPortals];
+    double total = portalWindows(ref, w);
+    if (!(total > 0)) return pdfMap(wi);
+    return mixturePdf(wi, w, total);
 }
 
 float EnvironmentMap::power() const { return float(totalLuminance_) * scale_ * kPi * radius_ * radius_; }

@@ -6,17 +6,35 @@
 // Lookups are bilinear on texel centres. Importance sampling follows a piecewise-
 // constant 2D distribution of the bilinear luminance x sin(theta) on half-texel cells, so
 // that every direction the lookup lights has a non-zero pdf.
+//
+// Portals (pbrt-v4's name) are rectangles, such as windows, through which the map lights
+// an interior. They change only sampling, never the light: from a point, most samples
+// follow the map's distribution restricted to what the point sees through the portals
+// (lights/portal.h), the rest the whole map's, and the pdf is that mixture's. So the
+// image is the same with or without portals, and openings that are not portals still
+// let light in.
 #pragma once
+#include <vector>
 #include "core/distribution.h"
 #include "core/image.h"
 #include "core/transform.h"
 #include "lights/light.h"
+#include "lights/portal.h"
 
 namespace musa {
 
 class EnvironmentMap final : public Light {
 public:
-    EnvironmentMap(std::shared_ptr<const Image> image, float scale, const Transform &toWorld);
+    /// A world-space rectangle corner + s ex + t ey, s and t in [0, 1].
+    struct Portal {
+        Vec3f corner, ex, ey;
+    };
+    static constexpr int kMaxPortals = 16;
+    /// Share of the samples drawn from the whole map's distribution when portals are set.
+    static constexpr float kMapFraction = 0.2f;
+
+    EnvironmentMap(std::shared_ptr<const Image> image, float scale, const Transform &toWorld,
+                   std::vector<Portal> portals = {});
 
     bool sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s) const override;
     float pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *onLight) const override;
@@ -36,12 +54,20 @@ public:
 
 private:
     Color3 lookup(Vec2f uv) const;
+    /// Direction from the map's distribution: world direction, radiance, solid-angle pdf.
+    bool sampleMap(Vec2f u, LightSample &s) const;
+    float pdfMap(const Vec3f &wi) const;
+    /// What ref sees through each portal side (mass 0 where nothing); the total mass.
+    double portalWindows(const Vec3f &ref, PortalDistribution::Window *w) const;
+    float mixturePdf(const Vec3f &wi, const PortalDistribution::Window *w, double total) const;
     std::shared_ptr<const Image> image_;
     float scale_;
     Transform toWorld_, toLocal_;
     Distribution2D dist_;
     float radius_ = 1;
     double totalLuminance_ = 0;  // integral of luminance over the sphere (scale excluded)
+    std::vector<Portal> portals_;
+    std::vector<PortalDistribution> portalSides_;  // two per portal: seen from either side
 };
 
 }  // namespace musa

@@ -181,6 +181,12 @@ case("mesh_normal_index_huge", surf('{"type": "mesh", "filename": "data/normal_i
      "face refers to a normal that does not exist")
 # Devices and pipes are never read (an endless /dev/zero would hang the loader).
 case("image_device", tex('{"type": "image", "filename": "/dev/zero"}'), "is not a regular file")
+ENV = '"background": {"type": "envmap", "filename": "../../scenes/envmaps/chinese_garden_1k.hdr", '
+case("envmap_portal_not_rectangle", '{' + CAM + ', ' + ENV + '"portal": [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0.2, 1, 0]]}}',
+     "these corners do not make a rectangle")
+case("envmap_portal_three_corners", '{' + CAM + ', ' + ENV + '"portal": [[0, 0, 0], [1, 0, 0], [1, 1, 0]]}}',
+     "expected a portal: four corners of a rectangle")
+case("envmap_portals_not_list", '{' + CAM + ', ' + ENV + '"portals": 3}}', "expected a list of portals")
 case("envmap_device", '{' + CAM + ', "background": {"type": "envmap", "filename": "/dev/urandom"}}', "is not a regular file")
 case("surface_mesh_device", surf('{"type": "mesh", "filename": "/dev/zero"}'), "is not a regular file")
 data("mtllib_device.obj", "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
