@@ -16,6 +16,9 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
     // bilinear lookup (the square between four texel centres), whose average over the cell
     // is its value at the cell centre; that value is positive wherever the lookup is, so
     // no lit direction has pdf 0, and the distribution follows the lookup closely.
+    // (Measured: a one-cell-per-texel grid, weights filtered to the lookup's cell averages,
+    // is 15% faster on an HDRI-lit sphere but nearly doubles its RMSE at equal spp; the
+    // sun's bilinear peak varies within a texel.)
     int w = image_->width(), h = image_->height();
     int gw = 2 * w, gh = 2 * h;
     std::vector<float> weights(size_t(gw) * gh);
