@@ -1,16 +1,15 @@
 #include "lights/environment_map.h"
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <algorithm>
 
 namespace musa {
 
 EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, const Transform &toWorld,
                                std::vector<Portal> portals)
-    : image_(std::move(image)), scale_(scale), toWorld_(toWorld), toLocal_(toWorld.inverse()),
-      portals_(std::move(portals)) {
-    if (portals_.size() > size_t(kMaxPortals))
+    : image_(std::move(image)), scale_(scale), toWorld_(toWorld), toLocal_(toWorld.inverse()) {
+    if (portals.size() > size_t(kMaxPortals))
         throw std::invalid_argument("at most " + std::to_string(kMaxPortals) + " portals");
     // The sampling grid has half-texel cells (2W x 2H). Each lies inside one patch of the
     // bilinear lookup (the square between four texel centres), whose average over the cell
@@ -42,7 +41,7 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
     // tables spread a small sun over too wide a cell (measured: 3.4x the variance of
     // direct sunlight at 512 cells, for a 1k map, than at 1024).
     int n = std::clamp(2 * h, 64, 1024);
-    for (const Portal &p : portals_)
+    for (const Portal &p : portals)
         for (bool flip : {false, true})
             portalSides_.emplace_back(p.corner, p.ex, p.ey, flip, [&](const Vec3f &d) { return Le(d).luminance(); }, n);
 }
@@ -135,8 +134,7 @@ bool EnvironmentMap::sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s)
         for (size_t j = 0; j < portalSides_.size(); ++j)
             if (w[j].mass > 0) last = j;
         while (i < last && !(pick < w[i].mass && w[i].mass > 0)) pick -= w[i++].mass;
-        float pdfSide;
-        if (!portalSides_[i].sample(w[i], u, s.wi, &pdfSide)) return false;
+        if (!portalSides_[i].sample(w[i], u, s.wi)) return false;
         s.L = Le(s.wi);
         s.dist = INFINITY;
         s.delta = false;

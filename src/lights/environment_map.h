@@ -66,7 +66,6 @@ private:
     Distribution2D dist_;
     float radius_ = 1;
     double totalLuminance_ = 0;  // integral of luminance over the sphere (scale excluded)
-    std::vector<Portal> portals_;
     std::vector<PortalDistribution> portalSides_;  // two per portal: seen from either side
 };
 

@@ -88,7 +88,7 @@ bool PortalDistribution::window(const Vec3f &ref, Window &w) const {
     return w.mass > 0;
 }
 
-bool PortalDistribution::sample(const Window &w, Vec2f xi, Vec3f &dir, float *pdf) const {
+bool PortalDistribution::sample(const Window &w, Vec2f xi, Vec3f &dir) const {
     // u: invert M(u) = integral over [u0, u] x [v0, v1], linear within each column. At a
     // column boundary k / n, M needs two values of one SAT column.
     size_t s = size_t(n_) + 1;
@@ -130,8 +130,7 @@ bool PortalDistribution::sample(const Window &w, Vec2f xi, Vec3f &dir, float *pd
     if (!(Gb > Ga)) return false;
     double v = std::clamp(va + (t - Ga) / (Gb - Ga) * (vb - va), va, vb);
     dir = toWorld(float(u), float(v));
-    *pdf = this->pdf(w, dir);
-    return *pdf > 0;
+    return true;
 }
 
 float PortalDistribution::pdf(const Window &w, const Vec3f &dir) const {

@@ -14,10 +14,10 @@ namespace musa {
 
 class PortalDistribution {
 public:
-    /// The portal corner + s ex + t ey (s, t in [0, 1], ex and ey orthogonal), seen from
-    /// points on the side opposite `towardLight` (ex x ey or its negation): directions
-    /// into that half-space are the ones tabulated. `radiance(worldDir)` is the map's
-    /// luminance; the table has n x n cells.
+    /// The portal corner + s ex + t ey (s, t in [0, 1], ex and ey orthogonal). The table
+    /// covers directions into the half-space ex x ey points to (its negation if `flip`),
+    /// seen from points on the other side. `luminance(worldDir)` is the map's; the table
+    /// has n x n cells.
     PortalDistribution(const Vec3f &corner, const Vec3f &ex, const Vec3f &ey, bool flip,
                        const std::function<float(const Vec3f &)> &luminance, int n);
 
@@ -30,8 +30,8 @@ public:
     };
     bool window(const Vec3f &ref, Window &w) const;
     /// A direction through the window, with density proportional to the tabulated
-    /// luminance; the solid-angle pdf (relative to the window's mass) in *pdf.
-    bool sample(const Window &w, Vec2f u, Vec3f &dir, float *pdf) const;
+    /// luminance (pdf() gives it).
+    bool sample(const Window &w, Vec2f u, Vec3f &dir) const;
     /// Solid-angle density of sample() for `dir` (0 outside the window).
     float pdf(const Window &w, const Vec3f &dir) const;
 
