@@ -18,17 +18,15 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
     // (Measured: a one-cell-per-texel grid, weights filtered to the lookup's cell averages,
     // is 15% faster on an HDRI-lit sphere but nearly doubles its RMSE at equal spp; the
     // sun's bilinear peak varies within a texel.)
+    gw_ = 2 * image_->width();
+    gh_ = 2 * image_->height();
+    rowSin_.resize(size_t(gh_));
+    for (int y = 0; y < gh_; ++y) rowSin_[size_t(y)] = std::sin(kPi * (y + 0.5f) / gh_);
+    std::vector<float> weights(size_t(gw_) * gh_);
+    double sum = 0;
+    for (int y = 0; y < gh_; ++y)
+        for (int x = 0; x < gw_; ++x) sum += weights[size_t(y) * gw_ + x] = cellWeight(x, y);
     int w = image_->width(), h = image_->height();
-    int gw = 2 * w, gh = 2 * h;
-    std::vector<float> weights(size_t(gw) * gh);
-    for (int y = 0; y < gh; ++y) {
-        float v = (y + 0.5f) / gh;
-        float sinTheta = std::sin(kPi * v);
-        for (int x = 0; x < gw; ++x) {
-            float l = lookup(Vec2f((x + 0.5f) / gw, v)).luminance();
-            weights[size_t(y) * gw + x] = std::isfinite(l) && l > 0 ? l * sinTheta : 0;
-        }
-    }
     for (int y = 0; y < h; ++y) {
         float sinTheta = std::sin(kPi * (y + 0.5f) / h);
         for (int x = 0; x < w; ++x) {
@@ -36,7 +34,8 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
             if (std::isfinite(l) && l > 0) totalLuminance_ += double(l) * sinTheta * (2 * M_PI / w) * (M_PI / h);
         }
     }
-    dist_ = Distribution2D(weights, gw, gh);
+    dist_ = Distribution2D(weights, gw_, gh_);
+    cellPdfScale_ = sum > 0 ? float(double(gw_) * gh_ / sum) : 0;
     // Portal tables at the resolution of the sampling grid (two cells per texel): coarser
     // tables spread a small sun over too wide a cell (measured: 3.4x the variance of
     // direct sunlight at 512 cells, for a 1k map, than at 1024).
@@ -72,6 +71,16 @@ Color3 EnvironmentMap::lookup(Vec2f uv) const {
     return c * scale_;
 }
 
+float EnvironmentMap::cellWeight(int cx, int cy) const {
+    float l = lookup(Vec2f((cx + 0.5f) / gw_, (cy + 0.5f) / gh_)).luminance();
+    return std::isfinite(l) && l > 0 ? l * rowSin_[size_t(cy)] : 0;
+}
+
+float EnvironmentMap::cellPdf(Vec2f uv) const {
+    int cx = std::min(gw_ - 1, int(uv.x * float(gw_))), cy = std::min(gh_ - 1, int(uv.y * float(gh_)));
+    return cellWeight(cx, cy) * cellPdfScale_;
+}
+
 Color3 EnvironmentMap::Le(const Vec3f &dir) const {
     Vec3f d = toLocal_.vector(dir);
     float l = length(d);
@@ -80,8 +89,8 @@ Color3 EnvironmentMap::Le(const Vec3f &dir) const {
 }
 
 bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
-    float pdfUV;
-    Vec2f uv = dist_.sample(u, &pdfUV);
+    Vec2f uv = dist_.sample(u, nullptr);
+    float pdfUV = cellPdf(uv);
     if (!(pdfUV > 0)) return false;
     Vec3f dl = uvToDirection(uv);
     float sinTheta = safeSqrt(1 - dl.y * dl.y);
@@ -101,7 +110,7 @@ float EnvironmentMap::pdfMap(const Vec3f &wi) const {
     d = d / l;
     float sinTheta = safeSqrt(1 - d.y * d.y);
     if (!(sinTheta > 1e-6f)) return 0;
-    return dist_.pdf(directionToUV(d)) / (2 * kPi * kPi * sinTheta);
+    return cellPdf(directionToUV(d)) / (2 * kPi * kPi * sinTheta);
 }
 
 double EnvironmentMap::portalWindows(const Vec3f &ref, PortalDistribution::Window *w) const {
@@ -160,7 +169,7 @@ Image EnvironmentMap::pdfImage() const {
         for (int x = 0; x < w; ++x) {
             Vec2f uv((x + 0.5f) / w, (y + 0.5f) / h);
             float sinTheta = std::sin(kPi * uv.y);
-            out.at(x, y) = Color3(dist_.pdf(uv) / (2 * kPi * kPi * sinTheta));
+            out.at(x, y) = Color3(cellPdf(uv) / (2 * kPi * kPi * sinTheta));
         }
     return out;
 }

@@ -5,7 +5,11 @@
 // at the zenith (+y) and the image centre (u = 0.5) facing +z... see docs/scene-format.md.
 // Lookups are bilinear on texel centres. Importance sampling follows a piecewise-
 // constant 2D distribution of the bilinear luminance x sin(theta) on half-texel cells, so
-// that every direction the lookup lights has a non-zero pdf.
+// that every direction the lookup lights has a non-zero pdf. A cell's density is its
+// weight over the grid's total, recomputed from the four texels the lookup of any
+// direction in it reads: the pdf of an escaped ray costs no memory access beyond its
+// radiance. (A cell lighter than float resolution of its row's cdf, under 6e-8 of the
+// row, is never drawn, though its pdf is not 0; with MIS the BSDF samples still find it.)
 //
 // Portals (pbrt-v4's name) are rectangles, such as windows, through which the map lights
 // an interior. They change only sampling, never the light: from a point, most samples
@@ -54,6 +58,10 @@ public:
 
 private:
     Color3 lookup(Vec2f uv) const;
+    /// A sampling cell's weight (luminance x sin(theta) at its centre) and the density
+    /// (w.r.t. du dv) of the cell holding uv, from the texels the lookup reads.
+    float cellWeight(int cx, int cy) const;
+    float cellPdf(Vec2f uv) const;
     /// Direction from the map's distribution: world direction, radiance, solid-angle pdf.
     bool sampleMap(Vec2f u, LightSample &s) const;
     float pdfMap(const Vec3f &wi) const;
@@ -64,6 +72,9 @@ private:
     float scale_;
     Transform toWorld_, toLocal_;
     Distribution2D dist_;
+    int gw_ = 0, gh_ = 0;        // sampling grid: two cells per texel on each axis
+    std::vector<float> rowSin_;  // sin(theta) at each grid row's centre
+    float cellPdfScale_ = 0;     // cells / sum of cell weights
     float radius_ = 1;
     double totalLuminance_ = 0;  // integral of luminance over the sphere (scale excluded)
     std::vector<PortalDistribution> portalSides_;  // two per portal: seen from either side
