@@ -125,27 +125,4 @@ Transform Transform::lookAt(const Vec3f &from, const Vec3f &at, const Vec3f &up)
     return fromMatrix(m);
 }
 
-Vec3f Transform::point(const Vec3f &p) const {
-    const auto &a = m_.m;
-    Vec3f r(a[0][0] * p.x + a[0][1] * p.y + a[0][2] * p.z + a[0][3],
-            a[1][0] * p.x + a[1][1] * p.y + a[1][2] * p.z + a[1][3],
-            a[2][0] * p.x + a[2][1] * p.y + a[2][2] * p.z + a[2][3]);
-    float w = a[3][0] * p.x + a[3][1] * p.y + a[3][2] * p.z + a[3][3];
-    return w == 1 ? r : r / w;
-}
-
-Vec3f Transform::vector(const Vec3f &v) const {
-    const auto &a = m_.m;
-    return {a[0][0] * v.x + a[0][1] * v.y + a[0][2] * v.z,
-            a[1][0] * v.x + a[1][1] * v.y + a[1][2] * v.z,
-            a[2][0] * v.x + a[2][1] * v.y + a[2][2] * v.z};
-}
-
-Vec3f Transform::normal(const Vec3f &n) const {
-    const auto &a = inv_.m;  // (M^-1)^T n
-    return {a[0][0] * n.x + a[1][0] * n.y + a[2][0] * n.z,
-            a[0][1] * n.x + a[1][1] * n.y + a[2][1] * n.z,
-            a[0][2] * n.x + a[1][2] * n.y + a[2][2] * n.z};
-}
-
 }  // namespace musa

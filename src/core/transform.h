@@ -36,10 +36,26 @@ public:
     Transform operator*(const Transform &b) const { return {m_ * b.m_, b.inv_ * inv_}; }
     bool isIdentity() const { return m_ == Mat4::identity(); }
 
-    Vec3f point(const Vec3f &p) const;
-    Vec3f vector(const Vec3f &v) const;
+    // Inline: they run several times per path vertex (instances, the environment map).
+    Vec3f point(const Vec3f &p) const {
+        const auto &a = m_.m;
+        Vec3f r(a[0][0] * p.x + a[0][1] * p.y + a[0][2] * p.z + a[0][3],
+                a[1][0] * p.x + a[1][1] * p.y + a[1][2] * p.z + a[1][3],
+                a[2][0] * p.x + a[2][1] * p.y + a[2][2] * p.z + a[2][3]);
+        float w = a[3][0] * p.x + a[3][1] * p.y + a[3][2] * p.z + a[3][3];
+        return w == 1 ? r : r / w;
+    }
+    Vec3f vector(const Vec3f &v) const {
+        const auto &a = m_.m;
+        return {a[0][0] * v.x + a[0][1] * v.y + a[0][2] * v.z, a[1][0] * v.x + a[1][1] * v.y + a[1][2] * v.z,
+                a[2][0] * v.x + a[2][1] * v.y + a[2][2] * v.z};
+    }
     /// Transforms a normal with the inverse transpose (not normalised).
-    Vec3f normal(const Vec3f &n) const;
+    Vec3f normal(const Vec3f &n) const {
+        const auto &a = inv_.m;  // (M^-1)^T n
+        return {a[0][0] * n.x + a[1][0] * n.y + a[2][0] * n.z, a[0][1] * n.x + a[1][1] * n.y + a[2][1] * n.z,
+                a[0][2] * n.x + a[1][2] * n.y + a[2][2] * n.z};
+    }
     Ray ray(const Ray &r) const { return Ray(point(r.o), vector(r.d), r.tmin, r.tmax); }
 
 private:
