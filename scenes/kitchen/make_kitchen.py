@@ -178,7 +178,11 @@ def scene(width, height, spp):
                "angle": 22, "falloff": 6},
          "b": {"type": "diffuse_light", "emit": [24, 20, 14]}},
         {"name": "ceiling_light", "type": "diffuse_light", "emit": [5.5, 5.2, 4.8]},
-        {"name": "lamp_shade", "type": "rough_conductor", "material": "copper", "roughness": 0.3},
+        # Black enamel shade, copper cord. (A copper shade, 3 cm from the bulb, reflected it
+        # as a second light three times the bulb's size that only BSDF sampling finds: at
+        # 128 spp it put 3x as many speckles on the brick wall as a dark shade does.)
+        {"name": "lamp_shade", "type": "rough_plastic", "albedo": [0.1, 0.14, 0.12], "roughness": 0.2},
+        {"name": "lamp_cord", "type": "rough_conductor", "material": "copper", "roughness": 0.3},
     ]
 
     s = []
@@ -237,12 +241,12 @@ def scene(width, height, spp):
               "transform": [{"rotate": [30, 0, 1, 0]}, {"translate": [0.2, top + r * 0.93, z + 0.5]}]})
     s.append({"type": "mesh", "filename": slice_, "material prefix": "B_",
               "transform": [{"rotate": [-90, 1, 0, 0]}, {"translate": [0.3, top, z + 0.52]}]})
-    # A pendant lamp whose light falls in a cone on the counter, under a copper shade.
+    # A pendant lamp whose light falls in a cone on the counter, under an enamel shade.
     lamp = [-0.12, 1.27, z + 0.32]
     s.append({"type": "sphere", "radius": 0.05, "material": "lamp", "transform": {"translate": lamp}})
     s.append({"type": "sphere", "radius": 0.09, "material": "lamp_shade",
               "transform": [{"scale": [1, 0.55, 1]}, {"translate": [lamp[0], lamp[1] + 0.07, lamp[2]]}]})
-    s.append({"type": "quad", "size": [0.006, 1.0], "material": "lamp_shade",
+    s.append({"type": "quad", "size": [0.006, 1.0], "material": "lamp_cord",
               "transform": [{"translate": [lamp[0], lamp[1] + 0.6, lamp[2]]}]})
     # A soft ceiling panel lights the room.
     s.append(quad([1.2, 0.5], [{"rotate": [90, 1, 0, 0]}, {"translate": [-0.3, room["h"] - 0.02, 0.2]}], "ceiling_light"))
