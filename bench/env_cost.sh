@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# What share of render time the environment map takes, by perf's call graphs: the diffuse
+# sphere under chinese_garden_1k.hdr (bench/envmap_sphere.json), MIS, one thread.
+# Sampling = EnvironmentMap::sampleMap (drawing a direction: row and column search, the
+# cell's pdf, the direction, and the radiance lookup of the drawn direction) + pdfMap (the
+# MIS pdf of an escaped ray); radiance = the lookups for escaped rays (Le), which any
+# renderer pays. Needs perf (Debian: linux-perf); prints a note and exits 0 without it.
+# Usage: bench/env_cost.sh [musa binary]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+musa=${1:-build/release/musa}
+[ -x "$musa" ] || { echo "build first: make build-release" >&2; exit 1; }
+command -v perf >/dev/null || { echo "env_cost: perf not installed (apt-get install linux-perf); skipped"; exit 0; }
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+sed "s|../scenes/envmaps/chinese_garden_1k.hdr|$(pwd)/scenes/envmaps/chinese_garden_1k.hdr|" bench/envmap_sphere.json > "$out/env.json"
+if ! perf record -q --call-graph dwarf,16384 -F 1999 -o "$out/perf.data" \
+    "$musa" render "$out/env.json" --spp 32 --threads 1 --quiet -o "$out/env.pfm" 2>"$out/perf.err"; then
+  echo "env_cost: perf record failed ($(tail -1 "$out/perf.err")); skipped"
+  exit 0
+fi
+perf report -i "$out/perf.data" --children --stdio -g none --sort sym 2>/dev/null > "$out/report.txt"
+share() {  # inclusive % of the first symbol matching $1
+  grep -F "$1" "$out/report.txt" | head -1 | awk '{gsub("%", "", $1); print $1}'
+}
+render=$(share 'musa::render(musa::Scene const&')
+sample=$(share 'musa::EnvironmentMap::sampleMap')
+pdf=$(share 'musa::EnvironmentMap::pdfMap')
+le=$(share 'musa::EnvironmentMap::Le')
+python3 - "$render" "$sample" "$pdf" "$le" <<'EOF'
+import sys
+render, sample, pdf, le = (float(x or 0) for x in sys.argv[1:])
+if render <= 0:
+    sys.exit("env_cost: no render samples in the profile")
+print("== Environment map's share of render time (perf, 1 thread, envmap_sphere, 32 spp)")
+print("sampling (sampleMap + pdfMap): %.1f%%   radiance of escaped rays (Le): %.1f%%"
+      % (100 * (sample + pdf) / render, 100 * le / render))
+EOF
