@@ -75,7 +75,9 @@ int runRenderJob(const RenderJob &job) {
         LoadOptions lo;
         lo.printWarnings = !job.quiet;
         auto loadStart = std::chrono::steady_clock::now();
-        auto scene = loadScene(job.scenePath, lo);
+        // Read once: the checkpoint's hash is of the very text that was loaded.
+        std::string sceneText = readSceneFile(job.scenePath);
+        auto scene = loadSceneFromString(sceneText, job.scenePath, lo);
         double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loadStart).count();
         if (!job.quiet)
             std::fprintf(stderr, "loaded %s in %s (%zu shapes, %zu primitives, %zu lights%s)\n", job.scenePath.c_str(),
@@ -105,7 +107,7 @@ int runRenderJob(const RenderJob &job) {
         }
 
         RenderRecord record;
-        record.sceneHash = contentHash(readFileBytes(job.scenePath, uint64_t(1) << 30));
+        record.sceneHash = contentHash(sceneText);
         record.fullWidth = scene->camera.width();
         record.fullHeight = scene->camera.height();
         Film film;

@@ -296,10 +296,9 @@ std::unique_ptr<Scene> loadSceneFromString(const std::string &text, const std::s
     return buildScene(doc, src);
 }
 
-std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opts) {
-    std::string text;
+std::string readSceneFile(const std::string &path) {
     try {
-        text = readFileBytes(path, uint64_t(1) << 30);
+        return readFileBytes(path, uint64_t(1) << 30);
     } catch (const FileError &e) {
         if (e.kind == FileError::NotFound) throw SceneError(path + ": scene file not found");
         if (e.kind == FileError::Directory) throw SceneError(path + ": is a directory, not a scene file");
@@ -307,7 +306,10 @@ std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opt
     } catch (const std::exception &e) {  // (checkMemory)
         throw SceneError(path + ": " + e.what());
     }
-    return loadSceneFromString(text, path, opts);
+}
+
+std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opts) {
+    return loadSceneFromString(readSceneFile(path), path, opts);
 }
 
 }  // namespace musa

@@ -11,6 +11,8 @@ struct LoadOptions {
     bool printWarnings = true;  ///< warnings also go to stderr
 };
 
+/// A scene file's bytes; SceneError naming the file if it is missing, a folder or unreadable.
+std::string readSceneFile(const std::string &path);
 /// Throws SceneError with a one-line "file:line:col: path: message" on any problem.
 std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opts = {});
 /// Same, from text; `filename` is used in messages and its folder for relative paths.
