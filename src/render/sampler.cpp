@@ -49,18 +49,24 @@ uint32_t dim1(uint32_t i) {
     return kDim1[0][i & 0xff] ^ kDim1[1][(i >> 8) & 0xff] ^ kDim1[2][(i >> 16) & 0xff] ^ kDim1[3][i >> 24];
 }
 
-uint32_t owenScramble(uint32_t x, uint32_t seed) {
-    // Laine and Karras' hash permutes bits so that each depends only on less
-    // significant ones; applied to the reversed bits, each bit is flipped by a function of
-    // the more significant ones: a nested uniform scramble (Burley 2020's constants).
-    x = reverseBits(x);
-    x += seed;
-    x ^= x * 0x6c50b47cu;
-    x ^= x * 0xb82f1e52u;
-    x ^= x * 0xc7afe638u;
-    x ^= x * 0x8d22f6e6u;
-    return reverseBits(x);
+namespace {
+/// Owen scrambling of the bit-reversed value r (returned in natural bit order). Laine and
+/// Karras' hash permutes bits so that each depends only on less significant ones; applied
+/// to the reversed bits, each bit is flipped by a function of the more significant ones: a
+/// nested uniform scramble (Burley 2020's constants).
+uint32_t scrambleReversed(uint32_t r, uint32_t seed) {
+    r += seed;
+    r ^= r * 0x6c50b47cu;
+    r ^= r * 0xb82f1e52u;
+    r ^= r * 0xc7afe638u;
+    r ^= r * 0x8d22f6e6u;
+    return reverseBits(r);
 }
+/// owenScramble(dim0(i), seed): dim0 is the reversed index, so no reversal is needed.
+uint32_t scrambledDim0(uint32_t i, uint32_t seed) { return scrambleReversed(i, seed); }
+}  // namespace
+
+uint32_t owenScramble(uint32_t x, uint32_t seed) { return scrambleReversed(reverseBits(x), seed); }
 
 }  // namespace sobol
 
@@ -80,14 +86,14 @@ void SobolSampler::startPixelSample(int x, int y, int index) {
 Vec2f SobolSampler::next2D() {
     uint64_t d = hashCombine(pixelHash_, dim_++), e = mixBits(d);
     uint32_t i = sobol::owenScramble(index_, uint32_t(d));
-    return {toUnit(sobol::owenScramble(sobol::dim0(i), uint32_t(d >> 32))),
+    return {toUnit(sobol::scrambledDim0(i, uint32_t(d >> 32))),
             toUnit(sobol::owenScramble(sobol::dim1(i), uint32_t(e)))};
 }
 
 float SobolSampler::next1D() {
     uint64_t d = hashCombine(pixelHash_, dim_++);
     uint32_t i = sobol::owenScramble(index_, uint32_t(d));
-    return toUnit(sobol::owenScramble(sobol::dim0(i), uint32_t(d >> 32)));
+    return toUnit(sobol::scrambledDim0(i, uint32_t(d >> 32)));
 }
 
 namespace cmj {
