@@ -64,7 +64,9 @@ Color3 EnvironmentMap::lookup(Vec2f uv) const {
     float x = uv.x * w - 0.5f, y = uv.y * h - 0.5f;
     float fx = std::floor(x), fy = std::floor(y);
     float tx = x - fx, ty = y - fy;
-    int x0 = ((int(fx) % w) + w) % w, x1 = (x0 + 1) % w;
+    int x0 = int(fx);  // u in [0, 1) puts fx in [-1, w - 1]: wrap without a division
+    if (x0 < 0 || x0 >= w) x0 = ((x0 % w) + w) % w;
+    int x1 = x0 + 1 == w ? 0 : x0 + 1;
     int y0 = std::clamp(int(fy), 0, h - 1), y1 = std::clamp(int(fy) + 1, 0, h - 1);
     Color3 c = (image_->at(x0, y0) * (1 - tx) + image_->at(x1, y0) * tx) * (1 - ty) +
                (image_->at(x0, y1) * (1 - tx) + image_->at(x1, y1) * tx) * ty;
