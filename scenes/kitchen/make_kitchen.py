@@ -173,12 +173,13 @@ def scene(width, height, spp):
                     "softness": 0.08, "amount": {"type": "fbm", "scale": 180, "octaves": 4}}},
         # The bulb: a cone of light onto the counter (directional_light), blended half and
         # half with a soft all-round glow so the bulb itself reads as lit from the side.
+        # Lamp and ceiling panel are kept below the sun (see DEVELOPERS.md, "The showcase").
         {"name": "lamp", "type": "blend", "amount": 0.5,
          "a": {"type": "directional_light", "emit": [235, 188, 118], "direction": [0.1, -1, 0.05],
                "angle": 22, "falloff": 6},
          "b": {"type": "diffuse_light", "emit": [14.4, 12, 8.4]}},
         {"name": "ceiling_light", "type": "diffuse_light", "emit": [3.3, 3.1, 2.9]},
-        # Black enamel shade, copper cord. (A copper shade, 3 cm from the bulb, reflected it
+        # Sage enamel shade, copper cord. (A copper shade, 3 cm from the bulb, reflected it
         # as a second light three times the bulb's size that only BSDF sampling finds: at
         # 128 spp it put 3x as many speckles on the brick wall as a dark shade does.)
         {"name": "lamp_shade", "type": "rough_plastic", "albedo": [0.1, 0.14, 0.12], "roughness": 0.2},
@@ -269,6 +270,7 @@ def scene(width, height, spp):
         "camera": {"transform": {"from": cam_from, "at": cam_at, "up": [0, 1, 0]}, "vfov": 42,
                    "fdist": round(focus, 4), "aperture": 0.004, "resolution": [width, height]},
         "sampler": {"type": "sobol", "samples": spp},
+        # Uniform light choice: the power sampler starves the lamp's cone in the haze.
         "integrator": {"type": "volpath", "max_bounces": 8, "light_sampler": "uniform", "in_scatter": "forced"},
         "background": {"type": "envmap", "filename": "../envmaps/chinese_garden_1k.hdr", "scale": 2.0,
                        "transform": {"rotate": [162.7, 0, 1, 0]}},
