@@ -54,6 +54,59 @@ struct Chi2Result {
     std::string message;
 };
 
+/// Chi-square of observed against expected counts: cells expecting fewer than 5 are
+/// pooled (in order of expectation); a cell with samples where nothing is expected fails.
+/// Passes if p >= significance (Sidak-corrected for `testCount` tests).
+inline Chi2Result chi2FromCounts(const std::vector<double> &observed, const std::vector<double> &expected, int samples,
+                                 double significance, int testCount) {
+    // Sort cells by expected count and pool the small ones.
+    std::vector<size_t> order(expected.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return expected[a] < expected[b]; });
+    double chi2 = 0, pooledE = 0, pooledO = 0;
+    int dof = 0;
+    std::ostringstream msg;
+    for (size_t idx : order) {
+        double e = expected[idx], o = observed[idx];
+        if (e == 0 && o > samples * 1e-3) {
+            msg << "cell " << idx << " has " << o << " samples where the pdf is zero; ";
+            Chi2Result r;
+            r.message = msg.str();
+            return r;
+        }
+        // A few samples in cells whose sub-grid misses a sliver of the support are
+        // pooled with the low-expectation cells, where they count against expected 0.
+        if (e < 5) {
+            pooledE += e;
+            pooledO += o;
+            if (pooledE >= 5) {
+                chi2 += (pooledO - pooledE) * (pooledO - pooledE) / pooledE;
+                ++dof;
+                pooledE = pooledO = 0;
+            }
+            continue;
+        }
+        chi2 += (o - e) * (o - e) / e;
+        ++dof;
+    }
+    if (pooledE > 0) {
+        chi2 += (pooledO - pooledE) * (pooledO - pooledE) / pooledE;
+        ++dof;
+    }
+    dof -= 1;
+    Chi2Result r;
+    if (dof < 1) {
+        r.message = "too few populated cells";
+        return r;
+    }
+    r.pValue = chi2PValue(chi2, dof);
+    double alpha = 1 - std::pow(1 - significance, 1.0 / testCount);  // Sidak correction
+    r.passed = r.pValue >= alpha;
+    msg << "chi2 = " << chi2 << ", dof = " << dof << ", p = " << r.pValue << " (threshold " << alpha << ")";
+    r.message = msg.str();
+    return r;
+}
+
 /// Draws `samples` directions with `sample` (nullopt = absorbed), bins them on a
 /// cos(theta) x phi grid over the whole sphere, and compares with the counts the pdf
 /// predicts (integrated per cell on a fine sub-grid). Cells expecting fewer than 5 are
@@ -97,55 +150,53 @@ inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 
             expected[size_t(zi * phiRes + pi)] = sum * samples;
             integral += sum;
         }
-    // Sort cells by expected count and pool the small ones.
-    std::vector<size_t> order(expected.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return expected[a] < expected[b]; });
-    double chi2 = 0, pooledE = 0, pooledO = 0;
-    int dof = 0;
-    std::ostringstream msg;
-    for (size_t idx : order) {
-        double e = expected[idx], o = observed[idx];
-        if (e == 0 && o > samples * 1e-3) {
-            msg << "cell " << idx << " has " << o << " samples where the pdf is zero; ";
-            Chi2Result r;
-            r.integral = integral;
-            r.message = msg.str();
-            return r;
-        }
-        // A few samples in cells whose sub-grid misses a sliver of the support are
-        // pooled with the low-expectation cells, where they count against expected 0.
-        if (e < 5) {
-            pooledE += e;
-            pooledO += o;
-            if (pooledE >= 5) {
-                chi2 += (pooledO - pooledE) * (pooledO - pooledE) / pooledE;
-                ++dof;
-                pooledE = pooledO = 0;
-            }
-            continue;
-        }
-        chi2 += (o - e) * (o - e) / e;
-        ++dof;
-    }
-    if (pooledE > 0) {
-        chi2 += (pooledO - pooledE) * (pooledO - pooledE) / pooledE;
-        ++dof;
-    }
-    dof -= 1;
-    Chi2Result r;
+    Chi2Result r = chi2FromCounts(observed, expected, samples, significance, testCount);
     r.integral = integral;
     r.accepted = acceptedCount / samples;
-    if (dof < 1) {
-        r.message = "too few populated cells";
-        return r;
+    r.message += ", pdf integral = " + std::to_string(integral);
+    return r;
+}
+
+/// Draws `samples` values with `sample` (nullopt = none) on [0, tMax) (tMax may be
+/// infinite), bins them in `bins` cells of equal width in x = t / tMax (or, for infinite
+/// tMax, x = 2 atan(t / scale) / pi), and compares with the counts `pdf` predicts
+/// (integrated over each cell with `sub` midpoints). Same pooling and threshold as above.
+inline Chi2Result chi2Line(const std::function<std::optional<double>(PCG32 &)> &sample,
+                           const std::function<double(double)> &pdf, double tMax, double scale = 1,
+                           int samples = 1000000, int bins = 100, double significance = 0.01, int testCount = 1,
+                           uint64_t seed = 1, int sub = 64) {
+    const bool finite = std::isfinite(tMax);
+    auto toX = [&](double t) { return finite ? t / tMax : 2 / M_PI * std::atan(t / scale); };
+    auto toT = [&](double x) { return finite ? x * tMax : scale * std::tan(x * M_PI / 2); };
+    std::vector<double> observed(size_t(bins), 0), expected(size_t(bins), 0);
+    PCG32 rng(seed, 11);
+    double acceptedCount = 0;
+    for (int i = 0; i < samples; ++i) {
+        auto t = sample(rng);
+        if (!t) continue;
+        ++acceptedCount;
+        double x = toX(*t);
+        if (!(x >= 0 && x < 1)) {
+            Chi2Result r;
+            r.message = "sample " + std::to_string(*t) + " outside [0, tMax)";
+            return r;
+        }
+        observed[size_t(std::min(bins - 1, int(x * bins)))] += 1;
     }
-    r.pValue = chi2PValue(chi2, dof);
-    double alpha = 1 - std::pow(1 - significance, 1.0 / testCount);  // Sidak correction
-    r.passed = r.pValue >= alpha;
-    msg << "chi2 = " << chi2 << ", dof = " << dof << ", p = " << r.pValue << " (threshold " << alpha
-        << "), pdf integral = " << integral;
-    r.message = msg.str();
+    double integral = 0;
+    for (int b = 0; b < bins; ++b) {
+        double sum = 0;
+        for (int k = 0; k < sub; ++k) {  // midpoint rule in t within the cell
+            double t0 = toT(double(b * sub + k) / (bins * sub)), t1 = toT(double(b * sub + k + 1) / (bins * sub));
+            if (std::isfinite(t1)) sum += pdf(0.5 * (t0 + t1)) * (t1 - t0);
+        }
+        expected[size_t(b)] = sum * samples;
+        integral += sum;
+    }
+    Chi2Result r = chi2FromCounts(observed, expected, samples, significance, testCount);
+    r.integral = integral;
+    r.accepted = acceptedCount / samples;
+    r.message += ", pdf integral = " + std::to_string(integral);
     return r;
 }
 

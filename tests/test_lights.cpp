@@ -302,8 +302,15 @@ TEST(LightSampler, PowerProportional) {
     scene.shapes = {a, b};
     scene.build();
     ASSERT_EQ(scene.lights.size(), 2u);
-    LightSampler power(scene.lights, false), uniform(scene.lights, true);
+    LightSampler power(scene.lights, LightSampler::Mode::Power), uniform(scene.lights, LightSampler::Mode::Uniform),
+        all(scene.lights, LightSampler::Mode::All);
     EXPECT_NEAR(power.pmf(scene.lights[0].get()), 0.75f, 1e-5f);
     EXPECT_NEAR(uniform.pmf(scene.lights[1].get()), 0.5f, 1e-5f);
+    // "all" samples each light every time: probability 1 each, in the MIS weights too.
+    EXPECT_TRUE(all.all());
+    EXPECT_EQ(all.lights().size(), 2u);
+    EXPECT_EQ(all.pmf(scene.lights[0].get()), 1.0f);
+    EXPECT_EQ(all.pmf(scene.lights[1].get()), 1.0f);
+    EXPECT_EQ(all.pmf(nullptr), 0.0f);
     EXPECT_EQ(scene.areaLight(a.get()), scene.lights[0].get());
 }

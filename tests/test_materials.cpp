@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include "core/frame.h"
 #include "materials/fresnel.h"
+#include "materials/microfacet.h"
 #include "tests/helpers.h"
 #include "tests/stats.h"
 
@@ -118,6 +119,38 @@ TEST_P(MaterialTest, WhiteMaterialConservesEnergy) {
 
 INSTANTIATE_TEST_SUITE_P(All, MaterialTest, ::testing::ValuesIn(kCases),
                          [](const auto &info) { return std::string(info.param.name); });
+
+// Path regularisation widens near-specular microfacet lobes (pbrt-v4's rule) and the
+// widened materials still sample exactly what their pdf says.
+TEST(Regularize, WidensNearSpecularLobesAndStillMatchesItsPdf) {
+    EXPECT_FLOAT_EQ(GGX(0.02f, 0.02f).regularized().alphaX(), 0.1f);
+    EXPECT_FLOAT_EQ(GGX(0.09f, 0.09f).regularized().alphaX(), 0.18f);
+    EXPECT_FLOAT_EQ(GGX(0.2f, 0.1f).regularized().alphaX(), 0.3f);
+    EXPECT_FLOAT_EQ(GGX(0.2f, 0.1f).regularized().alphaY(), 0.2f);
+    EXPECT_FLOAT_EQ(GGX(0.5f, 0.5f).regularized().alphaX(), 0.5f);  // rough lobes stay
+    EXPECT_FLOAT_EQ(GGX(0.09f, 0.09f).at(false).alphaX(), 0.09f);
+    const char *cases[] = {R"({"type": "rough_plastic", "albedo": 0.5, "roughness": 0.25, "ior": 1.8})",
+                           R"({"type": "rough_conductor", "albedo": 1, "roughness": 0.3})",
+                           R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.3})"};
+    for (const char *json : cases) {
+        MaterialPtr m = test::makeMaterial(json);
+        Vec3f wo = dirAt(30), mirror(-wo.x, -wo.y, wo.z);
+        SurfaceHit plain, reg;
+        reg.regularize = true;
+        // The peak of the lobe is lower once it is wider.
+        EXPECT_LT(m->eval(reg, wo, mirror).average(), 0.5f * m->eval(plain, wo, mirror).average()) << json;
+        auto r = test::chi2Directions(
+            [&](PCG32 &rng) -> std::optional<Vec3f> {
+                BSDFSample bs;
+                Vec2f u = rng.next2D();
+                if (!m->sample(reg, wo, u, rng.nextFloat(), bs)) return std::nullopt;
+                return bs.wi;
+            },
+            [&](const Vec3f &wi) { return double(m->pdf(reg, wo, wi)); }, 400000, 20, 40, 0.01, 3);
+        EXPECT_TRUE(r.passed) << json << ": " << r.message;
+        expectIntegralIsAcceptance(r, json);
+    }
+}
 
 TEST(Lambertian, ReflectsItsAlbedo) {
     MaterialPtr m = test::makeMaterial(R"({"type": "lambertian", "albedo": [0.2, 0.5, 0.8]})");

@@ -1,6 +1,9 @@
-// Participating media: phase functions, transmittance, furnaces (inside, outside,
-// inside glass, non-convex boundaries) and limits of density.
+// Participating media: phase functions, distance sampling (transmittance-proportional and
+// equiangular), transmittance, furnaces (inside, outside, inside glass, non-convex
+// boundaries) and limits of density.
 #include <gtest/gtest.h>
+#include "media/equiangular.h"
+#include "media/medium.h"
 #include "media/phase.h"
 #include "render/renderer.h"
 #include "tests/helpers.h"
@@ -76,6 +79,63 @@ TEST(Phase, HenyeyGreensteinSamplesMatchEval) {
     // g > 0 scatters forward: wi continues along the ray (-wo).
     HenyeyGreenstein fwd(0.7f);
     EXPECT_GT(fwd.eval({0, 0, 1}, {0, 0, -1}), fwd.eval({0, 0, 1}, {0, 0, 1}));
+}
+
+// The forced in-scattering point: drawn in proportion to transmittance on [0, tMax), one
+// channel at a time, with the pdf averaged over channels (a chromatic medium here).
+TEST(Distance, TruncatedTransmittanceSamplingMatchesItsPdf) {
+    Medium m(Color3(0.2f, 0.5f, 1.0f), Color3(0.6f, 0.9f, 2.0f), 0);
+    for (float tMax : {0.3f, 2.0f, 40.0f}) {
+        SCOPED_TRACE(tMax);
+        float reported = 0, at = 0;
+        auto r = test::chi2Line([&](PCG32 &rng) -> std::optional<double> {
+            float t, pdf;
+            if (!m.sampleTruncated(tMax, rng.nextFloat(), rng.nextFloat(), t, pdf)) return std::nullopt;
+            reported = pdf;
+            at = t;
+            return t;
+        }, [&](double t) { return m.pdfTruncated(tMax, float(t)); }, tMax, 1, 400000, 80, 0.01, 3);
+        EXPECT_TRUE(r.passed) << r.message;
+        EXPECT_NEAR(r.integral, 1, 2e-3);
+        EXPECT_NEAR(reported, m.pdfTruncated(tMax, at), 1e-5f * reported);  // pdf at sampling = pdf()
+    }
+    EXPECT_EQ(m.pdfTruncated(1, 1.0f), 0.0f);  // outside [0, tMax)
+    EXPECT_EQ(m.pdfTruncated(1, -0.1f), 0.0f);
+}
+
+// Equiangular sampling toward a point: density proportional to 1 / squared distance along
+// the segment, for a point beside the segment, beyond its end, behind its origin, almost
+// on the ray, and an unbounded segment.
+TEST(Distance, EquiangularMatchesItsPdfAndFollowsInverseSquare) {
+    const Vec3f o(0, 0, 0), d(1, 0, 0);
+    struct Case {
+        Vec3f c;
+        float tMax;
+    };
+    const Case cases[] = {{{1, 0.3f, 0}, 3}, {{5, 1, 0}, 3}, {{-1, 0.5f, 0.5f}, 2}, {{0.5f, 1e-3f, 0}, 1}, {{2, 0.5f, 0}, INFINITY}};
+    for (const Case &k : cases) {
+        SCOPED_TRACE(testing::Message() << "c = " << k.c.x << "," << k.c.y << "," << k.c.z << " tMax " << k.tMax);
+        Equiangular eq(o, d, k.c, k.tMax);
+        ASSERT_TRUE(eq.valid());
+        float reported = 0, at = 0;
+        auto r = test::chi2Line([&](PCG32 &rng) -> std::optional<double> {
+            float t, pdf;
+            if (!eq.sample(rng.nextFloat(), t, pdf)) return std::nullopt;
+            reported = pdf;
+            at = t;
+            return t;
+        }, [&](double t) { return eq.pdf(float(t)); }, k.tMax, 2, 400000, 80, 0.01, 5, 1, 256);
+        EXPECT_TRUE(r.passed) << r.message;
+        EXPECT_GT(r.accepted, 0.999);
+        EXPECT_NEAR(r.integral, 1, 2e-3);
+        EXPECT_NEAR(reported, eq.pdf(at), 1e-5f * reported);
+        // The shape: pdf(t) |p(t) - c|^2 is constant along the segment.
+        auto r2 = [&](float t) { return lengthSquared(o + d * t - k.c); };
+        float t0 = 0.1f, t1 = std::isfinite(k.tMax) ? 0.9f * k.tMax : 7.0f;
+        EXPECT_NEAR(eq.pdf(t0) * r2(t0), eq.pdf(t1) * r2(t1), 1e-4f * eq.pdf(t0) * r2(t0));
+    }
+    EXPECT_FALSE(Equiangular(o, d, {1, 1, 0}, 0).valid());  // empty segment
+    EXPECT_EQ(Equiangular(o, d, {1, 1, 0}, 2).pdf(2.5f), 0.0f);
 }
 
 TEST(Media, TransmittanceThroughSphereSlabAndU) {

@@ -329,6 +329,77 @@ TEST(Integrators, EstimatorsAgreeInMedia) {
     EXPECT_LT(var[4], var[0]);
 }
 
+// Haze around small lights (a sphere light and a point light inside the medium): the
+// forced in-scattering estimate with and without its equiangular technique, with one light
+// per sample or all lights ("all"), and light sampling at real scattering events, converge
+// to the same image; equiangular sampling is the less noisy near the lights.
+TEST(Integrators, EquiangularAndAllLightsAgreeInHaze) {
+    auto dir = test::tempDir("converge_haze");
+    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 0.8, 3], "at": [0, 0.6, 0]},
+            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 4}, "background": 0.1,
+            "media": [{"name": "haze", "type": "homogeneous", "total": [0.6, 0.5, 0.4], "albedo": 0.9,
+                       "phase_function": {"type": "hg", "g": 0.3}}],
+            "surfaces": [{"type": "quad", "size": 6, "transform": {"rotate": [-90, 1, 0, 0]},
+                          "material": {"type": "lambertian", "albedo": 0.5}},
+                         {"type": "sphere", "radius": 1.4, "interior": "haze", "transform": {"translate": [0, 0.6, 0]}},
+                         {"type": "sphere", "radius": 0.04, "material": {"type": "diffuse_light", "emit": 300},
+                          "transform": {"translate": [-0.3, 0.7, 0.2]}},
+                         {"type": "point light", "position": [0.4, 0.5, -0.2], "intensity": 0.4}]})",
+        {"volpath\", \"equiangular\": false, \"in_scatter\": \"forced",
+         "volpath\", \"in_scatter\": \"forced",
+         "volpath\", \"in_scatter\": \"forced\", \"light_sampler\": \"all",
+         "path_tracer_nee\", \"in_scatter\": \"forced",
+         "volpath"});
+    EXPECT_LT(var[1], 0.7 * var[0]) << "variance with equiangular " << var[1] << ", without " << var[0];  // against transmittance sampling alone
+}
+
+// "regularize" (pbrt-v4's path regularisation): a wall lit by a small bright light's glint
+// off a glossy floor. Surfaces seen directly are untouched (the same image, bit for bit,
+// with direct light only); after a diffuse bounce the glossy floor is widened, which lowers
+// the variance of that glint's light a lot for a small bias.
+TEST(Integrators, RegularizeTamesGlintsSeenAfterADiffuseBounce) {
+    auto dir = test::tempDir("regularize");
+    // The light and its mirror image in the floor are outside the camera's view.
+    const std::string scene = R"({"camera": {"transform": {"from": [0, 1.6, 3.5], "at": [0, 0.9, -1]},
+            "vfov": 50, "resolution": [24, 24]}, "sampler": {"type": "independent", "samples": 32},
+            "integrator": {"type": "path_tracer_mis", "max_bounces": BOUNCES, "regularize": REG}, "background": 0,
+            "surfaces": [{"type": "quad", "size": 6, "transform": {"rotate": [-90, 1, 0, 0]},
+                          "material": {"type": "rough_conductor", "albedo": 0.9, "roughness": 0.15}},
+                         {"type": "quad", "size": [6, 3], "transform": {"translate": [0, 1.5, -1]},
+                          "material": {"type": "lambertian", "albedo": 0.8}},
+                         {"type": "sphere", "radius": 0.03, "material": {"type": "diffuse_light", "emit": 2000},
+                          "transform": {"translate": [0, 0.3, 2.5]}}]})";
+    auto renderWith = [&](const char *bounces, const char *reg, uint64_t seed) {
+        std::string text = scene;
+        text.replace(text.find("BOUNCES"), 7, bounces);
+        text.replace(text.find("REG"), 3, reg);
+        test::writeFile(dir / "s.json", text);
+        return renderFile(dir / "s.json", seed);
+    };
+    Image a = renderWith("1", "false", 7), b = renderWith("1", "true", 7);
+    for (size_t i = 0; i < a.pixels().size(); ++i) ASSERT_EQ(a.pixels()[i], b.pixels()[i]) << "pixel " << i;
+    // Variance of the image mean over seeds, and the mean, for each setting.
+    auto measure = [&](const char *reg) {
+        const int seeds = 6;
+        double sum = 0, pixVar = 0;
+        std::vector<Image> imgs;
+        for (int k = 0; k < seeds; ++k) imgs.push_back(renderWith("3", reg, 200 + k));
+        for (const Image &img : imgs) sum += stats(img, 0).mean / seeds;
+        for (size_t i = 0; i < imgs[0].pixels().size(); ++i) {
+            double m = 0, m2 = 0;
+            for (const Image &img : imgs) m += img.pixels()[i].average() / seeds;
+            for (const Image &img : imgs) m2 += std::pow(img.pixels()[i].average() - m, 2) / (seeds - 1);
+            pixVar += m2;
+        }
+        return std::pair<double, double>(sum, pixVar);
+    };
+    auto [meanPlain, varPlain] = measure("false");
+    auto [meanReg, varReg] = measure("true");
+    EXPECT_LT(varReg, 0.5 * varPlain) << "summed pixel variance " << varReg << " with, " << varPlain << " without";
+    EXPECT_NEAR(meanReg, meanPlain, 0.1 * meanPlain);  // biased, but not by much
+}
+
 // A room lit by the sky through a window: with the window as a portal of the environment
 // map, the image is the same within noise, and less noisy.
 TEST(Integrators, EnvironmentPortalChangesNoiseNotTheImage) {

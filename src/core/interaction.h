@@ -21,6 +21,9 @@ struct SurfaceHit {
     const Shape *shape = nullptr;
     const Material *material = nullptr;
     uint32_t primId = 0;
+    /// Set by the path tracers with "regularize" after a non-specular bounce: microfacet
+    /// materials then widen near-specular lobes (GGX::regularized).
+    bool regularize = false;
 };
 
 /// Offset ray origin off a surface to avoid re-hitting it, toward the side `dir` leaves.

@@ -5,6 +5,9 @@
 //   mis  - both, weighted by the power heuristic (Veach 1995).
 // Infinite lights (environment map, colour background) are lights like the others.
 // max_bounces as in darts: 1 = direct lighting only. Russian roulette from rr_depth.
+// light_sampler picks one light per light sample (by power, or uniformly) or takes all of
+// them. "regularize" (pbrt-v4's path regularisation) widens near-specular microfacet lobes
+// after the first non-specular bounce.
 //
 // In media (volpath), rays carry their medium and switch it at interfaces; free-flight
 // sampling decides between scattering and reaching the next surface. Direct light at a
@@ -14,13 +17,15 @@
 // sample taken at that scattering vertex. "in_scatter": "forced" instead estimates direct
 // light once per medium segment at a transmittance-distributed point, from a light sample
 // and a phase sample combined by MIS (better for thin, sunlit haze, where real scattering
-// events are rare). Scattering events in media do not count
+// events are rare), plus ("equiangular") a point drawn toward a light with a position, for
+// haze close to small lights. Scattering events in media do not count
 // toward max_bounces: Russian roulette ends long walks in dense media without the bias of a
 // depth cap (max_medium_bounces sets a cap if wanted).
 #include <cmath>
 #include "integrators/factories.h"
 #include "lights/light_sampler.h"
 #include "materials/material.h"
+#include "media/equiangular.h"
 #include "media/medium.h"
 #include "scene/scene.h"
 
@@ -32,12 +37,21 @@ enum class Strategy { Mats, Nee, Mis };
 
 class PathIntegrator final : public Integrator {
 public:
-    PathIntegrator(Strategy s, PathSettings settings, float power, bool uniformLights, bool forcedInScatter)
-        : strategy_(s), settings_(settings), power_(power), uniformLights_(uniformLights),
-          forcedInScatter_(forcedInScatter && s != Strategy::Mats) {}
+    PathIntegrator(Strategy s, PathSettings settings, float power, LightSampler::Mode lightMode, bool forcedInScatter,
+                   bool equiangular, bool regularize)
+        : strategy_(s), settings_(settings), power_(power), lightMode_(lightMode),
+          forcedInScatter_(forcedInScatter && s != Strategy::Mats), equiangular_(equiangular && forcedInScatter_),
+          regularize_(regularize) {}
 
     bool samplesLights() const override { return strategy_ != Strategy::Mats; }
-    void preprocess(const Scene &scene) override { lights_ = LightSampler(scene.lights, uniformLights_); }
+    void preprocess(const Scene &scene) override {
+        lights_ = LightSampler(scene.lights, lightMode_);
+        std::vector<LightPtr> positional;
+        Vec3f c;
+        for (const LightPtr &l : scene.lights)
+            if (l->position(c)) positional.push_back(l);
+        positionalLights_ = LightSampler(positional, lightMode_);
+    }
 
     Color3 Li(const Scene &scene, Sampler &sampler, const Ray &cameraRay) const override {
         Color3 L(0), beta(1);
@@ -48,6 +62,7 @@ public:
         const Medium *medium = scene.cameraMedium;
         int depth = 0;        // surface bounces so far
         int mediumDepth = 0;  // scattering events in media so far
+        bool nonSpecularBefore = false;  // a diffuse or glossy bounce, or a medium scattering event, so far
         // With forced in-scattering, a real scattering vertex in a segment that had the
         // forced light sample skips its own light sample, and emission its phase sample
         // finds directly is not counted: both belong to the forced estimate.
@@ -58,15 +73,7 @@ public:
 
             // Free flight through the current medium: scatter inside it, or reach the hit.
             bool forcedSegment = forcedInScatter_ && medium && mediumDepth < settings_.maxMediumBounces;
-            if (forcedSegment) {
-                float t, pdf;
-                float uc = sampler.next1D(), ud = sampler.next1D();
-                if (medium->sampleTruncated(hit ? h.t : INFINITY, uc, ud, t, pdf)) {
-                    Vec3f p = ray(t), wo = -ray.d;
-                    L += beta * medium->transmittance(t) * medium->sigmaS() * directInMedium(scene, sampler, p, wo, medium) /
-                         pdf;
-                }
-            }
+            if (forcedSegment) L += beta * forcedInScatter(scene, sampler, ray, hit ? h.t : INFINITY, medium);
             if (medium) {
                 MediumSample ms = medium->sample(hit ? h.t : INFINITY, sampler.next1D(), sampler.next1D());
                 beta *= ms.weight;
@@ -79,13 +86,12 @@ public:
                         L += beta * sampleLight(scene, sampler, p, medium, [&](const Vec3f &wi, float &pdf) {
                                  pdf = phase.eval(wo, wi);
                                  return Color3(pdf);
-                             }, [&](const Vec3f &wi, float dist, const Vec3f &target) {
-                                 return std::isinf(dist) ? Ray(p, wi) : Ray(p, target - p, 0, 1 - 1e-4f);
-                             });
+                             }, [&](const Vec3f &wi, float dist, const Vec3f &target) { return mediumShadowRay(p, wi, dist, target); });
                     Vec3f wi;
                     prevPdf = phase.sample(wo, sampler.next2D(), wi);  // weight 1
                     directFromScatterCovered = forcedSegment;
                     specular = false;
+                    nonSpecularBefore = true;
                     prevP = p;
                     ++mediumDepth;
                     if (!mediumRoulette(mediumDepth, beta, sampler)) break;
@@ -112,6 +118,7 @@ public:
             }
             if (m.twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
             Vec3f wo = h.shading.toLocal(h.toViewer);
+            h.regularize = regularize_ && nonSpecularBefore;
 
             if (m.isEmissive() && !directFromScatterCovered) {
                 Color3 Le = m.emitted(h, wo);
@@ -144,6 +151,7 @@ public:
             beta *= bs.weight;
             if (beta.isBlack()) break;
             specular = bs.delta;
+            nonSpecularBefore = nonSpecularBefore || !bs.delta;
             prevPdf = bs.pdf;
             prevP = h.p;
             medium = scene.mediumAfter(h, wiWorld, medium);
@@ -155,32 +163,100 @@ public:
     }
 
 private:
-    /// Direct light scattered at p in `medium` toward wo: a light sample, and for "mis"
-    /// also a phase-function sample whose ray is followed through medium interfaces to
-    /// the emitter it reaches, combined by the power heuristic. (Phase sampling finds the
-    /// sky through a window that light sampling, drawn toward the sun, rarely does.)
-    Color3 directInMedium(const Scene &scene, Sampler &sampler, const Vec3f &p, const Vec3f &wo,
-                          const Medium *medium) const {
+    /// The forced in-scattering estimate for one medium segment [0, tMax) of `ray`: the
+    /// direct light scattered toward the ray's origin, integrated over the segment.
+    /// Technique A draws a point in proportion to transmittance and there takes a light
+    /// sample and, for "mis", a phase sample (followed through medium interfaces to the
+    /// emitter it reaches; it finds the sky through a window that light samples drawn
+    /// toward the sun rarely do). Technique B ("equiangular", on by default) picks a light
+    /// that has a position, draws a point equiangularly toward it (media/equiangular.h)
+    /// and there samples that light: haze close to a small bright light. Each sample is
+    /// weighted by the power heuristic over the joint densities of (distance, direction)
+    /// of the techniques that could have drawn it.
+    Color3 forcedInScatter(const Scene &scene, Sampler &sampler, const Ray &ray, float tMax, const Medium *medium) const {
         const HenyeyGreenstein &phase = medium->phase();
-        bool useMis = strategy_ == Strategy::Mis;
-        Color3 Ld = sampleLight(scene, sampler, p, medium, [&](const Vec3f &wi, float &ppdf) {
-            ppdf = phase.eval(wo, wi);
-            return Color3(ppdf);
-        }, [&](const Vec3f &wi, float dist, const Vec3f &target) {
-            return std::isinf(dist) ? Ray(p, wi) : Ray(p, target - p, 0, 1 - 1e-4f);
-        }, useMis);
-        if (!useMis) return Ld;
-        Vec3f wi;
-        float phasePdf = phase.sample(wo, sampler.next2D(), wi);  // weight 1
-        if (!(phasePdf > 0)) return Ld;
+        const Vec3f wo = -ray.d;
+        const bool phaseSampling = strategy_ == Strategy::Mis;
+        // Density with which technique B draws the point at distance t for light l, with
+        // its pick of l (0 for lights B does not sample).
+        auto pdfB = [&](const Light *l, float t) {
+            Vec3f c;
+            float pmf = equiangular_ ? positionalLights_.pmf(l) : 0;
+            if (!(pmf > 0) || !l->position(c)) return 0.0f;
+            return pmf * Equiangular(ray.o, ray.d, c, tMax).pdf(t);
+        };
+        Color3 L(0);
+
+        // Technique A.
+        float uc = sampler.next1D(), ud = sampler.next1D();
+        float t, pdfT;
+        if (medium->sampleTruncated(tMax, uc, ud, t, pdfT)) {
+            Vec3f p = ray(t);
+            Color3 Ld = sampleLight(scene, sampler, p, medium, [&](const Vec3f &wi, float &ppdf) {
+                ppdf = phase.eval(wo, wi);
+                return Color3(ppdf);
+            }, [&](const Vec3f &wi, float dist, const Vec3f &target) { return mediumShadowRay(p, wi, dist, target); },
+            [&](const Light *l, float lightPdf, float phasePdf, bool delta) {
+                float pl = lightPdf / lights_.pmf(l);  // the light's own density (1 if delta)
+                return misWeight(pdfT * lightPdf, phaseSampling && !delta ? pdfT * phasePdf : 0, pdfB(l, t) * pl);
+            });
+            Vec3f wi;
+            float phasePdf = phaseSampling ? phase.sample(wo, sampler.next2D(), wi) : 0;  // weight 1
+            if (phasePdf > 0) Ld += phaseEmission(scene, p, wi, medium, [&](const Light *l, float pl) {
+                return misWeight(pdfT * phasePdf, pdfT * lights_.pmf(l) * pl, pdfB(l, t) * pl);
+            });
+            L += medium->transmittance(t) * medium->sigmaS() * Ld / pdfT;
+        }
+
+        // Technique B.
+        if (!equiangular_ || positionalLights_.empty()) return L;
+        auto techniqueB = [&](const Light *light, float pmfB, float ue, Vec2f u, float ul) {
+            Vec3f c;
+            float te, pdfE;
+            if (!light || !(pmfB > 0) || !light->position(c)) return Color3(0);
+            if (!Equiangular(ray.o, ray.d, c, tMax).sample(ue, te, pdfE)) return Color3(0);
+            Vec3f p = ray(te);
+            LightSample ls;
+            if (!light->sample(p, u, ul, ls) || !(ls.pdf > 0) || ls.L.isBlack()) return Color3(0);
+            float ph = phase.eval(wo, ls.wi);
+            if (!(ph > 0)) return Color3(0);
+            Color3 Tr = scene.transmittance(mediumShadowRay(p, ls.wi, ls.dist, ls.p), medium);
+            if (Tr.isBlack()) return Color3(0);
+            float pl = ls.delta ? 1 : ls.pdf;
+            float pA = medium->pdfTruncated(tMax, te);
+            float pB = pmfB * pdfE * pl;
+            float w = misWeight(pB, pA * lights_.pmf(light) * pl, phaseSampling && !ls.delta ? pA * ph : 0);
+            return medium->transmittance(te) * medium->sigmaS() * ph * ls.L * Tr * (w / pB);
+        };
+        if (positionalLights_.all()) {
+            for (const Light *l : positionalLights_.lights()) {
+                float ue = sampler.next1D();
+                Vec2f u = sampler.next2D();
+                L += techniqueB(l, 1, ue, u, sampler.next1D());
+            }
+            return L;
+        }
+        float pick = sampler.next1D(), ue = sampler.next1D();
+        Vec2f u = sampler.next2D();
+        float ul = sampler.next1D();
+        float pmfB;
+        const Light *light = positionalLights_.sample(pick, &pmfB);
+        return L + techniqueB(light, pmfB, ue, u, ul);
+    }
+
+    /// Emission a phase-sampled direction wi from p reaches, through medium interfaces,
+    /// times transmittance; `weight(light, pdf)` gives its MIS weight from the light and
+    /// the light's solid-angle density of wi.
+    template <class Weight>
+    Color3 phaseEmission(const Scene &scene, const Vec3f &p, const Vec3f &wi, const Medium *medium, Weight weight) const {
         SurfaceHit h;
-        Color3 Tr;
+        Color3 Tr, Ld(0);
         Ray r(p, wi);
         if (!scene.intersectThroughInterfaces(r, medium, h, Tr)) {
             if (Tr.isBlack()) return Ld;
             for (const Light *l : scene.infiniteLights()) {
                 Color3 Le = l->Le(wi);
-                if (!Le.isBlack()) Ld += Tr * Le * mis(phasePdf, lights_.pmf(l) * l->pdf(p, wi, nullptr));
+                if (!Le.isBlack()) Ld += Tr * Le * weight(l, l->pdf(p, wi, nullptr));
             }
             return Ld;
         }
@@ -189,8 +265,13 @@ private:
         if (m.twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
         Color3 Le = m.emitted(h, h.shading.toLocal(h.toViewer));
         const Light *light = scene.areaLight(h.shape);
-        if (!Le.isBlack() && light) Ld += Tr * Le * mis(phasePdf, lights_.pmf(light) * light->pdf(p, wi, &h));
+        if (!Le.isBlack() && light) Ld += Tr * Le * weight(light, light->pdf(p, wi, &h));
         return Ld;
+    }
+
+    /// A shadow ray from a point in a medium toward a light sample.
+    static Ray mediumShadowRay(const Vec3f &p, const Vec3f &wi, float dist, const Vec3f &target) {
+        return std::isinf(dist) ? Ray(p, wi) : Ray(p, target - p, 0, 1 - 1e-4f);
     }
 
     /// Shading normals (interpolated, normal- or bump-mapped) can put a reflected
@@ -202,11 +283,13 @@ private:
         return dot(wi, h.ng) * dot(h.toViewer, h.ng) > 0;
     }
 
-    float mis(float a, float b) const {
-        if (power_ == 1) return a / (a + b);
-        float pa = std::pow(a, power_), pb = std::pow(b, power_);
+    float mis(float a, float b) const { return misWeight(a, b, 0); }
+    /// The heuristic's weight of a sample with density a against techniques with b and c.
+    float misWeight(float a, float b, float c) const {
+        if (power_ == 1) return a / (a + b + c);
+        float pa = std::pow(a, power_), pb = std::pow(b, power_), pc = std::pow(c, power_);
         if (!std::isfinite(pa)) return 1;
-        return pa / (pa + pb);
+        return pa / (pa + pb + pc);
     }
 
     /// Weight of emission found by the BSDF sample from prevP (pdf prevPdf).
@@ -245,12 +328,37 @@ private:
     /// sampling density; `shadowRay(wi, dist, target)` builds the visibility ray.
     template <class Scatter, class ShadowRay>
     Color3 sampleLight(const Scene &scene, Sampler &sampler, const Vec3f &p, const Medium *medium, Scatter scatter,
-                       ShadowRay shadowRay, bool misWithScatter = true) const {
+                       ShadowRay shadowRay) const {
+        return sampleLight(scene, sampler, p, medium, scatter, shadowRay,
+                           [&](const Light *, float lightPdf, float scatterPdf, bool delta) {
+                               return strategy_ == Strategy::Mis && !delta ? mis(lightPdf, scatterPdf) : 1.0f;
+                           });
+    }
+    /// The same with the weight given by `weight(light, lightPdf, scatterPdf, delta)`,
+    /// lightPdf including the light's pick.
+    /// With the "all" light sampler, one sample of every light, summed.
+    template <class Scatter, class ShadowRay, class Weight>
+    Color3 sampleLight(const Scene &scene, Sampler &sampler, const Vec3f &p, const Medium *medium, Scatter scatter,
+                       ShadowRay shadowRay, Weight weight) const {
+        if (lights_.all()) {
+            Color3 sum(0);
+            for (const Light *l : lights_.lights()) {
+                Vec2f u = sampler.next2D();
+                sum += sampleOneLight(scene, l, 1, u, sampler.next1D(), p, medium, scatter, shadowRay, weight);
+            }
+            return sum;
+        }
         float pick = sampler.next1D();
         Vec2f u = sampler.next2D();
         float uc = sampler.next1D();
         float pmf;
         const Light *light = lights_.sample(pick, &pmf);
+        return sampleOneLight(scene, light, pmf, u, uc, p, medium, scatter, shadowRay, weight);
+    }
+    /// A sample of `light`, chosen with probability pmf.
+    template <class Scatter, class ShadowRay, class Weight>
+    Color3 sampleOneLight(const Scene &scene, const Light *light, float pmf, Vec2f u, float uc, const Vec3f &p,
+                          const Medium *medium, Scatter &scatter, ShadowRay &shadowRay, Weight &weight) const {
         if (!light || !(pmf > 0)) return Color3(0);
         LightSample ls;
         if (!light->sample(p, u, uc, ls) || !(ls.pdf > 0) || ls.L.isBlack()) return Color3(0);
@@ -266,34 +374,38 @@ private:
             return Color3(0);
         }
         float lightPdf = pmf * ls.pdf;
-        float w = (strategy_ == Strategy::Mis && !ls.delta && misWithScatter) ? mis(lightPdf, scatterPdf) : 1;
-        return f * ls.L * Tr * (w / lightPdf);
+        return f * ls.L * Tr * (weight(light, lightPdf, scatterPdf, ls.delta) / lightPdf);
     }
 
     static constexpr int kMaxEvents = 1 << 22;  // a guard against endless walks (e.g. lossless unbounded haze)
     Strategy strategy_;
     PathSettings settings_;
     float power_;
-    bool uniformLights_;
+    LightSampler::Mode lightMode_;
     bool forcedInScatter_;
+    bool equiangular_;
+    bool regularize_;
     LightSampler lights_;
+    LightSampler positionalLights_;  // the lights technique B of the forced estimate draws toward
 };
 
 IntegratorPtr create(Strategy s, const Props &p) {
     PathSettings settings = readPathSettings(p);
     float power = 2;
-    bool uniform = false;
+    LightSampler::Mode lightMode = LightSampler::Mode::Power;
     if (s == Strategy::Mis) power = p.getPositive({"power"}, 2);
     if (s != Strategy::Mats) {
         std::string ls = p.getString({"light_sampler"}, "power");
-        if (ls != "power" && ls != "uniform")
-            p.fail("expected light_sampler \"power\" or \"uniform\", got \"" + ls + "\"", {"light_sampler"});
-        uniform = ls == "uniform";
+        if (ls != "power" && ls != "uniform" && ls != "all")
+            p.fail("expected light_sampler \"power\", \"uniform\" or \"all\", got \"" + ls + "\"", {"light_sampler"});
+        lightMode = ls == "uniform" ? LightSampler::Mode::Uniform : ls == "all" ? LightSampler::Mode::All : LightSampler::Mode::Power;
     }
     std::string inScatter = p.getString({"in_scatter"}, "mis");
     if (inScatter != "mis" && inScatter != "forced")
         p.fail("expected in_scatter \"mis\" or \"forced\", got \"" + inScatter + "\"", {"in_scatter"});
-    return std::make_shared<PathIntegrator>(s, settings, power, uniform, inScatter == "forced");
+    bool equiangular = p.getBool({"equiangular"}, true);
+    bool regularize = p.getBool({"regularize"}, false);
+    return std::make_shared<PathIntegrator>(s, settings, power, lightMode, inScatter == "forced", equiangular, regularize);
 }
 
 }  // namespace

@@ -37,6 +37,12 @@ public:
     }
 
     float power() const override { return power_; }
+    bool position(Vec3f &p) const override {
+        Bounds3 b = shape_->bounds();
+        if (!b.valid()) return false;
+        p = (b.lo + b.hi) * 0.5f;
+        return true;
+    }
 
 private:
     const Shape *shape_;

@@ -32,6 +32,10 @@ public:
     virtual bool isInfinite() const { return false; }
     /// A point or direction with no extent: BSDF sampling can never hit it.
     virtual bool isDelta() const { return false; }
+    /// A point the light's emission comes from or concentrates around (a point light's
+    /// position, the centre of an emitting shape's bounds), toward which distances in
+    /// media are sampled (equiangular sampling). False for lights without one (infinite).
+    virtual bool position(Vec3f & /*p*/) const { return false; }
     /// Radiance arriving along a ray that escapes the scene in direction `dir` (infinite lights).
     virtual Color3 Le(const Vec3f &) const { return Color3(0); }
     /// Called once the scene bounds are known (infinite lights use the radius).

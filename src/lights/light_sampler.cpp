@@ -3,10 +3,10 @@
 
 namespace musa {
 
-LightSampler::LightSampler(const std::vector<LightPtr> &lights, bool uniform) {
+LightSampler::LightSampler(const std::vector<LightPtr> &lights, Mode mode) : mode_(mode) {
     std::vector<float> w;
     for (const auto &l : lights) {
-        float p = uniform ? 1.0f : l->power();
+        float p = mode == Mode::Power ? l->power() : 1.0f;
         if (!std::isfinite(p) || p < 0) p = 0;
         index_[l.get()] = lights_.size();
         lights_.push_back(l.get());
@@ -28,7 +28,8 @@ const Light *LightSampler::sample(float u, float *pmf, float *uRemapped) const {
 
 float LightSampler::pmf(const Light *l) const {
     auto it = index_.find(l);
-    return it == index_.end() ? 0 : dist_.pmf(it->second);
+    if (it == index_.end()) return 0;
+    return mode_ == Mode::All ? 1.0f : dist_.pmf(it->second);
 }
 
 }  // namespace musa

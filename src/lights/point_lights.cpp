@@ -27,6 +27,10 @@ public:
     }
     float pdf(const Vec3f &, const Vec3f &, const SurfaceHit *) const override { return 0; }
     bool isDelta() const override { return true; }
+    bool position(Vec3f &p) const override {
+        p = p_;
+        return true;
+    }
     float power() const override {
         // 4 pi for a point; a spot keeps the solid angle of its cone (the soft edge halfway).
         float c = 0.5f * (cosOuter_ + cosInner_);

@@ -1,6 +1,7 @@
 // The GGX (Trowbridge-Reitz) microfacet distribution with visible-normal sampling
 // (Heitz 2018), isotropic or anisotropic. Local frame: z = macro normal.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include "core/vector.h"
 
@@ -9,6 +10,18 @@ namespace musa {
 class GGX {
 public:
     GGX(float alphaX, float alphaY) : ax_(std::max(alphaX, 1e-4f)), ay_(std::max(alphaY, 1e-4f)) {}
+
+    /// Path regularisation (pbrt-v4's rule): an alpha below 0.3 becomes
+    /// clamp(2 alpha, 0.1, 0.3), so that near-specular lobes reached after a diffuse
+    /// bounce are wide enough for light and BSDF sampling to find the lights they reflect.
+    GGX regularized() const {
+        auto widen = [](float a) { return a < 0.3f ? std::min(std::max(2 * a, 0.1f), 0.3f) : a; };
+        return GGX(widen(ax_), widen(ay_));
+    }
+    /// This distribution, regularised when the hit asks for it (SurfaceHit::regularize).
+    GGX at(bool regularize) const { return regularize ? regularized() : *this; }
+    float alphaX() const { return ax_; }
+    float alphaY() const { return ay_; }
 
     /// Normal distribution D(m).
     float D(const Vec3f &m) const {

@@ -59,7 +59,7 @@ private:
         float a = alphaDirect_ ? r : r * r;
         a = std::max(a, 1e-3f);
         float k = std::sqrt(1 - 0.9f * aniso_);  // pbrt/Disney-style anisotropy
-        return GGX(a / k, a * k);
+        return GGX(a / k, a * k).at(h.regularize);
     }
     Color3 fresnel(const SurfaceHit &h, float cosI) const {
         if (complex_)

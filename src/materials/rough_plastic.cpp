@@ -63,7 +63,7 @@ private:
     GGX dist(const SurfaceHit &h) const {
         float r = clamp(rough_->evalScalar(h), 0, 1);
         float a = std::max(r * r, 1e-3f);
-        return GGX(a, a);
+        return GGX(a, a).at(h.regularize);
     }
     TexturePtr albedo_, rough_;
     float ior_;

@@ -46,23 +46,29 @@ public:
     /// Returns false if tMax is infinite and the medium does not attenuate.
     bool sampleTruncated(float tMax, float uChannel, float uDist, float &t, float &pdf) const {
         int c = std::min(2, int(uChannel * 3));
-        auto cdfMax = [&](float st) { return st > 0 ? -std::expm1(-st * tMax) : 0.0f; };
         float st = sigmaT_[c];
         if (st > 0) {
-            t = -std::log1p(-uDist * cdfMax(st)) / st;
+            t = -std::log1p(-uDist * -std::expm1(-st * tMax)) / st;
         } else if (std::isfinite(tMax)) {
             t = uDist * tMax;
         } else {
             return false;
         }
         t = std::min(t, std::nextafter(tMax, 0.0f));
-        pdf = 0;
+        pdf = pdfTruncated(tMax, t);
+        return pdf > 0 && std::isfinite(pdf);
+    }
+
+    /// The density with which sampleTruncated(tMax) draws t (the average over channels).
+    float pdfTruncated(float tMax, float t) const {
+        if (!(t >= 0 && t < tMax)) return 0;
+        float pdf = 0;
         for (int k = 0; k < 3; ++k) {
             float s = sigmaT_[k];
-            if (s > 0) pdf += s * std::exp(-s * t) / cdfMax(s) / 3;
+            if (s > 0) pdf += s * std::exp(-s * t) / -std::expm1(-s * tMax) / 3;
             else if (std::isfinite(tMax)) pdf += 1 / tMax / 3;
         }
-        return pdf > 0 && std::isfinite(pdf);
+        return pdf;
     }
 
     /// exp(-sigma_t d)
