@@ -212,7 +212,7 @@ def scene(width, height, spp):
     s.append(quad([t, win["y1"] - win["y0"]], [{"rotate": [-90, 0, 1, 0]}, {"translate": [win["x1"], (win["y0"] + win["y1"]) / 2, z - t / 2]}], "wall"))
     s.append(quad([win["x1"] - win["x0"], t], [{"rotate": [90, 1, 0, 0]}, {"translate": [(win["x0"] + win["x1"]) / 2, win["y1"], z - t / 2]}], "wall"))
     # Glazing bars (a mullion and a transom) in the middle of the reveal: the sunlight
-    # falls through four panes. (At 384 spp their shadows do not stand out in the haze.)
+    # falls through four panes. (Their shadows do not stand out in the haze.)
     xm, ym, bar = (win["x0"] + win["x1"]) / 2, win["y0"] + 0.55 * (win["y1"] - win["y0"]), 0.018
     s += box((xm - bar, win["y0"], z - 0.1), (xm + bar, win["y1"], z - 0.06), "sill")
     s += box((win["x0"], ym - bar, z - 0.1), (win["x1"], ym + bar, z - 0.06), "sill")
