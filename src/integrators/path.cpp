@@ -216,17 +216,20 @@ private:
             if (!light || !(pmfB > 0) || !light->position(c)) return Color3(0);
             if (!Equiangular(ray.o, ray.d, c, tMax).sample(ue, te, pdfE)) return Color3(0);
             Vec3f p = ray(te);
-            LightSample ls;
-            if (!light->sample(p, u, ul, ls) || !(ls.pdf > 0) || ls.L.isBlack()) return Color3(0);
-            float ph = phase.eval(wo, ls.wi);
-            if (!(ph > 0)) return Color3(0);
-            Color3 Tr = scene.transmittance(mediumShadowRay(p, ls.wi, ls.dist, ls.p), medium);
-            if (Tr.isBlack()) return Color3(0);
-            float pl = ls.delta ? 1 : ls.pdf;
             float pA = medium->pdfTruncated(tMax, te);
-            float pB = pmfB * pdfE * pl;
-            float w = misWeight(pB, pA * lights_.pmf(light) * pl, phaseSampling && !ls.delta ? pA * ph : 0);
-            return medium->transmittance(te) * medium->sigmaS() * ph * ls.L * Tr * (w / pB);
+            auto scatter = [&](const Vec3f &wi, float &ppdf) {
+                ppdf = phase.eval(wo, wi);
+                return Color3(ppdf);
+            };
+            auto shadowRay = [&](const Vec3f &wi, float dist, const Vec3f &target) { return mediumShadowRay(p, wi, dist, target); };
+            auto weight = [&](const Light *l, float lightPdf, float phasePdf, bool delta) {
+                float pl = lightPdf / pmfB;  // the light's own density (1 if delta)
+                return misWeight(lightPdf * pdfE, pA * lights_.pmf(l) * pl, phaseSampling && !delta ? pA * phasePdf : 0);
+            };
+            // The light sample comes back divided by pmfB times the light's density; the
+            // point's density pdfE completes that of technique B.
+            return medium->transmittance(te) * medium->sigmaS() *
+                   sampleOneLight(scene, light, pmfB, u, ul, p, medium, scatter, shadowRay, weight) / pdfE;
         };
         if (positionalLights_.all()) {
             for (const Light *l : positionalLights_.lights()) {
@@ -287,7 +290,12 @@ private:
     /// The heuristic's weight of a sample with density a against techniques with b and c.
     float misWeight(float a, float b, float c) const {
         if (power_ == 1) return a / (a + b + c);
-        float pa = std::pow(a, power_), pb = std::pow(b, power_), pc = std::pow(c, power_);
+        float pa, pb, pc;
+        if (power_ == 2) {  // the default: no pow on the hot path
+            pa = a * a, pb = b * b, pc = c * c;
+        } else {
+            pa = std::pow(a, power_), pb = std::pow(b, power_), pc = c > 0 ? std::pow(c, power_) : 0;
+        }
         if (!std::isfinite(pa)) return 1;
         return pa / (pa + pb + pc);
     }
