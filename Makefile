@@ -9,10 +9,11 @@ else
 SCENE    ?= scenes/kitchen/kitchen.json
 endif
 EXPOSURE ?= 1
+DENOISE  ?= 1
 JOBS     ?= $(shell nproc)
 
 SECONDS  ?= 60
-TSAN_TESTS := test_render test_film test_media test_directional
+TSAN_TESTS := test_render test_film test_denoise test_media test_directional
 
 .PHONY: render test test-sanitize fuzz deps build-release build-test bench clean
 
@@ -28,10 +29,13 @@ build-test: deps
 	@cmake --build --preset test -j $(JOBS)
 
 # RESUME=1 continues an interrupted (or checkpointed) render of the same scene.
+# DENOISE=0 skips the denoised copies (out/showcase_denoised.exr and .png).
 render: build-release
 	@build/release/musa render $(SCENE) -o out/showcase.exr -o out/showcase.png --exposure $(EXPOSURE) \
-	  $(RENDER_FLAGS) $(if $(RESUME),--resume out/showcase.exr)
+	  $(RENDER_FLAGS) $(if $(RESUME),--resume out/showcase.exr) $(if $(filter 1,$(DENOISE)),--denoise)
 	@echo "showcase written to $(CURDIR)/out/showcase.exr and $(CURDIR)/out/showcase.png"
+	@if [ "$(DENOISE)" = 1 ] && [ -f out/showcase_denoised.png ]; then \
+	  echo "denoised: $(CURDIR)/out/showcase_denoised.exr and $(CURDIR)/out/showcase_denoised.png"; fi
 
 test: build-test
 	@cd build/test && ctest --output-on-failure -j $(JOBS)

@@ -43,6 +43,8 @@ int main(int argc, char **argv) {
     render->add_flag("-q,--quiet", job.quiet, "No progress or summary output");
     render->add_flag("--strict", job.strict, "Fail (exit 3, no image written) if any sample is NaN, infinite or negative");
     render->add_option("--checkpoint", job.checkpointSeconds, "Write the outputs every SECONDS while rendering");
+    render->add_flag("--denoise", job.denoise,
+                     "Also write each output denoised, as NAME_denoised.EXT (feature-guided non-local means)");
     render->add_option("--resume", job.resume,
                        "Continue the render saved in this EXR (a checkpoint or an interrupted render) to the spp asked for");
 

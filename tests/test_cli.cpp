@@ -69,6 +69,25 @@ TEST(Cli, DefaultOutputsBesideTheScene) {
     EXPECT_NEAR(pfm.at(0, 0).r, 0.5f, 1e-6f);  // the corner sees the background
 }
 
+TEST(Cli, DenoiseWritesACopyBesideEachOutput) {
+    auto dir = test::tempDir("clidn");
+    test::writeFile(dir / "s.json", kScene);
+    std::string exr = (dir / "s.exr").string(), png = (dir / "s.png").string();
+    Result r = run("render " + (dir / "s.json").string() + " --denoise -o " + exr + " -o " + png);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("denoised in"), std::string::npos) << r.out;
+    Image raw = Image::read(exr), dn = Image::read((dir / "s_denoised.exr").string());
+    EXPECT_EQ(dn.width(), raw.width());
+    EXPECT_EQ(dn.height(), raw.height());
+    EXPECT_TRUE(std::filesystem::exists(dir / "s_denoised.png"));
+    // A finished image holds no variance: resuming it with --denoise says so and writes none.
+    std::filesystem::remove(dir / "s_denoised.png");
+    r = run("render " + (dir / "s.json").string() + " --denoise --resume " + exr + " -o " + png);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("not denoised"), std::string::npos) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "s_denoised.png"));
+}
+
 TEST(Cli, BadInputIsOneLineAndNonZero) {
     auto dir = test::tempDir("clibad");
     test::writeFile(dir / "bad.json", "{\"camera\": {}, \"surfaces\": [{\"type\": \"shpere\"}]}");

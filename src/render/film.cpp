@@ -19,10 +19,11 @@ namespace musa {
 Film::Film(int x0, int y0, int width, int height) : x0_(x0), y0_(y0), width_(width), height_(height) {
     if (width < 0 || height < 0) throw std::runtime_error("film has a negative size");
     size_t n = size_t(width) * size_t(height);
-    // sums and counts here, plus the mean image and encoded outputs when writing
-    checkMemory(uint64_t(n) * (2 * sizeof(Color3) + sizeof(uint32_t) + 4),
+    // sums, squares and counts here, plus the mean image and encoded outputs when writing
+    checkMemory(uint64_t(n) * (3 * sizeof(Color3) + sizeof(uint32_t) + 4),
                 "a " + std::to_string(width) + "x" + std::to_string(height) + " image");
     sum_.assign(n, Color3(0));
+    sumSq_.assign(n, Color3(0));
     count_.assign(n, 0);
 }
 
@@ -42,6 +43,21 @@ Image Film::image() const {
     return img;
 }
 
+Image Film::varianceOfMean() const {
+    Image var(width_, height_);
+    for (size_t i = 0; i < count_.size(); ++i) {
+        float n = float(count_[i]);
+        Color3 mean = n > 0 ? sum_[i] / n : Color3(0);
+        if (count_[i] < 2) {
+            var.pixels()[i] = mean * mean;
+            continue;
+        }
+        Color3 v = (sumSq_[i] / n - mean * mean) * (1 / (n - 1));
+        var.pixels()[i] = Color3(std::max(v.r, 0.f), std::max(v.g, 0.f), std::max(v.b, 0.f));
+    }
+    return var;
+}
+
 namespace {
 
 const char *const kSeed = "musaSeed", *const kTarget = "musaTargetSpp", *const kSpp = "musaSpp",
@@ -59,10 +75,12 @@ void writeExrAtomically(const std::string &path, const Film &film, const Image &
     header.insert(kSpp, Imf::IntAttribute(int(film.minCount())));
     header.insert(kScene, Imf::StringAttribute(rec.sceneHash));
     header.insert(kFull, Imf::V2iAttribute(Imath::V2i(rec.fullWidth, rec.fullHeight)));
-    const char *rgb[] = {"R", "G", "B"}, *sums[] = {"musa.sum.R", "musa.sum.G", "musa.sum.B"};
+    const char *rgb[] = {"R", "G", "B"}, *sums[] = {"musa.sum.R", "musa.sum.G", "musa.sum.B"},
+               *squares[] = {"musa.sumsq.R", "musa.sumsq.G", "musa.sumsq.B"};
     for (const char *c : rgb) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
     if (!complete) {
         for (const char *c : sums) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+        for (const char *c : squares) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
         header.channels().insert("musa.spp", Imf::Channel(Imf::UINT));
     }
     Imf::FrameBuffer fb;
@@ -73,7 +91,10 @@ void writeExrAtomically(const std::string &path, const Film &film, const Image &
     };
     for (int c = 0; c < 3; ++c) {
         fb.insert(rgb[c], slice(mean.pixels().data(), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
-        if (!complete) fb.insert(sums[c], slice(&film.sum(0), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
+        if (!complete) {
+            fb.insert(sums[c], slice(&film.sum(0), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
+            fb.insert(squares[c], slice(&film.sumSq(0), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
+        }
     }
     std::vector<uint32_t> counts;
     if (!complete) {
@@ -132,6 +153,7 @@ Film Film::readCheckpoint(const std::string &path, RenderRecord &rec) {
             throw std::runtime_error("data window outside the recorded resolution");
         Film film(dw.min.x, dw.min.y, int(w), int(h));
         bool exact = hd.channels().findChannel("musa.sum.R") && hd.channels().findChannel("musa.spp");
+        film.hasVariance_ = exact && hd.channels().findChannel("musa.sumsq.R");
         std::vector<Color3> mean(film.pixelCount());
         std::vector<uint32_t> counts(film.pixelCount(), uint32_t(std::max(0, spp->value())));
         Imf::FrameBuffer fb;
@@ -140,10 +162,13 @@ Film Film::readCheckpoint(const std::string &path, RenderRecord &rec) {
             char *p = static_cast<char *>(base) + off - origin * ptrdiff_t(xs);
             return Imf::Slice(t, p, xs, xs * size_t(w));
         };
-        const char *rgb[] = {"R", "G", "B"}, *sums[] = {"musa.sum.R", "musa.sum.G", "musa.sum.B"};
+        const char *rgb[] = {"R", "G", "B"}, *sums[] = {"musa.sum.R", "musa.sum.G", "musa.sum.B"},
+                   *squares[] = {"musa.sumsq.R", "musa.sumsq.G", "musa.sumsq.B"};
         for (int c = 0; c < 3; ++c) {
             fb.insert(rgb[c], slice(mean.data(), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
             if (exact) fb.insert(sums[c], slice(&film.sum(0), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
+            if (film.hasVariance_)
+                fb.insert(squares[c], slice(&film.sumSq(0), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
         }
         if (exact) fb.insert("musa.spp", slice(counts.data(), Imf::UINT, sizeof(uint32_t), 0));
         file.setFrameBuffer(fb);
@@ -151,7 +176,9 @@ Film Film::readCheckpoint(const std::string &path, RenderRecord &rec) {
         for (size_t i = 0; i < film.pixelCount(); ++i) {
             film.count(i) = counts[i];
             if (!exact) film.sum(i) = mean[i] * float(counts[i]);
-            if (!film.sum(i).isFinite()) throw std::runtime_error("stored radiance is not finite");
+            if (!film.hasVariance_) film.sumSq(i) = film.sum(i) * film.sum(i) / float(std::max(counts[i], 1u));
+            if (!film.sum(i).isFinite() || !film.sumSq(i).isFinite())
+                throw std::runtime_error("stored radiance is not finite");
         }
         return film;
     } catch (const std::exception &e) {

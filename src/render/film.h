@@ -1,5 +1,6 @@
 // The film: accumulated radiance of a pixel window (the whole image or a crop) as
-// per-pixel RGB sums and sample counts. Samples are added to a pixel's running sum in
+// per-pixel RGB sums, sums of squares (for the variance the denoiser needs) and sample
+// counts. Samples are added to a pixel's running sum in
 // sample-index order, so the sums do not depend on how the render was split into passes
 // or threads, and a render resumed from a checkpoint that stored them ends bit-identical
 // to one that ran straight through.
@@ -33,6 +34,8 @@ public:
     size_t index(int px, int py) const { return size_t(py) * size_t(width_) + size_t(px); }
     Color3 &sum(size_t i) { return sum_[i]; }
     const Color3 &sum(size_t i) const { return sum_[i]; }
+    Color3 &sumSq(size_t i) { return sumSq_[i]; }
+    const Color3 &sumSq(size_t i) const { return sumSq_[i]; }
     uint32_t &count(size_t i) { return count_[i]; }
     uint32_t count(size_t i) const { return count_[i]; }
     size_t pixelCount() const { return count_.size(); }
@@ -42,6 +45,13 @@ public:
     uint64_t totalSamples() const;
     /// Mean radiance per pixel (black where no sample was taken).
     Image image() const;
+    /// Per channel, the variance of each pixel's mean: the sample variance over the
+    /// count, from the sums of squares. A pixel with fewer than 2 samples gets its mean
+    /// squared (nothing better is known).
+    Image varianceOfMean() const;
+    /// False for a film resumed from a finished image, whose sums of squares were not
+    /// stored (its variances would read as zero).
+    bool hasVariance() const { return hasVariance_; }
 
     /// Writes every output (format by extension). EXR files carry the record in their
     /// header and, while the film is incomplete (fewer than `record.targetSpp` samples
@@ -54,7 +64,8 @@ public:
 
 private:
     int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;
-    std::vector<Color3> sum_;
+    std::vector<Color3> sum_, sumSq_;
+    bool hasVariance_ = true;
     std::vector<uint32_t> count_;
 };
 

@@ -6,6 +6,8 @@
 #include <regex>
 #include <stdexcept>
 #include "core/resources.h"
+#include "render/denoise.h"
+#include "render/gbuffer.h"
 #include "render/progress.h"
 #include "render/renderer.h"
 #include "render/sampler.h"
@@ -14,6 +16,9 @@
 namespace musa {
 
 namespace {
+
+/// Camera samples per pixel of the denoiser's feature pass (at most the render's spp).
+constexpr int kDenoiseFeatureSpp = 16;
 
 /// "WxH" (n = 2) or "X0,Y0,X1,Y1" (n = 4) as non-negative integers.
 bool parseInts(const std::string &s, std::vector<long> &out, size_t n) {
@@ -39,7 +44,32 @@ void report(const RenderStats &st, const Film &film, int spp, const std::vector<
     for (const auto &o : outputs) std::fprintf(stderr, "wrote %s\n", o.c_str());
 }
 
+/// The feature pass and the filter, writing OUTPUT_denoised.EXT for each output.
+void writeDenoised(const Scene &scene, const Film &film, int threads, bool quiet, float exposure,
+                   const std::vector<std::string> &outputs) {
+    auto start = std::chrono::steady_clock::now();
+    int featureSpp = std::min(kDenoiseFeatureSpp, scene.sampler->samplesPerPixel());
+    GBuffer g = renderGBuffer(scene, film.x0(), film.y0(), film.width(), film.height(), featureSpp, threads);
+    Image color = film.image(), var = film.varianceOfMean();
+    DenoiseInput in{&color, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};
+    DenoiseOptions opts;
+    opts.threads = threads;
+    Image out = denoise(in, opts);
+    for (const auto &o : outputs) out.write(denoisedPath(o), exposure);
+    if (!quiet) {
+        double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::fprintf(stderr, "denoised in %s (features at %d spp)\n", formatDuration(s).c_str(), featureSpp);
+        for (const auto &o : outputs) std::fprintf(stderr, "wrote %s\n", denoisedPath(o).c_str());
+    }
+}
+
 }  // namespace
+
+std::string denoisedPath(const std::string &output) {
+    std::filesystem::path p(output);
+    std::string ext = p.extension().string();
+    return p.replace_extension().string() + "_denoised" + ext;
+}
 
 std::string contentHash(const std::string &bytes) {
     uint64_t h = 1469598103934665603ull;
@@ -160,6 +190,13 @@ int runRenderJob(const RenderJob &job) {
         }
         film.write(outputs, record, job.exposure);
         if (!job.quiet) report(st, film, record.targetSpp, outputs);
+        if (job.denoise && !st.interrupted) {
+            if (film.hasVariance())
+                writeDenoised(*scene, film, job.threads, job.quiet, job.exposure, outputs);
+            else
+                std::fprintf(stderr, "warning: not denoised: %s holds no per-pixel variance (it was a finished image)\n",
+                             job.resume.c_str());
+        }
         if (st.interrupted) {
             uint64_t want = uint64_t(record.targetSpp) * film.pixelCount();
             std::string next = "write an .exr output to be able to resume";

@@ -21,6 +21,7 @@ struct RenderJob {
     bool strict = false;
     double checkpointSeconds = 0;      ///< 0: no periodic checkpoints
     std::string resume;                ///< EXR to continue from, or ""
+    bool denoise = false;              ///< also write OUTPUT_denoised.EXT for each output
     const std::atomic<bool> *cancel = nullptr;
 };
 
@@ -29,6 +30,9 @@ enum RenderExit { kExitOk = 0, kExitError = 1, kExitInvalidSamples = 3, kExitInt
 
 /// Runs the job, printing progress, the summary and one-line errors on stderr.
 int runRenderJob(const RenderJob &job);
+
+/// Where the denoised version of an output goes: "out/kitchen.png" -> "out/kitchen_denoised.png".
+std::string denoisedPath(const std::string &output);
 
 /// FNV-1a 64-bit hash of bytes, as 16 hex digits (identifies a scene file in checkpoints).
 std::string contentHash(const std::string &bytes);

@@ -45,7 +45,7 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
             for (int px = tx; px < std::min(tx + kTile, w); ++px) {
                 int x = px + x0, y = py + y0;
                 size_t i = film.index(px, py);
-                Color3 sum = film.sum(i);
+                Color3 sum = film.sum(i), sumSq = film.sumSq(i);
                 uint32_t s = film.count(i);
                 for (; s < passEnd; ++s) {
                     sampler.startPixelSample(x, y, int(s));
@@ -62,8 +62,10 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
                         continue;
                     }
                     sum += L;
+                    sumSq += L * L;
                 }
                 film.sum(i) = sum;
+                film.sumSq(i) = sumSq;
                 film.count(i) = std::max(film.count(i), passEnd);
             }
         rays += EmbreeScene::rayCount - raysBefore;

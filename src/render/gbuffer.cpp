@@ -1,0 +1,129 @@
+#include "render/gbuffer.h"
+#include <algorithm>
+#include "core/interaction.h"
+#include "materials/material.h"
+#include "media/medium.h"
+#include "render/parallel.h"
+#include "render/sampler.h"
+#include "scene/scene.h"
+
+namespace musa {
+
+namespace {
+
+constexpr int kAlbedoSamples = 4;  // BSDF samples per camera sample (2x2 stratified)
+constexpr int kMaxSteps = 16;      // mirrors, glass and medium boundaries followed
+
+struct Feature {
+    Color3 albedo{1};
+    Vec3f normal{0, 0, 0};
+};
+
+/// Through a medium, the feature is a mix: the medium's single-scattering albedo with
+/// weight 1 - transmittance (the light it scatters toward the camera is shaded by it)
+/// and the surface's behind it, with weight transmittance. The normal fades likewise.
+Feature firstSurface(const Scene &scene, Sampler &sampler, Ray ray) {
+    Feature f;
+    f.albedo = Color3(0);
+    Color3 tint(1);   // what reaches the camera of the next thing seen
+    float clear = 1;  // the part of that not hidden by media (scales the normal)
+    const Medium *medium = scene.cameraMedium;
+    auto crossMedium = [&](float distance) {
+        if (!medium) return;
+        Color3 tr = medium->transmittance(distance), st = medium->sigmaT(), ss = medium->sigmaS();
+        Color3 albedo(st.r > 0 ? ss.r / st.r : 0, st.g > 0 ? ss.g / st.g : 0, st.b > 0 ? ss.b / st.b : 0);
+        f.albedo += tint * (Color3(1) - tr) * albedo;
+        tint *= tr;
+        clear *= tr.average();
+    };
+    for (int step = 0; step < kMaxSteps; ++step) {
+        SurfaceHit h;
+        if (!scene.intersect(ray, h)) {
+            crossMedium(INFINITY);
+            f.albedo += tint;
+            return f;
+        }
+        crossMedium(length(h.p - ray.o));
+        const Material *m = h.material;
+        if (!m || m->isInterface()) {
+            medium = scene.mediumAfter(h, ray.d, medium);
+            ray = Ray(h.p, ray.d, 1e-4f * (1 + maxComponent(abs(h.p))), INFINITY);
+            continue;
+        }
+        if (m->twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
+        Vec3f wo = h.shading.toLocal(h.toViewer);
+        if (m->isEmissive()) {
+            f.albedo += tint;
+            f.normal = h.shading.n * clear;
+            return f;
+        }
+        if (m->isDeltaOnly()) {
+            BSDFSample bs;
+            if (!m->sample(h, wo, sampler.next2D(), sampler.next1D(), bs)) return f;
+            tint *= bs.weight;
+            Vec3f wi = h.shading.toWorld(bs.wi);
+            medium = scene.mediumAfter(h, wi, medium);
+            ray = spawnRay(h, wi);
+            continue;
+        }
+        Color3 a(0);
+        Vec2f jitter = sampler.next2D();
+        float uc = sampler.next1D();
+        for (int k = 0; k < kAlbedoSamples; ++k) {
+            Vec2f u((float(k % 2) + jitter.x) * 0.5f, (float(k / 2) + jitter.y) * 0.5f);
+            BSDFSample bs;
+            float c = uc + float(k) / kAlbedoSamples;
+            if (m->sample(h, wo, u, c - float(int(c)), bs) && bs.weight.isFinite()) a += bs.weight;
+        }
+        f.albedo += tint * a / float(kAlbedoSamples);
+        f.normal = h.shading.n * clear;
+        return f;
+    }
+    return f;  // lost between mirrors
+}
+
+}  // namespace
+
+GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height, int spp, int threads) {
+    GBuffer g;
+    g.albedo = g.albedoVar = g.normal = g.normalVar = Image(width, height);
+    if (width <= 0 || height <= 0 || spp < 1) return g;
+    constexpr int kTile = 16;
+    const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
+    const float n = float(spp);
+    auto finish = [n](Color3 sum, Color3 sumSq, Color3 &mean, Color3 &var) {
+        mean = sum / n;
+        Color3 v = n > 1 ? (sumSq / n - mean * mean) * (1 / (n - 1)) : Color3(0);
+        var = Color3(std::max(v.r, 0.f), std::max(v.g, 0.f), std::max(v.b, 0.f));
+    };
+    parallelFor<Sampler>(
+        size_t(tilesX) * size_t(tilesY), threads,
+        [&] { return std::shared_ptr<Sampler>(scene.sampler->clone()); },
+        [&](size_t tile, Sampler &sampler) {
+            int tx = int(tile % size_t(tilesX)) * kTile, ty = int(tile / size_t(tilesX)) * kTile;
+            for (int py = ty; py < std::min(ty + kTile, height); ++py)
+                for (int px = tx; px < std::min(tx + kTile, width); ++px) {
+                    int x = px + x0, y = py + y0;
+                    Color3 aSum(0), aSq(0), nSum(0), nSq(0);
+                    for (int s = 0; s < spp; ++s) {
+                        sampler.startPixelSample(x, y, s);
+                        Vec2f filmPos = Vec2f(float(x), float(y)) + sampler.next2D();
+                        Vec2f lens = sampler.next2D();
+                        Feature f = firstSurface(scene, sampler, scene.camera.generateRay(filmPos, lens));
+                        Color3 nc(f.normal.x, f.normal.y, f.normal.z);
+                        aSum += f.albedo;
+                        aSq += f.albedo * f.albedo;
+                        nSum += nc;
+                        nSq += nc * nc;
+                    }
+                    finish(aSum, aSq, g.albedo.at(px, py), g.albedoVar.at(px, py));
+                    finish(nSum, nSq, g.normal.at(px, py), g.normalVar.at(px, py));
+                }
+        });
+    // Variances of the means, not of single samples.
+    for (auto *img : {&g.albedoVar, &g.normalVar})
+        for (auto &c : img->pixels()) c = c / n;
+    return g;
+}
+
+}  // namespace musa

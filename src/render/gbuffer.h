@@ -1,0 +1,30 @@
+// Feature buffers for the denoiser: per pixel, the albedo and the shading normal of the
+// first surface a camera ray reaches that is not a perfect mirror or glass, with their
+// variances, from a few camera samples that use the render's own sampler streams (so a
+// defocused or antialiased edge is blurred in the features as in the image).
+#pragma once
+#include "core/image.h"
+
+namespace musa {
+
+class Scene;
+
+struct GBuffer {
+    Image albedo, albedoVar;  ///< mean directional albedo, and the variance of that mean
+    Image normal, normalVar;  ///< mean world-space shading normal (xyz in rgb), and its variance
+};
+
+/// Renders the features of the pixel window [x0, x0 + width) x [y0, y0 + height) with
+/// `spp` samples per pixel.
+///
+/// - Albedo: the reflectance the surface's BSDF gives for the viewing direction,
+///   estimated from four stratified BSDF samples per camera sample.
+/// - Mirrors and glass (delta-only materials) are followed, with their weight, to the
+///   surface seen in them; medium boundaries are passed through.
+/// - Emitters, and rays that leave the scene, have albedo 1 and normal 0.
+/// - Through a participating medium, the medium's single-scattering albedo counts with
+///   weight (1 - transmittance), the surface's with the transmittance, and the normal is
+///   scaled by the transmittance (haze in front of a wall is mostly haze).
+GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height, int spp, int threads);
+
+}  // namespace musa

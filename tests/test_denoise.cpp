@@ -1,0 +1,266 @@
+// The denoiser and what feeds it: the film's per-pixel variance (and its checkpoint),
+// the feature pass (albedo and normal of the first non-specular surface), and the
+// feature-guided non-local-means filter itself, on synthetic images whose noise is known
+// and on a render judged against a high-spp reference.
+#include <gtest/gtest.h>
+#include <cmath>
+#include "core/rng.h"
+#include "render/denoise.h"
+#include "render/film.h"
+#include "render/gbuffer.h"
+#include "render/renderer.h"
+#include "scene/loader.h"
+#include "tests/helpers.h"
+
+using namespace musa;
+
+namespace {
+
+struct Synthetic {
+    Image clean, noisy, var, albedo, albedoVar, normal, normalVar;
+};
+
+/// A smooth irradiance ramp with a hard shadow edge at x = w/2, times a checker albedo
+/// of 8-pixel squares, plus Gaussian noise of standard deviation sigma (relative to the
+/// clean value) whose variance the denoiser is told. Features are exact (variance 0).
+Synthetic synthetic(int w, int h, float sigma, uint64_t seed) {
+    Synthetic s;
+    s.clean = s.noisy = s.var = s.albedo = s.albedoVar = s.normal = s.normalVar = Image(w, h);
+    PCG32 rng(seed, 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float irradiance = (0.5f + 0.5f * float(y) / float(h)) * (x < w / 2 ? 1.0f : 0.25f);
+            float a = ((x / 8 + y / 8) % 2) ? 0.8f : 0.2f;
+            Color3 albedo(a, 0.5f * a + 0.1f, 0.3f);
+            Color3 c = albedo * irradiance;
+            s.clean.at(x, y) = c;
+            // Box-Muller, one normal deviate per channel
+            Color3 n;
+            for (int k = 0; k < 3; ++k) {
+                float u1 = std::max(rng.nextFloat(), 1e-7f), u2 = rng.nextFloat();
+                n[k] = std::sqrt(-2 * std::log(u1)) * std::cos(6.2831853f * u2);
+            }
+            Color3 sd = c * sigma;
+            s.noisy.at(x, y) = c + sd * n;
+            s.var.at(x, y) = sd * sd;
+            s.albedo.at(x, y) = albedo;
+            s.normal.at(x, y) = Color3(0, 0, 1);
+        }
+    return s;
+}
+
+Image run(const Synthetic &s, const Image &color, DenoiseOptions o = {}) {
+    DenoiseInput in{&color, &s.var, &s.albedo, &s.albedoVar, &s.normal, &s.normalVar};
+    return denoise(in, o);
+}
+
+double rmse(const Image &a, const Image &b, int x0 = 0, int x1 = -1) {
+    double e = 0;
+    size_t n = 0;
+    if (x1 < 0) x1 = a.width();
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = x0; x < x1; ++x)
+            for (int k = 0; k < 3; ++k) {
+                double d = double(a.at(x, y)[k]) - double(b.at(x, y)[k]);
+                e += d * d;
+                ++n;
+            }
+    return std::sqrt(e / double(n));
+}
+
+/// Mean of (a - b)^2 / (b^2 + 0.01) over all pixels and channels.
+double relMse(const Image &a, const Image &b) {
+    double e = 0;
+    for (size_t i = 0; i < a.pixels().size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            double d = double(a.pixels()[i][k]) - double(b.pixels()[i][k]);
+            e += d * d / (double(b.pixels()[i][k]) * b.pixels()[i][k] + 0.01);
+        }
+    return e / (3.0 * double(a.pixels().size()));
+}
+
+}  // namespace
+
+TEST(Film, VarianceOfMeanFromTheSumsOfSquares) {
+    Film f(0, 0, 2, 1);
+    const float xs[] = {1, 2, 4, 7};  // sample variance 7, over 4 samples: 1.75
+    for (float x : xs) {
+        f.sum(0) += Color3(x, 2 * x, 0);
+        f.sumSq(0) += Color3(x * x, 4 * x * x, 0);
+    }
+    f.count(0) = 4;
+    f.sum(1) = Color3(3);  // one sample: its mean squared stands in
+    f.sumSq(1) = Color3(9);
+    f.count(1) = 1;
+    Image v = f.varianceOfMean();
+    EXPECT_NEAR(v.at(0, 0).r, 1.75f, 1e-5f);
+    EXPECT_NEAR(v.at(0, 0).g, 7.0f, 1e-5f);
+    EXPECT_EQ(v.at(0, 0).b, 0.0f);
+    EXPECT_EQ(v.at(1, 0).r, 9.0f);
+}
+
+TEST(Film, CheckpointKeepsTheSumsOfSquares) {
+    auto dir = test::tempDir("film_sq");
+    Film f(0, 0, 3, 2);
+    PCG32 rng(4, 5);
+    for (size_t i = 0; i < f.pixelCount(); ++i) {
+        f.sum(i) = Color3(rng.nextFloat(), rng.nextFloat(), rng.nextFloat());
+        f.sumSq(i) = Color3(rng.nextFloat(), rng.nextFloat() * 1e-6f, rng.nextFloat() * 1e6f);
+        f.count(i) = 5;
+    }
+    RenderRecord rec{1, 8, "ab", 3, 2};
+    std::string path = (dir / "cp.exr").string();
+    f.write({path}, rec, 0);
+    RenderRecord back;
+    Film g = Film::readCheckpoint(path, back);
+    EXPECT_TRUE(g.hasVariance());
+    for (size_t i = 0; i < f.pixelCount(); ++i)
+        EXPECT_EQ(std::memcmp(&g.sumSq(i), &f.sumSq(i), sizeof(Color3)), 0) << i;
+    // A finished image stores only the mean: no variance to denoise with.
+    for (size_t i = 0; i < f.pixelCount(); ++i) f.count(i) = 8;
+    f.write({path}, rec, 0);
+    EXPECT_FALSE(Film::readCheckpoint(path, back).hasVariance());
+}
+
+TEST(Film, RenderAccumulatesSquares) {
+    // Background only: every sample is exactly 0.3, so the variance is 0.
+    auto scene = loadSceneFromString(R"({"camera": {"resolution": [4, 4]}, "sampler": {"samples": 6},
+        "background": 0.3, "surfaces": []})", "bg.json", {false});
+    RenderOptions o;
+    o.quiet = true;
+    Film film = makeFilm(scene->camera, o);
+    RenderStats st;
+    render(*scene, o, film, st);
+    EXPECT_NEAR(film.sumSq(5).g, 6 * 0.09f, 1e-6f);
+    EXPECT_NEAR(film.varianceOfMean().at(1, 1).g, 0.0f, 1e-7f);
+}
+
+TEST(Denoise, LeavesANoiseFreeImageAlone) {
+    Synthetic s = synthetic(48, 40, 0, 1);
+    for (auto &v : s.var.pixels()) v = Color3(0);
+    Image out = run(s, s.clean);
+    for (size_t i = 0; i < out.pixels().size(); ++i)
+        for (int k = 0; k < 3; ++k)
+            ASSERT_NEAR(out.pixels()[i][k], s.clean.pixels()[i][k], 1e-5f * (1 + s.clean.pixels()[i][k])) << i;
+}
+
+TEST(Denoise, RemovesTheNoiseItsVarianceExplainsAndKeepsEdges) {
+    const int w = 96, h = 64;
+    Synthetic s = synthetic(w, h, 0.3f, 2);
+    Image out = run(s, s.noisy);
+    double before = rmse(s.noisy, s.clean), after = rmse(out, s.clean);
+    EXPECT_LT(after, before / 4) << before << " -> " << after;
+    // The shadow edge (no feature shows it) is kept: columns next to it are not pulled
+    // toward the other side by more than a fraction of the step.
+    for (int dx : {-3, 2}) {
+        int x = w / 2 + dx;
+        double bias = 0;
+        for (int y = 0; y < h; ++y) bias += double(out.at(x, y).g) - double(s.clean.at(x, y).g);
+        bias /= h;
+        double step = 0.75 * 0.5 * 0.75;  // the edge's jump in g, at mid height, for the mean albedo
+        EXPECT_LT(std::abs(bias), 0.1 * step) << "column " << x << " bias " << bias;
+    }
+    // The albedo checker is kept exactly where the irradiance is smooth.
+    EXPECT_LT(rmse(out, s.clean, 4, w / 2 - 4), before / 4);
+}
+
+TEST(Denoise, TrustsItsVarianceEstimate) {
+    // Told that the noise is 10x smaller than it is, the filter must smooth far less:
+    // the colour term is what keeps real detail, and it scales with the variance.
+    Synthetic s = synthetic(64, 48, 0.3f, 3);
+    Image honest = run(s, s.noisy);
+    for (auto &v : s.var.pixels()) v = v * 0.01f;
+    Image misled = run(s, s.noisy);
+    EXPECT_GT(rmse(misled, s.clean), 2 * rmse(honest, s.clean));
+}
+
+TEST(Denoise, RejectsMismatchedSizes) {
+    Synthetic s = synthetic(16, 16, 0.1f, 4);
+    Image small(8, 8);
+    DenoiseInput in{&s.noisy, &s.var, &small, &s.albedoVar, &s.normal, &s.normalVar};
+    EXPECT_THROW(denoise(in), std::invalid_argument);
+}
+
+namespace {
+// Left half: a lambertian quad in front of a mirror; right half: the mirror, which shows
+// a second lambertian quad behind the camera.
+const char *kFeatureScene = R"({"camera": {"resolution": [24, 16], "vfov": 30},
+    "sampler": {"type": "independent", "samples": 8},
+    "background": 0.25,
+    "surfaces": [
+      {"type": "quad", "size": [4, 4], "transform": {"translate": [-2, 0, -4]},
+       "material": {"type": "lambertian", "albedo": [0.2, 0.4, 0.6]}},
+      {"type": "quad", "size": 20, "transform": {"translate": [0, 0, -6]},
+       "material": {"type": "metal", "albedo": [0.9, 0.5, 0.5], "roughness": 0}},
+      {"type": "quad", "size": 20, "transform": [{"angle": 180, "axis": [0, 1, 0]}, {"translate": [0, 0, 2]}],
+       "material": {"type": "lambertian", "albedo": [0.3, 0.6, 0.3]}}]})";
+}
+
+TEST(GBuffer, AlbedoAndNormalOfTheFirstDiffuseSurface) {
+    auto scene = loadSceneFromString(kFeatureScene, "features.json", {false});
+    const Camera &cam = scene->camera;
+    GBuffer g = renderGBuffer(*scene, 0, 0, cam.width(), cam.height(), 8, 0);
+    Color3 a = g.albedo.at(4, 8), n = g.normal.at(4, 8);
+    EXPECT_NEAR(a.r, 0.2f, 1e-5f);
+    EXPECT_NEAR(a.g, 0.4f, 1e-5f);
+    EXPECT_NEAR(a.b, 0.6f, 1e-5f);
+    EXPECT_NEAR(g.albedoVar.at(4, 8).g, 0.0f, 1e-9f);
+    EXPECT_NEAR(n.b, 1.0f, 1e-5f);  // +z, toward the camera
+    // The mirror is followed: its tint times the albedo of the quad it shows.
+    Color3 m = g.albedo.at(20, 8), mn = g.normal.at(20, 8);
+    EXPECT_NEAR(m.r, 0.9f * 0.3f, 0.02f) << m.r;
+    EXPECT_NEAR(m.g, 0.5f * 0.6f, 0.02f) << m.g;
+    EXPECT_NEAR(m.b, 0.5f * 0.3f, 0.02f) << m.b;
+    EXPECT_NEAR(mn.b, -1.0f, 1e-3f);  // the quad behind the camera faces -z
+    // Nothing hit: albedo 1, normal 0.
+    auto empty = loadSceneFromString(R"({"camera": {"resolution": [4, 4]}, "background": 1, "surfaces": []})",
+                                     "empty.json", {false});
+    GBuffer e = renderGBuffer(*empty, 0, 0, 4, 4, 2, 1);
+    EXPECT_EQ(e.albedo.at(2, 2), Color3(1));
+    EXPECT_EQ(e.normal.at(2, 2), Color3(0));
+}
+
+TEST(GBuffer, HazeMixesItsAlbedoByTransmittance) {
+    // A grey quad 2 units away in a scattering-only haze of extinction 0.5: the feature is
+    // e^-1 of the quad's albedo and 1 - e^-1 of the haze's (1); the normal fades by e^-1.
+    auto scene = loadSceneFromString(R"({"camera": {"resolution": [3, 3], "vfov": 5},
+        "media": [{"name": "haze", "type": "homogeneous", "total": 0.5, "albedo": 1}], "medium": "haze",
+        "surfaces": [{"type": "quad", "size": 10, "transform": {"translate": [0, 0, -2]},
+                      "material": {"type": "lambertian", "albedo": 0.5}}]})", "haze.json", {false});
+    GBuffer g = renderGBuffer(*scene, 0, 0, 3, 3, 4, 1);
+    float t = std::exp(-1.0f);
+    EXPECT_NEAR(g.albedo.at(1, 1).g, t * 0.5f + (1 - t), 2e-3f);
+    EXPECT_NEAR(g.normal.at(1, 1).b, t, 2e-3f);
+}
+
+TEST(Denoise, RenderIsCloserToTheReference) {
+    // The furnace-free check on a real render: at 16 spp the denoised image is much closer
+    // (relative MSE) to a 1024-spp reference of another seed than the raw one.
+    const char *scene = R"({"camera": {"resolution": [64, 48], "vfov": 45},
+        "sampler": {"type": "independent", "samples": 16},
+        "integrator": {"type": "path_tracer_mis", "max_bounces": 4},
+        "background": 0.1,
+        "surfaces": [
+          {"type": "sphere", "radius": 1, "transform": {"translate": [0, 0, -4]},
+           "material": {"type": "lambertian", "albedo": {"type": "checker", "even": 0.8, "odd": 0.2, "scale": 0.15}}},
+          {"type": "quad", "size": [20, 20], "transform": [{"angle": -90, "axis": [1, 0, 0]}, {"translate": [0, -1, -4]}],
+           "material": {"type": "lambertian", "albedo": 0.6}},
+          {"type": "quad", "size": 1.5, "transform": [{"angle": 90, "axis": [1, 0, 0]}, {"translate": [1, 3, -3]}],
+           "material": {"type": "diffuse_light", "emit": 8}}]})";
+    auto s = loadSceneFromString(scene, "dn.json", {false});
+    RenderOptions o;
+    o.quiet = true;
+    Film film = makeFilm(s->camera, o);
+    RenderStats st;
+    render(*s, o, film, st);
+    Image raw = film.image(), var = film.varianceOfMean();
+    GBuffer g = renderGBuffer(*s, 0, 0, film.width(), film.height(), 16, 0);
+    DenoiseInput in{&raw, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};
+    Image out = denoise(in);
+    s->sampler->setSamplesPerPixel(1024);
+    s->sampler->setSeed(99);
+    Image ref = render(*s, o, st);
+    double eRaw = relMse(raw, ref), eOut = relMse(out, ref);
+    EXPECT_LT(eOut, eRaw / 4) << eRaw << " -> " << eOut;
+    std::printf("relative MSE at 16 spp: raw %.5f, denoised %.5f\n", eRaw, eOut);
+}
