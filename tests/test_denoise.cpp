@@ -174,6 +174,44 @@ TEST(Denoise, TrustsItsVarianceEstimate) {
     EXPECT_GT(rmse(misled, s.clean), 2 * rmse(honest, s.clean));
 }
 
+/// A faint edge (0.5 against 0.6) buried in noise of sd 0.15, where the normal turns by 90
+/// degrees; the albedo is the same on both sides.
+Synthetic faintNormalEdge(int w, int h) {
+    Synthetic s = synthetic(w, h, 0, 5);
+    PCG32 rng(6, 7);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float c = x < w / 2 ? 0.5f : 0.6f;
+            s.clean.at(x, y) = Color3(c);
+            float u1 = std::max(rng.nextFloat(), 1e-7f), u2 = rng.nextFloat();
+            s.noisy.at(x, y) = Color3(c + 0.15f * std::sqrt(-2 * std::log(u1)) * std::cos(6.2831853f * u2));
+            s.var.at(x, y) = Color3(0.15f * 0.15f);
+            s.albedo.at(x, y) = Color3(1);
+            s.normal.at(x, y) = x < w / 2 ? Color3(0, 0, 1) : Color3(1, 0, 0);
+        }
+    return s;
+}
+
+/// Mean error of column x.
+double columnBias(const Image &out, const Image &clean, int x) {
+    double b = 0;
+    for (int y = 0; y < out.height(); ++y) b += double(out.at(x, y).g) - double(clean.at(x, y).g);
+    return b / out.height();
+}
+
+TEST(Denoise, FeaturesKeepAnEdgeTheNoiseHides) {
+    const int w = 64, h = 96;
+    Synthetic s = faintNormalEdge(w, h);
+    Image out = run(s, s.noisy);
+    for (int x : {w / 2 - 1, w / 2})
+        EXPECT_LT(std::abs(columnBias(out, s.clean, x)), 0.02) << "column " << x;
+    // Without the features (a huge tolerance), the colour alone cannot keep it.
+    DenoiseOptions blind;
+    blind.kFeature = 1e4f;
+    Image blurred = run(s, s.noisy, blind);
+    EXPECT_GT(std::abs(columnBias(blurred, s.clean, w / 2 - 1)), 0.02);
+}
+
 TEST(Denoise, RejectsMismatchedSizes) {
     Synthetic s = synthetic(16, 16, 0.1f, 4);
     Image small(8, 8);
@@ -234,8 +272,8 @@ TEST(GBuffer, HazeMixesItsAlbedoByTransmittance) {
 }
 
 TEST(Denoise, RenderIsCloserToTheReference) {
-    // The furnace-free check on a real render: at 16 spp the denoised image is much closer
-    // (relative MSE) to a 1024-spp reference of another seed than the raw one.
+    // On a real render at 16 spp, the denoised image is much closer (relative MSE) to a
+    // 1024-spp reference of another seed than the raw one.
     const char *scene = R"({"camera": {"resolution": [64, 48], "vfov": 45},
         "sampler": {"type": "independent", "samples": 16},
         "integrator": {"type": "path_tracer_mis", "max_bounces": 4},
