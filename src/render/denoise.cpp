@@ -76,7 +76,7 @@ Image denoise(const DenoiseInput &in, const DenoiseOptions &o) {
     const float kc2 = o.kColor * o.kColor, kf2 = o.kFeature * o.kFeature;
 
     // Demodulated colour u = c / (albedo + eps), its variance, and the albedo factor.
-    Planes u(*in.color), vu(*in.colorVar), mod(*in.albedo), a(*in.albedo), n(*in.normal);
+    Planes u(*in.color), vu(*in.colorVar), mod(*in.albedo), n(*in.normal);
     for (int k = 0; k < 3; ++k)
         for (size_t i = 0; i < np; ++i) {
             float d = std::max(mod.c[k][i], 0.f) + kDemodEps;
@@ -159,7 +159,8 @@ Image denoise(const DenoiseInput &in, const DenoiseOptions &o) {
                         for (int x = xa; x < xb; ++x) {
                             float sa = 0, sn = 0;  // channel means of the feature distances
                             for (int k = 0; k < 3; ++k) {
-                                float ea = a.c[k][pr + x] - a.c[k][qr + x], en = n.c[k][pr + x] - n.c[k][qr + x];
+                                // (albedo + eps differences are albedo differences)
+                                float ea = mod.c[k][pr + x] - mod.c[k][qr + x], en = n.c[k][pr + x] - n.c[k][qr + x];
                                 float vpa = va.c[k][pr + x], vqa = va.c[k][qr + x];
                                 float vpn = vn.c[k][pr + x], vqn = vn.c[k][qr + x];
                                 float ta = (ea * ea - (vpa + std::min(vpa, vqa))) * ia.c[k][pr + x];

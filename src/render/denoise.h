@@ -11,6 +11,7 @@
 // - Unbiased it is not: a denoised image trades a little blur for far less noise.
 //   The renderer keeps its raw output beside it.
 #pragma once
+#include <cstdint>
 #include "core/image.h"
 
 namespace musa {
@@ -29,6 +30,9 @@ struct DenoiseOptions {
     float tau = 1e-3f;       ///< smallest feature variance assumed
     int threads = 0;         ///< 0: all cores
 };
+
+/// Working memory of denoise() per pixel, in bytes (about).
+constexpr uint64_t kDenoiseBytesPerPixel = 160;
 
 /// The denoised image; throws std::invalid_argument if the inputs differ in size.
 Image denoise(const DenoiseInput &in, const DenoiseOptions &opts = {});

@@ -48,6 +48,9 @@ void report(const RenderStats &st, const Film &film, int spp, const std::vector<
 void writeDenoised(const Scene &scene, const Film &film, int threads, bool quiet, float exposure,
                    const std::vector<std::string> &outputs) {
     auto start = std::chrono::steady_clock::now();
+    // the filter's planes, the feature images, and the mean and variance images
+    checkMemory(uint64_t(film.pixelCount()) * (kDenoiseBytesPerPixel + 6 * sizeof(Color3)),
+                "denoising a " + std::to_string(film.width()) + "x" + std::to_string(film.height()) + " image");
     int featureSpp = std::min(kDenoiseFeatureSpp, scene.sampler->samplesPerPixel());
     GBuffer g = renderGBuffer(scene, film.x0(), film.y0(), film.width(), film.height(), featureSpp, threads);
     Image color = film.image(), var = film.varianceOfMean();
