@@ -45,6 +45,8 @@ int main(int argc, char **argv) {
     render->add_option("--checkpoint", job.checkpointSeconds, "Write the outputs every SECONDS while rendering");
     render->add_flag("--denoise", job.denoise,
                      "Also write each output denoised, as NAME_denoised.EXT (feature-guided non-local means)");
+    render->add_flag("--features", job.features,
+                     "Also write the denoiser's inputs beside each .exr/.pfm output: NAME_albedo, NAME_normal, NAME_variance");
     render->add_option("--resume", job.resume,
                        "Continue the render saved in this EXR (a checkpoint or an interrupted render) to the spp asked for");
 

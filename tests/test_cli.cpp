@@ -86,6 +86,20 @@ TEST(Cli, DenoiseWritesACopyBesideEachOutput) {
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("not denoised"), std::string::npos) << r.out;
     EXPECT_FALSE(std::filesystem::exists(dir / "s_denoised.png"));
+    // --features on a crop: the denoiser's inputs beside the float outputs, for that window.
+    std::string pfm = (dir / "c.pfm").string();
+    r = run("render " + (dir / "s.json").string() + " --features --crop 2,1,12,6 -o " + pfm + " -o " +
+            (dir / "c.png").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    Image albedo = Image::read((dir / "c_albedo.pfm").string());
+    EXPECT_EQ(albedo.width(), 10);
+    EXPECT_EQ(albedo.height(), 5);
+    EXPECT_NEAR(albedo.at(0, 0).g, 1.0f, 1e-6f);  // the corner sees the background
+    EXPECT_NEAR(albedo.at(6, 3).g, 0.5f, 1e-5f);  // the sphere's lambertian
+    EXPECT_TRUE(std::filesystem::exists(dir / "c_normal.pfm"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "c_variance.pfm"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "c_albedo.png"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "c_denoised.pfm"));
 }
 
 TEST(Cli, BadInputIsOneLineAndNonZero) {

@@ -44,35 +44,57 @@ void report(const RenderStats &st, const Film &film, int spp, const std::vector<
     for (const auto &o : outputs) std::fprintf(stderr, "wrote %s\n", o.c_str());
 }
 
-/// The feature pass and the filter, writing OUTPUT_denoised.EXT for each output.
-void writeDenoised(const Scene &scene, const Film &film, int threads, bool quiet, float exposure,
-                   const std::vector<std::string> &outputs) {
+/// "out/k.png" + "_denoised" -> "out/k_denoised.png".
+std::string suffixedPath(const std::string &output, const std::string &suffix) {
+    std::filesystem::path p(output);
+    std::string ext = p.extension().string();
+    return p.replace_extension().string() + suffix + ext;
+}
+
+/// After the render: the feature pass, then OUTPUT_denoised.EXT for each output (denoise)
+/// and the feature images beside each .exr or .pfm output (features).
+void writeDenoisedAndFeatures(const Scene &scene, const Film &film, const RenderJob &job,
+                              const std::vector<std::string> &outputs) {
     auto start = std::chrono::steady_clock::now();
     // the filter's planes, the feature images, and the mean and variance images
-    checkMemory(uint64_t(film.pixelCount()) * (kDenoiseBytesPerPixel + 6 * sizeof(Color3)),
+    checkMemory(uint64_t(film.pixelCount()) * ((job.denoise ? kDenoiseBytesPerPixel : 0) + 6 * sizeof(Color3)),
                 "denoising a " + std::to_string(film.width()) + "x" + std::to_string(film.height()) + " image");
     int featureSpp = std::min(kDenoiseFeatureSpp, scene.sampler->samplesPerPixel());
-    GBuffer g = renderGBuffer(scene, film.x0(), film.y0(), film.width(), film.height(), featureSpp, threads);
+    GBuffer g = renderGBuffer(scene, film.x0(), film.y0(), film.width(), film.height(), featureSpp, job.threads);
     Image color = film.image(), var = film.varianceOfMean();
-    DenoiseInput in{&color, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};
-    DenoiseOptions opts;
-    opts.threads = threads;
-    Image out = denoise(in, opts);
-    for (const auto &o : outputs) out.write(denoisedPath(o), exposure);
-    if (!quiet) {
+    std::vector<std::string> wrote;
+    if (job.features) {
+        for (const auto &o : outputs) {
+            std::string ext = fileExtension(o);
+            if (ext != ".exr" && ext != ".pfm") continue;  // normals are signed: float formats only
+            for (auto [img, suffix] : {std::pair{&g.albedo, "_albedo"}, {&g.normal, "_normal"}, {&var, "_variance"}}) {
+                img->write(suffixedPath(o, suffix));
+                wrote.push_back(suffixedPath(o, suffix));
+            }
+        }
+        if (wrote.empty()) std::fprintf(stderr, "warning: --features needs an .exr or .pfm output; none written\n");
+    }
+    if (job.denoise) {
+        DenoiseInput in{&color, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};
+        DenoiseOptions opts;
+        opts.threads = job.threads;
+        Image out = denoise(in, opts);
+        for (const auto &o : outputs) {
+            out.write(denoisedPath(o), job.exposure);
+            wrote.push_back(denoisedPath(o));
+        }
+    }
+    if (!job.quiet) {
         double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::fprintf(stderr, "denoised in %s (features at %d spp)\n", formatDuration(s).c_str(), featureSpp);
-        for (const auto &o : outputs) std::fprintf(stderr, "wrote %s\n", denoisedPath(o).c_str());
+        std::fprintf(stderr, "%s in %s (features at %d spp)\n", job.denoise ? "denoised" : "features written",
+                     formatDuration(s).c_str(), featureSpp);
+        for (const auto &w : wrote) std::fprintf(stderr, "wrote %s\n", w.c_str());
     }
 }
 
 }  // namespace
 
-std::string denoisedPath(const std::string &output) {
-    std::filesystem::path p(output);
-    std::string ext = p.extension().string();
-    return p.replace_extension().string() + "_denoised" + ext;
-}
+std::string denoisedPath(const std::string &output) { return suffixedPath(output, "_denoised"); }
 
 std::string contentHash(const std::string &bytes) {
     uint64_t h = 1469598103934665603ull;
@@ -193,9 +215,11 @@ int runRenderJob(const RenderJob &job) {
         }
         film.write(outputs, record, job.exposure);
         if (!job.quiet) report(st, film, record.targetSpp, outputs);
-        if (job.denoise && !st.interrupted) {
+        if ((job.denoise || job.features) && st.interrupted) {
+            std::fprintf(stderr, "note: an interrupted render is not denoised (and has no feature images)\n");
+        } else if (job.denoise || job.features) {
             if (film.hasVariance())
-                writeDenoised(*scene, film, job.threads, job.quiet, job.exposure, outputs);
+                writeDenoisedAndFeatures(*scene, film, job, outputs);
             else
                 std::fprintf(stderr, "warning: not denoised: %s holds no per-pixel variance (it was a finished image)\n",
                              job.resume.c_str());

@@ -22,6 +22,7 @@ struct RenderJob {
     double checkpointSeconds = 0;      ///< 0: no periodic checkpoints
     std::string resume;                ///< EXR to continue from, or ""
     bool denoise = false;              ///< also write OUTPUT_denoised.EXT for each output
+    bool features = false;             ///< also write OUTPUT_albedo/_normal/_variance beside .exr/.pfm outputs
     const std::atomic<bool> *cancel = nullptr;
 };
 
