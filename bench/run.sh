@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Renders a fixed Cornell box at 256x256 with 1 and 2 threads and reports samples/s,
 # rays/s and peak memory, plus environment-map convergence (RMSE at equal spp) for
-# BSDF sampling, NEE and MIS. Usage: bench/run.sh [musa binary]
+# BSDF sampling, NEE and MIS, of the samplers, and of the denoiser. Usage: bench/run.sh [musa binary]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 musa=${1:-build/release/musa}
@@ -45,4 +45,16 @@ for scene in env cbox; do
     done
     echo "$row"
   done
+done
+
+echo "== Denoiser: RMSE against the same references, raw and --denoise (sobol, 256x256)"
+for scene in env cbox; do
+  row="$scene:"
+  for spp in 16 64; do
+    line=$("$musa" render "$out/${scene}_sobol.json" --spp $spp --denoise -o "$out/${scene}_dn.pfm" 2>&1 | grep '^denoised in')
+    raw=$(python3 bench/rmse.py "$out/${scene}_dn.pfm" "$out/${scene}_ref.pfm")
+    dn=$(python3 bench/rmse.py "$out/${scene}_dn_denoised.pfm" "$out/${scene}_ref.pfm")
+    row="$row  ${spp} spp RMSE raw $raw, denoised $dn (${line#denoised })"
+  done
+  echo "$row"
 done

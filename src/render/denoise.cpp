@@ -122,15 +122,16 @@ Image denoise(const DenoiseInput &in, const DenoiseOptions &o) {
                         } else {
                             std::fill(d, d + xa, kFar);
                             std::fill(d + xb, d + w, kFar);
-                            const size_t pr = size_t(y) * w, qr = size_t(qy) * w + dx;
+                            // p = (x, y), q = (x + dx, qy); uq and vq point at q's row start
+                            const size_t pr = size_t(y) * w, qRow = size_t(qy) * w;
                             for (int x = xa; x < xb; ++x) d[x] = 0;
                             for (int k = 0; k < 3; ++k) {
-                                const float *up = u.c[k].data() + pr, *uq = u.c[k].data() + qr;
-                                const float *vp = vu.c[k].data() + pr, *vq = vu.c[k].data() + qr;
+                                const float *up = u.c[k].data() + pr, *uq = u.c[k].data() + qRow;
+                                const float *vp = vu.c[k].data() + pr, *vq = vu.c[k].data() + qRow;
                                 for (int x = xa; x < xb; ++x) {
-                                    float diff = up[x] - uq[x];
-                                    d[x] += (diff * diff - (vp[x] + std::min(vp[x], vq[x]))) /
-                                            (1e-10f + kc2 * (vp[x] + vq[x]));
+                                    float diff = up[x] - uq[x + dx];
+                                    d[x] += (diff * diff - (vp[x] + std::min(vp[x], vq[x + dx]))) /
+                                            (1e-10f + kc2 * (vp[x] + vq[x + dx]));
                                 }
                             }
                             for (int x = xa; x < xb; ++x) d[x] = std::min(d[x] * (1.f / 3), kFar);
@@ -155,7 +156,8 @@ Image denoise(const DenoiseInput &in, const DenoiseOptions &o) {
                             const float *b = box.data() + size_t(std::clamp(y + t, hy0, hy1 - 1) - hy0) * w;
                             for (int x = xa; x < xb; ++x) dc[x] += b[x];
                         }
-                        const size_t pr = size_t(y) * w, qr = size_t(qy) * w + dx;
+                        // qr + x is q's index (unsigned arithmetic: dx may be negative, x + dx is not)
+                        const size_t pr = size_t(y) * w, qr = size_t(qy) * w + size_t(dx), qRow = size_t(qy) * w;
                         for (int x = xa; x < xb; ++x) {
                             float sa = 0, sn = 0;  // channel means of the feature distances
                             for (int k = 0; k < 3; ++k) {
@@ -175,11 +177,11 @@ Image denoise(const DenoiseInput &in, const DenoiseOptions &o) {
                         }
                         const size_t j0 = size_t(y - y0) * w;
                         for (int k = 0; k < 3; ++k) {
-                            const float *uq = u.c[k].data() + qr;
+                            const float *uq = u.c[k].data() + qRow;
                             float *a0 = acc[0].c[k].data() + j0, *a1 = acc[1].c[k].data() + j0;
                             for (int x = xa; x < xb; ++x) {
-                                a0[x] += wf[x] * uq[x];
-                                a1[x] += wc[x] * uq[x];
+                                a0[x] += wf[x] * uq[x + dx];
+                                a1[x] += wc[x] * uq[x + dx];
                             }
                         }
                         float *s0 = wsum[0].data() + j0, *s1 = wsum[1].data() + j0;
