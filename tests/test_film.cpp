@@ -155,6 +155,10 @@ TEST(Film, ResumedRenderEqualsUninterrupted) {
     render(*scene, o2, resumed, st);
     EXPECT_FALSE(st.interrupted);
     EXPECT_TRUE(sameBits(straight, resumed.image()));
+    // The variance the denoiser reads resumes exactly too.
+    Film whole = makeFilm(scene->camera, o2);
+    render(*scene, o2, whole, st);
+    EXPECT_TRUE(sameBits(whole.varianceOfMean(), resumed.varianceOfMean()));
 }
 
 TEST(Film, InvalidSamplesAreCountedDroppedAndReported) {
