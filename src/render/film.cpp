@@ -48,12 +48,7 @@ Image Film::varianceOfMean() const {
     for (size_t i = 0; i < count_.size(); ++i) {
         float n = float(count_[i]);
         Color3 mean = n > 0 ? sum_[i] / n : Color3(0);
-        if (count_[i] < 2) {
-            var.pixels()[i] = mean * mean;
-            continue;
-        }
-        Color3 v = (sumSq_[i] / n - mean * mean) * (1 / (n - 1));
-        var.pixels()[i] = Color3(std::max(v.r, 0.f), std::max(v.g, 0.f), std::max(v.b, 0.f));
+        var.pixels()[i] = count_[i] < 2 ? mean * mean : musa::varianceOfMean(sum_[i], sumSq_[i], count_[i]);
     }
     return var;
 }

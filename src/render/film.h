@@ -5,6 +5,7 @@
 // or threads, and a render resumed from a checkpoint that stored them ends bit-identical
 // to one that ran straight through.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,6 +20,15 @@ struct RenderRecord {
     std::string sceneHash;    ///< FNV-1a of the scene file's bytes, hex
     int fullWidth = 0, fullHeight = 0;  ///< camera resolution
 };
+
+/// The variance of the mean of n samples (their unbiased sample variance over n), from
+/// their sum and sum of squares, per channel, clamped at 0 (rounding); 0 for n < 2.
+inline Color3 varianceOfMean(const Color3 &sum, const Color3 &sumSq, uint32_t n) {
+    if (n < 2) return Color3(0);
+    float fn = float(n);
+    Color3 mean = sum / fn, v = (sumSq / fn - mean * mean) * (1 / (fn - 1));
+    return Color3(std::max(v.r, 0.f), std::max(v.g, 0.f), std::max(v.b, 0.f));
+}
 
 class Film {
 public:

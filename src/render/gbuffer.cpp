@@ -3,6 +3,7 @@
 #include "core/interaction.h"
 #include "materials/material.h"
 #include "media/medium.h"
+#include "render/film.h"
 #include "render/parallel.h"
 #include "render/sampler.h"
 #include "scene/scene.h"
@@ -91,10 +92,9 @@ GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height,
     constexpr int kTile = 16;
     const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
     const float n = float(spp);
-    auto finish = [n](Color3 sum, Color3 sumSq, Color3 &mean, Color3 &var) {
+    auto finish = [n, spp](Color3 sum, Color3 sumSq, Color3 &mean, Color3 &var) {
         mean = sum / n;
-        Color3 v = n > 1 ? (sumSq / n - mean * mean) * (1 / (n - 1)) : Color3(0);
-        var = Color3(std::max(v.r, 0.f), std::max(v.g, 0.f), std::max(v.b, 0.f));
+        var = varianceOfMean(sum, sumSq, uint32_t(spp));
     };
     parallelFor<Sampler>(
         size_t(tilesX) * size_t(tilesY), threads,
@@ -120,9 +120,6 @@ GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height,
                     finish(nSum, nSq, g.normal.at(px, py), g.normalVar.at(px, py));
                 }
         });
-    // Variances of the means, not of single samples.
-    for (auto *img : {&g.albedoVar, &g.normalVar})
-        for (auto &c : img->pixels()) c = c / n;
     return g;
 }
 
