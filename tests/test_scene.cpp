@@ -1,7 +1,11 @@
 // Scene loading: both darts spellings, and one clear located message per class of bad input.
+#include <fstream>
+#include <iterator>
+#include <set>
 #include <gtest/gtest.h>
 #include "integrators/integrator.h"
 #include "render/ray_probe.h"
+#include "scene/registries.h"
 #include "tests/helpers.h"
 
 using namespace musa;
@@ -208,4 +212,26 @@ TEST(RayProbe, TracesRandomRaysThroughTheGeometry) {
     RayProbeResult o = probeRayThroughput(*open, 20000, 1);
     EXPECT_LT(o.hitFraction, 0.95);
     EXPECT_GT(o.hitFraction, 0.5);
+}
+
+// Every type name a registry accepts, aliases included, is in docs/scene-format.md (as
+// `name`, with spaces or underscores), so the reference cannot fall behind the code.
+TEST(SceneFormatDocs, EveryRegisteredTypeIsDocumented) {
+    std::ifstream f(std::string(MUSA_SOURCE_DIR) + "/docs/scene-format.md");
+    ASSERT_TRUE(f) << "docs/scene-format.md not found";
+    std::string doc((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    std::set<std::string> quoted;
+    for (size_t a = doc.find('`'); a != std::string::npos; a = doc.find('`', a + 1)) {
+        size_t b = doc.find('`', a + 1);
+        if (b == std::string::npos) break;
+        quoted.insert(canonicalName(doc.substr(a + 1, b - a - 1)));
+        a = b;
+    }
+    auto check = [&](const char *kind, const std::vector<std::string> &names) {
+        EXPECT_FALSE(names.empty()) << kind;
+        for (const std::string &n : names) EXPECT_TRUE(quoted.count(n)) << kind << " type \"" << n << "\" is not in docs/scene-format.md";
+    };
+    check("texture", textureRegistry().allNames());
+    check("material", materialRegistry().allNames());
+    check("integrator", integratorRegistry().allNames());
 }

@@ -33,9 +33,7 @@ public:
         std::string type = p.type(defaultType);
         auto it = factories_.find(type);
         if (it == factories_.end()) {
-            std::vector<std::string> all;
-            for (auto &[k, v] : factories_) all.push_back(k);
-            std::string hint = didYouMean(type, all);
+            std::string hint = didYouMean(type, allNames());
             if (hint.empty()) hint = " (expected one of: " + join(primary_) + ")";
             std::string raw = p.has({"type"}) ? p.raw()["type"].template get<std::string>() : type;
             p.failAt(p.pathOf("type"), "unknown " + kind_ + " type \"" + raw + "\"" + hint);
@@ -46,6 +44,12 @@ public:
     }
 
     const std::vector<std::string> &names() const { return primary_; }
+    /// Every name the registry accepts, aliases included, in canonical form.
+    std::vector<std::string> allNames() const {
+        std::vector<std::string> all;
+        for (auto &[k, v] : factories_) all.push_back(k);
+        return all;
+    }
 
 private:
     static std::string join(const std::vector<std::string> &v) {
