@@ -36,7 +36,7 @@ sed 's/"type": "independent"/"type": "sobol"/' scenes/cornell_box.json |
 "$musa" render "$out/env_ref.json" --spp 4096 --seed 977 --quiet -o "$out/env_ref.pfm"
 "$musa" render "$out/cbox_ref.json" --spp 4096 --seed 977 --quiet -o "$out/cbox_ref.pfm"
 for scene in env cbox; do
-  for sampler in independent cmj sobol; do
+  for sampler in independent cmj sobol zsobol; do
     sed "s/\"type\": \"sobol\"/\"type\": \"$sampler\"/" "$out/${scene}_ref.json" > "$out/${scene}_$sampler.json"
     row="$scene $sampler:"
     for spp in 16 64; do

@@ -93,8 +93,8 @@ TEST(Furnace, MaxBouncesTruncatesTheSeries) {
     EXPECT_NEAR(s.mean, 0.75, 4 * s.stderr_ + 1e-4);
 }
 
-TEST(Samplers, CMJAndSobolAreUnbiased) {
-    for (const char *sampler : {"cmj", "sobol"}) {
+TEST(Samplers, CMJSobolAndZSobolAreUnbiased) {
+    for (const char *sampler : {"cmj", "sobol", "zsobol"}) {
         Image a = renderText(furnaceBox(R"({"type": "path_tracer_mats", "max_bounces": 1})", sampler, 64));
         ImageStats s = stats(a, 0.75);
         EXPECT_NEAR(s.mean, 0.75, 4 * s.stderr_ + 1e-4) << sampler;

@@ -178,6 +178,85 @@ TEST(Sampler, SobolIsANetInEveryDimension) {
     }
 }
 
+namespace {
+// Whether the points are a (0,m,2)-net, n = 2^m: one point in every elementary interval
+// of area 1/n (2^-a wide and 2^-(m-a) tall, for every a).
+bool isNet(const std::vector<Vec2f> &pts, std::string &why) {
+    int m = 0;
+    while ((size_t(1) << m) < pts.size()) ++m;
+    if ((size_t(1) << m) != pts.size()) return why = "not 2^m points", false;
+    for (int a = 0; a <= m; ++a) {
+        std::vector<int> cells(pts.size(), 0);
+        for (Vec2f u : pts) {
+            if (!(u.x >= 0 && u.x < 1 && u.y >= 0 && u.y < 1)) return why = "outside [0,1)^2", false;
+            ++cells[size_t(u.x * float(1 << a)) + (size_t(1) << a) * size_t(u.y * float(1 << (m - a)))];
+        }
+        for (int c : cells)
+            if (c != 1) return why = "intervals 2^-" + std::to_string(a) + " wide hold " + std::to_string(c), false;
+    }
+    return true;
+}
+}  // namespace
+
+TEST(Sampler, ZSobolPixelsAndAlignedGroupsOfPixelsAreNets) {
+    // Each pixel's 2^m samples are a (0,m,2)-net in every 2D dimension (m odd and even), and
+    // so are the samples of an aligned 2x2 or 4x4 group of pixels together, a coarser net:
+    // this is what spreads the error as blue noise. Also across the edge of a 256x256
+    // block, and one point per stratum in 1D.
+    for (int m : {0, 1, 2, 3, 4}) {
+        ZSobolSampler s(1 << m, 9);
+        for (int group : {1, 2, 4}) {
+            for (auto [x0, y0] : {std::pair{0, 0}, std::pair{12, 4}, std::pair{252, 508}}) {
+                for (int dim = 0; dim < 5; ++dim) {
+                    std::vector<Vec2f> pts;
+                    std::vector<float> line;
+                    for (int y = y0; y < y0 + group; ++y)
+                        for (int x = x0; x < x0 + group; ++x)
+                            for (int i = 0; i < (1 << m); ++i) {
+                                s.startPixelSample(x, y, i);
+                                for (int d = 0; d < dim; ++d) s.next2D();
+                                pts.push_back(s.next2D());
+                                s.startPixelSample(x, y, i);
+                                for (int d = 0; d < dim; ++d) s.next1D();
+                                line.push_back(s.next1D());
+                            }
+                    std::string why;
+                    EXPECT_TRUE(isNet(pts, why)) << "m " << m << " group " << group << " at " << x0 << "," << y0
+                                                 << " dim " << dim << ": " << why;
+                    std::vector<int> strata(line.size(), 0);
+                    for (float u : line) ++strata[size_t(u * float(line.size()))];
+                    for (int c : strata) ASSERT_EQ(c, 1) << "1D, m " << m << " group " << group << " dim " << dim;
+                }
+            }
+        }
+    }
+}
+
+TEST(Sampler, ZSobolBlocksAndDimensionsAreDecorrelated) {
+    // The same pixel in the next 256x256 block, and the next dimension, get other numbers;
+    // over many pixels, dimension 0 and dimension 1 are uncorrelated.
+    ZSobolSampler s(16, 4);
+    s.startPixelSample(3, 7, 2);
+    Vec2f a = s.next2D();
+    s.startPixelSample(3 + 256, 7, 2);
+    Vec2f b = s.next2D();
+    EXPECT_NE(a.x, b.x);
+    double sx = 0, sy = 0, sxy = 0, sxx = 0, syy = 0;
+    int n = 0;
+    for (int px = 0; px < 64; ++px)
+        for (int py = 0; py < 8; ++py)
+            for (int i = 0; i < 16; ++i) {
+                s.startPixelSample(px, py, i);
+                double u = s.next2D().x, v = s.next2D().x;
+                sx += u, sy += v, sxy += u * v, sxx += u * u, syy += v * v, ++n;
+            }
+    double cov = sxy / n - sx / n * sy / n, r = cov / std::sqrt((sxx / n - sx * sx / n / n) * (syy / n - sy * sy / n / n));
+    EXPECT_LT(std::abs(r), 4 / std::sqrt(double(n))) << r;
+    // The pattern is set by spp rounded up to a power of two.
+    EXPECT_TRUE(s.samePatternAt(9));
+    EXPECT_FALSE(s.samePatternAt(32));
+}
+
 TEST(Sampler, SobolDimensionsAndPixelsAreDecorrelated) {
     // Padding: the x of dimension 0 and of dimension 1 of the same samples are
     // uncorrelated (no repeated pattern); two pixels' points differ.
@@ -199,12 +278,13 @@ TEST(Sampler, SobolDimensionsAndPixelsAreDecorrelated) {
     EXPECT_NE(p0.x, p1.x);
 }
 
-TEST(Sampler, IndependentCMJAndSobolAreUniform) {
-    for (int kind = 0; kind < 3; ++kind) {
+TEST(Sampler, EverySamplerIsUniform) {
+    for (int kind = 0; kind < 4; ++kind) {
         std::unique_ptr<Sampler> s;
         if (kind == 0) s = std::make_unique<IndependentSampler>(16, 1);
         else if (kind == 1) s = std::make_unique<CMJSampler>(16, 1);
-        else s = std::make_unique<SobolSampler>(16, 1);
+        else if (kind == 2) s = std::make_unique<SobolSampler>(16, 1);
+        else s = std::make_unique<ZSobolSampler>(16, 1);
         const int res = 8;
         std::vector<int> bins(res * res, 0);
         int n = 0;
@@ -218,7 +298,7 @@ TEST(Sampler, IndependentCMJAndSobolAreUniform) {
             }
         double e = double(n) / (res * res), chi2 = 0;
         for (int b : bins) chi2 += (b - e) * (b - e) / e;
-        EXPECT_GT(test::chi2PValue(chi2, res * res - 1), 0.001) << "sampler " << kind << " chi2 " << chi2;
+        EXPECT_GT(test::chi2PValue(chi2, res * res - 1), 0.001) << s->name() << " chi2 " << chi2;
     }
 }
 

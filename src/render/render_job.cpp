@@ -186,12 +186,11 @@ int runRenderJob(const RenderJob &job) {
                 mismatch("it already has " + std::to_string(film.maxCount()) + " spp, more than the " +
                          std::to_string(scene->sampler->samplesPerPixel()) + " asked for");
             scene->sampler->setSeed(was.seed);
-            if (!job.quiet && was.targetSpp != scene->sampler->samplesPerPixel() &&
-                dynamic_cast<const CMJSampler *>(scene->sampler.get()))
+            if (!job.quiet && !scene->sampler->samePatternAt(was.targetSpp))
                 std::fprintf(stderr,
-                             "warning: the cmj pattern depends on spp (%d before, %d now): the samples added are not "
+                             "warning: the %s pattern depends on spp (%d before, %d now): the samples added are not "
                              "stratified with the earlier ones (the sobol sampler extends cleanly)\n",
-                             was.targetSpp, scene->sampler->samplesPerPixel());
+                             scene->sampler->name(), was.targetSpp, scene->sampler->samplesPerPixel());
             if (!job.quiet)
                 std::fprintf(stderr, "resuming %s: %u to %u spp per pixel done\n", job.resume.c_str(), film.minCount(),
                              film.maxCount());

@@ -1,4 +1,5 @@
 #include "render/sampler.h"
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -94,6 +95,63 @@ float SobolSampler::next1D() {
     uint64_t d = hashCombine(pixelHash_, dim_++);
     uint32_t i = sobol::owenScramble(index_, uint32_t(d));
     return toUnit(sobol::scrambledDim0(i, uint32_t(d >> 32)));
+}
+
+namespace {
+/// The bits of x (< 2^16) moved to the even positions.
+uint32_t spreadBits(uint32_t x) {
+    x = (x | (x << 8)) & 0x00ff00ffu;
+    x = (x | (x << 4)) & 0x0f0f0f0fu;
+    x = (x | (x << 2)) & 0x33333333u;
+    x = (x | (x << 1)) & 0x55555555u;
+    return x;
+}
+
+/// The 24 permutations of a base-4 digit.
+constexpr uint8_t kDigitPermutations[24][4] = {
+    {0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 1, 3}, {0, 2, 3, 1}, {0, 3, 2, 1}, {0, 3, 1, 2}, {1, 0, 2, 3}, {1, 0, 3, 2},
+    {1, 2, 0, 3}, {1, 2, 3, 0}, {1, 3, 2, 0}, {1, 3, 0, 2}, {2, 1, 0, 3}, {2, 1, 3, 0}, {2, 0, 1, 3}, {2, 0, 3, 1},
+    {2, 3, 0, 1}, {2, 3, 1, 0}, {3, 1, 2, 0}, {3, 1, 0, 2}, {3, 2, 1, 0}, {3, 2, 0, 1}, {3, 0, 2, 1}, {3, 0, 1, 2}};
+}  // namespace
+
+void ZSobolSampler::startPixelSample(int x, int y, int index) {
+    log2Spp_ = log2Ceil(spp_);
+    const int k = std::min(8, (32 - log2Spp_) / 2);  // block side 2^k pixels
+    const uint32_t mask = (1u << k) - 1, ux = uint32_t(x), uy = uint32_t(y);
+    blockHash_ = hashCombine(seed_ ^ 0x25b01u, (uint64_t(uy >> k) << 32) | (ux >> k));
+    index_ = ((spreadBits(ux & mask) | (spreadBits(uy & mask) << 1)) << log2Spp_) | uint32_t(index);
+    bits_ = 2 * k + log2Spp_;
+    dim_ = 0;
+}
+
+uint32_t ZSobolSampler::permutedIndex(uint32_t dim) const {
+    // Base-4 digits from the top; with an odd log2(spp) the lowest digit is a single bit.
+    // Each digit is permuted by a hash of the (original) digits above it, so a run of
+    // indices sharing those digits stays a run: pixels keep aligned runs of samples.
+    const int odd = log2Spp_ & 1;
+    const uint64_t salt = blockHash_ ^ (0x55555555ull * dim);
+    uint32_t r = 0;
+    for (int i = (bits_ + 1) / 2 - 1; i >= odd; --i) {
+        const int shift = 2 * i - odd;
+        const uint32_t digit = (index_ >> shift) & 3u;
+        const uint64_t higher = uint64_t(index_) >> (shift + 2);
+        r |= uint32_t(kDigitPermutations[(mixBits(higher ^ salt) >> 24) % 24][digit]) << shift;
+    }
+    if (odd) r |= (index_ & 1u) ^ uint32_t(mixBits((uint64_t(index_) >> 1) ^ salt) & 1u);
+    return r;
+}
+
+Vec2f ZSobolSampler::next2D() {
+    uint32_t d = dim_;
+    dim_ += 2;
+    uint32_t i = permutedIndex(d);
+    uint64_t h = hashCombine(blockHash_, d);
+    return {toUnit(sobol::scrambledDim0(i, uint32_t(h))), toUnit(sobol::owenScramble(sobol::dim1(i), uint32_t(h >> 32)))};
+}
+
+float ZSobolSampler::next1D() {
+    uint32_t d = dim_++;
+    return toUnit(sobol::scrambledDim0(permutedIndex(d), uint32_t(hashCombine(blockHash_, d))));
 }
 
 namespace cmj {

@@ -13,6 +13,11 @@ public:
     Sampler(int spp, uint64_t seed) : spp_(spp), seed_(seed) {}
     virtual ~Sampler() = default;
     virtual std::unique_ptr<Sampler> clone() const = 0;
+    /// The scene-format type name.
+    virtual const char *name() const = 0;
+    /// Whether this sampler set to `spp` would give each sample index the numbers it gives
+    /// now (false where the pattern depends on spp): a resumed render extends cleanly.
+    virtual bool samePatternAt(int spp) const { (void)spp; return true; }
     /// Begins sample `index` (< spp) of pixel (x, y).
     virtual void startPixelSample(int x, int y, int index) = 0;
     virtual float next1D() = 0;
@@ -32,6 +37,7 @@ class IndependentSampler final : public Sampler {
 public:
     using Sampler::Sampler;
     std::unique_ptr<Sampler> clone() const override { return std::make_unique<IndependentSampler>(*this); }
+    const char *name() const override { return "independent"; }
     void startPixelSample(int x, int y, int index) override;
     float next1D() override { return rng_.nextFloat(); }
     Vec2f next2D() override { return rng_.next2D(); }
@@ -47,6 +53,8 @@ class CMJSampler final : public Sampler {
 public:
     CMJSampler(int spp, uint64_t seed);
     std::unique_ptr<Sampler> clone() const override { return std::make_unique<CMJSampler>(*this); }
+    const char *name() const override { return "cmj"; }
+    bool samePatternAt(int spp) const override { return spp == spp_; }
     void startPixelSample(int x, int y, int index) override;
     float next1D() override;
     Vec2f next2D() override;
@@ -71,6 +79,7 @@ class SobolSampler final : public Sampler {
 public:
     using Sampler::Sampler;
     std::unique_ptr<Sampler> clone() const override { return std::make_unique<SobolSampler>(*this); }
+    const char *name() const override { return "sobol"; }
     void startPixelSample(int x, int y, int index) override;
     float next1D() override;
     Vec2f next2D() override;
@@ -78,6 +87,36 @@ public:
 private:
     uint32_t index_ = 0, dim_ = 0;
     uint64_t pixelHash_ = 0;
+};
+
+/// pbrt-v4's ZSobolSampler (after Ahmed and Wonka 2020, "Screen-space blue-noise diffusion
+/// of Monte Carlo sampling error via hierarchical ordering of pixels"): one Owen-scrambled
+/// Sobol' sequence serves a whole block of pixels. A sample's index is the pixel's Morton
+/// code within the block followed by the sample number, and its base-4 digits are
+/// permuted, per dimension, by a hash of the digits above them. Each pixel gets an aligned
+/// run of 2^m indices (spp rounded up to 2^m), so its samples are the same kind of net as
+/// `SobolSampler`'s; aligned 2x2, 4x4, ... groups of pixels together form coarser nets, so
+/// neighbouring pixels' errors differ and the noise is spread as blue noise. Blocks are
+/// 256x256 pixels (smaller above 65536 spp, so that the index fits 32 bits), decorrelated
+/// by hashing. The pattern depends on 2^m: indices must stay below it, and a render
+/// resumed at another spp is not stratified with its earlier samples.
+class ZSobolSampler final : public Sampler {
+public:
+    using Sampler::Sampler;
+    std::unique_ptr<Sampler> clone() const override { return std::make_unique<ZSobolSampler>(*this); }
+    const char *name() const override { return "zsobol"; }
+    bool samePatternAt(int spp) const override { return log2Ceil(spp) == log2Ceil(spp_); }
+    void startPixelSample(int x, int y, int index) override;
+    float next1D() override;
+    Vec2f next2D() override;
+
+private:
+    static int log2Ceil(int n) { return n <= 1 ? 0 : 32 - __builtin_clz(uint32_t(n - 1)); }
+    /// The Sobol' index of this sample in dimension `dim`: the digit-permuted index_.
+    uint32_t permutedIndex(uint32_t dim) const;
+    uint32_t index_ = 0, dim_ = 0;  // index_ = Morton code in block << log2Spp_ | sample
+    int log2Spp_ = 0, bits_ = 0;
+    uint64_t blockHash_ = 0;
 };
 
 namespace sobol {

@@ -115,8 +115,7 @@ void loadSampler(const Props &root, Scene &scene) {
     } else if (type == "sobol" || type == "padded_sobol" || type == "ssobol") {
         scene.sampler = std::make_unique<SobolSampler>(spp, 53);
     } else if (type == "zsobol") {
-        s.warn("sampler \"zsobol\": the Z-order pixel shuffle is not implemented; using \"sobol\"", {"type"});
-        scene.sampler = std::make_unique<SobolSampler>(spp, 53);
+        scene.sampler = std::make_unique<ZSobolSampler>(spp, 53);
     } else if (type == "cmj") {
         scene.sampler = std::make_unique<CMJSampler>(spp, 53);
     } else if (std::find(known.begin(), known.end(), type) != known.end()) {
@@ -124,7 +123,7 @@ void loadSampler(const Props &root, Scene &scene) {
         scene.sampler = std::make_unique<SobolSampler>(spp, 53);
     } else {
         s.failAt(s.pathOf("type"), "unknown sampler type \"" + s.raw()["type"].get<std::string>() + "\"" +
-                                       didYouMean(type, {"independent", "cmj", "sobol"}));
+                                       didYouMean(type, {"independent", "cmj", "sobol", "zsobol"}));
     }
     s.ignore({"dimension", "randomize", "seed"});
     s.warnUnused();
