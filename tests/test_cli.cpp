@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <array>
 #include <cstdio>
+#include <tuple>
 #include "core/image.h"
 #include "render/film.h"
 #include "tests/helpers.h"
@@ -190,6 +191,24 @@ TEST(Cli, InterruptSavesWhatIsRenderedAndResumeFinishesIt) {
     test::writeFile(dir / "other.json", std::string(kSlowScene) + " ");
     m = run("render " + (dir / "other.json").string() + " --quiet --resume " + out);
     EXPECT_NE(m.out.find("different scene file"), std::string::npos) << m.out;
+}
+
+TEST(Cli, ResumingAtAnotherSppWarnsWhereThePatternDependsOnIt) {
+    // cmj's pattern depends on spp, zsobol's on spp rounded up to a power of two, sobol's
+    // not at all: a render continued to more spp warns only where the pattern changes.
+    auto dir = test::tempDir("clipat");
+    for (auto [type, from, to, warns] : {std::tuple{"cmj", 3, 4, true}, std::tuple{"zsobol", 2, 8, true},
+                                         std::tuple{"zsobol", 3, 4, false}, std::tuple{"sobol", 2, 8, false}}) {
+        std::string text = kScene;
+        text.replace(text.find("\"cmj\""), 5, std::string("\"") + type + "\"");
+        test::writeFile(dir / "s.json", text);
+        std::string scene = (dir / "s.json").string(), exr = (dir / "s.exr").string();
+        ASSERT_EQ(run("render " + scene + " --spp " + std::to_string(from) + " -o " + exr).code, 0);
+        Result r = run("render " + scene + " --spp " + std::to_string(to) + " --resume " + exr + " -o " + exr);
+        ASSERT_EQ(r.code, 0) << r.out;
+        EXPECT_EQ(r.out.find(std::string("the ") + type + " pattern depends on spp") != std::string::npos, warns)
+            << type << " from " << from << " to " << to << " spp: " << r.out;
+    }
 }
 
 TEST(Cli, CheckpointsNeverLeaveABrokenImage) {
