@@ -180,8 +180,8 @@ def scene(width, height, spp):
         {"name": "lamp", "type": "blend", "amount": 0.5,
          "a": {"type": "directional_light", "emit": [235, 188, 118], "direction": [0.1, -1, 0.05],
                "angle": 22, "falloff": 6},
-         "b": {"type": "diffuse_light", "emit": [14.4, 12, 8.4]}},
-        {"name": "ceiling_light", "type": "diffuse_light", "emit": [3.3, 3.1, 2.9]},
+         "b": {"type": "diffuse_light", "emit": [4.3, 3.6, 2.5]}},
+        {"name": "ceiling_light", "type": "diffuse_light", "emit": [1.0, 0.93, 0.87]},
         # Sage enamel shade, copper cord. (A copper shade, 3 cm from the bulb, reflected it
         # as a second light three times the bulb's size that only BSDF sampling finds: at
         # 128 spp it put 3x as many speckles on the brick wall as a dark shade does.)
@@ -211,11 +211,16 @@ def scene(width, height, spp):
     s.append(quad([t, win["y1"] - win["y0"]], [{"rotate": [90, 0, 1, 0]}, {"translate": [win["x0"], (win["y0"] + win["y1"]) / 2, z - t / 2]}], "wall"))
     s.append(quad([t, win["y1"] - win["y0"]], [{"rotate": [-90, 0, 1, 0]}, {"translate": [win["x1"], (win["y0"] + win["y1"]) / 2, z - t / 2]}], "wall"))
     s.append(quad([win["x1"] - win["x0"], t], [{"rotate": [90, 1, 0, 0]}, {"translate": [(win["x0"] + win["x1"]) / 2, win["y1"], z - t / 2]}], "wall"))
-    # Glazing bars (a mullion and a transom) in the middle of the reveal: the sunlight
-    # falls through four panes. (Their shadows do not stand out in the haze.)
-    xm, ym, bar = (win["x0"] + win["x1"]) / 2, win["y0"] + 0.55 * (win["y1"] - win["y0"]), 0.018
-    s += box((xm - bar, win["y0"], z - 0.1), (xm + bar, win["y1"], z - 0.06), "sill")
-    s += box((win["x0"], ym - bar, z - 0.1), (win["x1"], ym + bar, z - 0.06), "sill")
+    # Glazing bars in the middle of the reveal, 4 cm wide: twelve panes, four by three.
+    # Their shadows split the sunlight into shafts in the haze. (With a single mullion and
+    # transom, 3.6 cm wide, the sunlight was one broad band with no shaft in it.)
+    bar = 0.02
+    for i in (1, 2, 3):
+        xm = win["x0"] + i / 4 * (win["x1"] - win["x0"])
+        s += box((xm - bar, win["y0"], z - 0.1), (xm + bar, win["y1"], z - 0.06), "sill")
+    for i in (1, 2):
+        ym = win["y0"] + i / 3 * (win["y1"] - win["y0"])
+        s += box((win["x0"], ym - bar, z - 0.1), (win["x1"], ym + bar, z - 0.06), "sill")
     # Brick backsplash left of the window.
     s.append({"type": "quad", "size": [1.45, 0.74], "material": "bricks",
               "transform": {"translate": [-0.475, top + 0.37, z + 0.004]}})
@@ -244,12 +249,16 @@ def scene(width, height, spp):
     r = 0.0175
     s.append({"type": "mesh", "filename": piece, "material prefix": "A_",
               "transform": [{"rotate": [-35, 0, 1, 0]}, {"translate": [-0.07, top + r * 0.93, z + 0.5]}]})
+    # The slices stand on their rims, facing the camera. (Lying flat, seen at a grazing
+    # angle, the bruised slice's glossy face mirrored the window and read blue-grey.)
+    # Lowest point of the five-lobed outline: 1.07 * 0.951 * r = 0.0168.
+    upright = [{"translate": [0, 0, -0.0045]}]
     s.append({"type": "mesh", "filename": slice_, "material prefix": "A_",
-              "transform": [{"rotate": [-90, 1, 0, 0]}, {"translate": [0.02, top, z + 0.515]}]})
+              "transform": upright + [{"rotate": [20, 0, 1, 0]}, {"translate": [0.02, top + 0.0168, z + 0.515]}]})
     s.append({"type": "mesh", "filename": piece, "material prefix": "B_",
               "transform": [{"rotate": [30, 0, 1, 0]}, {"translate": [0.2, top + r * 0.93, z + 0.5]}]})
     s.append({"type": "mesh", "filename": slice_, "material prefix": "B_",
-              "transform": [{"rotate": [-90, 1, 0, 0]}, {"translate": [0.3, top, z + 0.52]}]})
+              "transform": upright + [{"rotate": [-25, 0, 1, 0]}, {"translate": [0.3, top + 0.0168, z + 0.5]}]})
     # A pendant lamp whose light falls in a cone on the counter, under an enamel shade.
     lamp = [-0.12, 1.27, z + 0.32]
     s.append({"type": "sphere", "radius": 0.05, "material": "lamp", "transform": {"translate": lamp}})
@@ -262,7 +271,7 @@ def scene(width, height, spp):
     # Faint haze filling the room, for shafts of sunlight from the window. Nearly
     # isotropic (g = 0.2), so the shafts also read where the camera sees them side-on,
     # in front of the dark brick, not only looking toward the window.
-    s.append({"type": "constant_medium", "density": 0.2,
+    s.append({"type": "constant_medium", "density": 0.27,
               "phase_function": {"type": "hg", "g": 0.2, "albedo": 0.95},
               "boundary": {"type": "group", "children": box((room["x0"] + 0.01, 0.005, room["z0"] + 0.01),
                                                            (room["x1"] - 0.01, room["h"] - 0.01, room["z1"] - 0.01), None)}})
@@ -282,7 +291,7 @@ def scene(width, height, spp):
         # were 40% of the variance on the wall right of the lamp (it falls by half there).
         "integrator": {"type": "volpath", "max_bounces": 8, "light_sampler": "all", "in_scatter": "forced",
                        "equiangular": False, "regularize": True},
-        "background": {"type": "envmap", "filename": "../envmaps/chinese_garden_1k.hdr", "scale": 2.0,
+        "background": {"type": "envmap", "filename": "../envmaps/chinese_garden_1k.hdr", "scale": 4.0,
                        "transform": {"rotate": [162.7, 0, 1, 0]}},
         "materials": materials,
         "surfaces": s,
