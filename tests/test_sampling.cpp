@@ -1,5 +1,8 @@
 // Every warp and sampler against its density: chi-square on the sphere, and the
 // density integrating to one.
+#include <memory>
+#include <string>
+#include <vector>
 #include <gtest/gtest.h>
 #include "core/distribution.h"
 #include "core/warp.h"
@@ -303,19 +306,46 @@ TEST(Sampler, EverySamplerIsUniform) {
 }
 
 TEST(Sampler, SameInputsSameNumbers) {
-    CMJSampler a(16, 3), b(16, 3);
-    IndependentSampler c(16, 3), d(16, 3);
-    b.startPixelSample(9, 9, 1);  // state from another pixel must not leak
-    d.startPixelSample(9, 9, 1);
-    a.startPixelSample(1, 2, 5);
-    b.startPixelSample(1, 2, 5);
-    c.startPixelSample(1, 2, 5);
-    d.startPixelSample(1, 2, 5);
-    for (int i = 0; i < 10; ++i) {
-        Vec2f x = a.next2D(), y = b.next2D();
-        EXPECT_EQ(x.x, y.x);
-        EXPECT_EQ(x.y, y.y);
-        EXPECT_EQ(c.next1D(), d.next1D());
+    // A sampler's numbers depend on (pixel, index, seed, spp) alone: nothing from the pixels,
+    // indices, seeds or spp it saw before leaks in (zsobol keeps per-pixel state).
+    auto make = [](int kind, int spp, uint64_t seed) -> std::unique_ptr<Sampler> {
+        if (kind == 0) return std::make_unique<IndependentSampler>(spp, seed);
+        if (kind == 1) return std::make_unique<CMJSampler>(spp, seed);
+        if (kind == 2) return std::make_unique<SobolSampler>(spp, seed);
+        return std::make_unique<ZSobolSampler>(spp, seed);
+    };
+    auto draw = [](Sampler &s, int x, int y, int index) {
+        s.startPixelSample(x, y, index);
+        std::vector<float> v;
+        for (int d = 0; d < 40; ++d) {  // past zsobol's 64 cached dimensions
+            Vec2f p = s.next2D();
+            v.insert(v.end(), {p.x, p.y, s.next1D()});
+        }
+        return v;
+    };
+    for (int kind = 0; kind < 4; ++kind) {
+        auto used = make(kind, 16, 3);
+        const std::string name = used->name();
+        // Every draw of `used` against a new sampler with the same settings.
+        auto check = [&](int x, int y, int index, const char *what) {
+            auto fresh = make(kind, used->samplesPerPixel(), used->seed());
+            EXPECT_EQ(draw(*used, x, y, index), draw(*fresh, x, y, index)) << name << ": " << what;
+        };
+        check(1, 2, 5, "first pixel");
+        check(9, 2, 1, "another pixel in the row");
+        check(9, 9, 1, "another pixel in the column");
+        check(1, 2, 5, "back to the first");
+        check(1, 2, 4, "another sample of the pixel");
+        const std::vector<float> seed3 = draw(*used, 1, 2, 5);
+        used->setSeed(7);
+        check(1, 2, 5, "another seed");
+        EXPECT_NE(draw(*used, 1, 2, 5), seed3) << name << ": the seed changes the numbers";
+        used->setSeed(3);
+        check(1, 2, 5, "the seed set back");
+        used->setSamplesPerPixel(64);
+        check(1, 2, 5, "64 spp");
+        used->setSamplesPerPixel(16);
+        check(1, 2, 5, "spp set back");
     }
 }
 

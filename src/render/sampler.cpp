@@ -115,6 +115,10 @@ constexpr uint8_t kDigitPermutations[24][4] = {
 }  // namespace
 
 void ZSobolSampler::startPixelSample(int x, int y, int index) {
+    if (x != stampX_ || y != stampY_ || spp_ != stampSpp_ || seed_ != stampSeed_) {
+        ++stamp_;
+        stampX_ = x, stampY_ = y, stampSpp_ = spp_, stampSeed_ = seed_;
+    }
     log2Spp_ = log2Ceil(spp_);
     const int k = std::min(8, (32 - log2Spp_) / 2);  // block side 2^k pixels
     const uint32_t mask = (1u << k) - 1, ux = uint32_t(x), uy = uint32_t(y);
@@ -124,19 +128,33 @@ void ZSobolSampler::startPixelSample(int x, int y, int index) {
     dim_ = 0;
 }
 
-uint32_t ZSobolSampler::permutedIndex(uint32_t dim) const {
-    // Base-4 digits from the top; with an odd log2(spp) the lowest digit is a single bit.
+uint32_t ZSobolSampler::permuteDigits(uint64_t salt, int lo, int hi) const {
     // Each digit is permuted by a hash of the (original) digits above it, so a run of
     // indices sharing those digits stays a run: pixels keep aligned runs of samples.
     const int odd = log2Spp_ & 1;
-    const uint64_t salt = blockHash_ ^ (0x55555555ull * dim);
     uint32_t r = 0;
-    for (int i = (bits_ + 1) / 2 - 1; i >= odd; --i) {
+    for (int i = hi; i >= lo; --i) {
         const int shift = 2 * i - odd;
         const uint32_t digit = (index_ >> shift) & 3u;
         const uint64_t higher = uint64_t(index_) >> (shift + 2);
         r |= uint32_t(kDigitPermutations[(mixBits(higher ^ salt) >> 24) % 24][digit]) << shift;
     }
+    return r;
+}
+
+uint32_t ZSobolSampler::permutedIndex(uint32_t dim) {
+    // Base-4 digits from the top; with an odd log2(spp) the lowest digit is a single bit.
+    // Digits from `pixel` up are the Morton code's, below it the sample number's.
+    const int odd = log2Spp_ & 1, top = (bits_ + 1) / 2 - 1, pixel = (log2Spp_ + odd) / 2;
+    const uint64_t salt = blockHash_ ^ (0x55555555ull * dim);
+    uint32_t r;
+    if (dim < kCachedDims && cachedStamp_[dim] == stamp_) {
+        r = cachedPrefix_[dim];
+    } else {
+        r = permuteDigits(salt, pixel, top);
+        if (dim < kCachedDims) cachedPrefix_[dim] = r, cachedStamp_[dim] = stamp_;
+    }
+    r |= permuteDigits(salt, odd, pixel - 1);
     if (odd) r |= (index_ & 1u) ^ uint32_t(mixBits((uint64_t(index_) >> 1) ^ salt) & 1u);
     return r;
 }

@@ -113,10 +113,21 @@ public:
 private:
     static int log2Ceil(int n) { return n <= 1 ? 0 : 32 - __builtin_clz(uint32_t(n - 1)); }
     /// The Sobol' index of this sample in dimension `dim`: the digit-permuted index_.
-    uint32_t permutedIndex(uint32_t dim) const;
+    uint32_t permutedIndex(uint32_t dim);
+    /// Permutes the base-4 digits i = lo..hi of index_ (digit i starts at bit 2i - odd).
+    uint32_t permuteDigits(uint64_t salt, int lo, int hi) const;
     uint32_t index_ = 0, dim_ = 0;  // index_ = Morton code in block << log2Spp_ | sample
     int log2Spp_ = 0, bits_ = 0;
     uint64_t blockHash_ = 0;
+    // The permuted digits of the Morton code are the same for every sample of a pixel, so
+    // they are kept per dimension while the renderer stays on one pixel: of the ~11 digits
+    // hashed per dimension at 64 spp, 8 are the pixel's. An entry is valid when its stamp
+    // is the current one; the stamp changes with the pixel, spp or seed.
+    static constexpr uint32_t kCachedDims = 64;
+    uint32_t cachedPrefix_[kCachedDims] = {};
+    uint64_t cachedStamp_[kCachedDims] = {};
+    uint64_t stamp_ = 1, stampSeed_ = 0;
+    int stampX_ = -1, stampY_ = -1, stampSpp_ = 0;
 };
 
 namespace sobol {
