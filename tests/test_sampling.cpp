@@ -281,13 +281,20 @@ TEST(Sampler, SobolDimensionsAndPixelsAreDecorrelated) {
     EXPECT_NE(p0.x, p1.x);
 }
 
+namespace {
+constexpr int kSamplerKinds = 4;
+/// Sampler `kind`: 0 independent, 1 cmj, 2 sobol, 3 zsobol.
+std::unique_ptr<Sampler> makeSampler(int kind, int spp, uint64_t seed) {
+    if (kind == 0) return std::make_unique<IndependentSampler>(spp, seed);
+    if (kind == 1) return std::make_unique<CMJSampler>(spp, seed);
+    if (kind == 2) return std::make_unique<SobolSampler>(spp, seed);
+    return std::make_unique<ZSobolSampler>(spp, seed);
+}
+}  // namespace
+
 TEST(Sampler, EverySamplerIsUniform) {
-    for (int kind = 0; kind < 4; ++kind) {
-        std::unique_ptr<Sampler> s;
-        if (kind == 0) s = std::make_unique<IndependentSampler>(16, 1);
-        else if (kind == 1) s = std::make_unique<CMJSampler>(16, 1);
-        else if (kind == 2) s = std::make_unique<SobolSampler>(16, 1);
-        else s = std::make_unique<ZSobolSampler>(16, 1);
+    for (int kind = 0; kind < kSamplerKinds; ++kind) {
+        std::unique_ptr<Sampler> s = makeSampler(kind, 16, 1);
         const int res = 8;
         std::vector<int> bins(res * res, 0);
         int n = 0;
@@ -308,12 +315,6 @@ TEST(Sampler, EverySamplerIsUniform) {
 TEST(Sampler, SameInputsSameNumbers) {
     // A sampler's numbers depend on (pixel, index, seed, spp) alone: nothing from the pixels,
     // indices, seeds or spp it saw before leaks in (zsobol keeps per-pixel state).
-    auto make = [](int kind, int spp, uint64_t seed) -> std::unique_ptr<Sampler> {
-        if (kind == 0) return std::make_unique<IndependentSampler>(spp, seed);
-        if (kind == 1) return std::make_unique<CMJSampler>(spp, seed);
-        if (kind == 2) return std::make_unique<SobolSampler>(spp, seed);
-        return std::make_unique<ZSobolSampler>(spp, seed);
-    };
     auto draw = [](Sampler &s, int x, int y, int index) {
         s.startPixelSample(x, y, index);
         std::vector<float> v;
@@ -323,12 +324,12 @@ TEST(Sampler, SameInputsSameNumbers) {
         }
         return v;
     };
-    for (int kind = 0; kind < 4; ++kind) {
-        auto used = make(kind, 16, 3);
+    for (int kind = 0; kind < kSamplerKinds; ++kind) {
+        auto used = makeSampler(kind, 16, 3);
         const std::string name = used->name();
         // Every draw of `used` against a new sampler with the same settings.
         auto check = [&](int x, int y, int index, const char *what) {
-            auto fresh = make(kind, used->samplesPerPixel(), used->seed());
+            auto fresh = makeSampler(kind, used->samplesPerPixel(), used->seed());
             EXPECT_EQ(draw(*used, x, y, index), draw(*fresh, x, y, index)) << name << ": " << what;
         };
         check(1, 2, 5, "first pixel");
