@@ -2,6 +2,7 @@
 // crops, samplers agreeing, and the camera convention.
 #include <gtest/gtest.h>
 #include "lights/environment_map.h"
+#include <algorithm>
 #include <array>
 #include "render/renderer.h"
 #include "tests/helpers.h"
@@ -122,6 +123,33 @@ TEST(Determinism, SameImageForAnyThreadCount) {
     s1->sampler->setSeed(54);
     Image d = render(*s1, o, st);
     EXPECT_NE(std::memcmp(a.pixels().data(), d.pixels().data(), a.pixels().size() * sizeof(Color3)), 0);
+}
+
+// Every example in scenes/ loads without a warning and renders, small and at 1 spp, to an
+// image with light in it and no NaN or infinite sample.
+TEST(Examples, EverySceneLoadsAndRenders) {
+    std::vector<std::filesystem::path> files;
+    for (auto &e : std::filesystem::recursive_directory_iterator(std::string(MUSA_SOURCE_DIR) + "/scenes"))
+        if (e.path().extension() == ".json") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    ASSERT_GE(files.size(), 10u);
+    for (const auto &f : files) {
+        SCOPED_TRACE(f.string());
+        std::unique_ptr<Scene> s;
+        ASSERT_NO_THROW(s = loadScene(f.string(), {false}));
+        for (const auto &w : s->warnings) ADD_FAILURE() << "warning: " << w;
+        int w = 32, h = std::max(1, 32 * s->camera.height() / s->camera.width());
+        s->camera.setResolution(w, h);
+        s->sampler->setSamplesPerPixel(1);
+        RenderOptions o;
+        o.quiet = true;
+        RenderStats st;
+        Image img = render(*s, o, st);
+        EXPECT_EQ(st.invalidSamples, 0u);
+        double sum = 0;
+        for (const Color3 &c : img.pixels()) sum += c.r + c.g + c.b;
+        EXPECT_GT(sum, 0);
+    }
 }
 
 TEST(Crop, MatchesTheSameRegionOfTheFullImage) {
