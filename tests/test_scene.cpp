@@ -106,7 +106,12 @@ TEST(SceneErrors, AbsurdValues) {
                   .find("surfaces[0].transform.scale: scale must not be zero"),
               std::string::npos);
     EXPECT_NE(loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "quad", "size": [1, 2, 3]}]})")
-                  .find("surfaces[0].size: expected a number or an array of 2 numbers, got an array of 3"),
+                  .find("surfaces[0].size: expected a number or an array of 2 numbers, got [1,2,3]"),
+              std::string::npos);
+    EXPECT_NE(loadError(R"({"camera": {"resolution": [0, 10]}})").find("per side, got [0,10]"), std::string::npos);
+    EXPECT_NE(loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "sphere",
+                  "transform": {"scale": [10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25]}}]})")
+                  .find("got an array of 16"),
               std::string::npos);
     EXPECT_NE(loadError(R"({"surfaces": []})").find("missing required \"camera\""), std::string::npos);
     EXPECT_NE(loadError(R"([1, 2])").find("expected a JSON object at the top level"), std::string::npos);

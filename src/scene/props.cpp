@@ -27,10 +27,10 @@ std::filesystem::path SceneSource::resolve(const std::string &p) const {
 
 std::string describeJson(const json &v) {
     if (v.is_string()) return "\"" + v.get<std::string>() + "\"";
-    if (v.is_array()) return "an array of " + std::to_string(v.size());
     if (v.is_object()) return "an object";
     if (v.is_null()) return "null";
     std::string s = v.dump();
+    if (v.is_array()) return s.size() > 40 ? "an array of " + std::to_string(v.size()) : s;  // short ones as written
     return s.size() > 40 ? s.substr(0, 40) + "..." : s;
 }
 
