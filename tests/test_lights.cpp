@@ -31,7 +31,8 @@ std::vector<SurfaceHit> allHits(const Scene &scene, const Vec3f &ref, const Vec3
 // Tests a light as seen from `ref`. Lights are placed near the grid's equator (along
 // x), where its cells are even; at the poles they are thin wedges. The density of a direction is the sum over the
 // light's points along it (area sampling also picks points hidden behind the front).
-void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const char *what, int sub = 24) {
+void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const char *what, int sub = 24,
+                int samples = 400000) {
     auto r = test::chi2Directions(
         [&](PCG32 &rng) -> std::optional<Vec3f> {
             LightSample s;
@@ -45,7 +46,7 @@ void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const 
             for (const SurfaceHit &h : allHits(scene, ref, wi)) sum += light.pdf(ref, wi, &h);
             return sum;
         },
-        400000, 40, 80, 0.01, 1, 1, sub);
+        samples, 40, 80, 0.01, 1, 1, sub);
     EXPECT_TRUE(r.passed) << what << ": " << r.message;
     EXPECT_NEAR(r.integral, 1, 1e-2) << what;
     // pdf at the sampled direction equals the pdf reported by sample().
@@ -168,10 +169,11 @@ TEST(EnvironmentMap, RealHdriSamplesFollowThePdf) {
     auto img = std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/scenes/envmaps/chinese_garden_1k.hdr"));
     EnvironmentMap env(img, 1, Transform());
     Scene empty;
-    // The sun covers a few of the map's 1024x512 texels: a fine integration grid.
-    checkLight(env, empty, {0, 0, 0}, "chinese garden", 96);
+    // The sun covers a few of the map's 1024x512 texels: a fine integration grid, and
+    // enough samples that the dim sky's cells expect more than a handful each.
+    checkLight(env, empty, {0, 0, 0}, "chinese garden", 96, 1600000);
     EnvironmentMap rotated(img, 1, Transform::rotate(70, {0.3f, 1, 0.2f}));
-    checkLight(rotated, empty, {0, 0, 0}, "rotated chinese garden", 96);
+    checkLight(rotated, empty, {0, 0, 0}, "rotated chinese garden", 96, 1600000);
     // The sun is where the map says: most samples within 2 degrees of the brightest texel.
     int w = img->width(), h = img->height(), bx = 0, by = 0;
     for (int y = 0; y < h; ++y)
@@ -197,7 +199,7 @@ TEST(EnvironmentMap, SyntheticTwoDegreeSun) {
         }
     EnvironmentMap env(img, 1, Transform());
     Scene empty;
-    checkLight(env, empty, {0, 0, 0}, "2-degree sun");
+    checkLight(env, empty, {0, 0, 0}, "2-degree sun", 24, 1600000);
 }
 
 // Portals: most samples follow the map's luminance restricted to what the point sees
@@ -209,7 +211,9 @@ TEST(EnvironmentMap, PortalSamplingFollowsThePdf) {
     EnvironmentMap::Portal window{{-2, -0.4f, -0.6f}, {0, 0, 1.2f}, {0, 0.8f, 0}};  // facing +x, at x = -2
     EnvironmentMap env(img, 1, Transform(), {window});
     Scene empty;
-    const int SUB = 48;
+    // The portal tables' cells are about 0.2 degrees wide, and the sun lights a few of
+    // them: the expected counts need a fine integration grid (0.05 degrees).
+    const int SUB = 96;
     checkLight(env, empty, {0, 0, 0}, "portal", SUB);
     checkLight(env, empty, {-1.7f, 0.1f, 0.2f}, "portal close up", SUB);
     checkLight(env, empty, {-1.9f, 0.6f, 1.1f}, "beside the portal", SUB);

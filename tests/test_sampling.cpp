@@ -1,5 +1,6 @@
 // Every warp and sampler against its density: chi-square on the sphere, and the
 // density integrating to one.
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -351,61 +352,115 @@ TEST(Sampler, SameInputsSameNumbers) {
 }
 
 namespace {
-// Chi-square of Distribution2D samples over its own cells against weight / total, with
-// cells expected to get fewer than 5 samples pooled.
-void checkDistribution2D(const std::vector<float> &w, int width, int height, int samples) {
-    Distribution2D d(w, width, height);
-    double total = 0;
-    for (float x : w) total += x;
-    std::vector<double> counts(w.size(), 0);
+// Chi-square of BilinearDistribution2D samples against the exact integral of its bilinear
+// density over each grid cell's quarters (so the shape within a cell is tested, not only
+// the cells' masses), with bins expected to get fewer than 5 samples pooled.
+void checkBilinear2D(const std::vector<float> &f, int nx, const std::vector<float> &rowY, int samples) {
+    BilinearDistribution2D d(f, nx, rowY);
+    const size_t cols = size_t(nx) - 1, rows = rowY.size() - 1;
+    auto corner = [&](size_t j, size_t i) { return double(f[j * size_t(nx) + i]); };
+    auto binOf = [&](Vec2f p, size_t &j, size_t &i) {  // cell (j, i) and quarter 0..3
+        j = size_t(std::upper_bound(rowY.begin(), rowY.end(), p.y) - rowY.begin()) - 1;
+        double x = p.x * double(cols);
+        i = std::min(size_t(x), cols - 1);
+        double ty = (p.y - rowY[j]) / (rowY[j + 1] - rowY[j]);
+        return (x - double(i) >= 0.5 ? 1 : 0) + (ty >= 0.5 ? 2 : 0);
+    };
+    std::vector<double> counts(rows * cols * 4, 0);
     PCG32 rng(3, 7);
+    int failed = 0;
     for (int s = 0; s < samples; ++s) {
+        Vec2f p;
         float pdf;
-        Vec2f uv = d.sample(rng.next2D(), &pdf);
-        ASSERT_TRUE(uv.x >= 0 && uv.x < 1 && uv.y >= 0 && uv.y < 1);
-        size_t cell = size_t(uv.y * height) * size_t(width) + size_t(uv.x * width);
-        ASSERT_GT(w[cell], 0) << "a zero-weight cell was sampled";
-        ASSERT_FLOAT_EQ(pdf, d.pdf(uv)) << "sampled pdf and pdf() disagree at cell " << cell;
-        counts[cell] += 1;
-    }
-    double chi2 = 0, pooledObs = 0, pooledExp = 0, integral = 0;
-    int dof = -1;
-    for (size_t c = 0; c < w.size(); ++c) {
-        Vec2f centre((float(c % size_t(width)) + 0.5f) / width, (float(c / size_t(width)) + 0.5f) / height);
-        integral += d.pdf(centre) / (double(width) * height);
-        if (w[c] == 0) {
-            EXPECT_EQ(d.pdf(centre), 0) << "cell " << c;
+        // A draw may fail where it rounds onto a vertex or edge of density 0, e.g. when the
+        // uniform number equals a cdf value exactly.
+        if (!d.sample(rng.next2D(), p, pdf)) {
+            ++failed;
+            continue;
         }
-        double expected = samples * w[c] / total;
+        ASSERT_TRUE(p.x >= 0 && p.x < 1 && p.y >= 0 && p.y < 1);
+        size_t j, i;
+        int q = binOf(p, j, i);
+        ASSERT_GT(corner(j, i) + corner(j, i + 1) + corner(j + 1, i) + corner(j + 1, i + 1), 0)
+            << "a cell with zero density was sampled";
+        ASSERT_NEAR(pdf, d.pdf(p), 1e-4f * pdf) << "sampled pdf and pdf() disagree in cell " << j << "," << i;
+        counts[(j * cols + i) * 4 + size_t(q)] += 1;
+    }
+    // Expected share of each quarter: the bilinear density's exact integral over it.
+    auto lin = [](double a, double b, double t0, double t1) {  // integral of lerp(a, b, t) over [t0, t1]
+        return a * (t1 - t0) + (b - a) * (t1 * t1 - t0 * t0) / 2;
+    };
+    double total = 0, integral = 0;
+    std::vector<double> mass(counts.size());
+    for (size_t j = 0; j < rows; ++j)
+        for (size_t i = 0; i < cols; ++i)
+            for (int q = 0; q < 4; ++q) {
+                double s0 = (q & 1) * 0.5, t0 = (q >> 1) * 0.5, area = (rowY[j + 1] - rowY[j]) / double(cols);
+                // Integrate over x at the quarter's two row fractions' ends: bilinear = lerp in t of
+                // the rows' x-integrals.
+                double bottom = lin(corner(j, i), corner(j, i + 1), s0, s0 + 0.5);
+                double top = lin(corner(j + 1, i), corner(j + 1, i + 1), s0, s0 + 0.5);
+                double m = lin(bottom, top, t0, t0 + 0.5) * area;
+                mass[(j * cols + i) * 4 + size_t(q)] = m;
+                total += m;
+                // The density's average over a quarter is its value at the quarter's centre.
+                Vec2f c(float((double(i) + s0 + 0.25) / double(cols)),
+                        float(rowY[j] + (t0 + 0.25) * (rowY[j + 1] - rowY[j])));
+                integral += d.pdf(c) * area / 4;
+            }
+    EXPECT_LT(failed, samples / 10000) << "draws that found density 0";
+    samples -= failed;
+    EXPECT_NEAR(d.integral(), total, 1e-5 * total);
+    EXPECT_NEAR(integral, 1, 1e-4);
+    double chi2 = 0, pooledObs = 0, pooledExp = 0;
+    int dof = -1;
+    for (size_t b = 0; b < counts.size(); ++b) {
+        double expected = samples * mass[b] / total;
         if (expected < 5) {
-            pooledObs += counts[c];
+            pooledObs += counts[b];
             pooledExp += expected;
             continue;
         }
-        chi2 += (counts[c] - expected) * (counts[c] - expected) / expected;
+        chi2 += (counts[b] - expected) * (counts[b] - expected) / expected;
         ++dof;
     }
     if (pooledExp > 0) {
         chi2 += (pooledObs - pooledExp) * (pooledObs - pooledExp) / pooledExp;
         ++dof;
     }
-    EXPECT_NEAR(integral, 1, 1e-4);
     EXPECT_GT(test::chi2PValue(chi2, dof), 1e-3) << "chi2 " << chi2 << " dof " << dof;
 }
 }  // namespace
 
-TEST(Distribution, TwoDimensionalFollowsItsWeightsAtAnyWidth) {
+TEST(Distribution, BilinearFollowsItsInterpolatedValuesAtAnyWidth) {
     // Widths below one cache line of cdf values, between, and above 256 (several lines at
-    // the top level of the row search), with zero rows, zero cells and a bright spot.
-    for (auto [width, height] : {std::pair{5, 3}, std::pair{37, 6}, std::pair{300, 4}}) {
-        std::vector<float> w(size_t(width) * height);
-        PCG32 rng(11, uint64_t(width));
-        for (size_t c = 0; c < w.size(); ++c) w[c] = rng.nextFloat() < 0.2f ? 0 : rng.nextFloat();
-        for (int x = 0; x < width; ++x) w[size_t(width) + size_t(x)] = 0;  // row 1 is black
-        w[w.size() - 2] = 50;                                                   // a sun
-        SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height));
-        checkDistribution2D(w, width, height, 200000);
+    // the top level of the row search); rows unevenly spaced, a black first and last row
+    // (as the environment map's poles), a black row inside, zero vertices, and a sun.
+    for (auto [nx, ny] : {std::pair{5, 4}, std::pair{37, 7}, std::pair{300, 5}}) {
+        std::vector<float> f(size_t(nx) * size_t(ny));
+        PCG32 rng(11, uint64_t(nx));
+        for (float &v : f) v = rng.nextFloat() < 0.2f ? 0 : rng.nextFloat();
+        for (int x = 0; x < nx; ++x) {
+            f[size_t(x)] = 0;
+            f[size_t(ny - 1) * size_t(nx) + size_t(x)] = 0;
+            f[size_t(2) * size_t(nx) + size_t(x)] = 0;  // row 2 is black
+        }
+        f[size_t(ny - 2) * size_t(nx) + size_t(nx / 2)] = 50;  // a sun on one vertex
+        std::vector<float> rowY(static_cast<size_t>(ny));
+        for (int y = 1; y < ny; ++y) rowY[size_t(y)] = rowY[size_t(y) - 1] + 0.5f + rng.nextFloat();
+        for (float &y : rowY) y /= rowY.back();
+        rowY.back() = 1;
+        SCOPED_TRACE(std::to_string(nx) + "x" + std::to_string(ny));
+        checkBilinear2D(f, nx, rowY, 200000);
     }
+}
+
+TEST(Distribution, BilinearOfZeroValuesDrawsNothing) {
+    BilinearDistribution2D d(std::vector<float>(6, 0), 3, {0, 1});
+    Vec2f p;
+    float pdf;
+    EXPECT_FALSE(d.sample({0.3f, 0.6f}, p, pdf));
+    EXPECT_EQ(d.pdf({0.3f, 0.6f}), 0);
 }
 
 TEST(Distribution, OneDimensionalSkipsZeroWeights) {

@@ -71,71 +71,114 @@ float Distribution1D::pdfContinuous(float x) const {
 namespace {
 constexpr size_t kFan = 16;  // floats per cache line: one line per level of the row search
 size_t roundUp(size_t n, size_t m) { return (n + m - 1) / m * m; }
-/// How many of the `n` values from p are <= u (a loop the compiler vectorises).
-inline size_t countNotAbove(const float *p, size_t n, float u) {
+
+/// How many of the `n` values lerp(alpha, a[k], b[k]) are <= u (a loop the compiler
+/// vectorises). A blend of two non-decreasing rows is non-decreasing.
+inline size_t countNotAbove(const float *a, const float *b, float alpha, size_t n, float u) {
     size_t c = 0;
-    for (size_t k = 0; k < n; ++k) c += p[k] <= u;
+    for (size_t k = 0; k < n; ++k) c += (1 - alpha) * a[k] + alpha * b[k] <= u;
     return c;
+}
+
+/// t in [0, 1] where the integral of the linear density from a (at 0) to b (at 1)
+/// reaches the fraction u of its total: the root of (b - a) t^2 / 2 + a t = u (a + b) / 2,
+/// in the form without cancellation (a = b gives t = u).
+inline float invertLinear(float a, float b, float u) {
+    float d = a + safeSqrt(a * a + u * (b * b - a * a));
+    return d > 0 ? std::min(u * (a + b) / d, 1.0f) : 0;
+}
+
+/// lo + t (hi - lo) in float, kept in [lo, hi) (and below 1) so that it maps back to the
+/// same interval.
+inline float pointIn(float lo, float hi, float t) {
+    float x = std::min(lo + t * (hi - lo), 0x1.fffffep-1f);
+    if (x >= hi) x = std::nextafter(hi, 0.0f);
+    return std::max(x, lo);
 }
 }  // namespace
 
-Distribution2D::Distribution2D(const std::vector<float> &weights, int width, int height) : w_(width), h_(height) {
-    // Each row's cdf in float (pdfs are computed from the same values, so sampling and
-    // pdf agree exactly), in one flat array, padded with 2 (above every u) to whole cache
-    // lines. Two sparser copies (every 16th value, and every 256th) make the search in a
-    // row three cache lines instead of a binary search's dozen: rows are picked at
-    // random, so every line is a cache miss.
-    const size_t w = size_t(width);
-    n0_ = roundUp(w + 1, kFan);
+BilinearDistribution2D::BilinearDistribution2D(std::vector<float> values, int nx, std::vector<float> rowY)
+    : nx_(size_t(nx)), values_(std::move(values)), rowY_(std::move(rowY)) {
+    const size_t ny = rowY_.size(), n = nx_;
+    for (float &v : values_) v = std::isfinite(v) ? std::max(0.0f, v) : 0;
+    n0_ = roundUp(n, kFan);
     n1_ = roundUp(n0_ / kFan, kFan);
     n2_ = n1_ / kFan;
-    level0_.assign(n0_ * size_t(height), 2.0f);
-    level1_.assign(n1_ * size_t(height), 2.0f);
-    level2_.assign(n2_ * size_t(height), 2.0f);
-    std::vector<float> rowSums(static_cast<size_t>(height));
-    std::vector<double> acc(w + 1);
-    for (int y = 0; y < height; ++y) {
-        const float *row = &weights[size_t(y) * w];
-        acc[0] = 0;
-        for (size_t x = 0; x < w; ++x) acc[x + 1] = acc[x] + double(std::max(0.0f, row[x]));
-        rowSums[size_t(y)] = float(acc[w] / double(w));
-        float *cdf = &level0_[size_t(y) * n0_];
-        for (size_t x = 0; x <= w; ++x) cdf[x] = acc[w] > 0 ? float(acc[x] / acc[w]) : float(double(x) / double(w));
-        cdf[w] = 1;
-        for (size_t k = 0; k * kFan < n0_; ++k) level1_[size_t(y) * n1_ + k] = cdf[k * kFan];
-        for (size_t k = 0; k * kFan < n1_; ++k) level2_[size_t(y) * n2_ + k] = level1_[size_t(y) * n1_ + k * kFan];
+    level0_.assign(n0_ * ny, 2.0f);
+    level1_.assign(n1_ * ny, 2.0f);
+    level2_.assign(n2_ * ny, 2.0f);
+    rowIntegral_.resize(ny);
+    std::vector<double> acc(n);
+    for (size_t y = 0; y < ny; ++y) {
+        const float *row = &values_[y * n];
+        acc[0] = 0;  // the trapezoids' areas, in units of one column spacing
+        for (size_t x = 0; x + 1 < n; ++x) acc[x + 1] = acc[x] + 0.5 * (double(row[x]) + double(row[x + 1]));
+        double total = acc[n - 1];
+        rowIntegral_[y] = float(total / double(n - 1));
+        float *cdf = &level0_[y * n0_];
+        for (size_t x = 0; x < n; ++x) cdf[x] = total > 0 ? float(acc[x] / total) : float(double(x) / double(n - 1));
+        cdf[n - 1] = 1;
+        for (size_t k = 0; k * kFan < n0_; ++k) level1_[y * n1_ + k] = cdf[k * kFan];
+        for (size_t k = 0; k * kFan < n1_; ++k) level2_[y * n2_ + k] = level1_[y * n1_ + k * kFan];
     }
-    marginal_ = Distribution1D(rowSums);
+    std::vector<float> mass(ny - 1);  // of each interval between rows: a trapezoid in y
+    for (size_t y = 0; y + 1 < ny; ++y) {
+        double m = 0.5 * (double(rowIntegral_[y]) + double(rowIntegral_[y + 1])) * (double(rowY_[y + 1]) - double(rowY_[y]));
+        mass[y] = float(m);
+        integral_ += m;
+    }
+    marginal_ = Distribution1D(mass);
 }
 
-size_t Distribution2D::searchRow(size_t row, float u) const {
-    // The largest i with cdf[i] <= u (cdf[0] = 0 <= u): at each level, count the values
-    // <= u in the one line the level above points to.
-    const float *l2 = &level2_[row * n2_], *l1 = &level1_[row * n1_], *l0 = &level0_[row * n0_];
-    size_t j2 = countNotAbove(l2, n2_, u) - 1;
-    size_t j1 = j2 * kFan + countNotAbove(l1 + j2 * kFan, kFan, u) - 1;
-    size_t i = j1 * kFan + countNotAbove(l0 + j1 * kFan, kFan, u) - 1;
-    return std::min(i, size_t(w_) - 1);
+float BilinearDistribution2D::densityAt(size_t j, size_t i, Vec2f p) const {
+    float ty = clamp((p.y - rowY_[j]) / (rowY_[j + 1] - rowY_[j]), 0, 1);
+    float tx = clamp(p.x * float(nx_ - 1) - float(i), 0, 1);
+    const float *r0 = &values_[j * nx_ + i], *r1 = r0 + nx_;
+    float a = (1 - ty) * r0[0] + ty * r1[0], b = (1 - ty) * r0[1] + ty * r1[1];
+    return float(((1 - tx) * a + tx * b) / integral_);
 }
 
-Vec2f Distribution2D::sample(Vec2f u, float *pdfOut) const {
-    float pdfV;
-    size_t row;
-    float v = marginal_.sampleContinuous(u.y, &pdfV, &row);
-    const float *cdf = &level0_[row * n0_];
-    size_t i = searchRow(row, u.x);
-    float width = cdf[i + 1] - cdf[i];
-    float t = width > 0 ? std::min((u.x - cdf[i]) / width, 0x1.fffffep-1f) : 0;
-    if (pdfOut) *pdfOut = pdfV * width * float(w_);
-    return {cellPoint(i, t, size_t(w_)), v};
+size_t BilinearDistribution2D::searchRows(size_t row, float alpha, float u) const {
+    // The largest i with c(i) <= u (c(0) = 0 <= u), c the blend of rows row and row + 1:
+    // at each level, count the values <= u in the one line the level above points to.
+    const float *a2 = &level2_[row * n2_], *a1 = &level1_[row * n1_], *a0 = &level0_[row * n0_];
+    size_t j2 = countNotAbove(a2, a2 + n2_, alpha, n2_, u) - 1;
+    size_t j1 = j2 * kFan + countNotAbove(a1 + j2 * kFan, a1 + n1_ + j2 * kFan, alpha, kFan, u) - 1;
+    size_t i = j1 * kFan + countNotAbove(a0 + j1 * kFan, a0 + n0_ + j1 * kFan, alpha, kFan, u) - 1;
+    return std::min(i, nx_ - 2);
 }
 
-float Distribution2D::pdf(Vec2f uv) const {
-    if (!(uv.x >= 0 && uv.x < 1 && uv.y >= 0 && uv.y < 1)) return 0;
-    size_t row = std::min(size_t(h_ - 1), size_t(uv.y * float(h_)));
-    size_t i = std::min(size_t(w_ - 1), size_t(uv.x * float(w_)));
-    const float *cdf = &level0_[row * n0_];
-    return marginal_.pdfContinuous(uv.y) * (cdf[i + 1] - cdf[i]) * float(w_);
+bool BilinearDistribution2D::sample(Vec2f u, Vec2f &p, float &pdfOut) const {
+    pdfOut = 0;
+    if (!(integral_ > 0)) return false;
+    // y: the interval between two rows, then the linear density between their integrals.
+    float uy;
+    size_t j = marginal_.sampleDiscrete(u.y, nullptr, &uy);
+    float r0 = rowIntegral_[j], r1 = rowIntegral_[j + 1];
+    float ty = invertLinear(r0, r1, uy);
+    // x: the conditional at that y blends the two rows' cdfs in proportion to what each
+    // contributes there.
+    float w0 = (1 - ty) * r0, w1 = ty * r1;
+    float alpha = w0 + w1 > 0 ? w1 / (w0 + w1) : 0.5f;
+    size_t i = searchRows(j, alpha, u.x);
+    const float *c0 = &level0_[j * n0_ + i], *c1 = c0 + n0_;
+    float lo = (1 - alpha) * c0[0] + alpha * c1[0], hi = (1 - alpha) * c0[1] + alpha * c1[1];
+    float ux = hi > lo ? std::min((u.x - lo) / (hi - lo), 0x1.fffffep-1f) : 0;
+    // Within the interval, the density is linear between the blended vertex values.
+    const float *v0 = &values_[j * nx_ + i], *v1 = v0 + nx_;
+    float a = (1 - ty) * v0[0] + ty * v1[0], b = (1 - ty) * v0[1] + ty * v1[1];
+    float tx = invertLinear(a, b, ux);
+    float step = 1.0f / float(nx_ - 1);
+    p = Vec2f(pointIn(float(i) * step, i + 2 == nx_ ? 1.0f : float(i + 1) * step, tx),
+              pointIn(rowY_[j], rowY_[j + 1], ty));
+    pdfOut = densityAt(j, i, p);  // at the point as rounded, exactly as pdf() computes it
+    return pdfOut > 0;
+}
+
+float BilinearDistribution2D::pdf(Vec2f p) const {
+    if (!(p.x >= 0 && p.x < 1 && p.y >= 0 && p.y < 1) || !(integral_ > 0)) return 0;
+    size_t j = lastNotAbove(rowY_.data(), rowY_.size() - 1, p.y);
+    return densityAt(j, std::min(size_t(p.x * float(nx_ - 1)), nx_ - 2), p);
 }
 
 }  // namespace musa

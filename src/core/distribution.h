@@ -1,4 +1,4 @@
-// Piecewise-constant distributions in 1D and 2D, sampled by inverting their CDFs.
+// Distributions sampled by inverting their CDFs: piecewise constant in 1D, bilinear in 2D.
 #pragma once
 #include <vector>
 #include "core/vector.h"
@@ -29,28 +29,39 @@ private:
     double integral_ = 0;
 };
 
-/// 2D distribution on [0,1]^2 from a grid of weights (rows = v, columns = u):
-/// a marginal over rows and one conditional per row. The conditionals' cdfs are stored
-/// in float in one flat array (the environment map's grid has millions of cells); a cell
-/// whose weight is below float resolution of its row's total has probability 0, and
-/// pdf() says so too.
-class Distribution2D {
+/// A continuous distribution on [0,1]^2 whose density is the bilinear interpolation of
+/// non-negative values at the vertices of a grid: `nx` columns evenly spaced from x = 0 to
+/// x = 1, and rows at the heights `rowY` (increasing, from 0 to 1). Sampling inverts the
+/// marginal in y (piecewise linear between the rows' integrals), then the conditional in x
+/// at the drawn y (piecewise linear too: the two neighbouring rows blended), so the drawn
+/// points follow the interpolated values exactly, not a step function of them. Each row's
+/// cdf is stored in float in one flat array, with two sparser copies (every 16th value, and
+/// every 256th), so the search in a pair of rows reads six cache lines. An interval lighter
+/// than float resolution of its row's total is never drawn, though its pdf is not 0.
+class BilinearDistribution2D {
 public:
-    Distribution2D() = default;
-    Distribution2D(const std::vector<float> &weights, int width, int height);
-    /// (u, v) with density pdf (w.r.t. du dv).
-    Vec2f sample(Vec2f u, float *pdf) const;
-    float pdf(Vec2f uv) const;
-    double integral() const { return marginal_.integral(); }
+    BilinearDistribution2D() = default;
+    /// `values` holds rowY.size() rows of nx values (nx >= 2, at least two rows).
+    BilinearDistribution2D(std::vector<float> values, int nx, std::vector<float> rowY);
+    /// A point in [0,1)^2 and its density (w.r.t. dx dy); false where the density is 0.
+    bool sample(Vec2f u, Vec2f &p, float &pdf) const;
+    float pdf(Vec2f p) const;
+    /// Integral of the interpolated values over the unit square.
+    double integral() const { return integral_; }
 
 private:
-    size_t searchRow(size_t row, float u) const;
+    size_t searchRows(size_t row, float alpha, float u) const;
+    /// The density at p, in the cell between rows j, j + 1 and columns i, i + 1.
+    float densityAt(size_t j, size_t i, Vec2f p) const;
 
-    int w_ = 0, h_ = 0;
+    size_t nx_ = 0;
+    std::vector<float> values_, rowY_;
+    std::vector<float> rowIntegral_;   // integral over x of each row's interpolation
     size_t n0_ = 0, n1_ = 0, n2_ = 0;  // per-row lengths of the three levels
-    std::vector<float> level0_;        // per row: the w + 1 cdf values from 0 to 1, padded
+    std::vector<float> level0_;        // per row: the nx cdf values from 0 to 1, padded with 2
     std::vector<float> level1_, level2_;  // every 16th value of the level below
-    Distribution1D marginal_;
+    Distribution1D marginal_;             // over the intervals between rows
+    double integral_ = 0;
 };
 
 }  // namespace musa

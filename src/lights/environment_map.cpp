@@ -11,22 +11,29 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
     : image_(std::move(image)), scale_(scale), toWorld_(toWorld), toLocal_(toWorld.inverse()) {
     if (portals.size() > size_t(kMaxPortals))
         throw std::invalid_argument("at most " + std::to_string(kMaxPortals) + " portals");
-    // The sampling grid has half-texel cells (2W x 2H). Each lies inside one patch of the
-    // bilinear lookup (the square between four texel centres), whose average over the cell
-    // is its value at the cell centre; that value is positive wherever the lookup is, so
-    // no lit direction has pdf 0, and the distribution follows the lookup closely.
-    // (Measured: a one-cell-per-texel grid, weights filtered to the lookup's cell averages,
-    // is 15% faster on an HDRI-lit sphere but nearly doubles its RMSE at equal spp; the
-    // sun's bilinear peak varies within a texel.)
-    gw_ = 2 * image_->width();
-    gh_ = 2 * image_->height();
-    rowSin_.resize(size_t(gh_));
-    for (int y = 0; y < gh_; ++y) rowSin_[size_t(y)] = std::sin(kPi * (y + 0.5f) / gh_);
-    std::vector<float> weights(size_t(gw_) * gh_);
-    double sum = 0;
-    for (int y = 0; y < gh_; ++y)
-        for (int x = 0; x < gw_; ++x) sum += weights[size_t(y) * gw_ + x] = cellWeight(x, y);
+    // The sampling density is the bilinear interpolation, on a grid whose vertices are
+    // the texel centres, of luminance x sin(theta): the lookup's own interpolation of the
+    // luminance, so a small sun is drawn in proportion to its radiance across each texel,
+    // and no direction the lookup lights has pdf 0. Columns wrap around (the last repeats
+    // the first); above the first row of centres and below the last, the lookup is
+    // constant in v, and extra rows at the poles (where sin(theta) = 0) close the grid.
+    // (Measured on the env-map benchmark, a sphere under chinese_garden_1k.hdr, at equal
+    // spp: a piecewise-constant density on half-texel cells has 34% more variance, and one
+    // on quarter-texel cells 10% more, with 8 times the memory of this grid.)
     int w = image_->width(), h = image_->height();
+    rowY_.resize(size_t(h) + 2);
+    rowSin_.resize(size_t(h) + 2);
+    std::vector<float> values((size_t(h) + 2) * (size_t(w) + 1));
+    for (int j = 0; j < h + 2; ++j) {
+        rowY_[size_t(j)] = j == 0 ? 0.0f : j == h + 1 ? 1.0f : (j - 0.5f) / h;
+        rowSin_[size_t(j)] = j == 0 || j == h + 1 ? 0.0f : std::sin(kPi * rowY_[size_t(j)]);
+        int y = std::clamp(j - 1, 0, h - 1);
+        for (int i = 0; i <= w; ++i)
+            values[size_t(j) * (size_t(w) + 1) + size_t(i)] = vertexValue(image_->at(i == w ? 0 : i, y), j);
+    }
+    dist_ = BilinearDistribution2D(std::move(values), w + 1, rowY_);
+    halfTexel_ = 0.5f / float(w);
+    invIntegral_ = dist_.integral() > 0 ? float(1 / dist_.integral()) : 0;
     for (int y = 0; y < h; ++y) {
         float sinTheta = std::sin(kPi * (y + 0.5f) / h);
         for (int x = 0; x < w; ++x) {
@@ -34,9 +41,7 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
             if (std::isfinite(l) && l > 0) totalLuminance_ += double(l) * sinTheta * (2 * M_PI / w) * (M_PI / h);
         }
     }
-    dist_ = Distribution2D(weights, gw_, gh_);
-    cellPdfScale_ = sum > 0 ? float(double(gw_) * gh_ / sum) : 0;
-    // Portal tables at the resolution of the sampling grid (two cells per texel): coarser
+    // Portal tables with two cells per texel row: coarser
     // tables spread a small sun over too wide a cell (measured: 3.4x the variance of
     // direct sunlight at 512 cells, for a 1k map, than at 1024).
     int n = std::clamp(2 * h, 64, 1024);
@@ -59,28 +64,43 @@ Vec3f EnvironmentMap::uvToDirection(Vec2f uv) {
     return {st * std::sin(phi), std::cos(theta), -st * std::cos(phi)};
 }
 
-Color3 EnvironmentMap::lookup(Vec2f uv) const {
+EnvironmentMap::Footprint EnvironmentMap::footprint(Vec2f uv) const {
     int w = image_->width(), h = image_->height();
     float x = uv.x * w - 0.5f, y = uv.y * h - 0.5f;
     float fx = std::floor(x), fy = std::floor(y);
-    float tx = x - fx, ty = y - fy;
-    int x0 = int(fx);  // u in [0, 1) puts fx in [-1, w - 1]: wrap without a division
-    if (x0 < 0 || x0 >= w) x0 = ((x0 % w) + w) % w;
-    int x1 = x0 + 1 == w ? 0 : x0 + 1;
-    int y0 = std::clamp(int(fy), 0, h - 1), y1 = std::clamp(int(fy) + 1, 0, h - 1);
-    Color3 c = (image_->at(x0, y0) * (1 - tx) + image_->at(x1, y0) * tx) * (1 - ty) +
-               (image_->at(x0, y1) * (1 - tx) + image_->at(x1, y1) * tx) * ty;
+    Footprint f;
+    f.tx = x - fx;
+    f.ty = y - fy;
+    f.x0 = int(fx);  // u in [0, 1) puts fx in [-1, w - 1]: wrap without a division
+    if (f.x0 < 0 || f.x0 >= w) f.x0 = ((f.x0 % w) + w) % w;
+    f.x1 = f.x0 + 1 == w ? 0 : f.x0 + 1;
+    f.row = std::clamp(int(fy) + 1, 0, h);  // rows of the sampling grid: texel rows + 1
+    f.y0 = std::clamp(f.row - 1, 0, h - 1);
+    f.y1 = std::min(f.row, h - 1);
+    return f;
+}
+
+Color3 EnvironmentMap::lookup(Vec2f uv) const {
+    Footprint f = footprint(uv);
+    Color3 c = (image_->at(f.x0, f.y0) * (1 - f.tx) + image_->at(f.x1, f.y0) * f.tx) * (1 - f.ty) +
+               (image_->at(f.x0, f.y1) * (1 - f.tx) + image_->at(f.x1, f.y1) * f.tx) * f.ty;
     return c * scale_;
 }
 
-float EnvironmentMap::cellWeight(int cx, int cy) const {
-    float l = lookup(Vec2f((cx + 0.5f) / gw_, (cy + 0.5f) / gh_)).luminance();
-    return std::isfinite(l) && l > 0 ? l * rowSin_[size_t(cy)] : 0;
+float EnvironmentMap::vertexValue(const Color3 &texel, int row) const {
+    float l = texel.luminance();
+    return std::isfinite(l) && l > 0 ? l * rowSin_[size_t(row)] : 0;
 }
 
-float EnvironmentMap::cellPdf(Vec2f uv) const {
-    int cx = std::min(gw_ - 1, int(uv.x * float(gw_))), cy = std::min(gh_ - 1, int(uv.y * float(gh_)));
-    return cellWeight(cx, cy) * cellPdfScale_;
+float EnvironmentMap::uvPdf(Vec2f uv) const {
+    // The distribution's density, from the four texels the lookup reads (its vertex
+    // values): an escaped ray's MIS weight costs no memory access beyond its radiance.
+    Footprint f = footprint(uv);
+    size_t j = size_t(f.row);
+    float ty = clamp((uv.y - rowY_[j]) / (rowY_[j + 1] - rowY_[j]), 0, 1);
+    float a = lerp(ty, vertexValue(image_->at(f.x0, f.y0), f.row), vertexValue(image_->at(f.x0, f.y1), f.row + 1));
+    float b = lerp(ty, vertexValue(image_->at(f.x1, f.y0), f.row), vertexValue(image_->at(f.x1, f.y1), f.row + 1));
+    return lerp(f.tx, a, b) * invIntegral_;
 }
 
 Color3 EnvironmentMap::Le(const Vec3f &dir) const {
@@ -91,9 +111,11 @@ Color3 EnvironmentMap::Le(const Vec3f &dir) const {
 }
 
 bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
-    Vec2f uv = dist_.sample(u, nullptr);
-    float pdfUV = cellPdf(uv);
-    if (!(pdfUV > 0)) return false;
+    Vec2f uv;
+    float pdfUV;
+    if (!dist_.sample(u, uv, pdfUV)) return false;
+    uv.x += halfTexel_;
+    if (uv.x >= 1) uv.x -= 1;
     Vec3f dl = uvToDirection(uv);
     float sinTheta = safeSqrt(1 - dl.y * dl.y);
     if (!(sinTheta > 1e-6f)) return false;
@@ -112,7 +134,7 @@ float EnvironmentMap::pdfMap(const Vec3f &wi) const {
     d = d / l;
     float sinTheta = safeSqrt(1 - d.y * d.y);
     if (!(sinTheta > 1e-6f)) return 0;
-    return cellPdf(directionToUV(d)) / (2 * kPi * kPi * sinTheta);
+    return uvPdf(directionToUV(d)) / (2 * kPi * kPi * sinTheta);
 }
 
 double EnvironmentMap::portalWindows(const Vec3f &ref, PortalDistribution::Window *w) const {
@@ -171,7 +193,7 @@ Image EnvironmentMap::pdfImage() const {
         for (int x = 0; x < w; ++x) {
             Vec2f uv((x + 0.5f) / w, (y + 0.5f) / h);
             float sinTheta = std::sin(kPi * uv.y);
-            out.at(x, y) = Color3(cellPdf(uv) / (2 * kPi * kPi * sinTheta));
+            out.at(x, y) = Color3(uvPdf(uv) / (2 * kPi * kPi * sinTheta));
         }
     return out;
 }

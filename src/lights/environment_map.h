@@ -3,13 +3,13 @@
 // Convention (Mitsuba 3's envmap): for a direction d in the map's frame,
 // u = atan2(d.x, -d.z) / (2 pi) wrapped to [0,1), v = acos(d.y) / pi, with image row 0
 // at the zenith (+y) and the image centre (u = 0.5) facing +z... see docs/scene-format.md.
-// Lookups are bilinear on texel centres. Importance sampling follows a piecewise-
-// constant 2D distribution of the bilinear luminance x sin(theta) on half-texel cells, so
-// that every direction the lookup lights has a non-zero pdf. A cell's density is its
-// weight over the grid's total, recomputed from the four texels the lookup of any
-// direction in it reads: the pdf of an escaped ray costs no memory access beyond its
-// radiance. (A cell lighter than float resolution of its row's cdf, under 6e-8 of the
-// row, is never drawn, though its pdf is not 0; with MIS the BSDF samples still find it.)
+// Lookups are bilinear on texel centres. Importance sampling follows a continuous 2D
+// distribution whose density (w.r.t. du dv) is the bilinear interpolation of luminance x
+// sin(theta) between the texel centres, the lookup's own interpolation, so every direction
+// the lookup lights has a non-zero pdf and a small sun is drawn in proportion to its
+// radiance within each texel. (An interval lighter than float resolution of its row's
+// cdf, under 6e-8 of the row, is never drawn, though its pdf is not 0; with MIS the BSDF
+// samples still find it.)
 //
 // Portals (pbrt-v4's name) are rectangles, such as windows, through which the map lights
 // an interior. They change only sampling, never the light: from a point, most samples
@@ -57,11 +57,18 @@ public:
     const Image &image() const { return *image_; }
 
 private:
+    /// The four texels a bilinear lookup at uv reads, its weights, and the row of the
+    /// sampling grid it falls in (grid rows 1..h are the texel rows; 0 and h + 1 the poles).
+    struct Footprint {
+        int x0, x1, y0, y1, row;
+        float tx, ty;
+    };
+    Footprint footprint(Vec2f uv) const;
     Color3 lookup(Vec2f uv) const;
-    /// A sampling cell's weight (luminance x sin(theta) at its centre) and the density
-    /// (w.r.t. du dv) of the cell holding uv, from the texels the lookup reads.
-    float cellWeight(int cx, int cy) const;
-    float cellPdf(Vec2f uv) const;
+    /// A vertex of the sampling grid: a texel's luminance x sin(theta) of the grid row.
+    float vertexValue(const Color3 &texel, int row) const;
+    /// The sampling density at uv, w.r.t. du dv.
+    float uvPdf(Vec2f uv) const;
     /// Direction from the map's distribution: world direction, radiance, solid-angle pdf.
     bool sampleMap(Vec2f u, LightSample &s) const;
     float pdfMap(const Vec3f &wi) const;
@@ -71,10 +78,10 @@ private:
     std::shared_ptr<const Image> image_;
     float scale_;
     Transform toWorld_, toLocal_;
-    Distribution2D dist_;
-    int gw_ = 0, gh_ = 0;        // sampling grid: two cells per texel on each axis
-    std::vector<float> rowSin_;  // sin(theta) at each grid row's centre
-    float cellPdfScale_ = 0;     // cells / sum of cell weights
+    BilinearDistribution2D dist_;  // over (u - half a texel, v): vertices at texel centres
+    float halfTexel_ = 0;
+    float invIntegral_ = 0;                   // 1 / the grid's integral
+    std::vector<float> rowY_, rowSin_;        // each grid row's v and sin(theta)
     float radius_ = 1;
     double totalLuminance_ = 0;  // integral of luminance over the sphere (scale excluded)
     std::vector<PortalDistribution> portalSides_;  // two per portal: seen from either side
