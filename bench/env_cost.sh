@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # What share of render time the environment map takes, by perf's call graphs: the diffuse
 # sphere under chinese_garden_1k.hdr (bench/envmap_sphere.json), MIS, one thread.
-# Sampling = EnvironmentMap::sampleMap (drawing a direction: row and column search, the
-# cell's pdf, the direction, and the radiance lookup of the drawn direction) + pdfMap (the
+# Sampling = EnvironmentMap::sampleMap (drawing a direction: row and column search, its
+# pdf, the direction, and the radiance lookup of the drawn direction) + pdfMap (the
 # MIS pdf of an escaped ray); radiance = the lookups for escaped rays (Le), which any
 # renderer pays. Needs perf (Debian: linux-perf); prints a note and exits 0 without it.
 # Usage: bench/env_cost.sh [musa binary]
