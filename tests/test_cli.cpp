@@ -67,6 +67,16 @@ TEST(Cli, DefaultOutputsBesideTheScene) {
     Image pfm = Image::read((dir / "c.pfm").string());
     EXPECT_EQ(pfm.width(), 10);
     EXPECT_EQ(pfm.height(), 5);
+    // The other spellings of a resolution and a crop: "W,H", an upper-case X, spaces.
+    for (const char *args : {"--resolution 12,6", "--resolution 12X6", "--resolution ' 12 x 6 '",
+                             "--resolution 12x6 --crop ' 0 , 0 , 12 , 6 '"}) {
+        Result g = run("render " + (dir / "s.json").string() + " --spp 1 --quiet " + args + " -o " +
+                       (dir / "g.pfm").string());
+        ASSERT_EQ(g.code, 0) << args << ": " << g.out;
+        Image gi = Image::read((dir / "g.pfm").string());
+        EXPECT_EQ(gi.width(), 12) << args;
+        EXPECT_EQ(gi.height(), 6) << args;
+    }
     EXPECT_NEAR(pfm.at(0, 0).r, 0.5f, 1e-6f);  // the corner sees the background
 }
 
@@ -115,7 +125,9 @@ TEST(Cli, BadInputIsOneLineAndNonZero) {
     EXPECT_EQ(run("render " + (dir / "none.json").string()).code, 1);
     test::writeFile(dir / "s.json", kScene);
     for (const char *args : {"--spp -3", "--spp 0", "--resolution 0x5", "--resolution 99999x2", "--resolution abc",
-                             "--crop 5,5,2,2", "--crop 0,0,100,100", "--threads -1", "-o out.bmp"}) {
+                             "--resolution 8x4x2", "--resolution 1234567x2", "--resolution 8x", "--resolution x4",
+                             "--resolution '8 4'", "--resolution -8x4", "--crop 5,5,2,2", "--crop 0,0,100,100",
+                             "--crop 1,2,3", "--crop 1,1,4,4,", "--crop 1x1x4x4", "--threads -1", "-o out.bmp"}) {
         Result b = run("render " + (dir / "s.json").string() + " " + args);
         EXPECT_NE(b.code, 0) << args;
         EXPECT_NE(b.out.find("error"), std::string::npos) << args << ": " << b.out;

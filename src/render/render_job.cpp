@@ -1,9 +1,9 @@
 #include "render/render_job.h"
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <stdexcept>
 #include "core/resources.h"
 #include "render/denoise.h"
@@ -20,17 +20,29 @@ namespace {
 /// Camera samples per pixel of the denoiser's feature pass (at most the render's spp).
 constexpr int kDenoiseFeatureSpp = 16;
 
-/// "WxH" (n = 2) or "X0,Y0,X1,Y1" (n = 4) as non-negative integers.
+/// "WxH" (n = 2; also "W,H") or "X0,Y0,X1,Y1" (n = 4) as non-negative integers of at most
+/// six digits, with spaces allowed around each.
 bool parseInts(const std::string &s, std::vector<long> &out, size_t n) {
-    std::regex re(n == 2 ? "^\\s*(\\d+)\\s*[xX,]\\s*(\\d+)\\s*$" : "^\\s*(\\d+)\\s*,\\s*(\\d+)\\s*,\\s*(\\d+)\\s*,\\s*(\\d+)\\s*$");
-    std::smatch m;
-    if (!std::regex_match(s, m, re)) return false;
     out.clear();
-    for (size_t i = 1; i <= n; ++i) {
-        if (m[i].length() > 6) return false;
-        out.push_back(std::stol(m[i]));
+    size_t k = 0;
+    auto skipSpaces = [&] {
+        while (k < s.size() && std::isspace(static_cast<unsigned char>(s[k]))) ++k;
+    };
+    for (size_t i = 0; i < n; ++i) {
+        skipSpaces();
+        if (i > 0) {
+            char c = k < s.size() ? s[k] : '\0';
+            if (!(c == ',' || (n == 2 && (c == 'x' || c == 'X')))) return false;
+            ++k;
+            skipSpaces();
+        }
+        size_t start = k;
+        while (k < s.size() && std::isdigit(static_cast<unsigned char>(s[k]))) ++k;
+        if (k == start || k - start > 6) return false;
+        out.push_back(std::stol(s.substr(start, k - start)));
     }
-    return true;
+    skipSpaces();
+    return k == s.size();
 }
 
 void report(const RenderStats &st, const Film &film, int spp, const std::vector<std::string> &outputs) {
