@@ -1,8 +1,8 @@
 #include "scene/loader.h"
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <cctype>
-#include <regex>
 #include <sstream>
 #include "core/resources.h"
 #include "integrators/integrator.h"
@@ -41,15 +41,28 @@ size_t tokenStart(const std::string &text, size_t end) {
     return i;
 }
 
+/// What follows nlohmann's "parse error at line L, column C: " in its message (the
+/// position is reported from the byte offset instead); the whole message without it.
+std::string parseErrorDetail(const std::string &msg) {
+    const std::string key = "parse error at line ", mid = ", column ";
+    auto digits = [&](size_t a, size_t b) {
+        return b > a && std::all_of(msg.begin() + long(a), msg.begin() + long(b),
+                                    [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+    };
+    size_t p = msg.find(key);
+    size_t c = p == std::string::npos ? p : msg.find(mid, p + key.size());
+    size_t e = c == std::string::npos ? c : msg.find(": ", c + mid.size());
+    if (e == std::string::npos || !digits(p + key.size(), c) || !digits(c + mid.size(), e)) return msg;
+    return msg.substr(e + 2);
+}
+
 json parseJson(const std::string &text, const std::string &filename) {
     try {
         return json::parse(text, nullptr, true, /*ignore_comments=*/true);
     } catch (const json::parse_error &e) {
         // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..."
         std::string msg = e.what();
-        static const std::regex loc("parse error at line \\d+, column \\d+: ");
-        std::smatch m;
-        std::string detail = std::regex_search(msg, m, loc) ? std::string(m.suffix()) : msg;
+        std::string detail = parseErrorDetail(msg);
         auto [line, col] = lineColumn(text, tokenStart(text, e.byte));
         throw SceneError(filename + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + detail);
     } catch (const json::out_of_range &e) {
