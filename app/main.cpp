@@ -1,6 +1,8 @@
 // The musa command line: `musa render SCENE.json [options]`.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <unistd.h>
@@ -56,6 +58,7 @@ int main(int argc, char **argv) {
     float diagExposure = 0;
     envPdf->add_option("map", mapPath, "Lat-long map (.exr, .hdr, .pfm)")->required();
     envPdf->add_option("-o,--output", diagOut, "Output image")->required();
+    envPdf->add_option("--exposure", diagExposure, "Exposure (stops) of a PNG or JPEG, on top of its median at mid-grey");
     auto *envSamples = app.add_subcommand("envmap-samples", "Mark drawn samples (red) over an environment map");
     int sampleCount = 1000;
     envSamples->add_option("map", mapPath, "Lat-long map (.exr, .hdr, .pfm)")->required();
@@ -96,11 +99,20 @@ int main(int argc, char **argv) {
             musa::EnvironmentMap env(img, 1, musa::Transform());
             if (envPdf->parsed()) {
                 musa::Image pdf = env.pdfImage();
-                float mx = 0;
-                for (auto &c : pdf.pixels()) mx = std::max(mx, c.r);
-                // Normalised so the densest texel is 1 (PNG) - EXR keeps absolute values.
-                if (musa::fileExtension(diagOut) == ".png" && mx > 0)
-                    for (auto &c : pdf.pixels()) c = c / mx;
+                // A PNG or JPEG shows the density like a photograph of the map: the median
+                // lit texel at 0.18 (mid-grey), so the sky and ground read and a sun
+                // clips to white. Float formats keep absolute values (per steradian).
+                std::string ext = musa::fileExtension(diagOut);
+                if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") {
+                    std::vector<float> lit;
+                    for (const auto &c : pdf.pixels())
+                        if (c.r > 0) lit.push_back(c.r);
+                    if (!lit.empty()) {
+                        std::nth_element(lit.begin(), lit.begin() + long(lit.size() / 2), lit.end());
+                        float k = 0.18f / lit[lit.size() / 2] * std::exp2(diagExposure);
+                        for (auto &c : pdf.pixels()) c = c * k;
+                    }
+                }
                 pdf.write(diagOut);
             } else {
                 musa::Image out = *img;

@@ -2,7 +2,9 @@
 // one line, and a failed render leaves an earlier image untouched.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <tuple>
 #include "core/image.h"
@@ -242,4 +244,53 @@ TEST(Cli, CheckpointsNeverLeaveABrokenImage) {
     Result r = run("render " + scene + " --quiet --spp " + std::to_string(saved.maxCount() + 8) + " --resume " + out +
                    " -o " + out);
     EXPECT_EQ(r.code, 0) << r.out;
+}
+
+// The environment-map diagnostics: the density as an image (a PNG reads like a black and
+// white photograph of the map, a float image holds the density per steradian) and drawn
+// samples marked in red.
+TEST(Cli, EnvmapDiagnostics) {
+    auto dir = test::tempDir("clienv");
+    const int w = 64, h = 32, sunX = 40, sunY = 10;
+    Image map(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) map.at(x, y) = Color3(0.02f + 0.2f * float(x) / w);
+    map.at(sunX, sunY) = Color3(5000);
+    map.write((dir / "map.pfm").string());
+    const std::string m = (dir / "map.pfm").string();
+
+    ASSERT_EQ(run("envmap-pdf " + m + " -o " + (dir / "pdf.png").string()).code, 0);
+    Image png = Image::read((dir / "pdf.png").string());
+    ASSERT_EQ(png.width(), w);
+    std::vector<float> v;
+    for (const auto &c : png.pixels()) v.push_back(c.g);
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    EXPECT_NEAR(v[v.size() / 2], 0.18f, 0.01f) << "the median texel is mid-grey";
+    EXPECT_FLOAT_EQ(png.at(sunX, sunY).g, 1) << "the sun clips";
+    // Away from the sun, the density follows the luminance (ratio 0.16 / 0.06 here).
+    EXPECT_NEAR(png.at(45, 25).g / png.at(12, 25).g, (0.02f + 0.2f * 45 / w) / (0.02f + 0.2f * 12 / w), 0.05f);
+    ASSERT_EQ(run("envmap-pdf " + m + " --exposure -1 -o " + (dir / "dark.png").string()).code, 0);
+    EXPECT_NEAR(Image::read((dir / "dark.png").string()).at(12, 25).g, png.at(12, 25).g / 2, 0.01f);
+
+    // In a float image, the density per steradian integrates to 1 over the sphere.
+    ASSERT_EQ(run("envmap-pdf " + m + " -o " + (dir / "pdf.pfm").string()).code, 0);
+    Image pdf = Image::read((dir / "pdf.pfm").string());
+    double integral = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            integral += double(pdf.at(x, y).r) * std::sin(M_PI * (y + 0.5) / h) * (2 * M_PI / w) * (M_PI / h);
+    EXPECT_NEAR(integral, 1, 0.02);
+
+    ASSERT_EQ(run("envmap-samples " + m + " --count 2000 -o " + (dir / "s.png").string()).code, 0);
+    Image s = Image::read((dir / "s.png").string());
+    int red = 0;
+    for (const auto &c : s.pixels()) red += c.r == 1 && c.g == 0 && c.b == 0;
+    EXPECT_GT(red, 20);
+    EXPECT_EQ(s.at(sunX, sunY).r, 1) << "the sun is drawn";
+    EXPECT_EQ(s.at(sunX, sunY).g, 0);
+
+    Result bad = run("envmap-pdf " + (dir / "none.exr").string() + " -o " + (dir / "x.png").string());
+    EXPECT_NE(bad.code, 0);
+    EXPECT_EQ(bad.out.rfind("error: ", 0), 0u) << bad.out;
+    EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << bad.out;
 }
