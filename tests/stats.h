@@ -114,7 +114,7 @@ inline Chi2Result chi2FromCounts(const std::vector<double> &observed, const std:
 inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 &)> &sample,
                                  const std::function<double(const Vec3f &)> &pdf, int samples = 1000000,
                                  int zRes = 20, int phiRes = 40, double significance = 0.01, int testCount = 1,
-                                 uint64_t seed = 1, int sub = 24) {
+                                 uint64_t seed = 1, int sub = 24, int refine = 1) {
     std::vector<double> observed(size_t(zRes * phiRes), 0), expected(size_t(zRes * phiRes), 0);
     PCG32 rng(seed, 7);
     double acceptedCount = 0;
@@ -135,18 +135,25 @@ inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 
         for (int pi = 0; pi < phiRes; ++pi) {
             // Sub-samples uniform in theta within the cell (d omega = sin theta d theta d phi),
             // which resolves lobes peaked at the poles far better than steps in z.
-            double sum = 0;
             double zLo = -1 + 2.0 * zi / zRes, zHi = -1 + 2.0 * (zi + 1) / zRes;
             double thLo = std::acos(std::min(1.0, zHi)), thHi = std::acos(std::max(-1.0, zLo));
-            double dth = (thHi - thLo) / sub, dphi = 2 * M_PI / phiRes / sub;
-            for (int a = 0; a < sub; ++a)
-                for (int b = 0; b < sub; ++b) {
-                    double th = thLo + (a + 0.5) * dth;
-                    double phi = (pi * sub + b + 0.5) * dphi;
-                    double st = std::sin(th);
-                    sum += pdf(Vec3f(float(st * std::cos(phi)), float(st * std::sin(phi)), float(std::cos(th)))) * st * dth *
-                           dphi;
-                }
+            auto integrate = [&](int n) {
+                double sum = 0, dth = (thHi - thLo) / n, dphi = 2 * M_PI / phiRes / n;
+                for (int a = 0; a < n; ++a)
+                    for (int b = 0; b < n; ++b) {
+                        double th = thLo + (a + 0.5) * dth;
+                        double phi = (double(pi) * n + b + 0.5) * dphi;
+                        double st = std::sin(th);
+                        sum += pdf(Vec3f(float(st * std::cos(phi)), float(st * std::sin(phi)), float(std::cos(th)))) *
+                               st * dth * dphi;
+                    }
+                return sum;
+            };
+            double sum = integrate(sub);
+            // With `refine`, a cell where halving the sub-grid changes the integral by more
+            // than 0.2% (a pdf that jumps inside it: a table's edges, a sun) is integrated
+            // again on a grid `refine` times finer.
+            if (refine > 1 && std::abs(integrate(sub / 2) - sum) > 2e-3 * sum) sum = integrate(sub * refine);
             expected[size_t(zi * phiRes + pi)] = sum * samples;
             integral += sum;
         }

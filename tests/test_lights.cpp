@@ -32,7 +32,7 @@ std::vector<SurfaceHit> allHits(const Scene &scene, const Vec3f &ref, const Vec3
 // x), where its cells are even; at the poles they are thin wedges. The density of a direction is the sum over the
 // light's points along it (area sampling also picks points hidden behind the front).
 void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const char *what, int sub = 24,
-                int samples = 400000) {
+                int samples = 400000, int refine = 1) {
     auto r = test::chi2Directions(
         [&](PCG32 &rng) -> std::optional<Vec3f> {
             LightSample s;
@@ -46,7 +46,7 @@ void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const 
             for (const SurfaceHit &h : allHits(scene, ref, wi)) sum += light.pdf(ref, wi, &h);
             return sum;
         },
-        samples, 40, 80, 0.01, 1, 1, sub);
+        samples, 40, 80, 0.01, 1, 1, sub, refine);
     EXPECT_TRUE(r.passed) << what << ": " << r.message;
     EXPECT_NEAR(r.integral, 1, 1e-2) << what;
     // pdf at the sampled direction equals the pdf reported by sample().
@@ -212,16 +212,19 @@ TEST(EnvironmentMap, PortalSamplingFollowsThePdf) {
     EnvironmentMap env(img, 1, Transform(), {window});
     Scene empty;
     // The portal tables' cells are about 0.2 degrees wide, and the sun lights a few of
-    // them: the expected counts need a fine integration grid (0.05 degrees).
-    const int SUB = 96;
-    checkLight(env, empty, {0, 0, 0}, "portal", SUB);
-    checkLight(env, empty, {-1.7f, 0.1f, 0.2f}, "portal close up", SUB);
-    checkLight(env, empty, {-1.9f, 0.6f, 1.1f}, "beside the portal", SUB);
-    checkLight(env, empty, {-2.5f, 0.1f, -0.2f}, "from the other side", SUB);
+    // them: the pdf jumps inside many bins, so those are integrated on a 4x finer grid
+    // (with 48 points a side and no refinement, the expected counts were off by enough
+    // that 3.2 M samples failed two checks; refined, all pass at 400 k to 3.2 M). 1.6 M
+    // samples keep the pooled low-count bins few.
+    const int SUB = 48, N = 1600000, REFINE = 4;
+    checkLight(env, empty, {0, 0, 0}, "portal", SUB, N, REFINE);
+    checkLight(env, empty, {-1.7f, 0.1f, 0.2f}, "portal close up", SUB, N, REFINE);
+    checkLight(env, empty, {-1.9f, 0.6f, 1.1f}, "beside the portal", SUB, N, REFINE);
+    checkLight(env, empty, {-2.5f, 0.1f, -0.2f}, "from the other side", SUB, N, REFINE);
     EnvironmentMap::Portal skylight{{-0.5f, 1.5f, -0.5f}, {1, 0, 0}, {0, 0, 0.7f}};
     EnvironmentMap two(img, 1, Transform::rotate(70, {0.3f, 1, 0.2f}), {window, skylight});
-    checkLight(two, empty, {0.1f, 0.2f, 0}, "two portals, rotated map", SUB);
-    checkLight(two, empty, {0.3f, 1.5f, 0.1f}, "in the plane of one portal", SUB);
+    checkLight(two, empty, {0.1f, 0.2f, 0}, "two portals, rotated map", SUB, N, REFINE);
+    checkLight(two, empty, {0.3f, 1.5f, 0.1f}, "in the plane of one portal", SUB, N, REFINE);
     // 80% of the samples pass through the window; without portals, few do.
     EnvironmentMap plain(img, 1, Transform());
     PCG32 rng(2, 4);
@@ -250,7 +253,7 @@ TEST(EnvironmentMap, PortalSamplingFollowsThePdf) {
     Vec3f a = normalize(cross(sun, Vec3f(0, 1, 0))), b = cross(a, sun);
     EnvironmentMap::Portal sunny{sun * 2 - a * 0.4f - b * 0.3f, a * 0.8f, b * 0.6f};
     EnvironmentMap facing(img, 1, Transform(), {sunny});
-    checkLight(facing, empty, {0.1f, 0, 0}, "a window facing the sun", SUB);
+    checkLight(facing, empty, {0.1f, 0, 0}, "a window facing the sun", SUB, N, REFINE);
     int sunSamples = 0, plainSun = 0;
     for (int i = 0; i < n; ++i) {
         Vec2f u = rng.next2D();
