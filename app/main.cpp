@@ -102,18 +102,17 @@ int main(int argc, char **argv) {
                 // A PNG or JPEG shows the density like a photograph of the map: the median
                 // lit texel at 0.18 (mid-grey), so the sky and ground read and a sun
                 // clips to white. Float formats keep absolute values (per steradian).
-                std::string ext = musa::fileExtension(diagOut);
-                if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") {
+                if (musa::isEightBitImageExtension(musa::fileExtension(diagOut))) {
                     std::vector<float> lit;
                     for (const auto &c : pdf.pixels())
                         if (c.r > 0) lit.push_back(c.r);
                     if (!lit.empty()) {
                         std::nth_element(lit.begin(), lit.begin() + long(lit.size() / 2), lit.end());
-                        float k = 0.18f / lit[lit.size() / 2] * std::exp2(diagExposure);
+                        float k = 0.18f / lit[lit.size() / 2];
                         for (auto &c : pdf.pixels()) c = c * k;
                     }
                 }
-                pdf.write(diagOut);
+                pdf.write(diagOut, diagExposure);  // the exposure applies to 8-bit images only
             } else {
                 musa::Image out = *img;
                 float mult = std::exp2(diagExposure);

@@ -4,9 +4,9 @@
 
 namespace musa {
 
-Distribution1D::Distribution1D(const std::vector<float> &w) : func_(w), cdf_(w.size() + 1, 0.0) {
+Distribution1D::Distribution1D(const std::vector<float> &w) : cdf_(w.size() + 1, 0.0) {
     size_t n = w.size();
-    for (size_t i = 0; i < n; ++i) cdf_[i + 1] = cdf_[i] + double(std::max(0.0f, func_[i])) / double(n);
+    for (size_t i = 0; i < n; ++i) cdf_[i + 1] = cdf_[i] + double(std::max(0.0f, w[i])) / double(n);
     integral_ = cdf_[n];
     if (integral_ > 0) {
         for (size_t i = 1; i <= n; ++i) cdf_[i] /= integral_;
@@ -17,15 +17,6 @@ Distribution1D::Distribution1D(const std::vector<float> &w) : func_(w), cdf_(w.s
 }
 
 namespace {
-/// (i + t) / n in float, nudged so that it maps back to cell i (pdf lookups multiply by
-/// n and truncate; rounding could otherwise land on a neighbour with another density).
-float cellPoint(size_t i, float t, size_t n) {
-    float x = std::min((float(i) + t) / float(n), 0x1.fffffep-1f);
-    while (x > 0 && size_t(x * float(n)) > i) x = std::nextafter(x, 0.0f);
-    while (x < 0x1.fffffep-1f && size_t(x * float(n)) < i) x = std::nextafter(x, 1.0f);
-    return x;
-}
-
 /// Largest i in [0, n) with cdf[i] <= u, for cdf[0] <= u: a binary search without
 /// branches on the data (they would be mispredicted half the time).
 template <typename T, typename U>
@@ -41,7 +32,7 @@ size_t lastNotAbove(const T *cdf, size_t n, U u) {
 }  // namespace
 
 size_t Distribution1D::sampleDiscrete(float u, float *pmfOut, float *uRemapped) const {
-    size_t n = func_.size();
+    size_t n = size();
     // cdf[i + 1] > u >= cdf[i]: a zero-probability entry (cdf[i + 1] == cdf[i]) is never picked.
     size_t i = lastNotAbove(cdf_.data(), n, double(u));
     double width = cdf_[i + 1] - cdf_[i];
@@ -50,23 +41,7 @@ size_t Distribution1D::sampleDiscrete(float u, float *pmfOut, float *uRemapped) 
     return i;
 }
 
-float Distribution1D::pmf(size_t i) const { return i < func_.size() ? float(cdf_[i + 1] - cdf_[i]) : 0; }
-
-float Distribution1D::sampleContinuous(float u, float *pdfOut, size_t *index) const {
-    float remapped;
-    size_t i = sampleDiscrete(u, nullptr, &remapped);
-    size_t n = func_.size();
-    if (pdfOut) *pdfOut = integral_ > 0 ? float(func_[i] / integral_) : 1.0f;
-    if (index) *index = i;
-    return cellPoint(i, remapped, n);
-}
-
-float Distribution1D::pdfContinuous(float x) const {
-    size_t n = func_.size();
-    if (n == 0 || !(x >= 0 && x < 1)) return 0;
-    size_t i = std::min(n - 1, size_t(x * float(n)));
-    return integral_ > 0 ? float(func_[i] / integral_) : 1.0f;
-}
+float Distribution1D::pmf(size_t i) const { return i < size() ? float(cdf_[i + 1] - cdf_[i]) : 0; }
 
 namespace {
 constexpr size_t kFan = 16;  // floats per cache line: one line per level of the row search

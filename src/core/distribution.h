@@ -12,19 +12,15 @@ public:
     /// with integral() == 0.
     explicit Distribution1D(const std::vector<float> &weights);
 
-    size_t size() const { return func_.size(); }
+    size_t size() const { return cdf_.empty() ? 0 : cdf_.size() - 1; }
     /// Sum of weights / n: the integral of the step function over [0, 1].
     double integral() const { return integral_; }
-    double sum() const { return integral_ * double(func_.size()); }
+    double sum() const { return integral_ * double(size()); }
     /// Discrete index with probability w_i / sum; pmf and the remapped uniform in [0,1).
     size_t sampleDiscrete(float u, float *pmf = nullptr, float *uRemapped = nullptr) const;
     float pmf(size_t i) const;
-    /// Continuous position in [0, 1) with density f(x) / integral.
-    float sampleContinuous(float u, float *pdf = nullptr, size_t *index = nullptr) const;
-    float pdfContinuous(float x) const;
 
 private:
-    std::vector<float> func_;
     std::vector<double> cdf_;  // size n+1
     double integral_ = 0;
 };
@@ -48,6 +44,8 @@ public:
     float pdf(Vec2f p) const;
     /// Integral of the interpolated values over the unit square.
     double integral() const { return integral_; }
+    /// The rows' heights, as given.
+    const std::vector<float> &rowY() const { return rowY_; }
 
 private:
     size_t searchRows(size_t row, float alpha, float u) const;

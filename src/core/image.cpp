@@ -271,8 +271,10 @@ Image Image::read(const std::string &path, bool raw) {
     }
 }
 
+bool isEightBitImageExtension(const std::string &ext) { return ext == ".png" || ext == ".jpg" || ext == ".jpeg"; }
+
 bool isWritableImageExtension(const std::string &ext) {
-    return ext == ".exr" || ext == ".png" || ext == ".hdr" || ext == ".pfm" || ext == ".jpg" || ext == ".jpeg";
+    return ext == ".exr" || ext == ".hdr" || ext == ".pfm" || isEightBitImageExtension(ext);
 }
 
 std::vector<unsigned char> Image::toSrgb8(float exposure) const {

@@ -40,6 +40,8 @@ private:
 
 /// .exr, .png, .jpg/.jpeg, .hdr or .pfm.
 bool isWritableImageExtension(const std::string &ext);
+/// .png, .jpg/.jpeg: written sRGB-encoded, clamped, after Image::write's exposure.
+bool isEightBitImageExtension(const std::string &ext);
 
 /// Lower-case extension of a path including the dot ("" if none).
 std::string fileExtension(const std::string &path);

@@ -21,26 +21,18 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
     // spp: a piecewise-constant density on half-texel cells has 34% more variance, and one
     // on quarter-texel cells 10% more, with 8 times the memory of this grid.)
     int w = image_->width(), h = image_->height();
-    rowY_.resize(size_t(h) + 2);
+    std::vector<float> rowY(size_t(h) + 2), values((size_t(h) + 2) * (size_t(w) + 1));
     rowSin_.resize(size_t(h) + 2);
-    std::vector<float> values((size_t(h) + 2) * (size_t(w) + 1));
     for (int j = 0; j < h + 2; ++j) {
-        rowY_[size_t(j)] = j == 0 ? 0.0f : j == h + 1 ? 1.0f : (j - 0.5f) / h;
-        rowSin_[size_t(j)] = j == 0 || j == h + 1 ? 0.0f : std::sin(kPi * rowY_[size_t(j)]);
+        rowY[size_t(j)] = j == 0 ? 0.0f : j == h + 1 ? 1.0f : (j - 0.5f) / h;
+        rowSin_[size_t(j)] = j == 0 || j == h + 1 ? 0.0f : std::sin(kPi * rowY[size_t(j)]);
         int y = std::clamp(j - 1, 0, h - 1);
         for (int i = 0; i <= w; ++i)
             values[size_t(j) * (size_t(w) + 1) + size_t(i)] = vertexValue(image_->at(i == w ? 0 : i, y), j);
     }
-    dist_ = BilinearDistribution2D(std::move(values), w + 1, rowY_);
+    dist_ = BilinearDistribution2D(std::move(values), w + 1, std::move(rowY));
     halfTexel_ = 0.5f / float(w);
     invIntegral_ = dist_.integral() > 0 ? float(1 / dist_.integral()) : 0;
-    for (int y = 0; y < h; ++y) {
-        float sinTheta = std::sin(kPi * (y + 0.5f) / h);
-        for (int x = 0; x < w; ++x) {
-            float l = image_->at(x, y).luminance();
-            if (std::isfinite(l) && l > 0) totalLuminance_ += double(l) * sinTheta * (2 * M_PI / w) * (M_PI / h);
-        }
-    }
     // Portal tables with two cells per texel row: coarser
     // tables spread a small sun over too wide a cell (measured: 3.4x the variance of
     // direct sunlight at 512 cells, for a 1k map, than at 1024).
@@ -97,7 +89,8 @@ float EnvironmentMap::uvPdf(Vec2f uv) const {
     // values): an escaped ray's MIS weight costs no memory access beyond its radiance.
     Footprint f = footprint(uv);
     size_t j = size_t(f.row);
-    float ty = clamp((uv.y - rowY_[j]) / (rowY_[j + 1] - rowY_[j]), 0, 1);
+    const std::vector<float> &rowY = dist_.rowY();
+    float ty = clamp((uv.y - rowY[j]) / (rowY[j + 1] - rowY[j]), 0, 1);
     float a = lerp(ty, vertexValue(image_->at(f.x0, f.y0), f.row), vertexValue(image_->at(f.x0, f.y1), f.row + 1));
     float b = lerp(ty, vertexValue(image_->at(f.x1, f.y0), f.row), vertexValue(image_->at(f.x1, f.y1), f.row + 1));
     return lerp(f.tx, a, b) * invIntegral_;
@@ -184,7 +177,11 @@ float EnvironmentMap::pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *)
     return mixturePdf(wi, w, total);
 }
 
-float EnvironmentMap::power() const { return float(totalLuminance_) * scale_ * kPi * radius_ * radius_; }
+float EnvironmentMap::power() const {
+    // The integral of luminance over the sphere is the grid's (luminance x sin(theta) over
+    // du dv) times the 2 pi^2 of d omega = 2 pi^2 sin(theta) du dv.
+    return float(2 * M_PI * M_PI * dist_.integral()) * scale_ * kPi * radius_ * radius_;
+}
 
 Image EnvironmentMap::pdfImage() const {
     int w = image_->width(), h = image_->height();  // one value per texel (at its centre)

@@ -81,9 +81,8 @@ private:
     BilinearDistribution2D dist_;  // over (u - half a texel, v): vertices at texel centres
     float halfTexel_ = 0;
     float invIntegral_ = 0;                   // 1 / the grid's integral
-    std::vector<float> rowY_, rowSin_;        // each grid row's v and sin(theta)
+    std::vector<float> rowSin_;               // sin(theta) of each grid row
     float radius_ = 1;
-    double totalLuminance_ = 0;  // integral of luminance over the sphere (scale excluded)
     std::vector<PortalDistribution> portalSides_;  // two per portal: seen from either side
 };
 
