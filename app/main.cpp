@@ -81,11 +81,24 @@ int main(int argc, char **argv) {
             musa::LoadOptions lo;
             lo.printWarnings = false;
             auto scene = musa::loadScene(probeScene, lo);
-            musa::RayProbeResult r = musa::probeRayThroughput(*scene, uint64_t(probeRays), probeThreads);
-            if (r.rays == 0) throw std::runtime_error(probeScene + ": the scene has no bounded geometry to probe");
-            std::printf("raw Embree throughput: %s rays/s (%llu random rays in %.2f s, %.0f%% hit)\n",
-                        musa::formatCount(r.raysPerSecond()).c_str(), (unsigned long long)r.rays, r.seconds,
-                        100 * r.hitFraction);
+            struct Mode {
+                const char *name;
+                musa::RayQuery query;
+                bool packets;
+            };
+            const Mode modes[] = {{"closest hit, one ray at a time", musa::RayQuery::Closest, false},
+                                  {"any hit (shadow rays), one at a time", musa::RayQuery::Any, false},
+                                  {"closest hit, packets of 8", musa::RayQuery::Closest, true},
+                                  {"any hit, packets of 8", musa::RayQuery::Any, true}};
+            for (const Mode &m : modes) {
+                musa::RayProbeResult r = musa::probeRayThroughput(*scene, uint64_t(probeRays), probeThreads, m.query, m.packets);
+                if (r.rays == 0) throw std::runtime_error(probeScene + ": the scene has no bounded geometry to probe");
+                if (&m == modes)
+                    std::printf("raw Embree throughput, %llu random rays, %.0f%% hit:\n", (unsigned long long)r.rays,
+                                100 * r.hitFraction);
+                std::printf("  %-38s %s rays/s (%.2f s)\n", m.name, musa::formatCount(r.raysPerSecond()).c_str(),
+                            r.seconds);
+            }
             return 0;
         } catch (const std::exception &e) {
             std::fprintf(stderr, "error: %s\n", e.what());

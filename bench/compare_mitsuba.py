@@ -15,7 +15,10 @@ so the two cannot drift. Conventions that must match:
 For each scene and renderer (musa; Mitsuba scalar_rgb and, when it runs, llvm_ad_rgb) it
 renders `--runs` times at equal spp and reports the median samples/s and its range, peak
 memory, and the RMSE against a high-spp musa reference (rendered once, cached in
-bench/.cache). Mean pixel values show that both renderers agree.
+bench/.cache). Mean pixel values show that both renderers agree. For musa it also runs
+`musa raybench` on the scene's geometry and weighs Embree's raw closest-hit and any-hit
+rates by musa's own mix of rays: musa's rays/s as a share of that, and the samples/s that
+tracing alone would cap a render at, one ray at a time and in packets of 8.
 
 Usage: bench/compare_mitsuba.py [--musa build/release/musa] [--runs 3] [--spp 64]
 It needs Python with mitsuba and numpy: `make bench` creates bench/.venv with them.
@@ -200,9 +203,42 @@ def run_musa(musa, scene_json, spp, out, seed=53):
     if r.returncode != 0:
         raise RuntimeError(r.stderr)
     line = [l for l in r.stderr.splitlines() if l.startswith("rendered")][0]
-    rays = re.search(r"samples/s, ([0-9.]+ ?[kMG]?)rays/s", line).group(1).replace(" ", "")
+    m = re.search(r"([0-9.]+ ?[kMG]?)samples/s, ([0-9.]+ ?[kMG]?)rays/s \(([0-9]+)% shadow rays\)", line)
+    rays = {"rays_per_sample": parse_count(m.group(2)) / parse_count(m.group(1)), "shadow": float(m.group(3)) / 100}
     peak_kib = int(r.stderr.strip().splitlines()[-1])
     return read_pfm(out + ".pfm"), dt, rays, peak_kib
+
+
+def parse_count(text):
+    """musa's counts: "10.09 M" -> 1.009e7."""
+    m = re.fullmatch(r"([0-9.]+) ?([kMG]?)", text.strip())
+    return float(m.group(1)) * {"": 1, "k": 1e3, "M": 1e6, "G": 1e9}[m.group(2)]
+
+
+PROBE_MODES = {"closest hit, one ray at a time": "closest_1", "any hit (shadow rays), one at a time": "any_1",
+               "closest hit, packets of 8": "closest_8", "any hit, packets of 8": "any_8"}
+
+
+def run_probe(musa, scene_path):
+    """`musa raybench` on a scene's geometry: Embree's rays/s for random rays, by query and width."""
+    r = subprocess.run([musa, "raybench", scene_path], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(r.stderr)
+    probe = {}
+    for line in r.stdout.splitlines():
+        m = re.match(r"\s+(.+?)\s+([0-9.]+ ?[kMG]?) ?rays/s", line)
+        if m and m.group(1) in PROBE_MODES:
+            probe[PROBE_MODES[m.group(1)]] = parse_count(m.group(2))
+    return probe
+
+
+def tracing_bound(probe, rays):
+    """Rays/s the probe reaches on musa's mix of closest-hit and shadow rays, one at a time
+    and in packets of 8, and the samples/s each would give if tracing were all a render did."""
+    f = rays["shadow"]
+    single = 1 / ((1 - f) / probe["closest_1"] + f / probe["any_1"])
+    packet = 1 / ((1 - f) / probe["closest_8"] + f / probe["any_8"])
+    return single, packet, single / rays["rays_per_sample"], packet / rays["rays_per_sample"]
 
 
 def run_mitsuba(variant, name, res, spp):
@@ -255,7 +291,7 @@ def main():
         results[name] = {}
         rows = [("musa", None)] + [("mitsuba " + v, v) for v in ("scalar_rgb", "llvm_ad_rgb")]
         for label, variant in rows:
-            rates, rmses, peak, rays, means = [], [], 0, "-", []
+            rates, rmses, peak, rays, means = [], [], 0, None, []
             try:
                 for k in range(args.runs):
                     if variant is None:
@@ -271,12 +307,26 @@ def main():
                 print("%-14s %-18s unavailable: %s" % (name, label, str(e)[:80]))
                 continue
             med = statistics.median(rates)
+            rays_s = "%.2fM" % (med * rays["rays_per_sample"] / 1e6) if rays else "-"
             print("%-14s %-18s %14.0f %5.0f-%-6.0f %10s %10.1f %10.4f   (mean %.4f, reference %.4f)" % (
-                name, label, med, min(rates), max(rates), rays, peak / 1024, statistics.median(rmses),
+                name, label, med, min(rates), max(rates), rays_s, peak / 1024, statistics.median(rmses),
                 statistics.median(means), ref.mean()))
             results[name][label] = {"samples_per_s_median": med, "samples_per_s_range": [min(rates), max(rates)],
-                                    "rays_per_s": rays, "peak_mib": peak / 1024, "rmse_median": statistics.median(rmses),
+                                    "peak_mib": peak / 1024, "rmse_median": statistics.median(rmses),
                                     "mean": statistics.median(means), "reference_mean": float(ref.mean())}
+            if rays:
+                # The same rays/s figures as the render, against what Embree allows on this geometry.
+                probe = run_probe(args.musa, os.path.join(CACHE, name + "_musa.json"))
+                single, packet, cap1, cap8 = tracing_bound(probe, rays)
+                musa_rays = med * rays["rays_per_sample"]
+                print("%-14s %-18s %.2f rays/sample (%.0f%% shadow); the probe traces that mix at %.2fM rays/s "
+                      "(%.2fM in packets of 8): musa at %.0f%%; tracing alone caps samples/s at %.0f (%.0f)" % (
+                          name, "  Embree probe", rays["rays_per_sample"], 100 * rays["shadow"], single / 1e6,
+                          packet / 1e6, 100 * musa_rays / single, cap1, cap8))
+                results[name][label].update({"rays_per_s": musa_rays, "rays_per_sample": rays["rays_per_sample"],
+                                             "shadow_ray_fraction": rays["shadow"], "probe_rays_per_s": probe,
+                                             "probe_rays_per_s_for_mix": {"single": single, "packets_of_8": packet},
+                                             "tracing_bound_samples_per_s": {"single": cap1, "packets_of_8": cap8}})
     with open(args.json, "w") as f:
         json.dump(results, f, indent=2)
     print("wrote", args.json)

@@ -3,6 +3,8 @@
 #include <iterator>
 #include <set>
 #include <gtest/gtest.h>
+#include "core/rng.h"
+#include "core/warp.h"
 #include "integrators/integrator.h"
 #include "render/ray_probe.h"
 #include "scene/registries.h"
@@ -217,6 +219,50 @@ TEST(RayProbe, TracesRandomRaysThroughTheGeometry) {
     RayProbeResult o = probeRayThroughput(*open, 20000, 1);
     EXPECT_LT(o.hitFraction, 0.95);
     EXPECT_GT(o.hitFraction, 0.5);
+}
+
+// The probe's packets of 8 reach every shape type through Embree's packet traversal,
+// including the spheres and quads musa intersects itself (user geometry called with N = 8):
+// each ray's hit distance and visibility are the same as traced alone.
+TEST(RayProbe, PacketsAgreeWithSingleRays) {
+    auto s = loadSceneFromString(R"({"camera": {}, "surfaces": [
+        {"type": "sphere", "radius": 0.7, "transform": [{"scale": [1, 2, 1]}, {"translate": [-1, 0, 0]}]},
+        {"type": "quad", "size": [1.5, 1], "transform": [{"rotate": [40, 1, 1, 0]}, {"translate": [1, 0.5, 0]}]},
+        {"type": "triangle", "positions": [[-2, -1, -1], [2, -1, -1], [0, 2, -1.5]]},
+        {"type": "mesh", "filename": ")" + std::string(MUSA_SOURCE_DIR) + R"(/scenes/meshes/cbox/cbox_smallbox.obj",
+         "transform": [{"scale": 0.005}, {"translate": [0, -1.2, 0]}]}]})", "packets.json", {false});
+    const EmbreeScene &accel = s->accelerator();
+    PCG32 rng(5, 7);
+    int hits = 0, cutShort = 0, lanes = 0;
+    for (int batch = 0; batch < 4000; ++batch) {
+        Ray rays[EmbreeScene::kPacket];
+        for (Ray &r : rays) {
+            Vec3f o(rng.nextFloat() * 4 - 2, rng.nextFloat() * 4 - 2, rng.nextFloat() * 4 - 2);
+            float tmax = rng.nextFloat() < 0.3f ? rng.nextFloat() * 4 : INFINITY;  // some shadow rays stop short
+            r = Ray(o, warp::squareToUniformSphere(rng.next2D()), 0, tmax);
+        }
+        float t[EmbreeScene::kPacket];
+        bool occ[EmbreeScene::kPacket];
+        accel.nearestHitDistances(rays, t);
+        accel.occluded(rays, occ);
+        for (int k = 0; k < EmbreeScene::kPacket; ++k, ++lanes) {
+            float single = accel.nearestHitDistance(rays[k]);
+            if (std::isfinite(single)) EXPECT_FLOAT_EQ(t[k], single) << "lane " << k << " of batch " << batch;
+            else EXPECT_FALSE(std::isfinite(t[k])) << "lane " << k << " of batch " << batch;
+            EXPECT_EQ(occ[k], accel.occluded(rays[k])) << "lane " << k << " of batch " << batch;
+            hits += std::isfinite(single);
+            cutShort += !occ[k] && std::isfinite(accel.nearestHitDistance(Ray(rays[k].o, rays[k].d)));
+        }
+    }
+    // Hits, misses, and shadow rays that stop short of a surface all occur often.
+    EXPECT_GT(hits, lanes / 5);
+    EXPECT_LT(hits, lanes * 4 / 5);
+    EXPECT_GT(cutShort, lanes / 100);
+    for (RayQuery q : {RayQuery::Closest, RayQuery::Any}) {
+        RayProbeResult one = probeRayThroughput(*s, 40960, 2, q, false), eight = probeRayThroughput(*s, 40960, 2, q, true);
+        EXPECT_EQ(one.hitFraction, eight.hitFraction);
+        EXPECT_GT(one.hitFraction, 0.1);
+    }
 }
 
 // Every type name a registry accepts, aliases included, is in docs/scene-format.md (as

@@ -31,14 +31,14 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
     uint64_t remaining = 0;
     for (size_t i = 0; i < film.pixelCount(); ++i) remaining += spp - std::min(spp, film.count(i));
     Progress progress(remaining, opts.quiet);
-    std::atomic<uint64_t> rays{0}, invalid{0}, samples{0};
+    std::atomic<uint64_t> rays{0}, shadowRays{0}, invalid{0}, samples{0};
     std::atomic<size_t> firstInvalid{SIZE_MAX};  // pixel index in the film
     auto cancelled = [&] { return opts.cancel && opts.cancel->load(std::memory_order_relaxed); };
 
     // Every pixel of the tile gets samples up to index `passEnd` (exclusive).
     auto renderTile = [&](size_t tile, uint32_t passEnd, Sampler &sampler) {
         if (cancelled()) return;
-        uint64_t raysBefore = EmbreeScene::rayCount;
+        uint64_t raysBefore = EmbreeScene::rayCount, shadowBefore = EmbreeScene::shadowRayCount;
         uint64_t bad = 0, taken = 0;
         int tx = int(tile % size_t(tilesX)) * kTile, ty = int(tile / size_t(tilesX)) * kTile;
         for (int py = ty; py < std::min(ty + kTile, h); ++py)
@@ -69,6 +69,7 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
                 film.count(i) = std::max(film.count(i), passEnd);
             }
         rays += EmbreeScene::rayCount - raysBefore;
+        shadowRays += EmbreeScene::shadowRayCount - shadowBefore;
         invalid += bad;
         samples += taken;
         progress.advance(taken, taken);
@@ -107,6 +108,7 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
     progress.finish();
     stats.seconds = progress.elapsed();
     stats.rays = rays;
+    stats.shadowRays = shadowRays;
     stats.samples = samples;
     stats.invalidSamples = invalid;
     if (firstInvalid != SIZE_MAX) {

@@ -109,8 +109,57 @@ bool EmbreeScene::occluded(const Ray &ray) const {
     r.id = 0;
     r.flags = 0;
     ++rayCount;
+    ++shadowRayCount;
     rtcOccluded1(scene_, &ctx, &r);
     return r.tfar < 0;
+}
+
+namespace {
+template <typename RayN>
+void setLanes(RayN &r, const Ray *rays) {
+    for (int k = 0; k < EmbreeScene::kPacket; ++k) {
+        const Ray &ray = rays[k];
+        r.org_x[k] = ray.o.x;
+        r.org_y[k] = ray.o.y;
+        r.org_z[k] = ray.o.z;
+        r.dir_x[k] = ray.d.x;
+        r.dir_y[k] = ray.d.y;
+        r.dir_z[k] = ray.d.z;
+        r.tnear[k] = ray.tmin;
+        r.tfar[k] = ray.tmax;
+        r.time[k] = 0;
+        r.mask[k] = ~0u;
+        r.id[k] = unsigned(k);
+        r.flags[k] = 0;
+    }
+}
+}  // namespace
+
+void EmbreeScene::nearestHitDistances(const Ray *rays, float *t) const {
+    static_assert(kPacket == 8, "the packet queries use RTCRayHit8");
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit8 rh;
+    setLanes(rh.ray, rays);
+    alignas(32) int valid[kPacket];
+    for (int k = 0; k < kPacket; ++k) {
+        valid[k] = -1;
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, scene_, &ctx, &rh);
+    for (int k = 0; k < kPacket; ++k) t[k] = rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID ? INFINITY : rh.ray.tfar[k];
+}
+
+void EmbreeScene::occluded(const Ray *rays, bool *blocked) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay8 r;
+    setLanes(r, rays);
+    alignas(32) int valid[kPacket];
+    for (int k = 0; k < kPacket; ++k) valid[k] = -1;
+    rtcOccluded8(valid, scene_, &ctx, &r);
+    for (int k = 0; k < kPacket; ++k) blocked[k] = r.tfar[k] < 0;
 }
 
 }  // namespace musa

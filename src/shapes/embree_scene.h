@@ -30,9 +30,16 @@ public:
     float nearestHitDistance(const Ray &ray) const;
     /// Any hit in (ray.tmin, ray.tmax).
     bool occluded(const Ray &ray) const;
+    /// The same two queries for kPacket rays at once, through Embree's packet traversal
+    /// (for the throughput probe: what a renderer tracing rays in packets could reach).
+    static constexpr int kPacket = 8;
+    void nearestHitDistances(const Ray *rays, float *t) const;
+    void occluded(const Ray *rays, bool *blocked) const;
 
-    /// Rays traced by the calling thread (all scenes), for statistics.
+    /// Rays traced by the calling thread (all scenes), and how many of them were shadow
+    /// (any-hit) rays, for statistics.
     inline static thread_local uint64_t rayCount = 0;
+    inline static thread_local uint64_t shadowRayCount = 0;
 
 private:
     RTCDevice device_ = nullptr;

@@ -18,31 +18,41 @@ void boundsFn(const RTCBoundsFunctionArguments *args) {
     args->bounds_o->upper_z = b.hi.z + pad.z;
 }
 
-// Both callbacks are reached from rtcIntersect1 / rtcOccluded1 only (N == 1).
+// Both callbacks serve single rays (N = 1, whose layout is the N-wide one's) and the packets
+// of the throughput probe (N = 8): every valid lane is one ray.
 void intersectFn(const RTCIntersectFunctionNArguments *args) {
-    if (!args->valid[0]) return;
     auto *s = static_cast<const LocalShape *>(args->geometryUserPtr);
-    auto *rh = reinterpret_cast<RTCRayHit *>(args->rayhit);
-    RTCRay &r = rh->ray;
-    double t = s->intersect(Vec3f(r.org_x, r.org_y, r.org_z), Vec3f(r.dir_x, r.dir_y, r.dir_z), r.tnear, r.tfar);
-    if (t < 0) return;
-    r.tfar = float(t);
-    rh->hit.u = 0;
-    rh->hit.v = 0;
-    rh->hit.Ng_x = rh->hit.Ng_y = 0;
-    rh->hit.Ng_z = 1;
-    rh->hit.primID = args->primID;
-    rh->hit.geomID = args->geomID;
-    rh->hit.instID[0] = args->context->instID[0];
+    const unsigned n = args->N;
+    RTCRayN *r = RTCRayHitN_RayN(args->rayhit, n);
+    RTCHitN *h = RTCRayHitN_HitN(args->rayhit, n);
+    for (unsigned k = 0; k < n; ++k) {
+        if (!args->valid[k]) continue;
+        double t = s->intersect(Vec3f(RTCRayN_org_x(r, n, k), RTCRayN_org_y(r, n, k), RTCRayN_org_z(r, n, k)),
+                                Vec3f(RTCRayN_dir_x(r, n, k), RTCRayN_dir_y(r, n, k), RTCRayN_dir_z(r, n, k)),
+                                RTCRayN_tnear(r, n, k), RTCRayN_tfar(r, n, k));
+        if (t < 0) continue;
+        RTCRayN_tfar(r, n, k) = float(t);
+        RTCHitN_u(h, n, k) = 0;
+        RTCHitN_v(h, n, k) = 0;
+        RTCHitN_Ng_x(h, n, k) = RTCHitN_Ng_y(h, n, k) = 0;
+        RTCHitN_Ng_z(h, n, k) = 1;
+        RTCHitN_primID(h, n, k) = args->primID;
+        RTCHitN_geomID(h, n, k) = args->geomID;
+        RTCHitN_instID(h, n, k, 0) = args->context->instID[0];
+    }
 }
 
 void occludedFn(const RTCOccludedFunctionNArguments *args) {
-    if (!args->valid[0]) return;
     auto *s = static_cast<const LocalShape *>(args->geometryUserPtr);
-    auto *r = reinterpret_cast<RTCRay *>(args->ray);
-    double t = s->intersect(Vec3f(r->org_x, r->org_y, r->org_z), Vec3f(r->dir_x, r->dir_y, r->dir_z), r->tnear,
-                                 r->tfar);
-    if (t >= 0) r->tfar = -INFINITY;
+    const unsigned n = args->N;
+    RTCRayN *r = args->ray;
+    for (unsigned k = 0; k < n; ++k) {
+        if (!args->valid[k]) continue;
+        double t = s->intersect(Vec3f(RTCRayN_org_x(r, n, k), RTCRayN_org_y(r, n, k), RTCRayN_org_z(r, n, k)),
+                                Vec3f(RTCRayN_dir_x(r, n, k), RTCRayN_dir_y(r, n, k), RTCRayN_dir_z(r, n, k)),
+                                RTCRayN_tnear(r, n, k), RTCRayN_tfar(r, n, k));
+        if (t >= 0) RTCRayN_tfar(r, n, k) = -INFINITY;
+    }
 }
 
 }  // namespace
