@@ -18,7 +18,8 @@ memory, and the RMSE against a high-spp musa reference (rendered once, cached in
 bench/.cache). Mean pixel values show that both renderers agree. For musa it also runs
 `musa raybench` on the scene's geometry and weighs Embree's raw closest-hit and any-hit
 rates by musa's own mix of rays: musa's rays/s as a share of that, and the samples/s that
-tracing alone would cap a render at, one ray at a time and in packets of 8.
+tracing alone would cap a render at, one ray at a time and in packets of 8. Last, it
+compares musa's samplers (`--samplers`) by RMSE at 16 spp and at --spp on every scene.
 
 Usage: bench/compare_mitsuba.py [--musa build/release/musa] [--runs 3] [--spp 64]
 It needs Python with mitsuba and numpy: `make bench` creates bench/.venv with them.
@@ -98,7 +99,7 @@ SCENES = {
 }
 
 
-def musa_scene(d, res, spp):
+def musa_scene(d, res, spp, sampler="independent"):
     surfaces = []
     for s in d["shapes"]:
         t = [{"translate": s.get("translate", [0, 0, 0])}]
@@ -130,7 +131,7 @@ def musa_scene(d, res, spp):
     c = d["camera"]
     scene = {
         "camera": {"transform": {"from": c["from"], "at": c["at"], "up": c["up"]}, "vfov": c["vfov"], "resolution": res},
-        "sampler": {"type": "independent", "samples": spp},
+        "sampler": {"type": sampler, "samples": spp},
         "integrator": {"type": "path_tracer_mis", "max_bounces": d["max_bounces"], "rr_depth": 5},
         "surfaces": surfaces,
     }
@@ -266,6 +267,38 @@ def run_mitsuba(variant, name, res, spp):
     return np.load(out).astype(np.float64), float(dt), int(peak)
 
 
+def compare_samplers(args, samplers, res, results):
+    """musa's RMSE at equal spp for each sampler, one render each (seed 53), against the cached
+    reference. The reference (independent samples) has noise of its own, in quadrature with
+    every figure: its variance is independent's at --spp times spp / ref-spp, estimated from
+    that render; figures with it removed are in parentheses."""
+    spps = sorted({16, args.spp})
+    print("\nmusa's samplers: RMSE against the reference (in parentheses: without the reference's own noise)")
+    print("%-14s %-12s " % ("scene", "sampler") + " ".join("%18s" % ("%d spp" % n) for n in spps))
+    for name in args.scenes.split(","):
+        d = SCENES[name]
+        ref = read_pfm(os.path.join(CACHE, "%s_ref_%d_%d.pfm" % (name, args.res, args.ref_spp)))
+        rmse = {}
+        for sampler in samplers:
+            for spp in spps:
+                img, _, _, _ = run_musa(args.musa, musa_scene(d, res, spp, sampler), spp,
+                                        os.path.join(CACHE, "%s_%s" % (name, sampler)))
+                rmse[sampler, spp] = float(np.sqrt(np.mean((img - ref) ** 2)))
+        floor = 0.0
+        if ("independent", args.spp) in rmse:
+            r = args.spp / args.ref_spp
+            floor = rmse["independent", args.spp] * np.sqrt(r / (1 + r))
+        clean = {k: float(np.sqrt(max(0.0, v * v - floor * floor))) for k, v in rmse.items()}
+        for sampler in samplers:
+            print("%-14s %-12s " % (name, sampler) +
+                  " ".join("%18s" % ("%.4f (%.4f)" % (rmse[sampler, n], clean[sampler, n])) for n in spps))
+        print("%-14s %-12s %18s" % (name, "(reference)", "noise %.4f" % floor))
+        results.setdefault(name, {})["musa samplers"] = {
+            "spp": spps, "reference_noise": float(floor),
+            "rmse": {x: [rmse[x, n] for n in spps] for x in samplers},
+            "rmse_without_reference_noise": {x: [clean[x, n] for n in spps] for x in samplers}}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--musa", default=os.path.join(REPO, "build/release/musa"))
@@ -275,6 +308,8 @@ def main():
     ap.add_argument("--ref-spp", type=int, default=2048)
     ap.add_argument("--json", default=os.path.join(HERE, "results.json"))
     ap.add_argument("--scenes", default=",".join(SCENES), help="comma-separated subset of " + ",".join(SCENES))
+    ap.add_argument("--samplers", default="independent,cmj,sobol,zsobol",
+                    help="musa samplers whose RMSE at 16 spp and --spp is compared on every scene ('' skips)")
     args = ap.parse_args()
     os.makedirs(CACHE, exist_ok=True)
     res = [args.res, args.res]
@@ -327,6 +362,9 @@ def main():
                                              "shadow_ray_fraction": rays["shadow"], "probe_rays_per_s": probe,
                                              "probe_rays_per_s_for_mix": {"single": single, "packets_of_8": packet},
                                              "tracing_bound_samples_per_s": {"single": cap1, "packets_of_8": cap8}})
+    samplers = [x for x in args.samplers.split(",") if x]
+    if samplers:
+        compare_samplers(args, samplers, res, results)
     with open(args.json, "w") as f:
         json.dump(results, f, indent=2)
     print("wrote", args.json)
