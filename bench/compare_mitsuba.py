@@ -204,7 +204,7 @@ def run_musa(musa, scene_json, spp, out, seed=53):
     if r.returncode != 0:
         raise RuntimeError(r.stderr)
     line = [l for l in r.stderr.splitlines() if l.startswith("rendered")][0]
-    m = re.search(r"([0-9.]+ ?[kMG]?)samples/s, ([0-9.]+ ?[kMG]?)rays/s \(([0-9]+)% shadow rays\)", line)
+    m = re.search(r"([0-9.]+ ?[kMG]?)samples/s, ([0-9.]+ ?[kMG]?)rays/s \(([0-9]+)% any-hit\)", line)
     rays = {"rays_per_sample": parse_count(m.group(2)) / parse_count(m.group(1)), "shadow": float(m.group(3)) / 100}
     peak_kib = int(r.stderr.strip().splitlines()[-1])
     return read_pfm(out + ".pfm"), dt, rays, peak_kib
@@ -354,12 +354,12 @@ def main():
                 probe = run_probe(args.musa, os.path.join(CACHE, name + "_musa.json"))
                 single, packet, cap1, cap8 = tracing_bound(probe, rays)
                 musa_rays = med * rays["rays_per_sample"]
-                print("%-14s %-18s %.2f rays/sample (%.0f%% shadow); the probe traces that mix at %.2fM rays/s "
+                print("%-14s %-18s %.2f rays/sample (%.0f%% any-hit); the probe traces that mix at %.2fM rays/s "
                       "(%.2fM in packets of 8): musa at %.0f%%; tracing alone caps samples/s at %.0f (%.0f)" % (
                           name, "  Embree probe", rays["rays_per_sample"], 100 * rays["shadow"], single / 1e6,
                           packet / 1e6, 100 * musa_rays / single, cap1, cap8))
                 results[name][label].update({"rays_per_s": musa_rays, "rays_per_sample": rays["rays_per_sample"],
-                                             "shadow_ray_fraction": rays["shadow"], "probe_rays_per_s": probe,
+                                             "any_hit_fraction": rays["shadow"], "probe_rays_per_s": probe,
                                              "probe_rays_per_s_for_mix": {"single": single, "packets_of_8": packet},
                                              "tracing_bound_samples_per_s": {"single": cap1, "packets_of_8": cap8}})
     samplers = [x for x in args.samplers.split(",") if x]

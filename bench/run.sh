@@ -14,7 +14,7 @@ for t in 1 2; do
   line=$("$musa" render scenes/cornell_box.json --spp 64 --threads "$t" -o "$out/cbox.exr" 2>&1 | grep '^rendered')
   echo "threads=$t: ${line#rendered }"
 done
-echo "raw Embree probe, 2 threads (compare with the render's rays/s and its share of shadow rays):"
+echo "raw Embree probe, 2 threads (compare with the render's rays/s and its share of any-hit rays):"
 "$musa" raybench scenes/cornell_box.json --threads 2
 
 echo "== Environment map (chinese_garden_1k), diffuse sphere on a plane, 256x256"

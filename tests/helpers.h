@@ -2,6 +2,7 @@
 #pragma once
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <gtest/gtest.h>
@@ -51,6 +52,11 @@ inline std::filesystem::path tempDir(const std::string &name) {
 
 inline void writeFile(const std::filesystem::path &p, const std::string &text) {
     std::ofstream(p) << text;
+}
+
+inline std::string readFile(const std::filesystem::path &p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
 /// Loads scene text (as if from `filename`) and renders it quietly with all threads.

@@ -109,13 +109,20 @@ TEST(Determinism, SameImageForAnyThreadCount) {
     s1->sampler->setSamplesPerPixel(4);
     RenderOptions o;
     o.quiet = true;
-    RenderStats st;
+    RenderStats st, st2, st7;
     o.threads = 1;
     Image a = render(*s1, o, st);
     o.threads = 2;
-    Image b = render(*s1, o, st);
+    Image b = render(*s1, o, st2);
     o.threads = 7;
-    Image c = render(*s1, o, st);
+    Image c = render(*s1, o, st7);
+    // The same paths, so the same rays: the counts do not depend on the threads either.
+    EXPECT_EQ(st.rays, st2.rays);
+    EXPECT_EQ(st.rays, st7.rays);
+    EXPECT_EQ(st.shadowRays, st2.shadowRays);
+    EXPECT_EQ(st.shadowRays, st7.shadowRays);
+    EXPECT_GT(st.shadowRays, st.rays / 5);  // one light sample per diffuse vertex
+    EXPECT_LT(st.shadowRays, st.rays / 2);
     ASSERT_EQ(a.pixels().size(), b.pixels().size());
     EXPECT_EQ(std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color3)), 0);
     EXPECT_EQ(std::memcmp(a.pixels().data(), c.pixels().data(), a.pixels().size() * sizeof(Color3)), 0);
@@ -123,6 +130,15 @@ TEST(Determinism, SameImageForAnyThreadCount) {
     s1->sampler->setSeed(54);
     Image d = render(*s1, o, st);
     EXPECT_NE(std::memcmp(a.pixels().data(), d.pixels().data(), a.pixels().size() * sizeof(Color3)), 0);
+    // BSDF sampling alone traces no shadow rays.
+    std::string text = test::readFile(scene);
+    text.replace(text.find("path_tracer_mis"), 15, "path_tracer_mats");
+    auto mats = loadSceneFromString(text, scene, {false});
+    mats->camera.setResolution(40, 40);
+    mats->sampler->setSamplesPerPixel(4);
+    render(*mats, o, st);
+    EXPECT_GT(st.rays, 40u * 40u * 4u);
+    EXPECT_EQ(st.shadowRays, 0u);
 }
 
 // Every example in scenes/ loads without a warning and renders, small and at 1 spp, to an

@@ -47,7 +47,7 @@ bool parseInts(const std::string &s, std::vector<long> &out, size_t n) {
 
 void report(const RenderStats &st, const Film &film, int spp, const std::vector<std::string> &outputs) {
     double t = std::max(st.seconds, 1e-9);
-    std::fprintf(stderr, "rendered %dx%d at %d spp in %s: %ssamples/s, %srays/s (%.0f%% shadow rays), peak memory %.1f MiB\n",
+    std::fprintf(stderr, "rendered %dx%d at %d spp in %s: %ssamples/s, %srays/s (%.0f%% any-hit), peak memory %.1f MiB\n",
                  film.width(), film.height(), spp, formatDuration(st.seconds).c_str(),
                  formatCount(double(st.samples) / t).c_str(), formatCount(double(st.rays) / t).c_str(),
                  st.rays ? 100.0 * double(st.shadowRays) / double(st.rays) : 0.0, double(peakMemoryBytes()) / (1 << 20));

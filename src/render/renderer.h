@@ -31,7 +31,9 @@ struct RenderStats {
     double seconds = 0;
     uint64_t samples = 0;         ///< camera samples taken in this run
     uint64_t rays = 0;            ///< rays traced (camera, bounce and shadow)
-    uint64_t shadowRays = 0;      ///< of which shadow (any-hit) rays
+    /// Of which any-hit (occlusion) queries: shadow rays through empty space. Shadow rays
+    /// that cross medium boundaries are traced as closest-hit queries, surface by surface.
+    uint64_t shadowRays = 0;
     uint64_t invalidSamples = 0;  ///< NaN / infinite / negative samples dropped
     int firstInvalidX = -1, firstInvalidY = -1;  ///< a pixel (the first in scan order) with one
     bool interrupted = false;     ///< stopped before every pixel had the sampler's spp
