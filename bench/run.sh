@@ -17,25 +17,37 @@ done
 echo "raw Embree probe, 2 threads (compare with the render's rays/s and its share of any-hit rays):"
 "$musa" raybench scenes/cornell_box.json --threads 2
 
-echo "== Environment map (chinese_garden_1k), diffuse sphere on a plane, 256x256"
-# Reference: MIS at 1024 spp (its own noise is far below that of 16 spp).
+# References (MIS, sobol, another seed than the renders they judge): the env-map scene at
+# 16384 spp, the Cornell box at 4096, rendered once and kept in bench/.cache (delete a file
+# to render it again, e.g. after a change that alters the image's expected value).
 hdri="$(pwd)/scenes/envmaps/chinese_garden_1k.hdr"
 sed "s|../scenes/envmaps/chinese_garden_1k.hdr|$hdri|" bench/envmap_sphere.json > "$out/ref.json"
-"$musa" render "$out/ref.json" --spp 1024 --quiet -o "$out/ref.pfm"
-for integ in mats nee mis; do
-  sed "s/path_tracer_mis/path_tracer_$integ/" "$out/ref.json" > "$out/s_$integ.json"
-  line=$("$musa" render "$out/s_$integ.json" --spp 16 -o "$out/$integ.pfm" 2>&1 | grep '^rendered')
-  rmse=$(python3 bench/rmse.py "$out/$integ.pfm" "$out/ref.pfm")
-  echo "$integ: 16 spp RMSE $rmse; ${line#rendered }"
-done
-
-echo "== Samplers: RMSE at equal spp against a 4096-spp reference (256x256, MIS)"
-# The references use a different seed from the renders they judge.
 sed 's/"type": "independent"/"type": "sobol"/' "$out/ref.json" > "$out/env_ref.json"
 sed 's/"type": "independent"/"type": "sobol"/' scenes/cornell_box.json |
   sed "s|\"meshes/|\"$(pwd)/scenes/meshes/|g" > "$out/cbox_ref.json"
-"$musa" render "$out/env_ref.json" --spp 4096 --seed 977 --quiet -o "$out/env_ref.pfm"
-"$musa" render "$out/cbox_ref.json" --spp 4096 --seed 977 --quiet -o "$out/cbox_ref.pfm"
+mkdir -p bench/.cache
+reference() {  # scene name, spp: renders bench/.cache/run_<name>_ref_<spp>.pfm unless it exists
+  local cached="bench/.cache/run_$1_ref_$2.pfm"
+  if [ ! -f "$cached" ]; then
+    echo "(rendering the $1 reference at $2 spp, once)"
+    # Into the cache only once finished (an interrupted render saves a partial image and exits non-zero).
+    "$musa" render "$out/$1_ref.json" --spp "$2" --seed 977 --quiet -o "$out/$1_ref_new.pfm"
+    mv "$out/$1_ref_new.pfm" "$cached"
+  fi
+  cp "$cached" "$out/$1_ref.pfm"
+}
+reference env 16384
+reference cbox 4096
+
+echo "== Environment map (chinese_garden_1k), diffuse sphere on a plane, 256x256: RMSE at 16 spp against the 16384-spp reference"
+for integ in mats nee mis; do
+  sed "s/path_tracer_mis/path_tracer_$integ/" "$out/ref.json" > "$out/s_$integ.json"
+  line=$("$musa" render "$out/s_$integ.json" --spp 16 -o "$out/$integ.pfm" 2>&1 | grep '^rendered')
+  rmse=$(python3 bench/rmse.py "$out/$integ.pfm" "$out/env_ref.pfm")
+  echo "$integ: 16 spp RMSE $rmse; ${line#rendered }"
+done
+
+echo "== Samplers: RMSE at equal spp against the references (256x256, MIS)"
 for scene in env cbox; do
   for sampler in independent cmj sobol zsobol; do
     sed "s/\"type\": \"sobol\"/\"type\": \"$sampler\"/" "$out/${scene}_ref.json" > "$out/${scene}_$sampler.json"

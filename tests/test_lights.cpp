@@ -273,6 +273,45 @@ TEST(EnvironmentMap, PortalSamplingFollowsThePdf) {
     }
 }
 
+// LeAndPdf (an escaped ray's radiance and MIS density from one lookup) gives what Le and
+// pdf give apart: under a rotated map, with portals, from points on either side of them,
+// for the colour background's default, and for directions that are not unit vectors.
+TEST(EnvironmentMap, LeAndPdfAgreeWithLeAndPdfApart) {
+    auto img = std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/scenes/envmaps/chinese_garden_1k.hdr"));
+    EnvironmentMap::Portal window{{-2, -0.4f, -0.6f}, {0, 0, 1.2f}, {0, 0.8f, 0}};
+    EnvironmentMap plain(img, 1, Transform()), rotated(img, 3, Transform::rotate(70, {0.3f, 1, 0.2f})),
+        portal(img, 1, Transform::rotate(20, {0, 1, 0}), {window});
+    LightPtr constant = makeConstantInfiniteLight(Color3(0.2f, 0.5f, 1));
+    const Light *lights[] = {&plain, &rotated, &portal, constant.get()};
+    PCG32 rng(3, 9);
+    for (int k = 0; k < 4; ++k) {
+        const Light *l = lights[k];
+        int positive = 0, scaledOff = 0, n = 4000;
+        for (int i = 0; i < n; ++i) {
+            Vec3f dir = warp::squareToUniformSphere(rng.next2D());
+            Vec3f ref(rng.nextFloat() * 4 - 3, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f);
+            float pdf = -1;
+            Color3 L = l->LeAndPdf(dir, ref, &pdf);
+            Color3 Le = l->Le(dir);
+            EXPECT_EQ(L.r, Le.r) << "light " << k << ", direction " << i;
+            EXPECT_EQ(L.b, Le.b) << "light " << k << ", direction " << i;
+            float apart = l->pdf(ref, dir, nullptr);
+            EXPECT_NEAR(pdf, apart, 1e-5f * apart) << "light " << k << ", direction " << i;  // float rounding
+            EXPECT_EQ(l->LeAndPdf(dir, ref, nullptr).g, L.g);  // no pdf asked for: the same radiance
+            positive += pdf > 0;
+            // A longer vector is the same direction (to rounding, which moves a steep sun's
+            // density a little).
+            float scaledPdf;
+            Vec3f longer = dir * (0.3f + 4 * rng.nextFloat());
+            Color3 Ls = l->LeAndPdf(longer, ref, &scaledPdf);
+            EXPECT_EQ(Ls.g, l->Le(longer).g);
+            scaledOff += !(std::abs(scaledPdf - pdf) <= 1e-2f * pdf);
+        }
+        EXPECT_GT(positive, n * 9 / 10) << "light " << k;
+        EXPECT_LT(scaledOff, n / 200) << "light " << k;
+    }
+}
+
 TEST(EnvironmentMap, ConventionMatchesMitsuba) {
     // u = atan2(x, -z) / 2pi, v = acos(y) / pi: the image centre faces +z... (u = 0.5 -> +z).
     Vec2f c = EnvironmentMap::directionToUV({0, 0, 1});

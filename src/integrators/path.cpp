@@ -101,10 +101,11 @@ public:
             }
 
             if (!hit) {
+                if (directFromScatterCovered) break;
                 for (const Light *l : scene.infiniteLights()) {
-                    Color3 Le = l->Le(ray.d);
-                    if (!Le.isBlack() && !directFromScatterCovered)
-                        L += beta * Le * emissionWeight(specular, prevPdf, l, prevP, ray.d, nullptr);
+                    float lightPdf = 0;
+                    Color3 Le = l->LeAndPdf(ray.d, prevP, weighsEmission(specular) ? &lightPdf : nullptr);
+                    if (!Le.isBlack()) L += beta * Le * emissionWeight(specular, prevPdf, l, lightPdf);
                 }
                 break;
             }
@@ -122,8 +123,11 @@ public:
 
             if (m.isEmissive() && !directFromScatterCovered) {
                 Color3 Le = m.emitted(h, wo);
-                if (!Le.isBlack())
-                    L += beta * Le * emissionWeight(specular, prevPdf, scene.areaLight(h.shape), prevP, ray.d, &h);
+                const Light *light = scene.areaLight(h.shape);
+                if (!Le.isBlack()) {
+                    float lightPdf = weighsEmission(specular) && light ? light->pdf(prevP, normalize(ray.d), &h) : 0;
+                    L += beta * Le * emissionWeight(specular, prevPdf, light, lightPdf);
+                }
             }
             directFromScatterCovered = false;
             if (depth >= settings_.maxBounces) break;
@@ -258,8 +262,9 @@ private:
         if (!scene.intersectThroughInterfaces(r, medium, h, Tr)) {
             if (Tr.isBlack()) return Ld;
             for (const Light *l : scene.infiniteLights()) {
-                Color3 Le = l->Le(wi);
-                if (!Le.isBlack()) Ld += Tr * Le * weight(l, l->pdf(p, wi, nullptr));
+                float lightPdf;
+                Color3 Le = l->LeAndPdf(wi, p, &lightPdf);
+                if (!Le.isBlack()) Ld += Tr * Le * weight(l, lightPdf);
             }
             return Ld;
         }
@@ -300,14 +305,15 @@ private:
         return pa / (pa + pb + pc);
     }
 
-    /// Weight of emission found by the BSDF sample from prevP (pdf prevPdf).
-    float emissionWeight(bool specular, float prevPdf, const Light *light, const Vec3f &prevP, const Vec3f &dir,
-                         const SurfaceHit *onLight) const {
+    /// Whether emission found by a BSDF sample is MIS-weighted, so needs the light's pdf.
+    bool weighsEmission(bool specular) const { return strategy_ == Strategy::Mis && !specular; }
+    /// Weight of emission on `light` found by the BSDF sample (pdf prevPdf) whose direction
+    /// the light samples with solid-angle density lightPdf (read only if weighsEmission).
+    float emissionWeight(bool specular, float prevPdf, const Light *light, float lightPdf) const {
         if (strategy_ == Strategy::Mats || specular) return 1;
         if (strategy_ == Strategy::Nee) return light ? 0 : 1;  // lights were sampled; others can't be
         if (!light) return 1;
-        float lightPdf = lights_.pmf(light) * light->pdf(prevP, normalize(dir), onLight);
-        return mis(prevPdf, lightPdf);
+        return mis(prevPdf, lights_.pmf(light) * lightPdf);
     }
 
     /// Russian roulette after a scattering event in a medium (pbrt-v4's rule): only a

@@ -72,8 +72,7 @@ EnvironmentMap::Footprint EnvironmentMap::footprint(Vec2f uv) const {
     return f;
 }
 
-Color3 EnvironmentMap::lookup(Vec2f uv) const {
-    Footprint f = footprint(uv);
+Color3 EnvironmentMap::lookup(const Footprint &f) const {
     Color3 c = (image_->at(f.x0, f.y0) * (1 - f.tx) + image_->at(f.x1, f.y0) * f.tx) * (1 - f.ty) +
                (image_->at(f.x0, f.y1) * (1 - f.tx) + image_->at(f.x1, f.y1) * f.tx) * f.ty;
     return c * scale_;
@@ -84,10 +83,9 @@ float EnvironmentMap::vertexValue(const Color3 &texel, int row) const {
     return std::isfinite(l) && l > 0 ? l * rowSin_[size_t(row)] : 0;
 }
 
-float EnvironmentMap::uvPdf(Vec2f uv) const {
+float EnvironmentMap::uvPdf(Vec2f uv, const Footprint &f) const {
     // The distribution's density, from the four texels the lookup reads (its vertex
     // values): an escaped ray's MIS weight costs no memory access beyond its radiance.
-    Footprint f = footprint(uv);
     size_t j = size_t(f.row);
     const std::vector<float> &rowY = dist_.rowY();
     float ty = clamp((uv.y - rowY[j]) / (rowY[j + 1] - rowY[j]), 0, 1);
@@ -96,11 +94,35 @@ float EnvironmentMap::uvPdf(Vec2f uv) const {
     return lerp(f.tx, a, b) * invIntegral_;
 }
 
+float EnvironmentMap::mapPdf(const Vec3f &local, Vec2f uv, const Footprint &f) const {
+    float sinTheta = safeSqrt(1 - local.y * local.y);
+    if (!(sinTheta > 1e-6f)) return 0;
+    return uvPdf(uv, f) / (2 * kPi * kPi * sinTheta);
+}
+
 Color3 EnvironmentMap::Le(const Vec3f &dir) const {
     Vec3f d = toLocal_.vector(dir);
     float l = length(d);
     if (!(l > 0)) return Color3(0);
-    return lookup(directionToUV(d / l));
+    return lookup(footprint(directionToUV(d / l)));
+}
+
+Color3 EnvironmentMap::LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOut) const {
+    Vec3f d = toLocal_.vector(dir);
+    float l = length(d);
+    if (pdfOut) *pdfOut = 0;
+    if (!(l > 0)) return Color3(0);
+    d = d / l;
+    Vec2f uv = directionToUV(d);
+    Footprint f = footprint(uv);
+    Color3 c = lookup(f);
+    if (pdfOut && !c.isBlack()) {
+        float map = mapPdf(d, uv, f);
+        PortalDistribution::Window w[2 * kMaxPortals];
+        double total = portalSides_.empty() ? 0 : portalWindows(ref, w);
+        *pdfOut = total > 0 ? mixturePdf(normalize(dir), map, w, total) : map;
+    }
+    return c;
 }
 
 bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
@@ -114,7 +136,7 @@ bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
     if (!(sinTheta > 1e-6f)) return false;
     s.wi = normalize(toWorld_.vector(dl));
     s.pdf = pdfUV / (2 * kPi * kPi * sinTheta);
-    s.L = lookup(uv);
+    s.L = lookup(footprint(uv));
     s.dist = INFINITY;
     s.delta = false;
     return true;
@@ -125,9 +147,8 @@ float EnvironmentMap::pdfMap(const Vec3f &wi) const {
     float l = length(d);
     if (!(l > 0)) return 0;
     d = d / l;
-    float sinTheta = safeSqrt(1 - d.y * d.y);
-    if (!(sinTheta > 1e-6f)) return 0;
-    return uvPdf(directionToUV(d)) / (2 * kPi * kPi * sinTheta);
+    Vec2f uv = directionToUV(d);
+    return mapPdf(d, uv, footprint(uv));
 }
 
 double EnvironmentMap::portalWindows(const Vec3f &ref, PortalDistribution::Window *w) const {
@@ -139,12 +160,13 @@ double EnvironmentMap::portalWindows(const Vec3f &ref, PortalDistribution::Windo
     return total;
 }
 
-float EnvironmentMap::mixturePdf(const Vec3f &wi, const PortalDistribution::Window *w, double total) const {
+float EnvironmentMap::mixturePdf(const Vec3f &wi, float mapPdf, const PortalDistribution::Window *w,
+                                 double total) const {
     // Side i is chosen with probability mass_i / total and samples with pdf_i.
     double portal = 0;
     for (size_t i = 0; i < portalSides_.size(); ++i)
         if (w[i].mass > 0) portal += w[i].mass / total * portalSides_[i].pdf(w[i], wi);
-    return float(kMapFraction * pdfMap(wi) + (1 - kMapFraction) * portal);
+    return float(kMapFraction * mapPdf + (1 - kMapFraction) * portal);
 }
 
 bool EnvironmentMap::sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s) const {
@@ -165,7 +187,7 @@ bool EnvironmentMap::sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s)
         s.dist = INFINITY;
         s.delta = false;
     }
-    s.pdf = mixturePdf(s.wi, w, total);
+    s.pdf = mixturePdf(s.wi, pdfMap(s.wi), w, total);
     return s.pdf > 0;
 }
 
@@ -174,7 +196,7 @@ float EnvironmentMap::pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *)
     PortalDistribution::Window w[2 * kMaxPortals];
     double total = portalWindows(ref, w);
     if (!(total > 0)) return pdfMap(wi);
-    return mixturePdf(wi, w, total);
+    return mixturePdf(wi, pdfMap(wi), w, total);
 }
 
 float EnvironmentMap::power() const {
@@ -190,7 +212,7 @@ Image EnvironmentMap::pdfImage() const {
         for (int x = 0; x < w; ++x) {
             Vec2f uv((x + 0.5f) / w, (y + 0.5f) / h);
             float sinTheta = std::sin(kPi * uv.y);
-            out.at(x, y) = Color3(uvPdf(uv) / (2 * kPi * kPi * sinTheta));
+            out.at(x, y) = Color3(uvPdf(uv, footprint(uv)) / (2 * kPi * kPi * sinTheta));
         }
     return out;
 }

@@ -45,6 +45,8 @@ public:
     float power() const override;
     bool isInfinite() const override { return true; }
     Color3 Le(const Vec3f &dir) const override;
+    /// One direction-to-texel mapping and one texel fetch for both.
+    Color3 LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOut) const override;
     void preprocess(const Vec3f &, float radius) override { radius_ = radius; }
 
     /// Map-frame direction <-> (u, v).
@@ -64,17 +66,20 @@ private:
         float tx, ty;
     };
     Footprint footprint(Vec2f uv) const;
-    Color3 lookup(Vec2f uv) const;
+    Color3 lookup(const Footprint &f) const;
     /// A vertex of the sampling grid: a texel's luminance x sin(theta) of the grid row.
     float vertexValue(const Color3 &texel, int row) const;
-    /// The sampling density at uv, w.r.t. du dv.
-    float uvPdf(Vec2f uv) const;
+    /// The sampling density at uv (whose footprint is f), w.r.t. du dv.
+    float uvPdf(Vec2f uv, const Footprint &f) const;
+    /// The solid-angle density of the map's distribution at a unit map-frame direction.
+    float mapPdf(const Vec3f &local, Vec2f uv, const Footprint &f) const;
     /// Direction from the map's distribution: world direction, radiance, solid-angle pdf.
     bool sampleMap(Vec2f u, LightSample &s) const;
     float pdfMap(const Vec3f &wi) const;
     /// What ref sees through each portal side (mass 0 where nothing); the total mass.
     double portalWindows(const Vec3f &ref, PortalDistribution::Window *w) const;
-    float mixturePdf(const Vec3f &wi, const PortalDistribution::Window *w, double total) const;
+    /// The pdf of the mixture, given the map's own density of wi.
+    float mixturePdf(const Vec3f &wi, float mapPdf, const PortalDistribution::Window *w, double total) const;
     std::shared_ptr<const Image> image_;
     float scale_;
     Transform toWorld_, toLocal_;

@@ -38,6 +38,13 @@ public:
     virtual bool position(Vec3f & /*p*/) const { return false; }
     /// Radiance arriving along a ray that escapes the scene in direction `dir` (infinite lights).
     virtual Color3 Le(const Vec3f &) const { return Color3(0); }
+    /// Le(dir) and, unless `pdfOut` is null, pdf(ref, dir) (the MIS weight of an escaped
+    /// ray needs both); lights that can share the work of the two override it.
+    virtual Color3 LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOut) const {
+        Color3 c = Le(dir);
+        if (pdfOut) *pdfOut = c.isBlack() ? 0 : pdf(ref, dir, nullptr);
+        return c;
+    }
     /// Called once the scene bounds are known (infinite lights use the radius).
     virtual void preprocess(const Vec3f & /*centre*/, float /*radius*/) {}
 };

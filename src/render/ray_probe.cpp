@@ -1,6 +1,6 @@
 #include "render/ray_probe.h"
-#include <atomic>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <vector>
 #include "core/rng.h"
