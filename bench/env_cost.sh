@@ -2,9 +2,13 @@
 # What share of render time the environment map takes, by perf's call graphs: the diffuse
 # sphere under chinese_garden_1k.hdr (bench/envmap_sphere.json), MIS, one thread.
 # Sampling = EnvironmentMap::sampleMap (drawing a direction: row and column search, its
-# pdf, the direction, and the radiance lookup of the drawn direction) + pdfMap (the
-# MIS pdf of an escaped ray); radiance = the lookups for escaped rays (Le), which any
-# renderer pays. Needs perf (Debian: linux-perf); prints a note and exits 0 without it.
+# pdf, the direction, and the radiance lookup of the drawn direction) + the MIS pdf of an
+# escaped ray (uvPdf inside LeAndPdf, or pdfMap when a light's pdf is asked for alone);
+# radiance = the lookups for escaped rays (LeAndPdf without its uvPdf, and Le), which any
+# renderer pays. (Le ends in a tail call of its lookup, which perf then charges to Le's
+# caller: before escaped rays went through LeAndPdf, this script counted 5-6% for their
+# radiance where about a quarter of the time went.) Needs perf (Debian: linux-perf); prints a note and exits
+# 0 without it.
 # Usage: bench/env_cost.sh [musa binary]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,19 +24,29 @@ if ! perf record -q --call-graph dwarf,16384 -F 1999 -o "$out/perf.data" \
   exit 0
 fi
 perf report -i "$out/perf.data" --children --stdio -g none --sort sym 2>/dev/null > "$out/report.txt"
-share() {  # inclusive % of the first symbol matching $1
-  grep -F "$1" "$out/report.txt" | head -1 | awk '{gsub("%", "", $1); print $1}'
+share() {  # inclusive % of the first symbol matching $1 (empty if none)
+  { grep -F "$1" "$out/report.txt" || true; } | head -1 | awk '{gsub("%", "", $1); print $1}'
+}
+symbol() {  # inclusive % of the symbol named exactly $1 (empty if none)
+  awk -v name="$1" '$3 == "[.]" && $4 == name && NF == 4 {gsub("%", "", $1); print $1; exit}' "$out/report.txt"
 }
 render=$(share 'musa::render(musa::Scene const&')
-sample=$(share 'musa::EnvironmentMap::sampleMap')
-pdf=$(share 'musa::EnvironmentMap::pdfMap')
-le=$(share 'musa::EnvironmentMap::Le')
-python3 - "$render" "$sample" "$pdf" "$le" <<'EOF'
+sample=$(symbol 'musa::EnvironmentMap::sampleMap')
+pdf=$(symbol 'musa::EnvironmentMap::pdfMap')
+uvpdf=$(symbol 'musa::EnvironmentMap::uvPdf')
+le=$(symbol 'musa::EnvironmentMap::Le')
+leandpdf=$(symbol 'musa::EnvironmentMap::LeAndPdf')
+python3 - "$render" "$sample" "$pdf" "$uvpdf" "$le" "$leandpdf" <<'EOF'
 import sys
-render, sample, pdf, le = (float(x or 0) for x in sys.argv[1:])
+render, sample, pdf, uvpdf, le, leandpdf = (float(x or 0) for x in sys.argv[1:])
+# uvPdf is called by pdfMap and by LeAndPdf. The path tracers take an escaped ray's pdf
+# from LeAndPdf, so pdfMap appears only where a light's pdf is asked for alone (and its
+# share then holds its uvPdf calls).
+pdf = pdf if pdf > 0 else uvpdf
+le = le + max(0.0, leandpdf - uvpdf)
 if render <= 0:
     sys.exit("env_cost: no render samples in the profile")
 print("== Environment map's share of render time (perf, 1 thread, envmap_sphere, 32 spp)")
-print("sampling (sampleMap + pdfMap): %.1f%%   radiance of escaped rays (Le): %.1f%%"
+print("sampling (sampleMap + MIS pdf): %.1f%%   radiance of escaped rays (LeAndPdf, Le): %.1f%%"
       % (100 * (sample + pdf) / render, 100 * le / render))
 EOF
