@@ -463,6 +463,34 @@ TEST(Distribution, BilinearOfZeroValuesDrawsNothing) {
     EXPECT_EQ(d.pdf({0.3f, 0.6f}), 0);
 }
 
+// A distribution that keeps no copy of its values, given them cell by cell by its owner,
+// draws exactly the points and densities of one that keeps them.
+TEST(Distribution, BilinearWithValuesSuppliedByTheOwner) {
+    const int nx = 9;
+    std::vector<float> rowY = {0, 0.1f, 0.45f, 0.5f, 1}, values(rowY.size() * nx);
+    PCG32 rng(4, 2);
+    for (float &v : values) v = rng.nextFloat() < 0.2f ? 0 : rng.nextFloat() * 3;
+    BilinearDistribution2D kept(values, nx, rowY), bare(values, nx, rowY, false);
+    int drawn = 0;
+    for (int k = 0; k < 20000; ++k) {
+        Vec2f u = rng.next2D(), p, q;
+        float pdf = 0, pdfBare = 0;
+        bool a = kept.sample(u, p, pdf);
+        BilinearDistribution2D::Cell c;
+        ASSERT_TRUE(bare.locate(u, c));
+        const float *r0 = &values[c.j * nx + c.i], *r1 = r0 + nx;
+        float v[4] = {r0[0], r0[1], r1[0], r1[1]};
+        bool b = bare.place(c, v, q, pdfBare);
+        ASSERT_EQ(a, b);
+        if (!a) continue;
+        ++drawn;
+        EXPECT_EQ(p.x, q.x);
+        EXPECT_EQ(p.y, q.y);
+        EXPECT_EQ(pdf, pdfBare);
+    }
+    EXPECT_GT(drawn, 19000);
+}
+
 TEST(Distribution, OneDimensionalSkipsZeroWeights) {
     Distribution1D d({0, 1, 0, 0, 3, 0});
     std::vector<int> counts(6, 0);

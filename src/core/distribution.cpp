@@ -72,7 +72,8 @@ inline float pointIn(float lo, float hi, float t) {
 }
 }  // namespace
 
-BilinearDistribution2D::BilinearDistribution2D(std::vector<float> values, int nx, std::vector<float> rowY)
+BilinearDistribution2D::BilinearDistribution2D(std::vector<float> values, int nx, std::vector<float> rowY,
+                                               bool keepValues)
     : nx_(size_t(nx)), values_(std::move(values)), rowY_(std::move(rowY)) {
     const size_t ny = rowY_.size(), n = nx_;
     for (float &v : values_) v = std::isfinite(v) ? std::max(0.0f, v) : 0;
@@ -103,13 +104,21 @@ BilinearDistribution2D::BilinearDistribution2D(std::vector<float> values, int nx
         integral_ += m;
     }
     marginal_ = Distribution1D(mass);
+    if (!keepValues) std::vector<float>().swap(values_);
 }
 
-float BilinearDistribution2D::densityAt(size_t j, size_t i, Vec2f p) const {
+void BilinearDistribution2D::cellValues(size_t j, size_t i, float v[4]) const {
+    const float *r0 = &values_[j * nx_ + i], *r1 = r0 + nx_;
+    v[0] = r0[0];
+    v[1] = r0[1];
+    v[2] = r1[0];
+    v[3] = r1[1];
+}
+
+float BilinearDistribution2D::densityAt(size_t j, size_t i, const float v[4], Vec2f p) const {
     float ty = clamp((p.y - rowY_[j]) / (rowY_[j + 1] - rowY_[j]), 0, 1);
     float tx = clamp(p.x * float(nx_ - 1) - float(i), 0, 1);
-    const float *r0 = &values_[j * nx_ + i], *r1 = r0 + nx_;
-    float a = (1 - ty) * r0[0] + ty * r1[0], b = (1 - ty) * r0[1] + ty * r1[1];
+    float a = (1 - ty) * v[0] + ty * v[2], b = (1 - ty) * v[1] + ty * v[3];
     return float(((1 - tx) * a + tx * b) / integral_);
 }
 
@@ -123,37 +132,51 @@ size_t BilinearDistribution2D::searchRows(size_t row, float alpha, float u) cons
     return std::min(i, nx_ - 2);
 }
 
-bool BilinearDistribution2D::sample(Vec2f u, Vec2f &p, float &pdfOut) const {
-    pdfOut = 0;
+bool BilinearDistribution2D::locate(Vec2f u, Cell &c) const {
     if (!(integral_ > 0)) return false;
     // y: the interval between two rows, then the linear density between their integrals.
     float uy;
-    size_t j = marginal_.sampleDiscrete(u.y, nullptr, &uy);
-    float r0 = rowIntegral_[j], r1 = rowIntegral_[j + 1];
-    float ty = invertLinear(r0, r1, uy);
+    c.j = marginal_.sampleDiscrete(u.y, nullptr, &uy);
+    float r0 = rowIntegral_[c.j], r1 = rowIntegral_[c.j + 1];
+    c.ty = invertLinear(r0, r1, uy);
     // x: the conditional at that y blends the two rows' cdfs in proportion to what each
     // contributes there.
-    float w0 = (1 - ty) * r0, w1 = ty * r1;
+    float w0 = (1 - c.ty) * r0, w1 = c.ty * r1;
     float alpha = w0 + w1 > 0 ? w1 / (w0 + w1) : 0.5f;
-    size_t i = searchRows(j, alpha, u.x);
-    const float *c0 = &level0_[j * n0_ + i], *c1 = c0 + n0_;
+    c.i = searchRows(c.j, alpha, u.x);
+    const float *c0 = &level0_[c.j * n0_ + c.i], *c1 = c0 + n0_;
     float lo = (1 - alpha) * c0[0] + alpha * c1[0], hi = (1 - alpha) * c0[1] + alpha * c1[1];
-    float ux = hi > lo ? std::min((u.x - lo) / (hi - lo), 0x1.fffffep-1f) : 0;
+    c.ux = hi > lo ? std::min((u.x - lo) / (hi - lo), 0x1.fffffep-1f) : 0;
+    return true;
+}
+
+bool BilinearDistribution2D::place(const Cell &c, const float v[4], Vec2f &p, float &pdfOut) const {
     // Within the interval, the density is linear between the blended vertex values.
-    const float *v0 = &values_[j * nx_ + i], *v1 = v0 + nx_;
-    float a = (1 - ty) * v0[0] + ty * v1[0], b = (1 - ty) * v0[1] + ty * v1[1];
-    float tx = invertLinear(a, b, ux);
+    float a = (1 - c.ty) * v[0] + c.ty * v[2], b = (1 - c.ty) * v[1] + c.ty * v[3];
+    float tx = invertLinear(a, b, c.ux);
     float step = 1.0f / float(nx_ - 1);
-    p = Vec2f(pointIn(float(i) * step, i + 2 == nx_ ? 1.0f : float(i + 1) * step, tx),
-              pointIn(rowY_[j], rowY_[j + 1], ty));
-    pdfOut = densityAt(j, i, p);  // at the point as rounded, exactly as pdf() computes it
+    p = Vec2f(pointIn(float(c.i) * step, c.i + 2 == nx_ ? 1.0f : float(c.i + 1) * step, tx),
+              pointIn(rowY_[c.j], rowY_[c.j + 1], c.ty));
+    pdfOut = densityAt(c.j, c.i, v, p);  // at the point as rounded, exactly as pdf() computes it
     return pdfOut > 0;
+}
+
+bool BilinearDistribution2D::sample(Vec2f u, Vec2f &p, float &pdfOut) const {
+    pdfOut = 0;
+    Cell c;
+    if (!locate(u, c)) return false;
+    float v[4];
+    cellValues(c.j, c.i, v);
+    return place(c, v, p, pdfOut);
 }
 
 float BilinearDistribution2D::pdf(Vec2f p) const {
     if (!(p.x >= 0 && p.x < 1 && p.y >= 0 && p.y < 1) || !(integral_ > 0)) return 0;
     size_t j = lastNotAbove(rowY_.data(), rowY_.size() - 1, p.y);
-    return densityAt(j, std::min(size_t(p.x * float(nx_ - 1)), nx_ - 2), p);
+    size_t i = std::min(size_t(p.x * float(nx_ - 1)), nx_ - 2);
+    float v[4];
+    cellValues(j, i, v);
+    return densityAt(j, i, v, p);
 }
 
 }  // namespace musa

@@ -34,14 +34,30 @@ private:
 /// cdf is stored in float in one flat array, with two sparser copies (every 16th value, and
 /// every 256th), so the search in a pair of rows reads six cache lines. An interval lighter
 /// than float resolution of its row's total is never drawn, though its pdf is not 0.
+///
+/// Sampling is two steps, so that an owner holding the vertex values in another form (the
+/// environment map's texels) can supply them and the distribution need not keep a copy:
+/// locate() finds the cell, place() the point in it from the cell's four vertex values.
 class BilinearDistribution2D {
 public:
     BilinearDistribution2D() = default;
-    /// `values` holds rowY.size() rows of nx values (nx >= 2, at least two rows).
-    BilinearDistribution2D(std::vector<float> values, int nx, std::vector<float> rowY);
+    /// `values` holds rowY.size() rows of nx values (nx >= 2, at least two rows). Without
+    /// keepValues, only locate() and place() may be used (sample() and pdf() need them).
+    BilinearDistribution2D(std::vector<float> values, int nx, std::vector<float> rowY, bool keepValues = true);
     /// A point in [0,1)^2 and its density (w.r.t. dx dy); false where the density is 0.
     bool sample(Vec2f u, Vec2f &p, float &pdf) const;
     float pdf(Vec2f p) const;
+
+    /// Where a sample falls: between rows j, j + 1 and columns i, i + 1, at ty of the way
+    /// from row j to row j + 1, and the uniform that picks x within the cell.
+    struct Cell {
+        size_t j = 0, i = 0;
+        float ty = 0, ux = 0;
+    };
+    bool locate(Vec2f u, Cell &c) const;
+    /// The point and its density, given the cell's vertex values at (j, i), (j, i + 1),
+    /// (j + 1, i), (j + 1, i + 1): the values the distribution was built from.
+    bool place(const Cell &c, const float v[4], Vec2f &p, float &pdf) const;
     /// Integral of the interpolated values over the unit square.
     double integral() const { return integral_; }
     /// The rows' heights, as given.
@@ -49,8 +65,10 @@ public:
 
 private:
     size_t searchRows(size_t row, float alpha, float u) const;
-    /// The density at p, in the cell between rows j, j + 1 and columns i, i + 1.
-    float densityAt(size_t j, size_t i, Vec2f p) const;
+    /// The density at p, in the cell between rows j, j + 1 and columns i, i + 1 (vertex
+    /// values v as in place()).
+    float densityAt(size_t j, size_t i, const float v[4], Vec2f p) const;
+    void cellValues(size_t j, size_t i, float v[4]) const;
 
     size_t nx_ = 0;
     std::vector<float> values_, rowY_;

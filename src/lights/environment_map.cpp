@@ -30,7 +30,10 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
         for (int i = 0; i <= w; ++i)
             values[size_t(j) * (size_t(w) + 1) + size_t(i)] = vertexValue(image_->at(i == w ? 0 : i, y), j);
     }
-    dist_ = BilinearDistribution2D(std::move(values), w + 1, std::move(rowY));
+    // The grid's values are read back from the texels when sampling (gridCell), so the
+    // distribution keeps no copy: the lines the draw reads are then the ones the radiance
+    // lookup of the drawn direction reads next.
+    dist_ = BilinearDistribution2D(std::move(values), w + 1, std::move(rowY), false);
     halfTexel_ = 0.5f / float(w);
     invIntegral_ = dist_.integral() > 0 ? float(1 / dist_.integral()) : 0;
     // Portal tables with two cells per texel row: coarser
@@ -125,10 +128,23 @@ Color3 EnvironmentMap::LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOu
     return c;
 }
 
+void EnvironmentMap::gridCell(size_t j, size_t i, float v[4]) const {
+    int w = image_->width(), h = image_->height();
+    int x0 = int(i), x1 = x0 + 1 == w ? 0 : x0 + 1;  // grid column w repeats column 0
+    int y0 = std::clamp(int(j) - 1, 0, h - 1), y1 = std::clamp(int(j), 0, h - 1);
+    v[0] = vertexValue(image_->at(x0, y0), int(j));
+    v[1] = vertexValue(image_->at(x1, y0), int(j));
+    v[2] = vertexValue(image_->at(x0, y1), int(j) + 1);
+    v[3] = vertexValue(image_->at(x1, y1), int(j) + 1);
+}
+
 bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
     Vec2f uv;
-    float pdfUV;
-    if (!dist_.sample(u, uv, pdfUV)) return false;
+    float pdfUV, v[4];
+    BilinearDistribution2D::Cell cell;
+    if (!dist_.locate(u, cell)) return false;
+    gridCell(cell.j, cell.i, v);
+    if (!dist_.place(cell, v, uv, pdfUV)) return false;
     uv.x += halfTexel_;
     if (uv.x >= 1) uv.x -= 1;
     Vec3f dl = uvToDirection(uv);

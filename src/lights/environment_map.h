@@ -69,6 +69,9 @@ private:
     Color3 lookup(const Footprint &f) const;
     /// A vertex of the sampling grid: a texel's luminance x sin(theta) of the grid row.
     float vertexValue(const Color3 &texel, int row) const;
+    /// The vertex values of the grid's cell between rows j, j + 1 and columns i, i + 1,
+    /// from the texels (in BilinearDistribution2D::place's order).
+    void gridCell(size_t j, size_t i, float v[4]) const;
     /// The sampling density at uv (whose footprint is f), w.r.t. du dv.
     float uvPdf(Vec2f uv, const Footprint &f) const;
     /// The solid-angle density of the map's distribution at a unit map-frame direction.
