@@ -491,6 +491,37 @@ TEST(Distribution, BilinearWithValuesSuppliedByTheOwner) {
     EXPECT_GT(drawn, 19000);
 }
 
+// The guide table only narrows the search: every draw is the i with cdf(i) <= u <
+// cdf(i + 1), for sizes around and above the table's (2^16), runs of zero weights, a
+// single huge weight, u on the table's steps and on the cdf's own values.
+TEST(Distribution, OneDimensionalGuideTableFindsTheInverse) {
+    PCG32 rng(8, 3);
+    for (size_t n : {size_t(1), size_t(2), size_t(3), size_t(7), size_t(64), size_t(1000), size_t(65537), size_t(300000)}) {
+        std::vector<float> w(n);
+        for (size_t i = 0; i < n; ++i) w[i] = rng.nextFloat() < 0.3f ? 0 : rng.nextFloat();
+        if (n > 10) {
+            for (size_t i = n / 3; i < n / 2; ++i) w[i] = 0;  // a long run of zeros
+            w[n / 5] = 1e6f;                                  // one entry holding most of the mass
+        }
+        Distribution1D d(w);
+        std::vector<float> us;
+        for (int k = 0; k < 20000; ++k) us.push_back(rng.nextFloat());
+        for (int k = 0; k <= 256; ++k) us.push_back(std::min(k / 256.0f, 0x1.fffffep-1f));
+        for (size_t i = 0; i < n; i += std::max<size_t>(1, n / 500)) us.push_back(std::min(float(d.cdf(i)), 0x1.fffffep-1f));
+        us.push_back(0x1.fffffep-1f);
+        for (float u : us) {
+            size_t i = d.sampleDiscrete(u);
+            ASSERT_LT(i, n);
+            ASSERT_LE(d.cdf(i), double(u)) << "n " << n << ", u " << u;
+            ASSERT_GT(d.cdf(i + 1), double(u)) << "n " << n << ", u " << u;
+        }
+    }
+    Distribution1D none(std::vector<float>{});
+    float pmf = 1;
+    EXPECT_EQ(none.sampleDiscrete(0.5f, &pmf), 0u);
+    EXPECT_EQ(pmf, 0);
+}
+
 TEST(Distribution, OneDimensionalSkipsZeroWeights) {
     Distribution1D d({0, 1, 0, 0, 3, 0});
     std::vector<int> counts(6, 0);

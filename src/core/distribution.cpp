@@ -14,6 +14,18 @@ Distribution1D::Distribution1D(const std::vector<float> &w) : cdf_(w.size() + 1,
         for (size_t i = 1; i <= n; ++i) cdf_[i] = double(i) / double(n);
     }
     cdf_[n] = 1;
+    if (n == 0) return;  // nothing to draw (sampleDiscrete returns 0 with pmf 0)
+    // G a power of two (so u * G and k / G are exact), about n, at most 2^16 entries.
+    size_t g = 1;
+    while (g < n && g < (size_t(1) << 16)) g *= 2;
+    guideScale_ = double(g);
+    guide_.resize(g + 1);
+    size_t i = 0;
+    for (size_t k = 0; k < g; ++k) {  // the largest i < n with cdf[i] <= k / G
+        while (i + 1 < n && cdf_[i + 1] <= double(k) / double(g)) ++i;
+        guide_[k] = uint32_t(i);
+    }
+    guide_[g] = uint32_t(n - 1);
 }
 
 namespace {
@@ -32,9 +44,16 @@ size_t lastNotAbove(const T *cdf, size_t n, U u) {
 }  // namespace
 
 size_t Distribution1D::sampleDiscrete(float u, float *pmfOut, float *uRemapped) const {
-    size_t n = size();
-    // cdf[i + 1] > u >= cdf[i]: a zero-probability entry (cdf[i + 1] == cdf[i]) is never picked.
-    size_t i = lastNotAbove(cdf_.data(), n, double(u));
+    // cdf[i + 1] > u >= cdf[i]: a zero-probability entry (cdf[i + 1] == cdf[i]) is never
+    // picked. With k / G <= u < (k + 1) / G, that i lies between guide[k] and guide[k + 1].
+    if (guide_.empty()) {
+        if (pmfOut) *pmfOut = 0;
+        if (uRemapped) *uRemapped = 0;
+        return 0;
+    }
+    size_t k = std::min(size_t(std::max(double(u), 0.0) * guideScale_), guide_.size() - 2);
+    size_t lo = guide_[k], hi = guide_[k + 1];
+    size_t i = lo + lastNotAbove(cdf_.data() + lo, hi - lo + 1, double(u));
     double width = cdf_[i + 1] - cdf_[i];
     if (pmfOut) *pmfOut = float(width);
     if (uRemapped) *uRemapped = width > 0 ? std::min(float((u - cdf_[i]) / width), 0x1.fffffep-1f) : 0;

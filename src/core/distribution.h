@@ -1,5 +1,6 @@
 // Distributions sampled by inverting their CDFs: piecewise constant in 1D, bilinear in 2D.
 #pragma once
+#include <cstdint>
 #include <vector>
 #include "core/vector.h"
 
@@ -16,12 +17,19 @@ public:
     /// Sum of weights / n: the integral of the step function over [0, 1].
     double integral() const { return integral_; }
     double sum() const { return integral_ * double(size()); }
-    /// Discrete index with probability w_i / sum; pmf and the remapped uniform in [0,1).
+    /// Discrete index with probability w_i / sum (the i with cdf(i) <= u < cdf(i + 1)); pmf
+    /// and the remapped uniform in [0,1). A guide table (the cutpoint method of Chen and
+    /// Asau) narrows the search to the entries between u's two neighbouring multiples of
+    /// 1/G, so a draw reads one or two cache lines of the cdf instead of log2(n).
     size_t sampleDiscrete(float u, float *pmf = nullptr, float *uRemapped = nullptr) const;
     float pmf(size_t i) const;
+    /// The sum of the first i weights over the total (cdf(0) = 0, cdf(size()) = 1).
+    double cdf(size_t i) const { return cdf_[i]; }
 
 private:
-    std::vector<double> cdf_;  // size n+1
+    std::vector<double> cdf_;      // size n+1
+    std::vector<uint32_t> guide_;  // G + 1 entries: guide_[k] is the draw for u = k / G
+    double guideScale_ = 0;        // G, a power of two
     double integral_ = 0;
 };
 
