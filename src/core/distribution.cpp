@@ -14,7 +14,8 @@ Distribution1D::Distribution1D(const std::vector<float> &w) : cdf_(w.size() + 1,
         for (size_t i = 1; i <= n; ++i) cdf_[i] = double(i) / double(n);
     }
     cdf_[n] = 1;
-    if (n == 0) return;  // nothing to draw (sampleDiscrete returns 0 with pmf 0)
+    // A few entries are searched directly: the table would cost more than it saves.
+    if (n <= kDirectSearch) return;
     // G a power of two (so u * G and k / G are exact), about n, at most 2^16 entries.
     size_t g = 1;
     while (g < n && g < (size_t(1) << 16)) g *= 2;
@@ -46,13 +47,18 @@ size_t lastNotAbove(const T *cdf, size_t n, U u) {
 size_t Distribution1D::sampleDiscrete(float u, float *pmfOut, float *uRemapped) const {
     // cdf[i + 1] > u >= cdf[i]: a zero-probability entry (cdf[i + 1] == cdf[i]) is never
     // picked. With k / G <= u < (k + 1) / G, that i lies between guide[k] and guide[k + 1].
-    if (guide_.empty()) {
+    size_t n = size();
+    if (n == 0) {
         if (pmfOut) *pmfOut = 0;
         if (uRemapped) *uRemapped = 0;
         return 0;
     }
-    size_t k = std::min(size_t(std::max(double(u), 0.0) * guideScale_), guide_.size() - 2);
-    size_t lo = guide_[k], hi = guide_[k + 1];
+    size_t lo = 0, hi = n - 1;
+    if (!guide_.empty()) {
+        size_t k = std::min(size_t(std::max(double(u), 0.0) * guideScale_), guide_.size() - 2);
+        lo = guide_[k];
+        hi = guide_[k + 1];
+    }
     size_t i = lo + lastNotAbove(cdf_.data() + lo, hi - lo + 1, double(u));
     double width = cdf_[i + 1] - cdf_[i];
     if (pmfOut) *pmfOut = float(width);

@@ -20,11 +20,13 @@ public:
     /// Discrete index with probability w_i / sum (the i with cdf(i) <= u < cdf(i + 1)); pmf
     /// and the remapped uniform in [0,1). A guide table (the cutpoint method of Chen and
     /// Asau) narrows the search to the entries between u's two neighbouring multiples of
-    /// 1/G, so a draw reads one or two cache lines of the cdf instead of log2(n).
+    /// 1/G, so a draw reads one or two cache lines of the cdf instead of log2(n). Up to
+    /// kDirectSearch entries are searched directly.
     size_t sampleDiscrete(float u, float *pmf = nullptr, float *uRemapped = nullptr) const;
     float pmf(size_t i) const;
     /// The sum of the first i weights over the total (cdf(0) = 0, cdf(size()) = 1).
     double cdf(size_t i) const { return cdf_[i]; }
+    static constexpr size_t kDirectSearch = 32;
 
 private:
     std::vector<double> cdf_;      // size n+1
