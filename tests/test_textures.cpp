@@ -98,3 +98,11 @@ TEST(Image, WriteLeavesNoTemporaryFiles) {
         EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
     EXPECT_THROW(Image::read((dir / "missing.png").string()), std::runtime_error);
 }
+
+// An EXR whose offsets point past the end of the data (here at 2^64 - 1: found by
+// fuzz_image) is a clean error, with no read outside the bytes (the sanitizer build checks).
+TEST(Image, ExrSeekingPastTheEndIsAnError) {
+    std::string bytes = test::readFile(std::string(MUSA_SOURCE_DIR) + "/tests/fuzz/corpus/image/regression_exr_seek_past_end");
+    ASSERT_GT(bytes.size(), 1u);
+    EXPECT_THROW(Image::decode(bytes.substr(1), ".exr"), std::runtime_error);  // the first byte picks the format
+}

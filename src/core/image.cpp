@@ -45,7 +45,9 @@ class MemoryIStream : public Imf::IStream {
 public:
     explicit MemoryIStream(const std::string &data) : Imf::IStream("memory"), data_(data) {}
     bool read(char c[], int n) override {
-        if (n < 0 || pos_ + uint64_t(n) > data_.size()) throw std::runtime_error("EXR file is truncated");
+        // (A corrupt offset table can seek anywhere: pos_ + n must not wrap around.)
+        if (n < 0 || pos_ > data_.size() || uint64_t(n) > data_.size() - pos_)
+            throw std::runtime_error("EXR file is truncated");
         std::memcpy(c, data_.data() + pos_, size_t(n));
         pos_ += uint64_t(n);
         return pos_ < data_.size();
