@@ -68,6 +68,9 @@ public:
     /// The point and its density, given the cell's vertex values at (j, i), (j, i + 1),
     /// (j + 1, i), (j + 1, i + 1): the values the distribution was built from.
     bool place(const Cell &c, const float v[4], Vec2f &p, float &pdf) const;
+    /// The density at p, in the cell between rows j, j + 1 and columns i, i + 1, whose
+    /// vertex values v are as in place().
+    float densityAt(size_t j, size_t i, const float v[4], Vec2f p) const;
     /// Integral of the interpolated values over the unit square.
     double integral() const { return integral_; }
     /// The rows' heights, as given.
@@ -75,9 +78,6 @@ public:
 
 private:
     size_t searchRows(size_t row, float alpha, float u) const;
-    /// The density at p, in the cell between rows j, j + 1 and columns i, i + 1 (vertex
-    /// values v as in place()).
-    float densityAt(size_t j, size_t i, const float v[4], Vec2f p) const;
     void cellValues(size_t j, size_t i, float v[4]) const;
 
     size_t nx_ = 0;

@@ -35,7 +35,6 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
     // lookup of the drawn direction reads next.
     dist_ = BilinearDistribution2D(std::move(values), w + 1, std::move(rowY), false);
     halfTexel_ = 0.5f / float(w);
-    invIntegral_ = dist_.integral() > 0 ? float(1 / dist_.integral()) : 0;
     // Portal tables with two cells per texel row: coarser
     // tables spread a small sun over too wide a cell (measured: 3.4x the variance of
     // direct sunlight at 512 cells, for a 1k map, than at 1024).
@@ -87,14 +86,13 @@ float EnvironmentMap::vertexValue(const Color3 &texel, int row) const {
 }
 
 float EnvironmentMap::uvPdf(Vec2f uv, const Footprint &f) const {
-    // The distribution's density, from the four texels the lookup reads (its vertex
-    // values): an escaped ray's MIS weight costs no memory access beyond its radiance.
-    size_t j = size_t(f.row);
-    const std::vector<float> &rowY = dist_.rowY();
-    float ty = clamp((uv.y - rowY[j]) / (rowY[j + 1] - rowY[j]), 0, 1);
-    float a = lerp(ty, vertexValue(image_->at(f.x0, f.y0), f.row), vertexValue(image_->at(f.x0, f.y1), f.row + 1));
-    float b = lerp(ty, vertexValue(image_->at(f.x1, f.y0), f.row), vertexValue(image_->at(f.x1, f.y1), f.row + 1));
-    return lerp(f.tx, a, b) * invIntegral_;
+    // The distribution's density, from the four texels the lookup reads (the grid cell's
+    // vertex values): an escaped ray's MIS weight costs no memory access beyond its radiance.
+    // The lookup's texel x0 is the grid's column, its grid row the cell's lower row.
+    float v[4];
+    gridCell(size_t(f.row), size_t(f.x0), v);
+    float x = uv.x - halfTexel_;
+    return dist_.densityAt(size_t(f.row), size_t(f.x0), v, {x < 0 ? x + 1 : x, uv.y});
 }
 
 float EnvironmentMap::mapPdf(const Vec3f &local, Vec2f uv, const Footprint &f) const {
@@ -103,12 +101,7 @@ float EnvironmentMap::mapPdf(const Vec3f &local, Vec2f uv, const Footprint &f) c
     return uvPdf(uv, f) / (2 * kPi * kPi * sinTheta);
 }
 
-Color3 EnvironmentMap::Le(const Vec3f &dir) const {
-    Vec3f d = toLocal_.vector(dir);
-    float l = length(d);
-    if (!(l > 0)) return Color3(0);
-    return lookup(footprint(directionToUV(d / l)));
-}
+Color3 EnvironmentMap::Le(const Vec3f &dir) const { return LeAndPdf(dir, {}, nullptr); }
 
 Color3 EnvironmentMap::LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOut) const {
     Vec3f d = toLocal_.vector(dir);
@@ -119,12 +112,7 @@ Color3 EnvironmentMap::LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOu
     Vec2f uv = directionToUV(d);
     Footprint f = footprint(uv);
     Color3 c = lookup(f);
-    if (pdfOut && !c.isBlack()) {
-        float map = mapPdf(d, uv, f);
-        PortalDistribution::Window w[2 * kMaxPortals];
-        double total = portalSides_.empty() ? 0 : portalWindows(ref, w);
-        *pdfOut = total > 0 ? mixturePdf(normalize(dir), map, w, total) : map;
-    }
+    if (pdfOut && !c.isBlack()) *pdfOut = withPortals(ref, normalize(dir), mapPdf(d, uv, f));
     return c;
 }
 
@@ -207,12 +195,15 @@ bool EnvironmentMap::sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s)
     return s.pdf > 0;
 }
 
-float EnvironmentMap::pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *) const {
-    if (portalSides_.empty()) return pdfMap(wi);
+float EnvironmentMap::withPortals(const Vec3f &ref, const Vec3f &wi, float mapPdf) const {
+    if (portalSides_.empty()) return mapPdf;
     PortalDistribution::Window w[2 * kMaxPortals];
     double total = portalWindows(ref, w);
-    if (!(total > 0)) return pdfMap(wi);
-    return mixturePdf(wi, pdfMap(wi), w, total);
+    return total > 0 ? mixturePdf(wi, mapPdf, w, total) : mapPdf;
+}
+
+float EnvironmentMap::pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *) const {
+    return withPortals(ref, wi, pdfMap(wi));
 }
 
 float EnvironmentMap::power() const {

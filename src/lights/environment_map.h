@@ -83,12 +83,14 @@ private:
     double portalWindows(const Vec3f &ref, PortalDistribution::Window *w) const;
     /// The pdf of the mixture, given the map's own density of wi.
     float mixturePdf(const Vec3f &wi, float mapPdf, const PortalDistribution::Window *w, double total) const;
+    /// The density with which sample(ref) draws wi, given the map's own density of wi:
+    /// the portal mixture's where ref sees the map through a portal.
+    float withPortals(const Vec3f &ref, const Vec3f &wi, float mapPdf) const;
     std::shared_ptr<const Image> image_;
     float scale_;
     Transform toWorld_, toLocal_;
     BilinearDistribution2D dist_;  // over (u - half a texel, v): vertices at texel centres
     float halfTexel_ = 0;
-    float invIntegral_ = 0;                   // 1 / the grid's integral
     std::vector<float> rowSin_;               // sin(theta) of each grid row
     float radius_ = 1;
     std::vector<PortalDistribution> portalSides_;  // two per portal: seen from either side
