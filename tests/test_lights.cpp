@@ -168,6 +168,7 @@ TEST(AreaLight, TriangleMesh) {
 TEST(EnvironmentMap, RealHdriSamplesFollowThePdf) {
     auto img = std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/scenes/envmaps/chinese_garden_1k.hdr"));
     EnvironmentMap env(img, 1, Transform());
+    EXPECT_TRUE(env.halfTexels());  // a Radiance file's texels fit half precision exactly
     Scene empty;
     // The sun covers a few of the map's 1024x512 texels: a fine integration grid, and
     // enough samples that the dim sky's cells expect more than a handful each.
@@ -198,6 +199,7 @@ TEST(EnvironmentMap, SyntheticTwoDegreeSun) {
             if (dot(d, sunDir) > std::cos(radians(2))) img->at(x, y) = Color3(5000);
         }
     EnvironmentMap env(img, 1, Transform());
+    EXPECT_FALSE(env.halfTexels());  // 0.05 needs a float's mantissa: this test covers float texels
     Scene empty;
     checkLight(env, empty, {0, 0, 0}, "2-degree sun", 24, 1600000);
 }

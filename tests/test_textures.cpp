@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
 #include "core/color.h"
+#include "core/half_image.h"
+#include "core/rng.h"
 #include "tests/helpers.h"
 
 using namespace musa;
@@ -105,4 +107,56 @@ TEST(Image, ExrSeekingPastTheEndIsAnError) {
     std::string bytes = test::readFile(std::string(MUSA_SOURCE_DIR) + "/tests/fuzz/corpus/image/regression_exr_seek_past_end");
     ASSERT_GT(bytes.size(), 1u);
     EXPECT_THROW(Image::decode(bytes.substr(1), ".exr"), std::runtime_error);  // the first byte picks the format
+}
+
+namespace {
+bool sameTexels(const Image &img, const HalfImage &half) {
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x)
+            for (int c = 0; c < 3; ++c)
+                if (half.at(x, y)[c] != img.at(x, y)[c]) return false;
+    return true;
+}
+}  // namespace
+
+// Half-precision texels are used only where they hold every texel exactly: Radiance
+// values (8-bit mantissas) across a wide range, dim and bright maps alike (the
+// power-of-two factor moves them into half's range), zeros and half's subnormals.
+TEST(HalfImage, KeepsEveryTexelExactlyOrDeclines) {
+    PCG32 rng(3, 5);
+    Image rgbe(64, 32);
+    for (Color3 &c : rgbe.pixels()) {
+        int e = int(rng.nextFloat() * 20) - 12;  // shared exponent: values from 2^-12 to 2^16
+        for (int k = 0; k < 3; ++k) c[k] = std::ldexp(float(int(rng.nextFloat() * 256)), e - 8);
+    }
+    rgbe.at(5, 5) = Color3(78848, 0, -0.0f);  // chinese_garden_1k's sun: above half's 65504
+    HalfImage half = HalfImage::exactCopy(rgbe);
+    ASSERT_FALSE(half.empty());
+    EXPECT_EQ(half.bytes(), size_t(64 * 32 * 6));
+    EXPECT_TRUE(sameTexels(rgbe, half));
+    EXPECT_EQ(half.at(5, 5)[0], 78848.0f);
+
+    Image dim = rgbe;  // the same values 2^-40 as bright: below half's smallest subnormal
+    for (Color3 &c : dim.pixels()) c = c * 0x1p-40f;
+    half = HalfImage::exactCopy(dim);
+    ASSERT_FALSE(half.empty());
+    EXPECT_TRUE(sameTexels(dim, half));
+
+    Image sub(3, 1);  // at half's scale (the largest is 65504): 2^-24 and 3 x 2^-20 are subnormals
+    sub.at(0, 0) = Color3(65504, 0x1p-24f, 3 * 0x1p-20f);
+    half = HalfImage::exactCopy(sub);
+    ASSERT_FALSE(half.empty());
+    EXPECT_TRUE(sameTexels(sub, half));
+    sub.at(1, 0) = Color3(0x1p-25f);  // would round to 0 or 2^-24
+    EXPECT_TRUE(HalfImage::exactCopy(sub).empty());
+
+    EXPECT_FALSE(HalfImage::exactCopy(Image(4, 4)).empty());  // all zero
+    Image wide = rgbe;  // 2^-30 next to 78848: no power of two fits both in half's range
+    wide.at(1, 1) = Color3(0x1p-30f);
+    EXPECT_TRUE(HalfImage::exactCopy(wide).empty());
+    for (float bad : {1 + 0x1p-12f, 0.05f, -1.0f, INFINITY, NAN}) {  // rounding; sign; not finite
+        Image img = rgbe;
+        img.at(7, 3)[1] = bad;
+        EXPECT_TRUE(HalfImage::exactCopy(img).empty()) << bad;
+    }
 }

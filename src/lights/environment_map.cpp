@@ -8,7 +8,8 @@ namespace musa {
 
 EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, const Transform &toWorld,
                                std::vector<Portal> portals)
-    : image_(std::move(image)), scale_(scale), toWorld_(toWorld), toLocal_(toWorld.inverse()) {
+    : half_(HalfImage::exactCopy(*image)), image_(std::move(image)), width_(image_->width()), height_(image_->height()),
+      scale_(scale), toWorld_(toWorld), toLocal_(toWorld.inverse()) {
     if (portals.size() > size_t(kMaxPortals))
         throw std::invalid_argument("at most " + std::to_string(kMaxPortals) + " portals");
     // The sampling density is the bilinear interpolation, on a grid whose vertices are
@@ -20,7 +21,10 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
     // (Measured on the env-map benchmark, a sphere under chinese_garden_1k.hdr, at equal
     // spp: a piecewise-constant density on half-texel cells has 34% more variance, and one
     // on quarter-texel cells 10% more, with 8 times the memory of this grid.)
-    int w = image_->width(), h = image_->height();
+    // Lookups and sampling read texels at random, so their cost is mostly cache misses:
+    // half-precision texels (when exact) halve the memory they miss in.
+    if (!half_.empty()) image_.reset();
+    int w = width_, h = height_;
     std::vector<float> rowY(size_t(h) + 2), values((size_t(h) + 2) * (size_t(w) + 1));
     rowSin_.resize(size_t(h) + 2);
     for (int j = 0; j < h + 2; ++j) {
@@ -28,9 +32,9 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
         rowSin_[size_t(j)] = j == 0 || j == h + 1 ? 0.0f : std::sin(kPi * rowY[size_t(j)]);
         int y = std::clamp(j - 1, 0, h - 1);
         for (int i = 0; i <= w; ++i)
-            values[size_t(j) * (size_t(w) + 1) + size_t(i)] = vertexValue(image_->at(i == w ? 0 : i, y), j);
+            values[size_t(j) * (size_t(w) + 1) + size_t(i)] = vertexValue(texel(i == w ? 0 : i, y), j);
     }
-    // The grid's values are read back from the texels when sampling (gridCell), so the
+    // The grid's values are read back from the texels when sampling (cellValues), so the
     // distribution keeps no copy: the lines the draw reads are then the ones the radiance
     // lookup of the drawn direction reads next.
     dist_ = BilinearDistribution2D(std::move(values), w + 1, std::move(rowY), false);
@@ -58,25 +62,45 @@ Vec3f EnvironmentMap::uvToDirection(Vec2f uv) {
     return {st * std::sin(phi), std::cos(theta), -st * std::cos(phi)};
 }
 
-EnvironmentMap::Footprint EnvironmentMap::footprint(Vec2f uv) const {
-    int w = image_->width(), h = image_->height();
+EnvironmentMap::Footprint EnvironmentMap::footprint(Vec2f uv, const Footprint *known) const {
+    int w = width_, h = height_;
     float x = uv.x * w - 0.5f, y = uv.y * h - 0.5f;
     float fx = std::floor(x), fy = std::floor(y);
+    int x0 = int(fx);  // u in [0, 1) puts fx in [-1, w - 1]: wrap without a division
+    if (x0 < 0 || x0 >= w) x0 = ((x0 % w) + w) % w;
+    int row = std::clamp(int(fy) + 1, 0, h);  // rows of the sampling grid: texel rows + 1
     Footprint f;
+    if (known && known->x0 == x0 && known->row == row) {
+        f = *known;
+    } else {
+        f = cellFootprint(row, x0);
+    }
     f.tx = x - fx;
     f.ty = y - fy;
-    f.x0 = int(fx);  // u in [0, 1) puts fx in [-1, w - 1]: wrap without a division
-    if (f.x0 < 0 || f.x0 >= w) f.x0 = ((f.x0 % w) + w) % w;
-    f.x1 = f.x0 + 1 == w ? 0 : f.x0 + 1;
-    f.row = std::clamp(int(fy) + 1, 0, h);  // rows of the sampling grid: texel rows + 1
-    f.y0 = std::clamp(f.row - 1, 0, h - 1);
-    f.y1 = std::min(f.row, h - 1);
     return f;
 }
 
+EnvironmentMap::Footprint EnvironmentMap::cellFootprint(int row, int x0) const {
+    Footprint f;
+    f.x0 = x0;
+    f.x1 = x0 + 1 == width_ ? 0 : x0 + 1;  // grid column w repeats column 0
+    f.row = row;
+    f.y0 = std::clamp(row - 1, 0, height_ - 1);
+    f.y1 = std::min(row, height_ - 1);
+    f.tx = f.ty = 0;
+    fetchTexels(f);
+    return f;
+}
+
+void EnvironmentMap::fetchTexels(Footprint &f) const {
+    f.t[0] = texel(f.x0, f.y0);
+    f.t[1] = texel(f.x1, f.y0);
+    f.t[2] = texel(f.x0, f.y1);
+    f.t[3] = texel(f.x1, f.y1);
+}
+
 Color3 EnvironmentMap::lookup(const Footprint &f) const {
-    Color3 c = (image_->at(f.x0, f.y0) * (1 - f.tx) + image_->at(f.x1, f.y0) * f.tx) * (1 - f.ty) +
-               (image_->at(f.x0, f.y1) * (1 - f.tx) + image_->at(f.x1, f.y1) * f.tx) * f.ty;
+    Color3 c = (f.t[0] * (1 - f.tx) + f.t[1] * f.tx) * (1 - f.ty) + (f.t[2] * (1 - f.tx) + f.t[3] * f.tx) * f.ty;
     return c * scale_;
 }
 
@@ -85,12 +109,18 @@ float EnvironmentMap::vertexValue(const Color3 &texel, int row) const {
     return std::isfinite(l) && l > 0 ? l * rowSin_[size_t(row)] : 0;
 }
 
+void EnvironmentMap::cellValues(const Footprint &f, float v[4]) const {
+    v[0] = vertexValue(f.t[0], f.row);
+    v[1] = vertexValue(f.t[1], f.row);
+    v[2] = vertexValue(f.t[2], f.row + 1);
+    v[3] = vertexValue(f.t[3], f.row + 1);
+}
+
 float EnvironmentMap::uvPdf(Vec2f uv, const Footprint &f) const {
     // The distribution's density, from the four texels the lookup reads (the grid cell's
-    // vertex values): an escaped ray's MIS weight costs no memory access beyond its radiance.
-    // The lookup's texel x0 is the grid's column, its grid row the cell's lower row.
+    // vertices): an escaped ray's MIS weight costs no memory access beyond its radiance.
     float v[4];
-    gridCell(size_t(f.row), size_t(f.x0), v);
+    cellValues(f, v);
     float x = uv.x - halfTexel_;
     return dist_.densityAt(size_t(f.row), size_t(f.x0), v, {x < 0 ? x + 1 : x, uv.y});
 }
@@ -116,22 +146,13 @@ Color3 EnvironmentMap::LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOu
     return c;
 }
 
-void EnvironmentMap::gridCell(size_t j, size_t i, float v[4]) const {
-    int w = image_->width(), h = image_->height();
-    int x0 = int(i), x1 = x0 + 1 == w ? 0 : x0 + 1;  // grid column w repeats column 0
-    int y0 = std::clamp(int(j) - 1, 0, h - 1), y1 = std::clamp(int(j), 0, h - 1);
-    v[0] = vertexValue(image_->at(x0, y0), int(j));
-    v[1] = vertexValue(image_->at(x1, y0), int(j));
-    v[2] = vertexValue(image_->at(x0, y1), int(j) + 1);
-    v[3] = vertexValue(image_->at(x1, y1), int(j) + 1);
-}
-
 bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
     Vec2f uv;
     float pdfUV, v[4];
     BilinearDistribution2D::Cell cell;
     if (!dist_.locate(u, cell)) return false;
-    gridCell(cell.j, cell.i, v);
+    Footprint fc = cellFootprint(int(cell.j), int(cell.i));
+    cellValues(fc, v);
     if (!dist_.place(cell, v, uv, pdfUV)) return false;
     uv.x += halfTexel_;
     if (uv.x >= 1) uv.x -= 1;
@@ -140,7 +161,7 @@ bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
     if (!(sinTheta > 1e-6f)) return false;
     s.wi = normalize(toWorld_.vector(dl));
     s.pdf = pdfUV / (2 * kPi * kPi * sinTheta);
-    s.L = lookup(footprint(uv));
+    s.L = lookup(footprint(uv, &fc));  // (the same texels, but where rounding moved uv)
     s.dist = INFINITY;
     s.delta = false;
     return true;
@@ -213,7 +234,7 @@ float EnvironmentMap::power() const {
 }
 
 Image EnvironmentMap::pdfImage() const {
-    int w = image_->width(), h = image_->height();  // one value per texel (at its centre)
+    int w = width_, h = height_;  // one value per texel (at its centre)
     Image out(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {

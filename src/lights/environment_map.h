@@ -20,6 +20,7 @@
 #pragma once
 #include <vector>
 #include "core/distribution.h"
+#include "core/half_image.h"
 #include "core/image.h"
 #include "core/transform.h"
 #include "lights/light.h"
@@ -55,23 +56,31 @@ public:
 
     /// The solid-angle density of each texel's centre direction, as an image.
     Image pdfImage() const;
-    /// World direction of a sample, for diagnostics.
-    const Image &image() const { return *image_; }
+    /// Whether the texels are held in half precision (HalfImage: when that is exact).
+    bool halfTexels() const { return !half_.empty(); }
 
 private:
-    /// The four texels a bilinear lookup at uv reads, its weights, and the row of the
-    /// sampling grid it falls in (grid rows 1..h are the texel rows; 0 and h + 1 the poles).
+    /// A bilinear lookup at uv: its four texels (x0, y0), (x1, y0), (x0, y1), (x1, y1),
+    /// read once for both the radiance and the density, their weights, and the row of
+    /// the sampling grid it falls in (grid rows 1..h are the texel rows; 0 and h + 1 the
+    /// poles). Its texels are also the vertices of the grid cell it falls in.
     struct Footprint {
         int x0, x1, y0, y1, row;
         float tx, ty;
+        Color3 t[4];
     };
-    Footprint footprint(Vec2f uv) const;
+    /// The footprint of uv; its texels are copied from `known` when it reads the same.
+    Footprint footprint(Vec2f uv, const Footprint *known = nullptr) const;
+    /// The grid cell between grid rows j, j + 1 and columns i, i + 1, as a footprint.
+    Footprint cellFootprint(int row, int x0) const;
+    void fetchTexels(Footprint &f) const;
+    Color3 texel(int x, int y) const { return half_.empty() ? image_->at(x, y) : half_.at(x, y); }
     Color3 lookup(const Footprint &f) const;
     /// A vertex of the sampling grid: a texel's luminance x sin(theta) of the grid row.
     float vertexValue(const Color3 &texel, int row) const;
-    /// The vertex values of the grid's cell between rows j, j + 1 and columns i, i + 1,
-    /// from the texels (in BilinearDistribution2D::place's order).
-    void gridCell(size_t j, size_t i, float v[4]) const;
+    /// The vertex values of the footprint's grid cell (in BilinearDistribution2D::place's
+    /// order), from its texels.
+    void cellValues(const Footprint &f, float v[4]) const;
     /// The sampling density at uv (whose footprint is f), w.r.t. du dv.
     float uvPdf(Vec2f uv, const Footprint &f) const;
     /// The solid-angle density of the map's distribution at a unit map-frame direction.
@@ -86,7 +95,9 @@ private:
     /// The density with which sample(ref) draws wi, given the map's own density of wi:
     /// the portal mixture's where ref sees the map through a portal.
     float withPortals(const Vec3f &ref, const Vec3f &wi, float mapPdf) const;
-    std::shared_ptr<const Image> image_;
+    HalfImage half_;                     // the texels, when half precision holds them exactly
+    std::shared_ptr<const Image> image_;  // otherwise
+    int width_, height_;
     float scale_;
     Transform toWorld_, toLocal_;
     BilinearDistribution2D dist_;  // over (u - half a texel, v): vertices at texel centres
