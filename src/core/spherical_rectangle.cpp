@@ -4,39 +4,40 @@
 
 namespace musa {
 
-namespace {
-void unitCross(double ax, double ay, double az, double bx, double by, double bz, double out[3]) {
-    out[0] = ay * bz - az * by, out[1] = az * bx - ax * bz, out[2] = ax * by - ay * bx;
-    double l = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2]);
-    for (int i = 0; i < 3; ++i) out[i] /= l;
-}
-double interiorAngle(const double a[3], const double b[3]) {
-    return std::acos(std::clamp(-(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]), -1.0, 1.0));
-}
-}  // namespace
-
-bool SphericalRectangle::init(const Vec3f &ref, const Vec3f &corner, const Vec3f &ex, const Vec3f &ey) {
-    S_ = 0;
+bool SphericalRectangle::rectangle(const Vec3f &corner, const Vec3f &ex, const Vec3f &ey, Rectangle &r) {
     double exl = length(ex), eyl = length(ey);
     if (!(exl > 0 && eyl > 0) || std::abs(dot(ex, ey)) > 1e-4 * exl * eyl) return false;  // not a rectangle
-    Vec3f x = ex / float(exl), y = ey / float(eyl), z = cross(x, y);
-    Vec3f d = corner - ref;
-    x0_ = dot(d, x);
-    y0_ = dot(d, y);
-    z0_ = dot(d, z);
+    r.corner = corner;
+    r.x = ex / float(exl);
+    r.y = ey / float(eyl);
+    r.z = cross(r.x, r.y);
+    r.lengthX = exl;
+    r.lengthY = eyl;
+    return true;
+}
+
+bool SphericalRectangle::init(const Vec3f &ref, const Rectangle &r) {
+    S_ = 0;
+    Vec3f d = r.corner - ref;
+    x0_ = dot(d, r.x);
+    y0_ = dot(d, r.y);
+    z0_ = dot(d, r.z);
     if (z0_ > 0) z0_ = -z0_;  // look at it from the side with z toward the rectangle
-    x1_ = x0_ + exl;
-    y1_ = y0_ + eyl;
-    if (std::abs(z0_) < 1e-3 * std::max(exl, eyl)) return false;  // (nearly) in its plane
-    double n0[3], n1[3], n2[3], n3[3];
-    unitCross(x0_, y0_, z0_, x1_, y0_, z0_, n0);  // v00 x v10
-    unitCross(x1_, y0_, z0_, x1_, y1_, z0_, n1);  // v10 x v11
-    unitCross(x1_, y1_, z0_, x0_, y1_, z0_, n2);  // v11 x v01
-    unitCross(x0_, y1_, z0_, x0_, y0_, z0_, n3);  // v01 x v00
-    double g0 = interiorAngle(n0, n1), g1 = interiorAngle(n1, n2), g2 = interiorAngle(n2, n3),
-           g3 = interiorAngle(n3, n0);
-    b0_ = n0[2];
-    b1_ = n2[2];
+    x1_ = x0_ + r.lengthX;
+    y1_ = y0_ + r.lengthY;
+    if (std::abs(z0_) < 1e-3 * std::max(r.lengthX, r.lengthY)) return false;  // (nearly) in its plane
+    // The unit normals of the planes through ref and each edge, v00 x v10, v10 x v11,
+    // v11 x v01 and v01 x v00 (v_ij the corners), are (0, z0, -y0) / l0, (-z0, 0, x1) / l1,
+    // (0, -z0, y1) / l2 and (z0, 0, -x0) / l3: the paper's form, without cross products.
+    double zz = z0_ * z0_;
+    double l0 = std::sqrt(zz + y0_ * y0_), l1 = std::sqrt(zz + x1_ * x1_), l2 = std::sqrt(zz + y1_ * y1_),
+           l3 = std::sqrt(zz + x0_ * x0_);
+    // The interior angles, acos(-n_i . n_(i+1)).
+    auto angle = [](double c) { return std::acos(std::clamp(c, -1.0, 1.0)); };
+    double g0 = angle(y0_ * x1_ / (l0 * l1)), g1 = angle(-x1_ * y1_ / (l1 * l2)), g2 = angle(x0_ * y1_ / (l2 * l3)),
+           g3 = angle(-x0_ * y0_ / (l3 * l0));
+    b0_ = -y0_ / l0;
+    b1_ = y1_ / l2;
     k_ = 2 * 3.14159265358979323846 - g2 - g3;  // (in double: kPi is a float)
     double S = g0 + g1 - k_;
     // Far away, S is a small difference of angles near 2 pi: keep it only while it is

@@ -8,10 +8,22 @@ namespace musa {
 
 class SphericalRectangle {
 public:
-    /// The rectangle corner + s ex + t ey (s, t in [0, 1]; ex, ey orthogonal) seen from
-    /// ref. False if it is not a rectangle, or is seen so nearly edge-on or from so far
+    /// A rectangle corner + s ex + t ey (s, t in [0, 1]), with the unit frame of its
+    /// edges: what does not depend on the point it is seen from, for shapes to keep.
+    struct Rectangle {
+        Vec3f corner, x, y, z;  // z = x cross y
+        double lengthX = 0, lengthY = 0;
+    };
+    /// False if ex and ey are not orthogonal (or one is zero).
+    static bool rectangle(const Vec3f &corner, const Vec3f &ex, const Vec3f &ey, Rectangle &r);
+    /// The rectangle seen from ref. False if it is seen so nearly edge-on or from so far
     /// that its solid angle loses precision; callers then fall back to area sampling.
-    bool init(const Vec3f &ref, const Vec3f &corner, const Vec3f &ex, const Vec3f &ey);
+    bool init(const Vec3f &ref, const Rectangle &r);
+    /// Both steps at once; false if it is not a rectangle either.
+    bool init(const Vec3f &ref, const Vec3f &corner, const Vec3f &ex, const Vec3f &ey) {
+        Rectangle r;
+        return rectangle(corner, ex, ey, r) && init(ref, r);
+    }
     /// Solid angle (sr); valid after a successful init.
     double solidAngle() const { return S_; }
     /// The point of a uniformly distributed direction, as rectangle coordinates (s, t).

@@ -8,7 +8,15 @@ namespace musa {
 namespace {
 class Quad final : public LocalShape {
 public:
-    Quad(Vec2f size, const Transform &t) : LocalShape(t), half_(size * 0.5f), size_(size) {}
+    Quad(Vec2f size, const Transform &t) : LocalShape(t), half_(size * 0.5f), size_(size) {
+        // Everything but the hit point is the same all over the quad.
+        dpdu_ = toWorld_.vector(Vec3f(size_.x, 0, 0));
+        dpdv_ = toWorld_.vector(Vec3f(0, size_.y, 0));
+        ng_ = normalize(toWorld_.normal(Vec3f(0, 0, 1)));
+        frame_ = Frame(ng_, dpdu_);
+        area_ = length(cross(dpdu_, dpdv_));
+        isRectangle_ = SphericalRectangle::rectangle(toWorld_.point(Vec3f(-half_.x, -half_.y, 0)), dpdu_, dpdv_, rect_);
+    }
 
     double intersectLocal(const Vec3f &o, const Vec3f &d, double tmin, double tmax) const override {
         if (d.z == 0) return -1;
@@ -27,12 +35,12 @@ public:
         pl.z = 0;
         h.uv = Vec2f(pl.x / size_.x + 0.5f, pl.y / size_.y + 0.5f);
         h.p = toWorld_.point(pl);
-        h.ng = normalize(toWorld_.normal(Vec3f(0, 0, 1)));
-        h.ns = h.ng;
-        h.dpdu = toWorld_.vector(Vec3f(size_.x, 0, 0));
-        h.dpdv = toWorld_.vector(Vec3f(0, size_.y, 0));
+        h.ng = ng_;
+        h.ns = ng_;
+        h.dpdu = dpdu_;
+        h.dpdv = dpdv_;
         h.primId = 0;
-        h.shading = Frame(h.ns, h.dpdu);
+        h.shading = frame_;
     }
 
     float sampleArea(Vec2f u, float, SurfaceHit &pt) const override {
@@ -60,17 +68,17 @@ public:
 
     Bounds3 localBounds() const override { return {Vec3f(-half_.x, -half_.y, 0), Vec3f(half_.x, half_.y, 0)}; }
 
-    float area(unsigned) const override {
-        return length(cross(toWorld_.vector(Vec3f(size_.x, 0, 0)), toWorld_.vector(Vec3f(0, size_.y, 0))));
-    }
+    float area(unsigned) const override { return area_; }
 
 private:
-    bool sphericalRect(const Vec3f &ref, SphericalRectangle &r) const {
-        return r.init(ref, toWorld_.point(Vec3f(-half_.x, -half_.y, 0)), toWorld_.vector(Vec3f(size_.x, 0, 0)),
-                      toWorld_.vector(Vec3f(0, size_.y, 0)));
-    }
+    bool sphericalRect(const Vec3f &ref, SphericalRectangle &r) const { return isRectangle_ && r.init(ref, rect_); }
 
     Vec2f half_, size_;
+    Vec3f ng_, dpdu_, dpdv_;  // world space
+    Frame frame_;
+    float area_ = 0;
+    SphericalRectangle::Rectangle rect_;
+    bool isRectangle_ = false;  // not after a shear
 };
 }  // namespace
 
