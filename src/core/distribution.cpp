@@ -129,6 +129,7 @@ BilinearDistribution2D::BilinearDistribution2D(std::vector<float> values, int nx
         integral_ += m;
     }
     marginal_ = Distribution1D(mass);
+    invIntegral_ = integral_ > 0 ? 1 / integral_ : 0;
     if (!keepValues) std::vector<float>().swap(values_);
 }
 
@@ -144,7 +145,7 @@ float BilinearDistribution2D::densityAt(size_t j, size_t i, const float v[4], Ve
     float ty = clamp((p.y - rowY_[j]) / (rowY_[j + 1] - rowY_[j]), 0, 1);
     float tx = clamp(p.x * float(nx_ - 1) - float(i), 0, 1);
     float a = (1 - ty) * v[0] + ty * v[2], b = (1 - ty) * v[1] + ty * v[3];
-    return float(((1 - tx) * a + tx * b) / integral_);
+    return float(double((1 - tx) * a + tx * b) * invIntegral_);
 }
 
 size_t BilinearDistribution2D::searchRows(size_t row, float alpha, float u) const {

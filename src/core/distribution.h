@@ -88,6 +88,7 @@ private:
     std::vector<float> level1_, level2_;  // every 16th value of the level below
     Distribution1D marginal_;             // over the intervals between rows
     double integral_ = 0;
+    double invIntegral_ = 0;  // densities are values times this (a product, not a division)
 };
 
 }  // namespace musa

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include "core/trig.h"
 
 namespace musa {
 
@@ -49,10 +50,10 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
 }
 
 Vec2f EnvironmentMap::directionToUV(const Vec3f &d) {
-    float u = std::atan2(d.x, -d.z) * kInv2Pi;
+    float u = atan2Poly(d.x, -d.z) * kInv2Pi;
     u -= std::floor(u);
     if (u >= 1) u = 0;
-    float v = std::acos(clamp(d.y, -1, 1)) * kInvPi;
+    float v = acosPoly(d.y) * kInvPi;
     return {u, v};
 }
 

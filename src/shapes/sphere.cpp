@@ -1,4 +1,5 @@
 #include <cmath>
+#include "core/trig.h"
 #include "core/warp.h"
 #include "shapes/user_geometry.h"
 
@@ -46,10 +47,19 @@ public:
         float len = length(pl);
         pl = len > 0 ? pl * (r_ / len) : Vec3f(0, 0, r_);
         Vec3f nl = pl / r_;
-        float phi = std::atan2(-nl.z, nl.x) + kPi;
-        float theta = std::acos(clamp(-nl.y, -1, 1));
+        float phi = atan2Poly(-nl.z, nl.x) + kPi;
+        float theta = acosPoly(-nl.y);
         h.uv = Vec2f(phi * kInv2Pi, theta * kInvPi);
-        float st = std::sin(theta), ct = std::cos(theta), sp = std::sin(phi), cp = std::cos(phi);
+        // sin and cos of theta and phi are the normal's components (no trigonometry):
+        // n = (-sin(th) cos(ph), -cos(th), sin(th) sin(ph)).
+        float st = safeSqrt(nl.x * nl.x + nl.z * nl.z), ct = -nl.y, sp = 0, cp = 1;
+        if (st > 0) {
+            sp = nl.z / st;
+            cp = -nl.x / st;
+        } else {  // a pole: atan2(-0, x) + pi gives phi = pi (or 0 for x = -0)
+            sp = std::sin(phi);
+            cp = std::cos(phi);
+        }
         // p(u, v) = r (-sin(th) cos(ph), -cos(th), sin(th) sin(ph)), ph = 2 pi u, th = pi v
         Vec3f dpdu = Vec3f(r_ * st * sp, 0, r_ * st * cp) * (2 * kPi);
         Vec3f dpdv = Vec3f(-r_ * ct * cp, r_ * st, r_ * ct * sp) * kPi;

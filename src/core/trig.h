@@ -1,0 +1,66 @@
+// atan2 and acos as short polynomials (the range reductions and minimax coefficients of
+// Moshier's Cephes library, as Mitsuba 3's Dr.Jit uses): within a few float ulps of the
+// correctly rounded result, inlined and without branches on the data. Direction-to-(u, v)
+// mappings (the environment map, sphere coordinates) call them for every escaped ray and
+// every hit; glibc's atan2f and acosf cost several times more.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include "core/vector.h"
+
+namespace musa {
+
+namespace detail {
+/// c ? a : b by bit masks: the compiler keeps it free of branches, which on directions
+/// drawn at random would be mispredicted half the time.
+inline float select(bool c, float a, float b) {
+    uint32_t m = 0u - uint32_t(c), ua, ub;
+    std::memcpy(&ua, &a, sizeof a);
+    std::memcpy(&ub, &b, sizeof b);
+    uint32_t r = (ua & m) | (ub & ~m);
+    float f;
+    std::memcpy(&f, &r, sizeof f);
+    return f;
+}
+/// atan(z) for |z| <= tan(pi / 8).
+inline float atanSmall(float z) {
+    float z2 = z * z;
+    return (((8.05374449538e-2f * z2 - 1.38776856032e-1f) * z2 + 1.99777106478e-1f) * z2 - 3.33329491539e-1f) * z2 * z + z;
+}
+/// asin(z) for |z| <= 0.5.
+inline float asinSmall(float z) {
+    float z2 = z * z;
+    return ((((4.2163199048e-2f * z2 + 2.4181311049e-2f) * z2 + 4.5470025998e-2f) * z2 + 7.4953002686e-2f) * z2 +
+            1.6666752422e-1f) * z2 * z + z;
+}
+}  // namespace detail
+
+/// atan2(y, x) in [-pi, pi], with std::atan2's signs of zero (atan2(+-0, -0) = +-pi).
+inline float atan2Poly(float y, float x) {
+    float ax = std::abs(x), ay = std::abs(y);
+    // Reduce to |z| <= tan(pi / 8): atan(t) = pi/2 + atan(-1/t) above tan(3 pi / 8), and
+    // pi/4 + atan((t - 1) / (t + 1)) between, with t = ay / ax (one division in each case).
+    bool high = ay > 2.414213562373095f * ax, mid = ay > 0.4142135623730950f * ax;
+    using detail::select;
+    float num = select(high, -ax, select(mid, ay - ax, ay));
+    float den = select(high, ay, select(mid, ay + ax, ax));
+    float base = select(high, 0.5f * kPi, select(mid, 0.25f * kPi, 0.0f));
+    float r = base + detail::atanSmall(select(den > 0, num, 0.0f) / select(den > 0, den, 1.0f));
+    r = select(std::signbit(x), kPi - r, r);
+    return std::copysign(r, y);
+}
+
+/// acos(x) in [0, pi], x clamped to [-1, 1].
+inline float acosPoly(float x) {
+    using detail::select;
+    float a = std::min(std::abs(x), 1.0f);
+    // acos(a) = 2 asin(sqrt((1 - a) / 2)) above a = 1/2, pi/2 - asin(a) below; and
+    // acos(x) = pi - acos(|x|) for x < 0.
+    bool outer = a > 0.5f;
+    float s = detail::asinSmall(select(outer, std::sqrt(0.5f * (1 - a)), a));
+    float r = select(outer, 2 * s, 0.5f * kPi - s);
+    return select(std::signbit(x), kPi - r, r);
+}
+
+}  // namespace musa
