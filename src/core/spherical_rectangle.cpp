@@ -37,6 +37,9 @@ bool SphericalRectangle::init(const Vec3f &ref, const Rectangle &r) {
     double g0 = angle(y0_ * x1_ / (l0 * l1)), g1 = angle(-x1_ * y1_ / (l1 * l2)), g2 = angle(x0_ * y1_ / (l2 * l3)),
            g3 = angle(-x0_ * y0_ / (l3 * l0));
     b0_ = -y0_ / l0;
+    c0_ = zz / (l0 * l0);
+    invLengthX_ = 1 / r.lengthX;
+    invLengthY_ = 1 / r.lengthY;
     b1_ = y1_ / l2;
     k_ = 2 * 3.14159265358979323846 - g2 - g3;  // (in double: kPi is a float)
     double S = g0 + g1 - k_;
@@ -48,15 +51,19 @@ bool SphericalRectangle::init(const Vec3f &ref, const Rectangle &r) {
 }
 
 Vec2f SphericalRectangle::sample(Vec2f u) const {
+    // x: the azimuth that cuts off the fraction u.x of the solid angle, then the point on
+    // the rectangle's x range in that direction. With cu = sign(fu) / sqrt(fu^2 + b0^2) the
+    // paper's x = -cu z0 / sqrt(1 - cu^2) is -sign(fu) z0 / sqrt(fu^2 - (1 - b0^2)), and
+    // 1 - b0^2 is z0^2 / (z0^2 + y0^2) from the geometry, without the cancellation.
     double au = u.x * S_ + k_;
     double fu = (std::cos(au) * b0_ - b1_) / std::sin(au);
-    double cu = std::clamp((fu > 0 ? 1.0 : -1.0) / std::sqrt(fu * fu + b0_ * b0_), -1.0, 1.0);
-    double xu = std::clamp(-(cu * z0_) / std::max(1e-12, std::sqrt(1 - cu * cu)), x0_, x1_);
-    double d = std::sqrt(xu * xu + z0_ * z0_);
-    double h0 = y0_ / std::sqrt(d * d + y0_ * y0_), h1 = y1_ / std::sqrt(d * d + y1_ * y1_);
+    double xu = std::clamp((fu > 0 ? -z0_ : z0_) / std::sqrt(std::max(1e-24, fu * fu - c0_)), x0_, x1_);
+    // y: uniform in the sine of the elevation along that line.
+    double d2 = xu * xu + z0_ * z0_;
+    double h0 = y0_ / std::sqrt(d2 + y0_ * y0_), h1 = y1_ / std::sqrt(d2 + y1_ * y1_);
     double hv = h0 + u.y * (h1 - h0), hv2 = hv * hv;
-    double yv = hv2 < 1 - 1e-12 ? std::clamp(hv * d / std::sqrt(1 - hv2), y0_, y1_) : y1_;
-    return Vec2f(float((xu - x0_) / (x1_ - x0_)), float((yv - y0_) / (y1_ - y0_)));
+    double yv = hv2 < 1 - 1e-12 ? std::clamp(hv * std::sqrt(d2 / (1 - hv2)), y0_, y1_) : y1_;
+    return Vec2f(float((xu - x0_) * invLengthX_), float((yv - y0_) * invLengthY_));
 }
 
 }  // namespace musa

@@ -32,6 +32,8 @@ public:
 private:
     double x0_, x1_, y0_, y1_, z0_;  // the rectangle in a frame at ref (z toward it, z0 < 0)
     double b0_, b1_, k_, S_ = 0;     // Urena et al.'s constants and the solid angle
+    double c0_;                      // 1 - b0^2
+    double invLengthX_, invLengthY_;
 };
 
 }  // namespace musa
