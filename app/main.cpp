@@ -44,6 +44,8 @@ int main(int argc, char **argv) {
     render->add_option("--exposure", job.exposure, "Exposure in stops applied to PNG/JPEG output");
     render->add_flag("-q,--quiet", job.quiet, "No progress or summary output");
     render->add_flag("--strict", job.strict, "Fail (exit 3, no image written) if any sample is NaN, infinite or negative");
+    const char *allowKeysHelp = "Warn about unknown scene keys and ignore them, instead of failing (scenes written for other renderers)";
+    render->add_flag("--allow-unknown-keys", job.allowUnknownKeys, allowKeysHelp);
     render->add_option("--checkpoint", job.checkpointSeconds, "Write the outputs every SECONDS while rendering");
     render->add_flag("--denoise", job.denoise,
                      "Also write each output denoised, as NAME_denoised.EXT (feature-guided non-local means)");
@@ -73,6 +75,8 @@ int main(int argc, char **argv) {
     rayBench->add_option("scene", probeScene, "Scene file (JSON)")->required();
     rayBench->add_option("--rays", probeRays, "Number of random rays")->check(CLI::Range(1LL, 1LL << 34));
     rayBench->add_option("--threads", probeThreads, "Worker threads (default: all cores)")->check(CLI::Range(0, 1024));
+    bool probeAllowKeys = false;
+    rayBench->add_flag("--allow-unknown-keys", probeAllowKeys, allowKeysHelp);
 
     CLI11_PARSE(app, argc, argv);
 
@@ -80,6 +84,7 @@ int main(int argc, char **argv) {
         try {
             musa::LoadOptions lo;
             lo.printWarnings = false;
+            lo.allowUnknownKeys = probeAllowKeys;
             auto scene = musa::loadScene(probeScene, lo);
             struct Mode {
                 const char *name;

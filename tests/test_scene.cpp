@@ -7,6 +7,7 @@
 #include "core/warp.h"
 #include "integrators/integrator.h"
 #include "render/ray_probe.h"
+#include "scene/names.h"
 #include "scene/registries.h"
 #include "tests/helpers.h"
 
@@ -26,8 +27,8 @@ std::string loadError(const std::string &text) {
     return "";
 }
 
-std::vector<std::string> loadWarnings(const std::string &text) {
-    auto s = loadSceneFromString(text, "warn.json", {false});
+std::vector<std::string> loadWarnings(const std::string &text, bool allowUnknownKeys = false) {
+    auto s = loadSceneFromString(text, "warn.json", {false, allowUnknownKeys});
     return s->warnings;
 }
 
@@ -67,9 +68,23 @@ TEST(SceneErrors, UnknownTypeSuggestsNearestName) {
     EXPECT_NE(m.find("no material named \"gold\" in \"materials\" (did you mean \"golden\"?)"), std::string::npos) << m;
 }
 
-TEST(SceneErrors, UnknownKeysAreWarnedWithSuggestion) {
-    auto w = loadWarnings(std::string("{") + kCamera + R"(, "surfaces": [{"type": "sphere", "radus": 2,
-        "material": {"type": "lambertian"}}], "backgroud": 1})");
+// An unknown key is an error naming it, with the nearest valid name, as in pbrt-v4 and
+// Mitsuba 3; allowed (LoadOptions::allowUnknownKeys, --allow-unknown-keys), each is a
+// warning and the scene loads without it.
+TEST(SceneErrors, UnknownKeysAreErrorsWithSuggestion) {
+    std::string scene = std::string("{") + kCamera + R"(, "surfaces": [{"type": "sphere", "radus": 2,
+        "material": {"type": "lambertian"}}], "backgroud": 1})";
+    std::string m = loadError(scene);
+    EXPECT_EQ(m.rfind("bad.json:1:", 0), 0u) << m;  // at the key
+    EXPECT_NE(m.find("surfaces[0].radus: unknown key \"radus\" (did you mean \"radius\"?)"), std::string::npos) << m;
+    m = loadError(std::string("{") + kCamera + R"(, "backgroud": 1})");
+    EXPECT_NE(m.find("backgroud: unknown key \"backgroud\" (did you mean \"background\"?)"), std::string::npos) << m;
+    m = loadError(std::string("{") + kCamera + R"(, "integrator": {"type": "path_tracer_mis", "max_bounce": 3}})");
+    EXPECT_NE(m.find("integrator.max_bounce: unknown key \"max_bounce\" (did you mean \"max_bounces\"?)"),
+              std::string::npos)
+        << m;
+
+    auto w = loadWarnings(scene, true);
     ASSERT_EQ(w.size(), 2u);
     EXPECT_NE(w[0].find("surfaces[0].radus: unknown key \"radus\" ignored (did you mean \"radius\"?)"),
               std::string::npos)
@@ -77,6 +92,17 @@ TEST(SceneErrors, UnknownKeysAreWarnedWithSuggestion) {
     EXPECT_NE(w[1].find("backgroud: unknown key \"backgroud\" ignored (did you mean \"background\"?)"),
               std::string::npos)
         << w[1];
+}
+
+TEST(SceneErrors, SuggestionsCountSwappedLettersAsOneEdit) {
+    EXPECT_EQ(editDistance("fvo", "fov"), 1u);
+    EXPECT_EQ(editDistance("ab", "ba"), 1u);
+    EXPECT_EQ(editDistance("kitten", "sitting"), 3u);
+    EXPECT_EQ(editDistance("", "abc"), 3u);
+    EXPECT_EQ(editDistance("ca", "abc"), 3u);  // a swapped pair is not edited again
+    EXPECT_EQ(nearestName("fvo", {"vfov", "fov", "resolution"}), "fov");
+    EXPECT_EQ(nearestName("lambertain", {"lambertian", "metal"}), "lambertian");
+    EXPECT_EQ(nearestName("xyz", {"lambertian", "metal"}), "");
 }
 
 TEST(SceneErrors, MissingFileGivesWrittenAndResolvedPath) {

@@ -24,7 +24,7 @@ float readPhaseG(const Props &p) {
                                          didYouMean(t, {"isotropic", "hg"}));
     }
     ph.ignore({"albedo"});
-    ph.warnUnused();
+    ph.checkUnused();
     return g;
 }
 
@@ -70,7 +70,7 @@ MediumPtr createMedium(const Props &p) {
     }
     p.ignore({"name"});
     MediumPtr m = createHomogeneousMedium(p);
-    p.warnUnused();
+    p.checkUnused();
     return m;
 }
 

@@ -142,6 +142,7 @@ int runRenderJob(const RenderJob &job) {
 
         LoadOptions lo;
         lo.printWarnings = !job.quiet;
+        lo.allowUnknownKeys = job.allowUnknownKeys;
         auto loadStart = std::chrono::steady_clock::now();
         // Read once: the checkpoint's hash is of the very text that was loaded.
         std::string sceneText = readSceneFile(job.scenePath);

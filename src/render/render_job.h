@@ -19,6 +19,7 @@ struct RenderJob {
     float exposure = 0;
     bool quiet = false;
     bool strict = false;
+    bool allowUnknownKeys = false;     ///< unknown scene keys are warnings, not errors
     double checkpointSeconds = 0;      ///< 0: no periodic checkpoints
     std::string resume;                ///< EXR to continue from, or ""
     bool denoise = false;              ///< also write OUTPUT_denoised.EXT for each output

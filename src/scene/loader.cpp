@@ -105,7 +105,7 @@ void loadCamera(const Props &root, Scene &scene) {
     }
     c.ignore({"medium"});  // read once media exist (buildScene)
     scene.camera = Camera(xf, vfov, fdist, aperture, w, h);
-    c.warnUnused();
+    c.checkUnused();
 }
 
 void loadSampler(const Props &root, Scene &scene) {
@@ -139,7 +139,7 @@ void loadSampler(const Props &root, Scene &scene) {
                                        didYouMean(type, {"independent", "cmj", "sobol", "zsobol"}));
     }
     s.ignore({"dimension", "randomize", "seed"});
-    s.warnUnused();
+    s.checkUnused();
 }
 
 // darts' "accelerator" picks its own BVH ("bbh", split method, leaf size): Embree builds
@@ -153,7 +153,7 @@ void loadAccelerator(const Props &root, Scene &scene) {
         else if (c->is_boolean()) scene.bvhLayout = c->get<bool>() ? EmbreeScene::Layout::Compact : EmbreeScene::Layout::Fast;
         else a.failAt(a.pathOf(a.keyOf({"compact"})), "expected true, false or \"auto\", got " + describeJson(*c));
     }
-    a.warnUnused();
+    a.checkUnused();
 }
 
 void loadIntegrator(const Props &root, LoadContext &ctx, Scene &scene) {
@@ -218,10 +218,10 @@ void loadBackground(const Props &root, LoadContext &ctx, Scene &scene) {
             Props m = p.child({"mapping"});
             xf = m.getTransform({"transform"}) * xf;
             m.ignore({"type"});
-            m.warnUnused();
+            m.checkUnused();
         }
         scene.environment = std::make_shared<EnvironmentMap>(img, scale, xf, loadPortals(p));
-        p.warnUnused();
+        p.checkUnused();
         return;
     }
     Vec3f c = root.toVec3(*b, at);
@@ -276,7 +276,7 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
         root.warn("the scene has point, spot or angle-0 sun lights, which only light sampling can see; "
                   "this integrator will render them black (use path_tracer_nee or path_tracer_mis)",
                   {"integrator"});
-    root.warnUnused(kTopLevelKeys);
+    root.checkUnused(kTopLevelKeys);
     if (scene->shapes.empty() && scene->extraLights.empty()) root.warn("the scene has no surfaces");
     try {
         scene->build();
@@ -304,6 +304,7 @@ std::unique_ptr<Scene> loadSceneFromString(const std::string &text, const std::s
     src->text = text;
     src->dir = std::filesystem::absolute(std::filesystem::path(filename)).parent_path();
     src->printWarnings = opts.printWarnings;
+    src->allowUnknownKeys = opts.allowUnknownKeys;
     json doc = parseJson(text, filename);
     return buildScene(doc, src);
 }

@@ -8,7 +8,8 @@
 namespace musa {
 
 struct LoadOptions {
-    bool printWarnings = true;  ///< warnings also go to stderr
+    bool printWarnings = true;      ///< warnings also go to stderr
+    bool allowUnknownKeys = false;  ///< unknown keys are warnings (and ignored), not errors
 };
 
 /// A scene file's bytes; SceneError naming the file if it is missing, a folder or unreadable.

@@ -12,7 +12,8 @@ namespace musa {
 /// "path_tracer_nee" are one name.
 std::string canonicalName(std::string_view name);
 
-/// Levenshtein edit distance.
+/// Edit distance in which swapping two neighbouring letters is one edit, like an
+/// insertion, deletion or substitution (optimal string alignment): "fvo" is 1 from "fov".
 size_t editDistance(std::string_view a, std::string_view b);
 
 /// The candidate closest to `name`, or "" if none is plausibly meant.

@@ -232,15 +232,16 @@ std::vector<Props> Props::array(Keys keys) const {
     return r;
 }
 
-void Props::warnUnused(const std::vector<std::string> &validKeys) const {
+void Props::checkUnused(const std::vector<std::string> &validKeys) const {
     if (!j_->is_object()) return;
     std::vector<std::string> known(queried_->begin(), queried_->end());
     known.insert(known.end(), validKeys.begin(), validKeys.end());
     for (auto it = j_->begin(); it != j_->end(); ++it) {
         if (used_->count(canonicalName(it.key()))) continue;
         JsonPath at = pathOf(it.key());
-        src_->warn(src_->where(at, true) + ": " + formatJsonPath(at) + ": unknown key \"" + it.key() + "\" ignored" +
-                   didYouMean(it.key(), known));
+        std::string message = src_->where(at, true) + ": " + formatJsonPath(at) + ": unknown key \"" + it.key() + "\"";
+        if (!src_->allowUnknownKeys) throw SceneError(message + didYouMean(it.key(), known));
+        src_->warn(message + " ignored" + didYouMean(it.key(), known));
     }
 }
 
@@ -336,12 +337,12 @@ Transform Props::getTransform(Keys keys) const {
             p.push_back(i);
             Props tp((*v)[i], src_, p);
             result = parseTransformObject(tp) * result;  // first listed is applied first
-            tp.warnUnused();
+            tp.checkUnused();
         }
     } else {
         Props tp(*v, src_, pathOf(k));
         result = parseTransformObject(tp);
-        tp.warnUnused();
+        tp.checkUnused();
     }
     return result;
 }

@@ -3,8 +3,9 @@
 // Every getter takes the key's accepted spellings (separators ' ', '-', '_' are
 // equivalent; list other renames as aliases), records that the key was read, and
 // reports a wrong type or value as a SceneError naming file:line:col and the JSON
-// path. After an object is built, warnUnused() flags keys nobody read, with the
-// nearest valid name.
+// path. After an object is built, checkUnused() reports keys nobody read, with the
+// nearest valid name: an error, as in pbrt-v4 and Mitsuba 3 (a misspelt key would
+// otherwise silently render something else), or a warning where the user allows them.
 #pragma once
 #include <filesystem>
 #include <initializer_list>
@@ -34,6 +35,7 @@ struct SceneSource {
     std::filesystem::path dir;
     std::vector<std::string> warnings;
     bool printWarnings = true;
+    bool allowUnknownKeys = false;  // unknown keys are warnings, not errors
 
     /// "file:line:col" for a path (just "file" if it cannot be located).
     std::string where(const JsonPath &path, bool atKey = false) const;
@@ -93,8 +95,9 @@ public:
     [[noreturn]] void fail(const std::string &message, Keys keys = {}) const;
     [[noreturn]] void failAt(const JsonPath &at, const std::string &message) const;
     void warn(const std::string &message, Keys keys = {}) const;
-    /// Warns about every key that was never read, suggesting the nearest read one.
-    void warnUnused(const std::vector<std::string> &validKeys = {}) const;
+    /// Fails on the first key that was never read, suggesting the nearest read one (or,
+    /// with SceneSource::allowUnknownKeys, warns about each and goes on).
+    void checkUnused(const std::vector<std::string> &validKeys = {}) const;
 
     JsonPath pathOf(const std::string &rawKey) const;
     /// The spelling of the key present in the file, or "" if absent.

@@ -39,7 +39,7 @@ public:
             p.failAt(p.pathOf("type"), "unknown " + kind_ + " type \"" + raw + "\"" + hint);
         }
         std::shared_ptr<T> obj = it->second(p, ctx);
-        p.warnUnused();
+        p.checkUnused();
         return obj;
     }
 

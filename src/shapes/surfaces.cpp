@@ -257,7 +257,7 @@ void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, Mate
     if (hasMedia)
         for (size_t i = first; i < out.shapes.size(); ++i)
             std::const_pointer_cast<Shape>(out.shapes[i])->setMediumInterface({inside, outside, true});
-    p.warnUnused();
+    p.checkUnused();
 }
 
 }  // namespace musa

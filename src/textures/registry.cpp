@@ -22,7 +22,7 @@ Registry<const Texture>::Factory placed(TexturePtr (*f)(const Props &, LoadConte
             if (type != "transform")
                 m.failAt(m.pathOf("type"), "unknown mapping type \"" + type + "\" (expected \"transform\")");
             place = m.getTransform({"transform"}) * place;
-            m.warnUnused();
+            m.checkUnused();
         }
         t->setPlacement(place);
         return t;

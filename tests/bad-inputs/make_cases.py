@@ -76,6 +76,13 @@ case("camera_up_parallel", '{"camera": {"transform": {"from": [0, 5, 0], "at": [
 # --- sampler and integrator
 case("sampler_negative", '{' + CAM + ', "sampler": {"type": "independent", "samples": -1}}', "samples between 1")
 case("sampler_fraction", '{' + CAM + ', "sampler": {"type": "independent", "samples": 2.5}}', "expected an integer")
+# Unknown keys are errors (a misspelt key would silently render something else).
+case("camera_key_misspelt", '{"camera": {"resolution": [8, 8], "fvo": 30}}',
+     'camera.fvo: unknown key "fvo" (did you mean "fov"?)')
+case("surface_key_unknown", '{' + CAM + ', "surfaces": [{"type": "sphere", "radius": 1, "colour": [1, 0, 0]}]}',
+     'surfaces[0].colour: unknown key "colour"')
+case("toplevel_key_misspelt", '{' + CAM + ', "integrater": {"type": "path_tracer_mis"}}',
+     'integrater: unknown key "integrater" (did you mean "integrator"?)')
 case("sampler_unknown", '{' + CAM + ', "sampler": {"type": "sobolx", "samples": 4}}', 'unknown sampler type "sobolx"')
 case("integrator_unknown", '{' + CAM + ', "integrator": {"type": "path_tracer_nea"}}',
      'did you mean "path_tracer_nee"?')
