@@ -157,6 +157,20 @@ TEST(AreaLight, RectangleSamplingIsUniformInSolidAngle) {
     }
 }
 
+TEST(AreaLight, DiskUnderRotationAndNonUniformScale) {
+    // Area sampling converted to solid angle; a non-uniform scale makes an ellipse, whose
+    // area (and so density) the sampling must follow. From in front, close up, and behind.
+    LightScene d(makeDisk(0.8f, Transform::translate({-1.5f, 0.3f, 0}) * Transform::rotate(70, {0.3f, 1, 0}) *
+                                    Transform::scale({1.6f, 0.7f, 1})));
+    checkLight(d.light(), d.scene, {0, 0, 0}, "disk");
+    checkLight(d.light(), d.scene, {-1.3f, 0.3f, 0.2f}, "disk close up");
+    // Seen obliquely from here, the ellipse is thin: a finer grid integrates its pdf, and
+    // more samples (at 400 000, p was 0.0098, a 1% event; with 4x the samples, a real
+    // mismatch would show more clearly, and none does).
+    checkLight(d.light(), d.scene, {-2.2f, 0.2f, -0.3f}, "disk from behind", 96, 1600000, 4);
+    EXPECT_NEAR(d.scene.shapes[0]->area(0), kPi * 0.8f * 0.8f * 1.6f * 0.7f, 1e-4f);
+}
+
 TEST(AreaLight, TriangleMesh) {
     MeshData d;
     d.positions = {{-2, -1, -1}, {-2, -1, 1}, {-2, 1, 0}, {-1, 1, 1}};

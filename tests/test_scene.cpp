@@ -105,6 +105,29 @@ TEST(SceneErrors, SuggestionsCountSwappedLettersAsOneEdit) {
     EXPECT_EQ(nearestName("xyz", {"lambertian", "metal"}), "");
 }
 
+// darts' exporter names a shape's media in its material ("interior medium"): the shapes
+// that use that material, by name or inline, get them; media the surface names win.
+TEST(SceneLoad, MaterialsMayNameTheMediaOfTheirShapes) {
+    auto scene = loadSceneFromString(std::string("{") + kCamera + R"(,
+        "media": [{"type": "homogeneous", "name": "fog", "total": 1},
+                  {"type": "homogeneous", "name": "smoke", "total": 2}],
+        "materials": [{"name": "glass", "type": "dielectric", "interior medium": "fog"}],
+        "surfaces": [{"type": "sphere", "material": "glass"},
+                     {"type": "sphere", "material": {"type": "dielectric", "interior_medium": "smoke"}},
+                     {"type": "sphere", "material": "glass", "interior": "smoke"},
+                     {"type": "sphere", "material": {"type": "dielectric"}}]})",
+                                     "media.json", {false});
+    ASSERT_EQ(scene->shapes.size(), 4u);
+    ASSERT_EQ(scene->media.size(), 2u);
+    const Medium *fog = scene->media[0].get(), *smoke = scene->media[1].get();
+    EXPECT_EQ(scene->shapes[0]->mediumInterface().inside, fog);
+    EXPECT_EQ(scene->shapes[0]->mediumInterface().outside, nullptr);
+    EXPECT_TRUE(scene->shapes[0]->mediumInterface().set);
+    EXPECT_EQ(scene->shapes[1]->mediumInterface().inside, smoke);
+    EXPECT_EQ(scene->shapes[2]->mediumInterface().inside, smoke);
+    EXPECT_FALSE(scene->shapes[3]->mediumInterface().set);
+}
+
 TEST(SceneErrors, MissingFileGivesWrittenAndResolvedPath) {
     std::string m = loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "mesh", "filename": "nope/x.obj"}]})");
     EXPECT_NE(m.find("surfaces[0].filename: file \"nope/x.obj\" not found (looked for "), std::string::npos) << m;

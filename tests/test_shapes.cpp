@@ -103,6 +103,32 @@ TEST(Quad, RotationAboutAnyAxis) {
     expectNear(h.ng, {1, 0, 0});
 }
 
+TEST(Disk, HitUVAndTangentsUnderRotation) {
+    // Radius 2, turned to face +x, centred at (3, 0, 0): local x -> world -z, y -> y.
+    Transform t = Transform::translate({3, 0, 0}) * Transform::rotate(90, {0, 1, 0});
+    OneShape s(makeDisk(2, t));
+    SurfaceHit h;
+    ASSERT_TRUE(s.hit({10, 1, 0}, {-1, 0, 0}, h));  // local (0, 1): phi = pi / 2, r = 1
+    EXPECT_NEAR(h.t, 7, 1e-5f);
+    expectNear(h.ng, {1, 0, 0});
+    EXPECT_NEAR(h.uv.x, 0.25f, 1e-5f);
+    EXPECT_NEAR(h.uv.y, 0.5f, 1e-5f);
+    expectNear(h.dpdu, {0, 0, 2 * kPi});  // 2 pi (-y, x, 0) = (-2 pi, 0, 0) locally
+    expectNear(h.dpdv, {0, -2, 0});       // -R (cos phi, sin phi, 0)
+    ASSERT_TRUE(s.hit({10, 0, 1.5f}, {-1, 0, 0}, h));  // local (-1.5, 0): phi = pi
+    EXPECT_NEAR(h.uv.x, 0.5f, 1e-5f);
+    EXPECT_NEAR(h.uv.y, 0.25f, 1e-5f);
+    EXPECT_FALSE(s.hit({10, 1.5f, 1.5f}, {-1, 0, 0}, h));  // r = 2.12: past the rim
+    EXPECT_TRUE(s.hit({10, 1.4f, 1.4f}, {-1, 0, 0}, h));
+    checkTangents(s, {10, 0, 0}, {3, 0.7f, 0.4f}, {0, 0.02f, 0.01f});
+    checkTangents(s, {10, 0, 0}, {3, -0.5f, -1.2f}, {0, -0.01f, 0.02f});
+    // The centre: a frame all the same.
+    ASSERT_TRUE(s.hit({10, 0, 0}, {-1, 0, 0}, h));
+    EXPECT_NEAR(h.uv.y, 1, 1e-5f);
+    EXPECT_NEAR(length(h.shading.s), 1, 1e-5f);
+    EXPECT_NEAR(dot(h.shading.s, h.shading.n), 0, 1e-5f);
+}
+
 TEST(Triangle, BarycentricsUVAndInterpolatedNormal) {
     MeshData d;
     d.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};

@@ -45,9 +45,20 @@ MaterialPtr LoadContext::material(const Props &p, Keys keys, MaterialPtr def) {
     if (v->is_string()) return findNamed(namedMaterials, p, at, v->get<std::string>(), "material", "materials");
     if (v->is_object()) {
         Props mp(*v, p.sourcePtr(), at);
-        return materialRegistry().create(mp, *this);
+        return createMaterial(mp);
     }
     p.failAt(at, "expected a material name or an object with \"type\", got " + describeJson(*v));
+}
+
+MaterialPtr LoadContext::createMaterial(const Props &mp) {
+    Media media;
+    if (mp.isObject()) {
+        media.interior = medium(mp, {"interior", "interior_medium"});
+        media.exterior = medium(mp, {"exterior", "exterior_medium"});
+    }
+    MaterialPtr m = materialRegistry().create(mp, *this);
+    if (media.interior || media.exterior) materialMedia[m.get()] = media;
+    return m;
 }
 
 const Medium *LoadContext::medium(const Props &p, Keys keys) {

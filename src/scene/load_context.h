@@ -38,6 +38,15 @@ public:
     /// Returns `def` when absent.
     MaterialPtr material(const Props &p, Keys keys, MaterialPtr def);
 
+    /// A material from its object, and the media it names (darts' exporter writes a
+    /// shape's `interior medium` and `exterior medium` in its material).
+    MaterialPtr createMaterial(const Props &mp);
+    struct Media {
+        const Medium *interior = nullptr, *exterior = nullptr;
+    };
+    /// The media a material's object named, for the surfaces that use it.
+    std::map<const Material *, Media> materialMedia;
+
     /// Loads (once) an image named in the scene; errors give the path as written and resolved.
     std::shared_ptr<const Image> image(const Props &p, Keys keys, bool raw);
     std::shared_ptr<const Image> imageFile(const std::string &resolved, bool raw);

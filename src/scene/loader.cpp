@@ -245,7 +245,7 @@ void loadMaterials(const Props &root, LoadContext &ctx) {
         if (!m.isObject()) m.fail("expected a material object, got " + describeJson(m.raw()));
         std::string name = m.getString({"name"});
         if (ctx.namedMaterials.count(name)) m.fail("a material named \"" + name + "\" already exists", {"name"});
-        ctx.namedMaterials[name] = materialRegistry().create(m, ctx);
+        ctx.namedMaterials[name] = ctx.createMaterial(m);
     }
 }
 

@@ -85,5 +85,8 @@ using ShapePtr = std::shared_ptr<const Shape>;
 ShapePtr makeSphere(float radius, const Transform &toWorld);
 /// Rectangle spanning +-size/2 in local x and y at z = 0, normal +z; UV (0,0) at (-x,-y).
 ShapePtr makeQuad(Vec2f size, const Transform &toWorld);
+/// Disk of `radius` at the local origin in z = 0, normal +z; UV u = phi / (2 pi),
+/// v = 1 - r / radius (pbrt-v4's).
+ShapePtr makeDisk(float radius, const Transform &toWorld);
 
 }  // namespace musa

@@ -42,6 +42,12 @@ void loadQuad(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
     out.shapes.push_back(s);
 }
 
+void loadDisk(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
+    auto s = std::const_pointer_cast<Shape>(makeDisk(p.getPositive({"radius"}, 1), xf));
+    s->setMaterial(requireMaterial(p, mat, ctx));
+    out.shapes.push_back(s);
+}
+
 std::vector<Vec3f> readPoints(const Props &p, Keys keys, size_t n) {
     const json *v = p.find(keys);
     JsonPath at = p.pathOf(p.keyOf(keys));
@@ -210,6 +216,7 @@ const std::map<std::string, SurfaceFactory> &factories() {
     static const std::map<std::string, SurfaceFactory> f = {
         {"sphere", loadSphere},
         {"quad", loadQuad},
+        {"disk", loadDisk},
         {"triangle", loadTriangle},
         {"mesh", loadMesh},
         {"group", loadGroup},
@@ -251,6 +258,12 @@ void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, Mate
     if (hasMedia && !outside) outside = ctx.haze;
     if (hasMedia && !p.has({"material"}) && !inherited) inherited = interfaceMaterial();
     MaterialPtr mat = isLight ? nullptr : ctx.material(p, {"material"}, inherited);
+    // Or named by the material (darts' exporter puts them there); the surface's own win.
+    if (auto mm = mat ? ctx.materialMedia.find(mat.get()) : ctx.materialMedia.end(); !hasMedia && mm != ctx.materialMedia.end()) {
+        inside = mm->second.interior;
+        outside = mm->second.exterior ? mm->second.exterior : ctx.haze;
+        hasMedia = true;
+    }
     p.ignore({"name"});
     size_t first = out.shapes.size();
     it->second(p, ctx, xf, mat, out);

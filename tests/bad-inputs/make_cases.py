@@ -83,6 +83,8 @@ case("surface_key_unknown", '{' + CAM + ', "surfaces": [{"type": "sphere", "radi
      'surfaces[0].colour: unknown key "colour"')
 case("toplevel_key_misspelt", '{' + CAM + ', "integrater": {"type": "path_tracer_mis"}}',
      'integrater: unknown key "integrater" (did you mean "integrator"?)')
+case("surface_disk_radius_negative", '{' + CAM + ', "surfaces": [{"type": "disk", "radius": -2}]}',
+     'surfaces[0].radius: expected a positive number, got -2')
 case("sampler_unknown", '{' + CAM + ', "sampler": {"type": "sobolx", "samples": 4}}', 'unknown sampler type "sobolx"')
 case("integrator_unknown", '{' + CAM + ', "integrator": {"type": "path_tracer_nea"}}',
      'did you mean "path_tracer_nee"?')
