@@ -228,6 +228,77 @@ TEST(DiffuseLight, EmitsFromTheFrontOnly) {
     EXPECT_FALSE(m->sample(h, Vec3f(0, 0, 1), {0.5f, 0.5f}, 0.5f, s));
 }
 
+// The smooth conductor is a mirror weighted by the Fresnel reflectance: complex (gold's
+// ((n - 1)^2 + k^2) / ((n + 1)^2 + k^2) at normal incidence, per channel) or Schlick's.
+TEST(Conductor, MirrorWeightedByFresnel) {
+    MaterialPtr gold = test::makeMaterial(R"({"type": "conductor", "material": "gold"})");
+    SurfaceHit h;
+    BSDFSample s;
+    ASSERT_TRUE(gold->sample(h, Vec3f(0, 0, 1), {0.3f, 0.6f}, 0.5f, s));
+    EXPECT_TRUE(s.delta);
+    EXPECT_TRUE(gold->isDeltaOnly());
+    const float eta[3] = {0.143f, 0.374f, 1.442f}, k[3] = {3.983f, 2.386f, 1.603f};
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(s.weight[c], (sqr(eta[c] - 1) + sqr(k[c])) / (sqr(eta[c] + 1) + sqr(k[c])), 1e-4f) << c;
+    MaterialPtr schlick = test::makeMaterial(R"({"type": "conductor", "albedo": [0.2, 0.5, 0.8]})");
+    Vec3f wo = dirAt(60);
+    ASSERT_TRUE(schlick->sample(h, wo, {0.3f, 0.6f}, 0.5f, s));
+    test::expectNear(s.wi, Vec3f(-wo.x, -wo.y, wo.z));
+    float w = std::pow(1 - wo.z, 5.0f);
+    EXPECT_NEAR(s.weight.g, 0.5f + 0.5f * w, 1e-5f);
+    EXPECT_FALSE(schlick->sample(h, Vec3f(0, 0, -1), {0.3f, 0.6f}, 0.5f, s));  // the integrator flips
+    EXPECT_EQ(schlick->pdf(h, wo, s.wi), 0);
+}
+
+// A thin pane reflects 2R / (1 + R) (R of one interface) from either side and passes the
+// rest straight through, losing nothing.
+TEST(ThinDielectric, ReflectsTheSumOfItsInternalReflections) {
+    MaterialPtr m = test::makeMaterial(R"({"type": "thin dielectric", "ior": 1.5})");
+    SurfaceHit h;
+    EXPECT_FALSE(m->twoSided());
+    for (float deg : {0.0f, 45.0f, 80.0f})
+        for (float side : {1.0f, -1.0f}) {
+            Vec3f wo = dirAt(deg) * Vec3f(1, 1, side);
+            float R = fresnelDielectric(std::cos(radians(deg)), 1.5f), expect = 2 * R / (1 + R);
+            PCG32 rng(2, 7);
+            int refl = 0;
+            const int n = 40000;
+            for (int i = 0; i < n; ++i) {
+                BSDFSample s;
+                ASSERT_TRUE(m->sample(h, wo, rng.next2D(), rng.nextFloat(), s));
+                ASSERT_TRUE(s.delta);
+                EXPECT_EQ(s.weight.g, 1);
+                if (s.wi.z * wo.z > 0) {
+                    ++refl;
+                    test::expectNear(s.wi, Vec3f(-wo.x, -wo.y, wo.z), 1e-6f);
+                } else {
+                    test::expectNear(s.wi, -wo, 1e-6f);  // undeviated
+                }
+            }
+            double sigma = std::sqrt(expect * (1 - expect) / n);
+            EXPECT_NEAR(double(refl) / n, expect, 5 * sigma) << deg << " " << side;
+        }
+    EXPECT_NEAR(2 * 0.04f / 1.04f, 0.0769f, 1e-4f);  // glass at normal incidence: 7.7%, not 4%
+}
+
+// "two sided" leaves reflective materials as they are and makes a light emit from the back;
+// transmissive materials are refused.
+TEST(TwoSided, WrapsReflectorsAndLightsOnly) {
+    MaterialPtr lamb = test::makeMaterial(R"({"type": "two sided", "nested": {"type": "lambertian", "albedo": 0.5}})");
+    SurfaceHit h;
+    Vec3f wo = dirAt(30), wi = normalize(Vec3f(-0.2f, 0.4f, 0.8f));
+    EXPECT_NEAR(lamb->eval(h, wo, wi).r, 0.5f * wi.z / kPi, 1e-6f);
+    EXPECT_NEAR(lamb->pdf(h, wo, wi), wi.z / kPi, 1e-6f);
+    EXPECT_TRUE(lamb->twoSided());
+    MaterialPtr light = test::makeMaterial(R"({"type": "twosided", "nested": {"type": "diffuse_light", "emit": [1, 2, 3]}})");
+    EXPECT_TRUE(light->isEmissive());
+    EXPECT_EQ(light->emitted(h, Vec3f(0, 0, 1)).g, 2);
+    EXPECT_EQ(light->emitted(h, normalize(Vec3f(0.3f, 0, -1))).b, 3);
+    EXPECT_EQ(light->emittedAverage().r, 1);
+    EXPECT_THROW(test::makeMaterial(R"({"type": "two sided", "nested": {"type": "dielectric"}})"), SceneError);
+    EXPECT_THROW(test::makeMaterial(R"({"type": "two sided"})"), SceneError);
+}
+
 TEST(Blend, AmountPicksB) {
     MaterialPtr m = test::makeMaterial(R"({"type": "blend", "amount": 1,
         "a": {"type": "lambertian", "albedo": 0.1}, "b": {"type": "lambertian", "albedo": 0.9}})");

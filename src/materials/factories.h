@@ -26,6 +26,9 @@ MaterialPtr createFresnelBlend(const Props &p, LoadContext &ctx);
 MaterialPtr createNormalMapMaterial(const Props &p, LoadContext &ctx);
 MaterialPtr createBumpMapMaterial(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughConductor(const Props &p, LoadContext &ctx);
+MaterialPtr createConductor(const Props &p, LoadContext &ctx);
+MaterialPtr createThinDielectric(const Props &p, LoadContext &ctx);
+MaterialPtr createTwoSided(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughPlastic(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughDielectric(const Props &p, LoadContext &ctx);
 

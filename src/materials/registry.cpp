@@ -31,6 +31,9 @@ Registry<const Material> &registry() {
         reg.add({"normal_map"}, createNormalMapMaterial);
         reg.add({"bump_map"}, createBumpMapMaterial);
         reg.add({"rough_conductor", "roughconductor"}, detailed(createRoughConductor));
+        reg.add({"conductor"}, detailed(createConductor));
+        reg.add({"thin_dielectric", "thindielectric"}, detailed(createThinDielectric));
+        reg.add({"two_sided", "twosided"}, createTwoSided);
         reg.add({"rough_plastic", "roughplastic"}, detailed(createRoughPlastic));
         reg.add({"rough_dielectric", "roughdielectric"}, detailed(createRoughDielectric));
         return reg;

@@ -1,0 +1,143 @@
+// Metals. Rough: a GGX microfacet conductor, f = F(wo.m) D(m) G(wo, wi) / (4 cos_o cos_i),
+// sampled by visible normals; `roughness` r gives alpha = r^2 (`alpha` sets it directly);
+// `anisotropy` stretches it. Smooth ("conductor", darts' exporter and Mitsuba 3): a mirror
+// weighted by the Fresnel reflectance. Fresnel, for both: complex (eta, k) from `material`
+// presets or given directly, else Schlick with `albedo` as the reflectance at normal
+// incidence.
+#include <map>
+#include "materials/factories.h"
+#include "materials/microfacet.h"
+#include "scene/load_context.h"
+#include "scene/names.h"
+#include "textures/texture.h"
+
+namespace musa {
+
+namespace {
+struct Conductor {
+    Vec3f eta, k;
+};
+// RGB fits of measured spectra (at about 650, 550, 450 nm), as used by pbrt scenes.
+const std::map<std::string, Conductor> kPresets = {
+    {"gold", {{0.143f, 0.374f, 1.442f}, {3.983f, 2.386f, 1.603f}}},
+    {"silver", {{0.155f, 0.117f, 0.138f}, {4.828f, 3.122f, 2.147f}}},
+    {"copper", {{0.200f, 0.924f, 1.102f}, {3.912f, 2.452f, 2.142f}}},
+    {"aluminium", {{1.657f, 0.880f, 0.521f}, {9.224f, 6.270f, 4.837f}}},
+    {"aluminum", {{1.657f, 0.880f, 0.521f}, {9.224f, 6.270f, 4.837f}}},
+};
+
+/// A conductor's Fresnel reflectance, as read from the scene.
+struct ConductorFresnel {
+    TexturePtr albedo;  // complex: a tint; else Schlick's reflectance at normal incidence
+    bool complex = false;
+    Conductor c{};
+    Color3 eval(const SurfaceHit &h, float cosI) const {
+        if (complex)
+            return Color3(fresnelConductor(cosI, c.eta.x, c.k.x), fresnelConductor(cosI, c.eta.y, c.k.y),
+                          fresnelConductor(cosI, c.eta.z, c.k.z)) * albedo->eval(h);
+        Color3 f0 = albedo->eval(h);
+        float w = std::pow(1 - clamp(cosI, 0, 1), 5.0f);
+        return f0 + (Color3(1) - f0) * w;
+    }
+};
+
+class RoughConductor final : public Material {
+public:
+    RoughConductor(ConductorFresnel fresnel, TexturePtr roughness, bool alphaDirect, float anisotropy)
+        : fresnel_(std::move(fresnel)), rough_(roughness), alphaDirect_(alphaDirect), aniso_(anisotropy) {}
+
+    bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float, BSDFSample &s) const override {
+        if (wo.z <= 0) return false;
+        GGX d = dist(h);
+        Vec3f m = d.sampleVisible(wo, u);
+        s.wi = reflect(wo, m);
+        if (s.wi.z <= 0) return false;
+        s.pdf = d.pdfVisible(wo, m) / (4 * dot(wo, m));
+        if (!(s.pdf > 0)) return false;
+        s.weight = fresnel_.eval(h, dot(wo, m)) * (d.G(wo, s.wi) / d.G1(wo));
+        s.delta = false;
+        return true;
+    }
+    Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
+        if (wo.z <= 0 || wi.z <= 0) return Color3(0);
+        Vec3f m = normalize(wo + wi);
+        GGX d = dist(h);
+        return fresnel_.eval(h, dot(wo, m)) * (d.D(m) * d.G(wo, wi) / (4 * wo.z));
+    }
+    float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
+        if (wo.z <= 0 || wi.z <= 0) return 0;
+        Vec3f m = normalize(wo + wi);
+        return dist(h).pdfVisible(wo, m) / (4 * dot(wo, m));
+    }
+
+private:
+    GGX dist(const SurfaceHit &h) const {
+        float r = clamp(rough_->evalScalar(h), 0, 1);
+        float a = alphaDirect_ ? r : r * r;
+        a = std::max(a, 1e-3f);
+        float k = std::sqrt(1 - 0.9f * aniso_);  // pbrt/Disney-style anisotropy
+        return GGX(a / k, a * k).at(h.regularize);
+    }
+    ConductorFresnel fresnel_;
+    TexturePtr rough_;
+    bool alphaDirect_;
+    float aniso_;
+};
+
+class SmoothConductor final : public Material {
+public:
+    explicit SmoothConductor(ConductorFresnel fresnel) : fresnel_(std::move(fresnel)) {}
+    bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f, float, BSDFSample &s) const override {
+        if (wo.z <= 0) return false;
+        s.wi = Vec3f(-wo.x, -wo.y, wo.z);
+        s.pdf = 1;
+        s.delta = true;
+        s.weight = fresnel_.eval(h, wo.z);
+        return true;
+    }
+    Color3 eval(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return Color3(0); }
+    float pdf(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return 0; }
+    bool isDeltaOnly() const override { return true; }
+
+private:
+    ConductorFresnel fresnel_;
+};
+
+ConductorFresnel readFresnel(const Props &p, LoadContext &ctx) {
+    ConductorFresnel f;
+    if (p.has({"material"})) {
+        std::string name = p.getString({"material"});
+        auto it = kPresets.find(name);
+        if (it == kPresets.end()) {
+            std::vector<std::string> names;
+            for (auto &[n, v] : kPresets) names.push_back(n);
+            p.fail("unknown conductor \"" + name + "\"" + didYouMean(name, names), {"material"});
+        }
+        f.c = it->second;
+        f.complex = true;
+        f.albedo = ctx.texture(p, {"specular_reflectance", "tint"}, Color3(1));
+    } else if (p.has({"eta"}) || p.has({"k"})) {
+        f.c.eta = p.getVec3({"eta"}, Vec3f(0.2f));
+        f.c.k = p.getVec3({"k"}, Vec3f(3));
+        f.complex = true;
+        f.albedo = ctx.texture(p, {"specular_reflectance", "tint"}, Color3(1));
+    } else {
+        f.albedo = ctx.texture(p, {"albedo", "specular_reflectance"}, Color3(0.9f));
+    }
+    return f;
+}
+}  // namespace
+
+MaterialPtr createRoughConductor(const Props &p, LoadContext &ctx) {
+    bool alphaDirect = p.has({"alpha"});
+    TexturePtr rough = ctx.texture(p, {"alpha", "roughness"}, Color3(0.3f));
+    float aniso = p.getFloat({"anisotropy"}, 0);
+    if (aniso < 0 || aniso > 1) p.fail("expected anisotropy in [0, 1]", {"anisotropy"});
+    std::string dist = p.getString({"distribution"}, "ggx");
+    if (dist != "ggx") p.warn("only the ggx distribution is implemented; using ggx", {"distribution"});
+    return std::make_shared<RoughConductor>(readFresnel(p, ctx), rough, alphaDirect, aniso);
+}
+
+MaterialPtr createConductor(const Props &p, LoadContext &ctx) { return std::make_shared<SmoothConductor>(readFresnel(p, ctx)); }
+
+}  // namespace musa

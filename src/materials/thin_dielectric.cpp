@@ -1,0 +1,51 @@
+// A thin pane of glass (darts' exporter's "thin dielectric"; Mitsuba 3's thindielectric):
+// two parallel interfaces so close together that light leaves where it entered. Summing
+// the reflections inside the pane, it reflects R' = R + T^2 R / (1 - R^2) = 2R / (1 + R)
+// (R the Fresnel reflectance of one interface, T = 1 - R) and passes the rest straight
+// through, undeviated. No light is lost, and the pane is the same from both sides.
+#include <cmath>
+#include "materials/factories.h"
+#include "materials/fresnel.h"
+#include "scene/load_context.h"
+#include "textures/texture.h"
+
+namespace musa {
+
+namespace {
+class ThinDielectric final : public Material {
+public:
+    ThinDielectric(float ior, TexturePtr tint) : ior_(ior), tint_(tint) {}
+    bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f, float uc, BSDFSample &s) const override {
+        float R = fresnelDielectric(std::abs(wo.z), ior_);
+        float reflect = R < 1 ? 2 * R / (1 + R) : 1;
+        s.delta = true;
+        s.weight = tint_->eval(h);
+        if (uc < reflect) {
+            s.wi = Vec3f(-wo.x, -wo.y, wo.z);
+            s.pdf = reflect;
+        } else {
+            s.wi = -wo;
+            s.pdf = 1 - reflect;
+        }
+        return s.pdf > 0;
+    }
+    Color3 eval(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return Color3(0); }
+    float pdf(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return 0; }
+    bool isDeltaOnly() const override { return true; }
+    // Transmission goes straight through, to the other side of the geometric surface:
+    // the integrator must not turn the frame (its check for reflections on the wrong
+    // side applies only to two-sided materials).
+    bool twoSided() const override { return false; }
+
+private:
+    float ior_;
+    TexturePtr tint_;
+};
+}  // namespace
+
+MaterialPtr createThinDielectric(const Props &p, LoadContext &ctx) {
+    return std::make_shared<ThinDielectric>(p.getPositive({"ior"}, 1.5f),
+                                            ctx.texture(p, {"albedo", "tint", "specular_transmittance"}, Color3(1)));
+}
+
+}  // namespace musa
