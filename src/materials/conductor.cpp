@@ -84,7 +84,7 @@ private:
     float aniso_;
 };
 
-class SmoothConductor final : public Material {
+class SmoothConductor final : public DeltaMaterial {
 public:
     explicit SmoothConductor(ConductorFresnel fresnel) : fresnel_(std::move(fresnel)) {}
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f, float, BSDFSample &s) const override {
@@ -95,9 +95,6 @@ public:
         s.weight = fresnel_.eval(h, wo.z);
         return true;
     }
-    Color3 eval(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return Color3(0); }
-    float pdf(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return 0; }
-    bool isDeltaOnly() const override { return true; }
 
 private:
     ConductorFresnel fresnel_;

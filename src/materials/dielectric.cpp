@@ -8,7 +8,7 @@
 namespace musa {
 
 namespace {
-class Dielectric final : public Material {
+class Dielectric final : public DeltaMaterial {
 public:
     Dielectric(float ior, TexturePtr tint) : ior_(ior), tint_(tint) {}
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f, float uc, BSDFSample &s) const override {
@@ -28,9 +28,6 @@ public:
         s.weight = tint_->eval(h) * (1 / (eta * eta));
         return true;
     }
-    Color3 eval(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return Color3(0); }
-    float pdf(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return 0; }
-    bool isDeltaOnly() const override { return true; }
     bool twoSided() const override { return false; }
 
 private:

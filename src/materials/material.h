@@ -48,4 +48,34 @@ public:
 
 using MaterialPtr = std::shared_ptr<const Material>;
 
+/// A material whose every lobe is a Dirac delta (mirrors, smooth glass): nothing to
+/// evaluate or to find by density, only sample() to write.
+class DeltaMaterial : public Material {
+public:
+    Color3 eval(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return Color3(0); }
+    float pdf(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return 0; }
+    bool isDeltaOnly() const override { return true; }
+};
+
+/// A material that shades with a nested one, forwarding everything (normal and bump
+/// mapping, two sided); subclasses change what they are for.
+class MaterialWrapper : public Material {
+public:
+    explicit MaterialWrapper(MaterialPtr nested) : nested_(std::move(nested)) {}
+    bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
+        return nested_->sample(h, wo, u, uc, s);
+    }
+    Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override { return nested_->eval(h, wo, wi); }
+    float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override { return nested_->pdf(h, wo, wi); }
+    Color3 emitted(const SurfaceHit &h, const Vec3f &wo) const override { return nested_->emitted(h, wo); }
+    bool isEmissive() const override { return nested_->isEmissive(); }
+    Color3 emittedAverage() const override { return nested_->emittedAverage(); }
+    bool isDeltaOnly() const override { return nested_->isDeltaOnly(); }
+    void adjustShading(SurfaceHit &h) const override { nested_->adjustShading(h); }
+    bool twoSided() const override { return nested_->twoSided(); }
+
+protected:
+    MaterialPtr nested_;
+};
+
 }  // namespace musa

@@ -16,19 +16,9 @@ namespace musa {
 
 namespace {
 
-class Wrapper : public Material {
+class Wrapper : public MaterialWrapper {
 public:
-    explicit Wrapper(MaterialPtr nested) : nested_(std::move(nested)) {}
-    bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
-        return nested_->sample(h, wo, u, uc, s);
-    }
-    Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override { return nested_->eval(h, wo, wi); }
-    float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override { return nested_->pdf(h, wo, wi); }
-    Color3 emitted(const SurfaceHit &h, const Vec3f &wo) const override { return nested_->emitted(h, wo); }
-    bool isEmissive() const override { return nested_->isEmissive(); }
-    Color3 emittedAverage() const override { return nested_->emittedAverage(); }
-    bool isDeltaOnly() const override { return nested_->isDeltaOnly(); }
-    bool twoSided() const override { return nested_->twoSided(); }
+    using MaterialWrapper::MaterialWrapper;
 
 protected:
     /// Sets the shading normal (kept on the side of ng) and rebuilds the frame.
@@ -40,7 +30,6 @@ protected:
         h.ns = n;
         h.shading = Frame(n, h.dpdu);
     }
-    MaterialPtr nested_;
 };
 
 class NormalMap final : public Wrapper {

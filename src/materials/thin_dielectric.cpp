@@ -12,7 +12,7 @@
 namespace musa {
 
 namespace {
-class ThinDielectric final : public Material {
+class ThinDielectric final : public DeltaMaterial {
 public:
     ThinDielectric(float ior, TexturePtr tint) : ior_(ior), tint_(tint) {}
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f, float uc, BSDFSample &s) const override {
@@ -29,9 +29,6 @@ public:
         }
         return s.pdf > 0;
     }
-    Color3 eval(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return Color3(0); }
-    float pdf(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return 0; }
-    bool isDeltaOnly() const override { return true; }
     // Transmission goes straight through, to the other side of the geometric surface:
     // the integrator must not turn the frame (its check for reflections on the wrong
     // side applies only to two-sided materials).

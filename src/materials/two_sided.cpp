@@ -8,27 +8,15 @@
 namespace musa {
 
 namespace {
-class TwoSided final : public Material {
+class TwoSided final : public MaterialWrapper {
 public:
-    explicit TwoSided(MaterialPtr nested) : nested_(std::move(nested)) {}
-    bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
-        return nested_->sample(h, wo, u, uc, s);
-    }
-    Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override { return nested_->eval(h, wo, wi); }
-    float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override { return nested_->pdf(h, wo, wi); }
+    using MaterialWrapper::MaterialWrapper;
     // The integrator turns the frame toward the viewer, but a light sample's point is
     // seen from wherever the reference point is: mirror the back to the front.
     Color3 emitted(const SurfaceHit &h, const Vec3f &wo) const override {
         return nested_->emitted(h, Vec3f(wo.x, wo.y, std::abs(wo.z)));
     }
-    bool isEmissive() const override { return nested_->isEmissive(); }
-    Color3 emittedAverage() const override { return nested_->emittedAverage(); }
-    bool isDeltaOnly() const override { return nested_->isDeltaOnly(); }
-    void adjustShading(SurfaceHit &h) const override { nested_->adjustShading(h); }
     bool twoSided() const override { return true; }
-
-private:
-    MaterialPtr nested_;
 };
 }  // namespace
 
