@@ -136,6 +136,27 @@ TEST(Cli, BadInputIsOneLineAndNonZero) {
     }
 }
 
+// An unknown key stops the render with one line and no image; --allow-unknown-keys renders
+// with a warning.
+TEST(Cli, UnknownKeysFailUnlessAllowed) {
+    auto dir = test::tempDir("clikeys");
+    std::string scene = kScene;
+    scene.insert(1, "\"integrater\": {\"type\": \"path_tracer_mis\"}, ");
+    test::writeFile(dir / "k.json", scene);
+    Result r = run("render " + (dir / "k.json").string() + " -o " + (dir / "k.pfm").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_NE(r.out.find("integrater: unknown key \"integrater\" (did you mean \"integrator\"?)"), std::string::npos) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "k.pfm"));
+    r = run("render " + (dir / "k.json").string() + " --allow-unknown-keys -o " + (dir / "k.pfm").string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("warning: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("unknown key \"integrater\" ignored"), std::string::npos) << r.out;
+    EXPECT_TRUE(std::filesystem::exists(dir / "k.pfm"));
+    EXPECT_EQ(run("raybench " + (dir / "k.json").string() + " --rays 1000").code, 1);
+    EXPECT_EQ(run("raybench " + (dir / "k.json").string() + " --rays 1000 --allow-unknown-keys").code, 0);
+}
+
 TEST(Cli, FailedRenderKeepsEarlierImage) {
     auto dir = test::tempDir("clikeep");
     test::writeFile(dir / "s.json", kScene);
