@@ -294,7 +294,7 @@ TEST(TwoSided, WrapsReflectorsAndLightsOnly) {
     EXPECT_TRUE(light->isEmissive());
     EXPECT_EQ(light->emitted(h, Vec3f(0, 0, 1)).g, 2);
     EXPECT_EQ(light->emitted(h, normalize(Vec3f(0.3f, 0, -1))).b, 3);
-    EXPECT_EQ(light->emittedAverage().r, 1);
+    EXPECT_EQ(light->emittedAverage().r, 2);  // the light's power counts both sides
     EXPECT_THROW(test::makeMaterial(R"({"type": "two sided", "nested": {"type": "dielectric"}})"), SceneError);
     EXPECT_THROW(test::makeMaterial(R"({"type": "two sided"})"), SceneError);
 }

@@ -33,7 +33,8 @@ public:
     /// Radiance emitted toward wo (local frame).
     virtual Color3 emitted(const SurfaceHit &, const Vec3f &) const { return Color3(0); }
     virtual bool isEmissive() const { return false; }
-    /// Average emitted radiance (for estimating a light's power).
+    /// Average emitted radiance, summed over the sides that emit (for estimating a
+    /// light's power: a two-sided emitter has twice that of one side).
     virtual Color3 emittedAverage() const { return Color3(0); }
     /// True when every lobe is a Dirac delta (light sampling is useless there).
     virtual bool isDeltaOnly() const { return false; }

@@ -16,6 +16,7 @@ public:
     Color3 emitted(const SurfaceHit &h, const Vec3f &wo) const override {
         return nested_->emitted(h, Vec3f(wo.x, wo.y, std::abs(wo.z)));
     }
+    Color3 emittedAverage() const override { return nested_->emittedAverage() * 2; }  // both sides
     bool twoSided() const override { return true; }
 };
 }  // namespace
