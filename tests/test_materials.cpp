@@ -260,6 +260,9 @@ TEST(ThinDielectric, ReflectsTheSumOfItsInternalReflections) {
         for (float side : {1.0f, -1.0f}) {
             Vec3f wo = dirAt(deg) * Vec3f(1, 1, side);
             float R = fresnelDielectric(std::cos(radians(deg)), 1.5f), expect = 2 * R / (1 + R);
+            if (deg == 0) {
+                EXPECT_NEAR(expect, 0.0769f, 1e-4f);  // glass head-on: 7.7%, not one interface's 4%
+            }
             PCG32 rng(2, 7);
             int refl = 0;
             const int n = 40000;
@@ -278,7 +281,6 @@ TEST(ThinDielectric, ReflectsTheSumOfItsInternalReflections) {
             double sigma = std::sqrt(expect * (1 - expect) / n);
             EXPECT_NEAR(double(refl) / n, expect, 5 * sigma) << deg << " " << side;
         }
-    EXPECT_NEAR(2 * 0.04f / 1.04f, 0.0769f, 1e-4f);  // glass at normal incidence: 7.7%, not 4%
 }
 
 // "two sided" leaves reflective materials as they are and makes a light emit from the back;

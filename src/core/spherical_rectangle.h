@@ -1,6 +1,6 @@
 // Uniform sampling of the solid angle a rectangle subtends from a point (Urena, Fajardo
 // and King 2013, "An area-preserving parametrization for spherical rectangles"). Used
-// by quad lights and by environment-map portals.
+// by quad lights.
 #pragma once
 #include "core/vector.h"
 
@@ -19,11 +19,6 @@ public:
     /// The rectangle seen from ref. False if it is seen so nearly edge-on or from so far
     /// that its solid angle loses precision; callers then fall back to area sampling.
     bool init(const Vec3f &ref, const Rectangle &r);
-    /// Both steps at once; false if it is not a rectangle either.
-    bool init(const Vec3f &ref, const Vec3f &corner, const Vec3f &ex, const Vec3f &ey) {
-        Rectangle r;
-        return rectangle(corner, ex, ey, r) && init(ref, r);
-    }
     /// Solid angle (sr); valid after a successful init.
     double solidAngle() const { return S_; }
     /// The point of a uniformly distributed direction, as rectangle coordinates (s, t).

@@ -22,14 +22,14 @@ public:
 }  // namespace
 
 MaterialPtr createTwoSided(const Props &p, LoadContext &ctx) {
-    MaterialPtr nested = ctx.material(p, {"nested", "material", "bsdf"}, nullptr);
+    MaterialPtr nested = ctx.material(p, {"nested", "material"}, nullptr);
     if (!nested) p.fail("missing required \"nested\" (a material)");
     // A transmissive material tells inside from outside: seen from both sides alike it
     // would enter the glass from both.
     if (!nested->twoSided() && !nested->isEmissive())
         p.fail("a two sided material wraps reflective materials and lights, not transmissive ones (such as "
                "dielectrics) or medium boundaries",
-               {"nested", "material", "bsdf"});
+               {"nested", "material"});
     return std::make_shared<TwoSided>(nested);
 }
 

@@ -259,9 +259,10 @@ void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, Mate
     if (hasMedia && !p.has({"material"}) && !inherited) inherited = interfaceMaterial();
     MaterialPtr mat = isLight ? nullptr : ctx.material(p, {"material"}, inherited);
     // Or named by the material (darts' exporter puts them there); the surface's own win.
-    if (auto mm = mat ? ctx.materialMedia.find(mat.get()) : ctx.materialMedia.end(); !hasMedia && mm != ctx.materialMedia.end()) {
-        inside = mm->second.interior;
-        outside = mm->second.exterior ? mm->second.exterior : ctx.haze;
+    auto named = ctx.materialMedia.find(mat.get());
+    if (!hasMedia && named != ctx.materialMedia.end()) {
+        inside = named->second.interior;
+        outside = named->second.exterior ? named->second.exterior : ctx.haze;
         hasMedia = true;
     }
     p.ignore({"name"});
