@@ -1,4 +1,4 @@
-// Textures: image decoding (sRGB to linear, raw, HDR), bilinear lookup and wrapping,
+// Textures: image decoding (sRGB to linear, raw, HDR), bilinear and closest lookup, wrap modes,
 // checker and marble patterns, and placement transforms.
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
@@ -33,6 +33,46 @@ TEST(ImageTexture, DecodesSrgbAndLooksUpBilinearly) {
     EXPECT_NEAR(t->eval(at({-0.75f, 3.5f})).r, lin, 1e-5f);
     auto raw = test::makeTexture(R"({"type": "image", "filename": "g.png", "raw": true})", dir);
     EXPECT_NEAR(raw->eval(at({0.25f, 0.5f})).r, 128 / 255.0f, 1e-5f);
+}
+
+// What darts' exporter writes from Blender's Image Texture node: wrap modes per axis
+// (repeat, Blender's "CLAMP"/extend, black) and closest-texel lookup.
+TEST(ImageTexture, WrapModesAndClosestTexel) {
+    auto dir = test::tempDir("texwrap");
+    unsigned char px[6] = {0, 0, 0, 255, 255, 255};  // 2x1: black, white
+    stbi_write_png((dir / "w.png").c_str(), 2, 1, 3, px, 6);
+    auto clamped = test::makeTexture(R"({"type": "image", "filename": "w.png", "raw": true,
+        "wrap mode x": "CLAMP", "wrap mode y": "repeat"})", dir);
+    EXPECT_NEAR(clamped->eval(at({1.3f, 0.5f})).r, 1, 1e-6f);   // the right edge extends
+    EXPECT_NEAR(clamped->eval(at({-0.4f, 7.5f})).r, 0, 1e-6f);  // the left edge extends
+    EXPECT_NEAR(clamped->eval(at({0.99f, 0.5f})).r, 1, 1e-6f);  // no wrap to the black texel
+    auto black = test::makeTexture(R"({"type": "image", "filename": "w.png", "raw": true, "wrap mode": "black"})", dir);
+    EXPECT_NEAR(black->eval(at({1.5f, 0.5f})).r, 0, 1e-6f);
+    EXPECT_NEAR(black->eval(at({0.75f, 0.5f})).r, 1, 1e-6f);
+    EXPECT_NEAR(black->eval(at({0.75f, 1.5f})).r, 0, 1e-6f);
+    EXPECT_NEAR(black->eval(at({0.95f, 0.5f})).r, 0.6f, 1e-5f);  // fades to black past the last centre
+    auto repeat = test::makeTexture(R"({"type": "image", "filename": "w.png", "raw": true})", dir);
+    EXPECT_NEAR(repeat->eval(at({0.95f, 0.5f})).r, 0.6f, 1e-5f);  // toward the first texel
+    EXPECT_NEAR(repeat->eval(at({0.05f, 0.5f})).r, 0.4f, 1e-5f);  // toward the last
+    EXPECT_NEAR(black->eval(at({0.05f, 0.5f})).r, 0, 1e-6f);
+    EXPECT_NEAR(clamped->eval(at({0.05f, 0.5f})).r, 0, 1e-6f);
+    auto closest = test::makeTexture(R"({"type": "image", "filename": "w.png", "raw": true,
+        "interpolation": "closest", "projection": "flat", "projection blend": 0, "output": "color"})", dir);
+    EXPECT_EQ(closest->eval(at({0.45f, 0.5f})).r, 0);
+    EXPECT_EQ(closest->eval(at({0.55f, 0.5f})).r, 1);
+    EXPECT_THROW(test::makeTexture(R"({"type": "image", "filename": "w.png", "wrap mode": "mirror"})", dir), SceneError);
+    EXPECT_THROW(test::makeTexture(R"({"type": "image", "filename": "w.png", "projection": "box"})", dir), SceneError);
+    EXPECT_THROW(test::makeTexture(R"({"type": "image", "filename": "w.png", "output": "alpha"})", dir), SceneError);
+}
+
+// The exporter's Mix node: `factor`, "mix" blending, and a result clamped to [0, 1] on request.
+TEST(MixTexture, ExporterFactorAndClampedResult) {
+    auto t = test::makeTexture(R"({"type": "mix", "blend type": "mix", "factor": 0.25, "a": 2, "b": 6,
+                                   "clamp factor": true, "clamp result": false})");
+    EXPECT_NEAR(t->eval(at({0, 0})).g, 3, 1e-5f);
+    auto c = test::makeTexture(R"({"type": "mix", "factor": 0.25, "a": 2, "b": 6, "clamp result": true})");
+    EXPECT_NEAR(c->eval(at({0, 0})).g, 1, 1e-6f);
+    EXPECT_THROW(test::makeTexture(R"({"type": "mix", "blend type": "multiply", "a": 1, "b": 1})"), SceneError);
 }
 
 TEST(ImageTexture, VIsUpAndRowZeroIsTheTop) {

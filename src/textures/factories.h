@@ -8,9 +8,17 @@ namespace musa {
 
 class LoadContext;
 
+/// How an image is read between and beyond its texels. Beyond [0, 1]: the image repeats,
+/// its edge texels extend, or it is black.
+enum class ImageWrap { Repeat, Clamp, Black };
+struct ImageSampling {
+    ImageWrap x = ImageWrap::Repeat, y = ImageWrap::Repeat;
+    bool nearest = false;  ///< the closest texel, not bilinear
+};
+
 class ImageTexture final : public Texture {
 public:
-    ImageTexture(std::shared_ptr<const Image> img, float scale = 1);
+    ImageTexture(std::shared_ptr<const Image> img, float scale = 1, ImageSampling sampling = ImageSampling());
     Color3 eval(const SurfaceHit &h) const override;
     Color3 average() const override { return avg_; }
     /// Value at a UV with placement already applied.
@@ -19,6 +27,7 @@ public:
 private:
     std::shared_ptr<const Image> img_;
     float scale_;
+    ImageSampling sampling_;
     Color3 avg_;
 };
 

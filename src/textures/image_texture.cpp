@@ -1,37 +1,102 @@
-// Image texture looked up at the hit's UV: bilinear on texel centres, repeating.
-// UV (0,0) is the image's bottom-left corner.
+// Image texture looked up at the hit's UV: bilinear on texel centres (or the closest
+// texel), repeating (or clamped to the edge, or black outside). UV (0,0) is the image's
+// bottom-left corner.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include "scene/names.h"
 #include "scene/load_context.h"
 #include "textures/factories.h"
 
 namespace musa {
 
-ImageTexture::ImageTexture(std::shared_ptr<const Image> img, float scale) : img_(std::move(img)), scale_(scale) {
+ImageTexture::ImageTexture(std::shared_ptr<const Image> img, float scale, ImageSampling sampling)
+    : img_(std::move(img)), scale_(scale), sampling_(sampling) {
     Color3 sum(0);
     for (const Color3 &c : img_->pixels()) sum += c;
     avg_ = sum * (scale_ / float(std::max<size_t>(1, img_->pixels().size())));
 }
 
+namespace {
+/// Texel index i along an axis of n texels under the wrap mode; -1 where it is black.
+int wrapIndex(long long i, int n, ImageWrap mode) {
+    switch (mode) {
+    case ImageWrap::Repeat: {
+        long long r = i % n;
+        return int(r < 0 ? r + n : r);
+    }
+    case ImageWrap::Clamp: return int(std::clamp<long long>(i, 0, n - 1));
+    case ImageWrap::Black: break;
+    }
+    return i >= 0 && i < n ? int(i) : -1;
+}
+}  // namespace
+
 Color3 ImageTexture::lookup(Vec2f uv) const {
     int w = img_->width(), h = img_->height();
     float x = uv.x * w - 0.5f, y = (1 - uv.y) * h - 0.5f;
     if (!std::isfinite(x) || !std::isfinite(y)) return Color3(0);
+    // Far outside the image every mode is settled; keep the index in range of long long.
+    x = std::clamp(x, -1e15f, 1e15f);
+    y = std::clamp(y, -1e15f, 1e15f);
+    auto texel = [&](long long i, long long j) {
+        int xi = wrapIndex(i, w, sampling_.x), yj = wrapIndex(j, h, sampling_.y);
+        return xi < 0 || yj < 0 ? Color3(0) : img_->at(xi, yj);
+    };
+    if (sampling_.nearest) return texel((long long)std::floor(x + 0.5f), (long long)std::floor(y + 0.5f)) * scale_;
     float fx = std::floor(x), fy = std::floor(y);
     float tx = x - fx, ty = y - fy;
-    auto wrap = [](long long i, int n) { long long r = i % n; return int(r < 0 ? r + n : r); };
-    int x0 = wrap((long long)fx, w), x1 = wrap((long long)fx + 1, w);
-    int y0 = wrap((long long)fy, h), y1 = wrap((long long)fy + 1, h);
-    Color3 c = (img_->at(x0, y0) * (1 - tx) + img_->at(x1, y0) * tx) * (1 - ty) +
-               (img_->at(x0, y1) * (1 - tx) + img_->at(x1, y1) * tx) * ty;
+    long long i = (long long)fx, j = (long long)fy;
+    Color3 c = (texel(i, j) * (1 - tx) + texel(i + 1, j) * tx) * (1 - ty) +
+               (texel(i, j + 1) * (1 - tx) + texel(i + 1, j + 1) * tx) * ty;
     return c * scale_;
 }
 
 Color3 ImageTexture::eval(const SurfaceHit &h) const { return lookup(uvPoint(h)); }
 
+namespace {
+/// A key's name in lower case with spaces and dashes as underscores (the exporter writes
+/// Blender's "CLAMP").
+std::string option(const Props &p, Keys keys, const char *fallback) {
+    std::string s = canonicalName(p.getString(keys, fallback));
+    for (char &c : s) c = char(std::tolower((unsigned char)c));
+    return s;
+}
+
+ImageWrap readWrap(const Props &p, Keys keys, ImageWrap fallback) {
+    if (!p.has(keys)) return fallback;
+    std::string mode = option(p, keys, "");
+    if (mode == "repeat") return ImageWrap::Repeat;
+    if (mode == "clamp" || mode == "extend") return ImageWrap::Clamp;
+    if (mode == "black" || mode == "clip" || mode == "zero") return ImageWrap::Black;
+    p.fail("unknown wrap mode \"" + p.getString(keys) + "\" (expected repeat, clamp or black)", keys);
+}
+}  // namespace
+
 TexturePtr createImageTexture(const Props &p, LoadContext &ctx) {
     bool raw = p.getBool({"raw"}, false);
     auto img = ctx.image(p, {"filename"}, raw);
-    return std::make_shared<ImageTexture>(img, p.getFloat({"scale"}, 1));
+    // What darts' exporter writes from Blender's Image Texture node.
+    ImageSampling sampling;
+    ImageWrap both = readWrap(p, {"wrap_mode"}, ImageWrap::Repeat);
+    sampling.x = readWrap(p, {"wrap_mode_x"}, both);
+    sampling.y = readWrap(p, {"wrap_mode_y"}, both);
+    std::string filter = option(p, {"interpolation", "filter_type"}, "linear");
+    if (filter == "closest" || filter == "nearest") {
+        sampling.nearest = true;
+    } else if (filter == "cubic" || filter == "smart") {
+        p.warn("\"" + filter + "\" interpolation is read as linear", {"interpolation", "filter_type"});
+    } else if (filter != "linear" && filter != "bilinear") {
+        p.fail("unknown interpolation \"" + filter + "\" (expected linear or closest)", {"interpolation", "filter_type"});
+    }
+    std::string projection = option(p, {"projection"}, "flat");
+    if (projection != "flat")
+        p.fail("only the flat (UV) projection is supported, not \"" + projection + "\"", {"projection"});
+    (void)p.getFloat({"projection_blend"}, 0);  // a blend between box projection's sides
+    std::string output = option(p, {"output"}, "color");
+    if (output != "color")
+        p.fail("only the color output of an image is supported (images are read as RGB)", {"output"});
+    return std::make_shared<ImageTexture>(img, p.getFloat({"scale"}, 1), sampling);
 }
 
 }  // namespace musa
