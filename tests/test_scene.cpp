@@ -105,6 +105,35 @@ TEST(SceneErrors, SuggestionsCountSwappedLettersAsOneEdit) {
     EXPECT_EQ(nearestName("xyz", {"lambertian", "metal"}), "");
 }
 
+// darts' exporter's background object, {"type": "background", "color": <colour or envmap>};
+// its homogeneous media's "real fraction" (only 1, all of the density real, is read).
+TEST(SceneLoad, ExporterBackgroundAndRealFraction) {
+    auto plain = loadSceneFromString(std::string("{") + kCamera + R"(,
+        "background": {"type": "background", "color": [0.1, 0.2, 0.3]}})", "bg.json", {false});
+    EXPECT_NEAR(plain->background.g, 0.2f, 1e-6f);
+    EXPECT_FALSE(plain->environment);
+    auto dir = test::tempDir("bgenv");
+    Image(4, 2, Color3(0.5f)).write((dir / "sky.exr").string());
+    auto env = loadSceneFromString(std::string("{") + kCamera + R"(,
+        "background": {"type": "background", "color": {"type": "envmap", "filename": "sky.exr", "output": "color",
+                                                         "interpolation": "linear"}}})",
+                                   (dir / "bg.json").string(), {false});
+    ASSERT_TRUE(env->environment);
+    EXPECT_NEAR(env->environment->Le(Vec3f(0, 0, 1)).r, 0.5f, 1e-5f);
+    EXPECT_THROW(loadSceneFromString(std::string("{") + kCamera + R"(, "background": {"type": "background"}})", "bg.json",
+                                     {false}),
+                 SceneError);
+    std::string medium = std::string("{") + kCamera + R"(,
+        "media": [{"type": "homogeneous", "name": "fog", "total": 1, "real fraction": FRACTION}]})";
+    auto with = [&](const char *f) {
+        std::string t = medium;
+        t.replace(t.find("FRACTION"), 8, f);
+        return loadSceneFromString(t, "rf.json", {false});
+    };
+    EXPECT_NO_THROW(with("1.0"));
+    EXPECT_THROW(with("0.5"), SceneError);
+}
+
 // darts' exporter names a shape's media in its material ("interior medium"): the shapes
 // that use that material, by name or inline, get them; media the surface names win.
 TEST(SceneLoad, MaterialsMayNameTheMediaOfTheirShapes) {

@@ -49,6 +49,10 @@ MediumPtr createHomogeneousMedium(const Props &p, Color3 albedoDefault) {
         sigmaS = sigmaT * albedo;
         sigmaA = sigmaT - sigmaS;
     }
+    // darts' exporter writes "real fraction": 1 (all of the density is real, none a null
+    // collision); other splits are not read.
+    if (p.has({"real_fraction"}) && p.getFloat({"real_fraction"}) != 1)
+        p.fail("only a real fraction of 1 is supported (the whole density scatters or absorbs)", {"real_fraction"});
     float scale = p.getPositive({"scale"}, 1);
     sigmaA *= scale;
     sigmaS *= scale;

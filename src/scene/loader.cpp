@@ -201,33 +201,54 @@ std::vector<EnvironmentMap::Portal> loadPortals(const Props &p) {
     return portals;
 }
 
-void loadBackground(const Props &root, LoadContext &ctx, Scene &scene) {
-    const json *b = root.find({"background"});
+/// An environment map object: {"type": "envmap", "filename", "scale", "transform" or
+/// "mapping", "portals"}, and what darts' exporter adds from Blender's Environment
+/// Texture node ("output": "color", "interpolation", "raw").
+void loadEnvironmentMap(const Props &p, LoadContext &ctx, Scene &scene) {
+    std::string type = p.type();
+    if (type != "envmap" && type != "env_map" && type != "environment_map")
+        p.failAt(p.pathOf("type"), "unknown background type \"" + p.raw()["type"].get<std::string>() + "\"" +
+                                       didYouMean(type, {"envmap", "background"}) +
+                                       "; a colour background is a number or [r, g, b]");
+    auto img = ctx.image(p, {"filename"}, p.getBool({"raw"}, false));
+    float scale = p.getPositive({"scale"}, 1, true);
+    Transform xf = p.getTransform({"transform"});
+    if (p.has({"mapping"})) {
+        Props m = p.child({"mapping"});
+        xf = m.getTransform({"transform"}) * xf;
+        m.ignore({"type"});
+        m.checkUnused();
+    }
+    if (p.getString({"output"}, "color") != "color") p.fail("an environment map's output is its colour", {"output"});
+    std::string filter = p.getString({"interpolation"}, "linear");
+    if (filter != "linear") p.warn("an environment map is looked up bilinearly, not \"" + filter + "\"", {"interpolation"});
+    scene.environment = std::make_shared<EnvironmentMap>(img, scale, xf, loadPortals(p));
+    p.checkUnused();
+}
+
+void loadBackgroundValue(const Props &parent, Keys key, LoadContext &ctx, Scene &scene) {
+    const json *b = parent.find(key);
     if (!b) return;
-    JsonPath at = root.pathOf(root.keyOf({"background"}));
+    JsonPath at = parent.pathOf(parent.keyOf(key));
     if (b->is_object()) {
-        Props p = root.child({"background"});
-        std::string type = p.type();
-        if (type != "envmap" && type != "env_map" && type != "environment_map")
-            p.failAt(p.pathOf("type"), "unknown background type \"" + p.raw()["type"].get<std::string>() + "\"" +
-                                           didYouMean(type, {"envmap"}) + "; a colour background is a number or [r, g, b]");
-        auto img = ctx.image(p, {"filename"}, false);
-        float scale = p.getPositive({"scale"}, 1, true);
-        Transform xf = p.getTransform({"transform"});
-        if (p.has({"mapping"})) {
-            Props m = p.child({"mapping"});
-            xf = m.getTransform({"transform"}) * xf;
-            m.ignore({"type"});
-            m.checkUnused();
+        Props p = parent.child(key);
+        // darts' exporter: {"type": "background", "color": <colour or envmap>} (Blender's
+        // World Background node).
+        if (p.type() == "background") {
+            if (!p.has({"color"})) p.fail("missing required \"color\" (a colour or an envmap)");
+            loadBackgroundValue(p, {"color"}, ctx, scene);
+            p.checkUnused();
+            return;
         }
-        scene.environment = std::make_shared<EnvironmentMap>(img, scale, xf, loadPortals(p));
-        p.checkUnused();
+        loadEnvironmentMap(p, ctx, scene);
         return;
     }
-    Vec3f c = root.toVec3(*b, at);
-    if (c.x < 0 || c.y < 0 || c.z < 0) root.failAt(at, "expected a non-negative colour, got " + describeJson(*b));
+    Vec3f c = parent.toVec3(*b, at);
+    if (c.x < 0 || c.y < 0 || c.z < 0) parent.failAt(at, "expected a non-negative colour, got " + describeJson(*b));
     scene.background = Color3(c.x, c.y, c.z);
 }
+
+void loadBackground(const Props &root, LoadContext &ctx, Scene &scene) { loadBackgroundValue(root, {"background"}, ctx, scene); }
 
 void loadMedia(const Props &root, LoadContext &ctx) {
     for (const Props &m : root.array({"media"})) {
