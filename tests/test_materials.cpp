@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include "core/frame.h"
+#include "core/warp.h"
 #include "materials/fresnel.h"
 #include "materials/microfacet.h"
 #include "tests/helpers.h"
@@ -35,6 +36,14 @@ const Case kCases[] = {
     {"rough_plastic_smooth", R"({"type": "rough_plastic", "albedo": 0.5, "roughness": 0.25, "ior": 1.8})"},
     {"rough_dielectric", R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.4})"},
     {"rough_dielectric_water", R"({"type": "rough_dielectric", "ior": 1.33, "roughness": 0.35})"},
+    {"oren_nayar_05", R"({"type": "diffuse", "color": 1, "roughness": 0.5})"},
+    {"oren_nayar_1", R"({"type": "diffuse", "color": 1, "roughness": 1})"},
+    {"add", R"({"type": "add", "a": {"type": "diffuse", "color": 0.4},
+                "b": {"type": "phong", "color": 0.5, "exponent": 30, "distribution": "ggx"}})"},
+    {"mix", R"({"type": "mix", "factor": 0.7, "a": {"type": "diffuse", "color": 1},
+                "b": {"type": "rough conductor", "color": 1, "roughness": 0.4}})"},
+    {"rough_conductor_rotated", R"({"type": "rough conductor", "color": 1, "roughness": 0.5,
+                                    "anisotropy": -0.7, "rotation": 0.2})"},
     {"normal_mapped", R"({"type": "normal map", "normals": [0.6, 0.45, 0.9],
                           "nested": {"type": "rough_plastic", "albedo": 1, "roughness": 0.5}})"},
 };
@@ -299,6 +308,137 @@ TEST(TwoSided, WrapsReflectorsAndLightsOnly) {
     EXPECT_EQ(light->emittedAverage().r, 2);  // the light's power counts both sides
     EXPECT_THROW(test::makeMaterial(R"({"type": "two sided", "nested": {"type": "dielectric"}})"), SceneError);
     EXPECT_THROW(test::makeMaterial(R"({"type": "two sided"})"), SceneError);
+}
+
+// Oren-Nayar in Fujii's form: roughness 0 is Lambert's, the value is reciprocal, and a
+// white surface at roughness 1 seen head-on (s = 0 for every wi) reflects pi A =
+// pi / (pi + pi / 2 - 2 / 3) = 0.77659.
+TEST(OrenNayar, SmoothIsLambertAndRoughIsReciprocalAndDarkerHeadOn) {
+    MaterialPtr lambert = test::makeMaterial(R"({"type": "lambertian", "albedo": 0.6})");
+    MaterialPtr smooth = test::makeMaterial(R"({"type": "diffuse", "color": 0.6, "roughness": 0})");
+    MaterialPtr rough = test::makeMaterial(R"({"type": "diffuse", "color": 1, "roughness": 1})");
+    SurfaceHit h;
+    PCG32 rng(3, 4);
+    for (int i = 0; i < 200; ++i) {
+        Vec3f wo = warp::squareToCosineHemisphere(rng.next2D()), wi = warp::squareToCosineHemisphere(rng.next2D());
+        EXPECT_EQ(smooth->eval(h, wo, wi).g, lambert->eval(h, wo, wi).g);
+        // f cos_i / cos_i is symmetric in wo and wi.
+        EXPECT_NEAR(rough->eval(h, wo, wi).r / wi.z, rough->eval(h, wi, wo).r / wo.z, 1e-5f);
+    }
+    double sum = 0;
+    const int n = 1000;
+    for (int i = 0; i < n; ++i) {
+        BSDFSample s;
+        if (rough->sample(h, Vec3f(0, 0, 1), rng.next2D(), rng.nextFloat(), s)) sum += s.weight.r;
+    }
+    EXPECT_NEAR(sum / n, 0.77659, 1e-4);
+    // A rough surface scatters more back toward the light, and less forward, than Lambert's.
+    Vec3f wo = dirAt(70), wi = Vec3f(-wo.x, 0, wo.z);
+    EXPECT_LT(rough->eval(h, wo, wi).r, lambert->eval(h, wo, wi).r / 0.6f);
+    EXPECT_GT(rough->eval(h, wo, wo).r, lambert->eval(h, wo, wo).r / 0.6f);
+}
+
+// `add` (Blender's Add Shader) sums its two materials; a specular half sampled half the
+// time carries twice its weight.
+TEST(Add, SumsBothMaterials) {
+    MaterialPtr a = test::makeMaterial(R"({"type": "diffuse", "color": 0.3})");
+    MaterialPtr b = test::makeMaterial(R"({"type": "phong", "color": 0.4, "exponent": 8})");
+    MaterialPtr sum = test::makeMaterial(R"({"type": "add", "a": {"type": "diffuse", "color": 0.3},
+                                             "b": {"type": "phong", "color": 0.4, "exponent": 8}})");
+    SurfaceHit h;
+    Vec3f wo = dirAt(30), wi = normalize(Vec3f(-0.4f, 0.1f, 0.8f));
+    EXPECT_NEAR(sum->eval(h, wo, wi).r, a->eval(h, wo, wi).r + b->eval(h, wo, wi).r, 1e-6f);
+    EXPECT_NEAR(sum->pdf(h, wo, wi), 0.5f * (a->pdf(h, wo, wi) + b->pdf(h, wo, wi)), 1e-6f);
+    MaterialPtr coat = test::makeMaterial(R"({"type": "add", "a": {"type": "diffuse", "color": 0.5},
+                                              "b": {"type": "conductor", "color": 0.25}})");
+    BSDFSample s;
+    ASSERT_TRUE(coat->sample(h, Vec3f(0, 0, 1), {0.3f, 0.3f}, 0.25f, s));  // uc < 0.5: b
+    EXPECT_TRUE(s.delta);
+    EXPECT_NEAR(s.weight.r, 2 * 0.25f, 1e-6f);
+    EXPECT_NEAR(s.pdf, 0.5f, 1e-6f);
+    EXPECT_FALSE(coat->isDeltaOnly());
+}
+
+// Blender's anisotropy sign and rotation: a quarter turn of a lobe stretched along the
+// tangent is the lobe stretched along the bitangent.
+TEST(RoughConductor, QuarterTurnSwapsTheAnisotropy) {
+    MaterialPtr turned = test::makeMaterial(R"({"type": "rough conductor", "color": 0.9, "roughness": 0.5,
+                                                "anisotropy": 0.6, "rotation": 0.25})");
+    MaterialPtr negative = test::makeMaterial(R"({"type": "rough conductor", "color": 0.9, "roughness": 0.5,
+                                                  "anisotropy": -0.6})");
+    MaterialPtr plain = test::makeMaterial(R"({"type": "rough conductor", "color": 0.9, "roughness": 0.5,
+                                               "anisotropy": 0.6})");
+    SurfaceHit h;
+    PCG32 rng(9, 1);
+    float differs = 0;
+    for (int i = 0; i < 100; ++i) {
+        Vec3f wo = warp::squareToCosineHemisphere(rng.next2D()), wi = warp::squareToCosineHemisphere(rng.next2D());
+        float a = turned->eval(h, wo, wi).g, b = negative->eval(h, wo, wi).g;
+        EXPECT_NEAR(a, b, 1e-4f * (1 + b));
+        EXPECT_NEAR(turned->pdf(h, wo, wi), negative->pdf(h, wo, wi), 1e-4f * (1 + b));
+        differs = std::max(differs, std::abs(plain->eval(h, wo, wi).g - b));
+    }
+    EXPECT_GT(differs, 0.05f);  // the two stretches do differ
+    EXPECT_THROW(test::makeMaterial(R"({"type": "rough conductor", "anisotropy": 1.5})"), SceneError);
+}
+
+// The exporter's glass: reflection tinted by `reflectance`, refraction by `transmittance`.
+TEST(Dielectric, ReflectanceAndTransmittanceTintTheirOwnLobes) {
+    for (const char *type : {"dielectric", "thin dielectric"}) {
+        MaterialPtr m = test::makeMaterial(std::string(R"({"type": ")") + type +
+                                           R"(", "ior": 1.5, "reflectance": [1, 0, 0], "transmittance": [0, 0, 1]})");
+        SurfaceHit h;
+        BSDFSample s;
+        ASSERT_TRUE(m->sample(h, dirAt(10), {0, 0}, 0.001f, s)) << type;  // uc < F: reflection
+        EXPECT_GT(s.wi.z, 0);
+        EXPECT_EQ(s.weight.r, 1) << type;
+        EXPECT_EQ(s.weight.b, 0) << type;
+        ASSERT_TRUE(m->sample(h, dirAt(10), {0, 0}, 0.999f, s)) << type;  // transmission
+        EXPECT_LT(s.wi.z, 0);
+        EXPECT_EQ(s.weight.r, 0) << type;
+        EXPECT_GT(s.weight.b, 0.4f) << type;
+    }
+    MaterialPtr rough = test::makeMaterial(R"({"type": "rough dielectric", "ior": 1.5, "roughness": 0.3,
+                                               "reflectance": [1, 0, 0], "transmittance": [0, 0, 1]})");
+    SurfaceHit h;
+    Vec3f wo = dirAt(20);
+    Color3 r = rough->eval(h, wo, Vec3f(-wo.x, 0, wo.z)), t = rough->eval(h, wo, Vec3f(-wo.x, 0, -wo.z));
+    EXPECT_GT(r.r, 0);
+    EXPECT_EQ(r.b, 0);
+    EXPECT_GT(t.b, 0);
+    EXPECT_EQ(t.r, 0);
+}
+
+// darts' `transparent`: a pass-through surface tinted by its colour; with no colour (or
+// white) it is a bare boundary.
+TEST(Transparent, PassesLightThroughTinted) {
+    MaterialPtr bare = test::makeMaterial(R"({"type": "transparent"})");
+    MaterialPtr white = test::makeMaterial(R"({"type": "transparent", "color": 1})");
+    MaterialPtr red = test::makeMaterial(R"({"type": "transparent", "color": [0.8, 0.1, 0.1]})");
+    EXPECT_EQ(bare.get(), white.get());
+    SurfaceHit h;
+    for (const MaterialPtr &m : {bare, red}) {
+        EXPECT_TRUE(m->isInterface());
+        BSDFSample s;
+        EXPECT_FALSE(m->sample(h, dirAt(10), {0.5f, 0.5f}, 0.5f, s));
+    }
+    EXPECT_EQ(bare->transparency(h).g, 1);
+    EXPECT_NEAR(red->transparency(h).r, 0.8f, 1e-6f);
+    EXPECT_NEAR(red->transparency(h).g, 0.1f, 1e-6f);
+}
+
+// The exporter's spellings: `emission` with `color`, `two sided` with `both sides`, `mix`
+// with `factor`.
+TEST(ExporterNames, EmissionTwoSidedAndMix) {
+    MaterialPtr lamp = test::makeMaterial(R"({"type": "two sided", "both sides": {"type": "emission", "color": [4, 5, 6]}})");
+    SurfaceHit h;
+    EXPECT_TRUE(lamp->isEmissive());
+    EXPECT_EQ(lamp->emitted(h, Vec3f(0, 0, -1)).g, 5);
+    MaterialPtr mix = test::makeMaterial(R"({"type": "mix", "factor": 1,
+        "a": {"type": "diffuse", "color": 0.1}, "b": {"type": "diffuse", "color": 0.9}})");
+    BSDFSample s;
+    ASSERT_TRUE(mix->sample(h, dirAt(20), {0.4f, 0.4f}, 0.2f, s));
+    EXPECT_NEAR(s.weight.r, 0.9f, 1e-5f);
 }
 
 TEST(Blend, AmountPicksB) {

@@ -334,6 +334,37 @@ TEST(Integrators, MatsNeeAndMisConverge) {
     EXPECT_LT(var[2], var[0]);
 }
 
+// What darts' exporter writes: a tinted `transparent` pane (its shadow tinted: shadow rays
+// cross it), a `transparent` boundary around smoke, Oren-Nayar `diffuse`, `add`, `mix`, a
+// `two sided` `emission` lamp and a glass ball with its own reflectance and transmittance.
+TEST(Integrators, EstimatorsAgreeOnExporterMaterials) {
+    auto dir = test::tempDir("converge_exporter");
+    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.4, 4], "at": [0, 0.5, 0]},
+            "vfov": 45, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 96},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 4},
+            "background": {"type": "background", "color": 0.2},
+            "media": [{"type": "homogeneous", "name": "smoke", "albedo": 0.7, "total": 4, "real fraction": 1}],
+            "materials": [{"name": "floor", "type": "diffuse", "color": 0.7, "roughness": 0.8},
+                          {"name": "pane", "type": "transparent", "color": [0.9, 0.4, 0.2]},
+                          {"name": "cloud", "type": "transparent", "interior medium": "smoke"},
+                          {"name": "coat", "type": "add", "a": {"type": "diffuse", "color": 0.4},
+                           "b": {"type": "phong", "color": 0.3, "exponent": 20}},
+                          {"name": "mixed", "type": "mix", "factor": 0.5, "a": {"type": "diffuse", "color": 0.6},
+                           "b": {"type": "rough conductor", "color": 0.8, "roughness": 0.4}},
+                          {"name": "glass", "type": "dielectric", "reflectance": 1, "transmittance": [0.6, 0.9, 0.7]},
+                          {"name": "lamp", "type": "two sided", "both sides": {"type": "emission", "color": 6}}],
+            "surfaces": [{"type": "quad", "size": 8, "material": "floor", "transform": {"rotate": [-90, 1, 0, 0]}},
+                         {"type": "quad", "size": [1.2, 1], "material": "pane",
+                          "transform": [{"rotate": [-70, 1, 0, 0]}, {"translate": [0.2, 1.2, 0.3]}]},
+                         {"type": "sphere", "radius": 0.4, "material": "cloud", "transform": {"translate": [-1, 0.4, 0.4]}},
+                         {"type": "sphere", "radius": 0.35, "material": "coat", "transform": {"translate": [0.2, 0.35, 0]}},
+                         {"type": "sphere", "radius": 0.35, "material": "mixed", "transform": {"translate": [1.1, 0.35, -0.2]}},
+                         {"type": "sphere", "radius": 0.3, "material": "glass", "transform": {"translate": [-0.2, 0.3, 1]}},
+                         {"type": "quad", "size": 0.8, "material": "lamp",
+                          "transform": [{"rotate": [100, 1, 0, 0]}, {"translate": [0.2, 2.2, 0.6]}]}]})");
+    EXPECT_LT(var[2], var[0]);
+}
+
 // The same with narrow (20 degree) tilted directional_light cones on a quad and a sphere.
 TEST(Integrators, EstimatorsAgreeWithDirectionalLights) {
     auto dir = test::tempDir("converge_dir");

@@ -134,6 +134,34 @@ TEST(SceneLoad, ExporterBackgroundAndRealFraction) {
     EXPECT_THROW(with("0.5"), SceneError);
 }
 
+// A camera looking at a lamp through a tinted `transparent` pane sees the lamp times the
+// tint, with every integrator; a shadow ray through the pane carries the tint too.
+TEST(SceneLoad, TransparentSurfacesTintWhatCrossesThem) {
+    for (const char *integrator : {"path_tracer_mats", "path_tracer_mis"}) {
+        Image img = test::renderScene(std::string(R"({"camera": {"resolution": [8, 8], "vfov": 30},
+            "sampler": {"samples": 4}, "integrator": {"type": ")") + integrator + R"("},
+            "surfaces": [{"type": "quad", "size": 10, "material": {"type": "diffuse_light", "emit": 2},
+                          "transform": {"translate": [0, 0, -3]}},
+                         {"type": "quad", "size": 10, "material": {"type": "transparent", "color": [0.5, 0.25, 1]},
+                          "transform": {"translate": [0, 0, -1]}}]})");
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 8; ++x) {
+                EXPECT_NEAR(img.at(x, y).r, 1.0f, 1e-5f) << integrator;
+                EXPECT_NEAR(img.at(x, y).g, 0.5f, 1e-5f) << integrator;
+                EXPECT_NEAR(img.at(x, y).b, 2.0f, 1e-5f) << integrator;
+            }
+    }
+    auto s = loadSceneFromString(std::string("{") + kCamera + R"(,
+        "surfaces": [{"type": "quad", "size": 2, "material": {"type": "transparent", "color": [0.5, 0.25, 1]}}]})",
+                                 "tr.json", {false});
+    EXPECT_TRUE(s->shadowsCrossSurfaces());
+    Color3 t = s->transmittance(Ray({0, 0, 1}, {0, 0, -2}, 0, 1), nullptr);
+    EXPECT_NEAR(t.r, 0.5f, 1e-6f);
+    EXPECT_NEAR(t.g, 0.25f, 1e-6f);
+    t = s->transmittance(Ray({3, 0, 1}, {0, 0, -2}, 0, 1), nullptr);  // beside the pane
+    EXPECT_EQ(t.g, 1);
+}
+
 // darts' exporter names a shape's media in its material ("interior medium"): the shapes
 // that use that material, by name or inline, get them; media the surface names win.
 TEST(SceneLoad, MaterialsMayNameTheMediaOfTheirShapes) {

@@ -110,7 +110,9 @@ public:
                 break;
             }
             const Material &m = *h.material;
-            if (m.isInterface()) {  // a medium boundary: pass straight through
+            if (m.isInterface()) {  // a medium boundary or transparent surface: pass straight through
+                beta *= m.transparency(h);
+                if (beta.isBlack()) break;
                 medium = scene.mediumAfter(h, ray.d, medium);
                 // Start exactly at the crossing (tmin skips the surface itself), so the
                 // next medium segment is measured from the boundary.
@@ -381,7 +383,7 @@ private:
         if (f.isBlack()) return Color3(0);
         Ray shadow = shadowRay(ls.wi, ls.dist, ls.p);
         Color3 Tr(1);
-        if (scene.hasMedia()) {
+        if (scene.shadowsCrossSurfaces()) {
             Tr = scene.transmittance(shadow, medium);
             if (Tr.isBlack()) return Color3(0);
         } else if (scene.occluded(shadow)) {

@@ -1,6 +1,6 @@
-// Stochastic mix of two materials: b with probability `amount` (a texture), else a.
-// eval and pdf are the mixtures of the non-specular lobes; a sampled specular lobe
-// keeps its own weight.
+// Two materials in one: a stochastic blend (b with probability `amount`, a texture, else
+// a) or their sum (`add`). eval and pdf are the mixtures of the non-specular lobes; a
+// sampled specular lobe keeps its own weight over the chance of picking it.
 #include "materials/factories.h"
 #include "scene/load_context.h"
 #include "scene/registries.h"
@@ -9,62 +9,91 @@
 namespace musa {
 
 namespace {
+/// Two materials combined: f = wa f_a + wb f_b, sampling b with probability pb. A blend
+/// (darts' `blend`, Blender's Mix Shader) has wa = 1 - t, wb = pb = t for its amount t; a
+/// sum (Blender's Add Shader) has wa = wb = 1 and picks either half the time.
 class Blend final : public Material {
 public:
     Blend(MaterialPtr a, MaterialPtr b, TexturePtr amount) : a_(a), b_(b), amount_(amount) {}
+    /// The sum of a and b.
+    Blend(MaterialPtr a, MaterialPtr b) : a_(a), b_(b) {}
 
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
-        float t = clamp(amount_->evalScalar(h), 0, 1);
-        bool pickB = uc < t;
-        float uRe = pickB ? uc / t : (uc - t) / (1 - t);  // reuse uc for the chosen lobe
+        Weights w = weights(h);
+        bool pickB = uc < w.pb;
+        float uRe = pickB ? uc / w.pb : (uc - w.pb) / (1 - w.pb);  // reuse uc for the chosen lobe
         uRe = std::min(uRe, 0x1.fffffep-1f);
         const Material &m = pickB ? *b_ : *a_;
         if (!m.sample(h, wo, u, uRe, s)) return false;
         if (s.delta) {
-            s.pdf *= pickB ? t : 1 - t;
+            float pick = pickB ? w.pb : 1 - w.pb;
+            s.weight *= (pickB ? w.b : w.a) / pick;
+            s.pdf *= pick;
             return true;
         }
-        float p = mixPdf(h, wo, s.wi, t);
+        float p = mixPdf(h, wo, s.wi, w);
         if (!(p > 0)) return false;
-        s.weight = mixEval(h, wo, s.wi, t) / p;
+        s.weight = mixEval(h, wo, s.wi, w) / p;
         s.pdf = p;
         return true;
     }
     Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
-        return mixEval(h, wo, wi, clamp(amount_->evalScalar(h), 0, 1));
+        return mixEval(h, wo, wi, weights(h));
     }
     float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
-        return mixPdf(h, wo, wi, clamp(amount_->evalScalar(h), 0, 1));
+        return mixPdf(h, wo, wi, weights(h));
     }
     Color3 emitted(const SurfaceHit &h, const Vec3f &wo) const override {
-        float t = clamp(amount_->evalScalar(h), 0, 1);
-        return a_->emitted(h, wo) * (1 - t) + b_->emitted(h, wo) * t;
+        Weights w = weights(h);
+        return a_->emitted(h, wo) * w.a + b_->emitted(h, wo) * w.b;
     }
     bool isEmissive() const override { return a_->isEmissive() || b_->isEmissive(); }
     Color3 emittedAverage() const override {
-        float t = clamp(amount_->average().luminance(), 0, 1);
-        return a_->emittedAverage() * (1 - t) + b_->emittedAverage() * t;
+        float t = amount_ ? clamp(amount_->average().luminance(), 0, 1) : 0.5f;
+        float wa = amount_ ? 1 - t : 1, wb = amount_ ? t : 1;
+        return a_->emittedAverage() * wa + b_->emittedAverage() * wb;
     }
     bool isDeltaOnly() const override { return a_->isDeltaOnly() && b_->isDeltaOnly(); }
     bool twoSided() const override { return a_->twoSided() && b_->twoSided(); }
 
 private:
-    Color3 mixEval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi, float t) const {
-        return a_->eval(h, wo, wi) * (1 - t) + b_->eval(h, wo, wi) * t;
+    struct Weights {
+        float a, b, pb;
+    };
+    Weights weights(const SurfaceHit &h) const {
+        if (!amount_) return {1, 1, 0.5f};
+        float t = clamp(amount_->evalScalar(h), 0, 1);
+        return {1 - t, t, t};
     }
-    float mixPdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi, float t) const {
-        return a_->pdf(h, wo, wi) * (1 - t) + b_->pdf(h, wo, wi) * t;
+    Color3 mixEval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi, const Weights &w) const {
+        return a_->eval(h, wo, wi) * w.a + b_->eval(h, wo, wi) * w.b;
+    }
+    float mixPdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi, const Weights &w) const {
+        return a_->pdf(h, wo, wi) * (1 - w.pb) + b_->pdf(h, wo, wi) * w.pb;
     }
     MaterialPtr a_, b_;
-    TexturePtr amount_;
+    TexturePtr amount_;  // null: the sum
 };
+
+void readPair(const Props &p, LoadContext &ctx, MaterialPtr &a, MaterialPtr &b) {
+    a = ctx.material(p, {"a"}, nullptr);
+    b = ctx.material(p, {"b"}, nullptr);
+    if (!a) p.fail("missing required \"a\" (a material)");
+    if (!b) p.fail("missing required \"b\" (a material)");
+}
 }  // namespace
 
 MaterialPtr createBlend(const Props &p, LoadContext &ctx) {
-    MaterialPtr a = ctx.material(p, {"a"}, nullptr), b = ctx.material(p, {"b"}, nullptr);
-    if (!a) p.fail("missing required \"a\" (a material)");
-    if (!b) p.fail("missing required \"b\" (a material)");
-    return std::make_shared<Blend>(a, b, ctx.texture(p, {"amount"}, Color3(0.5f)));
+    MaterialPtr a, b;
+    readPair(p, ctx, a, b);
+    // `factor` is the name darts' exporter gives it (Blender's Mix Shader: 0 is a, 1 is b).
+    return std::make_shared<Blend>(a, b, ctx.texture(p, {"amount", "factor"}, Color3(0.5f)));
+}
+
+MaterialPtr createAdd(const Props &p, LoadContext &ctx) {
+    MaterialPtr a, b;
+    readPair(p, ctx, a, b);
+    return std::make_shared<Blend>(a, b);
 }
 
 // darts 2021: {"type": "fresnel_blend", "refl": ..., "refr": ..., "ior": x} is a blend

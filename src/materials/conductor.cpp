@@ -1,9 +1,10 @@
 // Metals. Rough: a GGX microfacet conductor, f = F(wo.m) D(m) G(wo, wi) / (4 cos_o cos_i),
 // sampled by visible normals; `roughness` r gives alpha = r^2 (`alpha` sets it directly);
-// `anisotropy` stretches it. Smooth ("conductor", darts' exporter and Mitsuba 3): a mirror
+// `anisotropy` in [-1, 1] stretches it along the tangent (> 0) or the bitangent (< 0), and
+// `rotation` (in turns, Blender's) turns that stretch about the normal. Smooth ("conductor", darts' exporter and Mitsuba 3): a mirror
 // weighted by the Fresnel reflectance. Fresnel, for both: complex (eta, k) from `material`
-// presets or given directly, else Schlick with `albedo` as the reflectance at normal
-// incidence.
+// presets or given directly, else Schlick with `albedo` (or `color`, the exporter's) as
+// the reflectance at normal incidence.
 #include <map>
 #include "materials/factories.h"
 #include "materials/microfacet.h"
@@ -43,29 +44,34 @@ struct ConductorFresnel {
 
 class RoughConductor final : public Material {
 public:
-    RoughConductor(ConductorFresnel fresnel, TexturePtr roughness, bool alphaDirect, float anisotropy)
-        : fresnel_(std::move(fresnel)), rough_(roughness), alphaDirect_(alphaDirect), aniso_(anisotropy) {}
+    RoughConductor(ConductorFresnel fresnel, TexturePtr roughness, bool alphaDirect, float anisotropy, float rotation)
+        : fresnel_(std::move(fresnel)), rough_(roughness), alphaDirect_(alphaDirect), aniso_(anisotropy),
+          rotCos_(std::cos(2 * kPi * rotation)), rotSin_(std::sin(2 * kPi * rotation)) {}
 
-    bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float, BSDFSample &s) const override {
-        if (wo.z <= 0) return false;
+    bool sample(const SurfaceHit &h, const Vec3f &woShading, Vec2f u, float, BSDFSample &s) const override {
+        if (woShading.z <= 0) return false;
+        Vec3f wo = toLobe(woShading);
         GGX d = dist(h);
         Vec3f m = d.sampleVisible(wo, u);
-        s.wi = reflect(wo, m);
-        if (s.wi.z <= 0) return false;
+        Vec3f wi = reflect(wo, m);
+        if (wi.z <= 0) return false;
         s.pdf = d.pdfVisible(wo, m) / (4 * dot(wo, m));
         if (!(s.pdf > 0)) return false;
-        s.weight = fresnel_.eval(h, dot(wo, m)) * (d.G(wo, s.wi) / d.G1(wo));
+        s.weight = fresnel_.eval(h, dot(wo, m)) * (d.G(wo, wi) / d.G1(wo));
+        s.wi = fromLobe(wi);
         s.delta = false;
         return true;
     }
-    Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
-        if (wo.z <= 0 || wi.z <= 0) return Color3(0);
+    Color3 eval(const SurfaceHit &h, const Vec3f &woShading, const Vec3f &wiShading) const override {
+        if (woShading.z <= 0 || wiShading.z <= 0) return Color3(0);
+        Vec3f wo = toLobe(woShading), wi = toLobe(wiShading);
         Vec3f m = normalize(wo + wi);
         GGX d = dist(h);
         return fresnel_.eval(h, dot(wo, m)) * (d.D(m) * d.G(wo, wi) / (4 * wo.z));
     }
-    float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
-        if (wo.z <= 0 || wi.z <= 0) return 0;
+    float pdf(const SurfaceHit &h, const Vec3f &woShading, const Vec3f &wiShading) const override {
+        if (woShading.z <= 0 || wiShading.z <= 0) return 0;
+        Vec3f wo = toLobe(woShading), wi = toLobe(wiShading);
         Vec3f m = normalize(wo + wi);
         return dist(h).pdfVisible(wo, m) / (4 * dot(wo, m));
     }
@@ -75,13 +81,18 @@ private:
         float r = clamp(rough_->evalScalar(h), 0, 1);
         float a = alphaDirect_ ? r : r * r;
         a = std::max(a, 1e-3f);
-        float k = std::sqrt(1 - 0.9f * aniso_);  // pbrt/Disney-style anisotropy
+        float k = std::sqrt(1 - 0.9f * std::abs(aniso_));  // pbrt/Disney-style anisotropy
+        if (aniso_ < 0) k = 1 / k;                          // (Blender's sign: along the bitangent)
         return GGX(a / k, a * k).at(h.regularize);
     }
+    /// The lobe's frame is the shading frame turned about the normal by the rotation.
+    Vec3f toLobe(const Vec3f &v) const { return {rotCos_ * v.x + rotSin_ * v.y, -rotSin_ * v.x + rotCos_ * v.y, v.z}; }
+    Vec3f fromLobe(const Vec3f &v) const { return {rotCos_ * v.x - rotSin_ * v.y, rotSin_ * v.x + rotCos_ * v.y, v.z}; }
     ConductorFresnel fresnel_;
     TexturePtr rough_;
     bool alphaDirect_;
     float aniso_;
+    float rotCos_, rotSin_;
 };
 
 class SmoothConductor final : public DeltaMaterial {
@@ -112,14 +123,14 @@ ConductorFresnel readFresnel(const Props &p, LoadContext &ctx) {
         }
         f.c = it->second;
         f.complex = true;
-        f.albedo = ctx.texture(p, {"specular_reflectance", "tint"}, Color3(1));
+        f.albedo = ctx.texture(p, {"specular_reflectance", "tint", "color"}, Color3(1));
     } else if (p.has({"eta"}) || p.has({"k"})) {
         f.c.eta = p.getVec3({"eta"}, Vec3f(0.2f));
         f.c.k = p.getVec3({"k"}, Vec3f(3));
         f.complex = true;
-        f.albedo = ctx.texture(p, {"specular_reflectance", "tint"}, Color3(1));
+        f.albedo = ctx.texture(p, {"specular_reflectance", "tint", "color"}, Color3(1));
     } else {
-        f.albedo = ctx.texture(p, {"albedo", "specular_reflectance"}, Color3(0.9f));
+        f.albedo = ctx.texture(p, {"albedo", "specular_reflectance", "color"}, Color3(0.9f));
     }
     return f;
 }
@@ -129,10 +140,12 @@ MaterialPtr createRoughConductor(const Props &p, LoadContext &ctx) {
     bool alphaDirect = p.has({"alpha"});
     TexturePtr rough = ctx.texture(p, {"alpha", "roughness"}, Color3(0.3f));
     float aniso = p.getFloat({"anisotropy"}, 0);
-    if (aniso < 0 || aniso > 1) p.fail("expected anisotropy in [0, 1]", {"anisotropy"});
+    if (!(aniso >= -1 && aniso <= 1)) p.fail("expected anisotropy in [-1, 1]", {"anisotropy"});
+    float rotation = p.getFloat({"rotation"}, 0);  // of the lobe about the normal, in turns (Blender's)
+    if (!std::isfinite(rotation)) p.fail("expected a finite rotation (in turns)", {"rotation"});
     std::string dist = p.getString({"distribution"}, "ggx");
     if (dist != "ggx") p.warn("only the ggx distribution is implemented; using ggx", {"distribution"});
-    return std::make_shared<RoughConductor>(readFresnel(p, ctx), rough, alphaDirect, aniso);
+    return std::make_shared<RoughConductor>(readFresnel(p, ctx), rough, alphaDirect, aniso, rotation - std::floor(rotation));
 }
 
 MaterialPtr createConductor(const Props &p, LoadContext &ctx) { return std::make_shared<SmoothConductor>(readFresnel(p, ctx)); }

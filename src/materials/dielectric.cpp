@@ -10,14 +10,14 @@ namespace musa {
 namespace {
 class Dielectric final : public DeltaMaterial {
 public:
-    Dielectric(float ior, TexturePtr tint) : ior_(ior), tint_(tint) {}
+    Dielectric(float ior, DielectricTints tints) : ior_(ior), tints_(std::move(tints)) {}
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f, float uc, BSDFSample &s) const override {
         float F = fresnelDielectric(wo.z, ior_);
         s.delta = true;
         if (uc < F) {
             s.wi = Vec3f(-wo.x, -wo.y, wo.z);
             s.pdf = F;
-            s.weight = tint_->eval(h);
+            s.weight = tints_.reflect->eval(h);
             return true;
         }
         bool entering = wo.z > 0;
@@ -25,19 +25,25 @@ public:
         Vec3f n(0, 0, entering ? 1.0f : -1.0f);
         if (!refract(wo, n, eta, s.wi)) return false;  // F == 1 then, cannot happen
         s.pdf = 1 - F;
-        s.weight = tint_->eval(h) * (1 / (eta * eta));
+        s.weight = tints_.transmit->eval(h) * (1 / (eta * eta));
         return true;
     }
     bool twoSided() const override { return false; }
 
 private:
     float ior_;
-    TexturePtr tint_;
+    DielectricTints tints_;
 };
 }  // namespace
 
+DielectricTints readDielectricTints(const Props &p, LoadContext &ctx) {
+    TexturePtr both = ctx.texture(p, {"albedo", "tint"}, Color3(1));
+    auto part = [&](Keys keys) { return p.has(keys) ? ctx.texture(p, keys, Color3(1)) : both; };
+    return {part({"reflectance", "specular_reflectance"}), part({"transmittance", "specular_transmittance"})};
+}
+
 MaterialPtr createDielectric(const Props &p, LoadContext &ctx) {
-    return std::make_shared<Dielectric>(p.getPositive({"ior"}, 1.5f), ctx.texture(p, {"albedo", "tint"}, Color3(1)));
+    return std::make_shared<Dielectric>(p.getPositive({"ior"}, 1.5f), readDielectricTints(p, ctx));
 }
 
 }  // namespace musa

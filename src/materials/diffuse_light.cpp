@@ -1,4 +1,5 @@
-// Area emitter: radiance `emit` leaves the front side (shading normal side) only.
+// Area emitter: radiance `emit` (`color` for darts' exporter's `emission`) leaves the front
+// side (shading normal side) only.
 // It does not scatter light.
 #include "materials/factories.h"
 #include "scene/load_context.h"
@@ -26,7 +27,7 @@ private:
 }  // namespace
 
 MaterialPtr createDiffuseLight(const Props &p, LoadContext &ctx) {
-    return std::make_shared<DiffuseLight>(ctx.texture(p, {"emit", "radiance"}, Color3(1)));
+    return std::make_shared<DiffuseLight>(ctx.texture(p, {"emit", "radiance", "color"}, Color3(1)));
 }
 
 }  // namespace musa

@@ -8,7 +8,7 @@ namespace musa {
 class LoadContext;
 class Texture;
 
-/// The invisible material of medium boundaries.
+/// The invisible material of bare medium boundaries (a pass-through surface).
 MaterialPtr interfaceMaterial();
 
 /// A lambertian with the given albedo texture.
@@ -31,6 +31,16 @@ MaterialPtr createThinDielectric(const Props &p, LoadContext &ctx);
 MaterialPtr createTwoSided(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughPlastic(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughDielectric(const Props &p, LoadContext &ctx);
+MaterialPtr createAdd(const Props &p, LoadContext &ctx);
+MaterialPtr createTransparent(const Props &p, LoadContext &ctx);
+
+/// What a dielectric multiplies its reflected and its transmitted light by: `albedo` (or
+/// `tint`) for both, or `reflectance` and `transmittance` (Mitsuba's `specular_...`, darts'
+/// exporter's names) apart; 1 by default.
+struct DielectricTints {
+    std::shared_ptr<const Texture> reflect, transmit;
+};
+DielectricTints readDielectricTints(const Props &p, LoadContext &ctx);
 
 /// Wraps `nested` with a normal map read from `normalsKey` (+ "strength", "flip_green").
 MaterialPtr makeNormalMapped(MaterialPtr nested, const Props &p, LoadContext &ctx, Keys normalsKey);

@@ -38,8 +38,12 @@ public:
     virtual Color3 emittedAverage() const { return Color3(0); }
     /// True when every lobe is a Dirac delta (light sampling is useless there).
     virtual bool isDeltaOnly() const { return false; }
-    /// A pure medium boundary: rays pass straight through, only their medium changes.
+    /// A pass-through surface (a medium boundary, or darts' `transparent`): rays go straight
+    /// on, their medium changes if the surface separates media, and they are multiplied by
+    /// transparency().
     virtual bool isInterface() const { return false; }
+    /// What a ray crossing a pass-through surface is multiplied by (1 for a bare boundary).
+    virtual Color3 transparency(const SurfaceHit &) const { return Color3(1); }
     /// Changes the shading frame of a hit before shading (normal and bump mapping).
     virtual void adjustShading(SurfaceHit &) const {}
     /// Reflects the same from both sides: the integrator flips the frame toward wo.

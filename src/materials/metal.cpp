@@ -65,7 +65,7 @@ private:
 }  // namespace
 
 MaterialPtr createMetal(const Props &p, LoadContext &ctx) {
-    TexturePtr albedo = ctx.texture(p, {"albedo"}, Color3(0.8f));
+    TexturePtr albedo = ctx.texture(p, {"albedo", "color"}, Color3(0.8f));
     float rough = p.getPositive({"roughness"}, 0, true);
     if (rough > 1) p.fail("expected a roughness in [0, 1], got " + describeJson(*p.find({"roughness"})), {"roughness"});
     return std::make_shared<Metal>(albedo, rough);

@@ -61,14 +61,18 @@ private:
 };
 }  // namespace
 
-MaterialPtr createPhong(const Props &p, LoadContext &ctx) {
-    return std::make_shared<Phong>(ctx.texture(p, {"albedo"}, Color3(0.8f)), p.getPositive({"exponent"}, 20, true),
-                                   false);
+namespace {
+MaterialPtr createPhongLobe(const Props &p, LoadContext &ctx, bool blinn) {
+    // darts' exporter also writes Blender's microfacet "distribution" for these; it has
+    // no meaning for a Phong lobe and is read only so that exported scenes load.
+    (void)p.getString({"distribution"}, "");
+    return std::make_shared<Phong>(ctx.texture(p, {"albedo", "color"}, Color3(0.8f)),
+                                   p.getPositive({"exponent"}, 20, true), blinn);
 }
+}  // namespace
 
-MaterialPtr createBlinnPhong(const Props &p, LoadContext &ctx) {
-    return std::make_shared<Phong>(ctx.texture(p, {"albedo"}, Color3(0.8f)), p.getPositive({"exponent"}, 20, true),
-                                   true);
-}
+MaterialPtr createPhong(const Props &p, LoadContext &ctx) { return createPhongLobe(p, ctx, false); }
+
+MaterialPtr createBlinnPhong(const Props &p, LoadContext &ctx) { return createPhongLobe(p, ctx, true); }
 
 }  // namespace musa

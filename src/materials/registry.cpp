@@ -22,11 +22,13 @@ Registry<const Material> &registry() {
         reg.add({"lambertian", "diffuse"}, detailed(createLambertian));
         reg.add({"metal"}, detailed(createMetal));
         reg.add({"dielectric"}, detailed(createDielectric));
-        reg.add({"diffuse_light", "area_light"}, detailed(createDiffuseLight));
+        reg.add({"diffuse_light", "area_light", "emission"}, detailed(createDiffuseLight));
         reg.add({"directional_light", "cone_light"}, detailed(createDirectionalLight));
         reg.add({"phong"}, detailed(createPhong));
         reg.add({"blinn_phong"}, detailed(createBlinnPhong));
-        reg.add({"blend"}, detailed(createBlend));
+        reg.add({"blend", "mix"}, detailed(createBlend));
+        reg.add({"add"}, detailed(createAdd));
+        reg.add({"transparent", "null"}, createTransparent);
         reg.add({"fresnel_blend"}, detailed(createFresnelBlend));
         reg.add({"normal_map"}, createNormalMapMaterial);
         reg.add({"bump_map"}, createBumpMapMaterial);

@@ -12,7 +12,8 @@ namespace musa {
 namespace {
 class RoughDielectric final : public Material {
 public:
-    RoughDielectric(float ior, TexturePtr roughness, TexturePtr tint) : ior_(ior), rough_(roughness), tint_(tint) {}
+    RoughDielectric(float ior, TexturePtr roughness, DielectricTints tints)
+        : ior_(ior), rough_(roughness), tints_(std::move(tints)) {}
 
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
         if (wo.z == 0) return false;
@@ -41,7 +42,8 @@ public:
     Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
         float value = 0;
         lobe(h, wo, wi, &value, nullptr);
-        return tint_->eval(h) * value;
+        if (!(value > 0)) return Color3(0);
+        return (wo.z * wi.z > 0 ? tints_.reflect : tints_.transmit)->eval(h) * value;
     }
     float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
         float p = 0;
@@ -86,13 +88,14 @@ private:
         return GGX(a, a).at(h.regularize);
     }
     float ior_;
-    TexturePtr rough_, tint_;
+    TexturePtr rough_;
+    DielectricTints tints_;
 };
 }  // namespace
 
 MaterialPtr createRoughDielectric(const Props &p, LoadContext &ctx) {
     return std::make_shared<RoughDielectric>(p.getPositive({"ior"}, 1.5f), ctx.texture(p, {"roughness"}, Color3(0.3f)),
-                                             ctx.texture(p, {"albedo", "tint", "specular_transmittance"}, Color3(1)));
+                                             readDielectricTints(p, ctx));
 }
 
 }  // namespace musa

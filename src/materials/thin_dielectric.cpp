@@ -14,18 +14,19 @@ namespace musa {
 namespace {
 class ThinDielectric final : public DeltaMaterial {
 public:
-    ThinDielectric(float ior, TexturePtr tint) : ior_(ior), tint_(tint) {}
+    ThinDielectric(float ior, DielectricTints tints) : ior_(ior), tints_(std::move(tints)) {}
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f, float uc, BSDFSample &s) const override {
         float R = fresnelDielectric(std::abs(wo.z), ior_);
         float reflect = R < 1 ? 2 * R / (1 + R) : 1;
         s.delta = true;
-        s.weight = tint_->eval(h);
         if (uc < reflect) {
             s.wi = Vec3f(-wo.x, -wo.y, wo.z);
             s.pdf = reflect;
+            s.weight = tints_.reflect->eval(h);
         } else {
             s.wi = -wo;
             s.pdf = 1 - reflect;
+            s.weight = tints_.transmit->eval(h);
         }
         return s.pdf > 0;
     }
@@ -36,13 +37,12 @@ public:
 
 private:
     float ior_;
-    TexturePtr tint_;
+    DielectricTints tints_;
 };
 }  // namespace
 
 MaterialPtr createThinDielectric(const Props &p, LoadContext &ctx) {
-    return std::make_shared<ThinDielectric>(p.getPositive({"ior"}, 1.5f),
-                                            ctx.texture(p, {"albedo", "tint", "specular_transmittance"}, Color3(1)));
+    return std::make_shared<ThinDielectric>(p.getPositive({"ior"}, 1.5f), readDielectricTints(p, ctx));
 }
 
 }  // namespace musa

@@ -1,7 +1,7 @@
-// {"type": "two sided", "nested": <material>} (darts' exporter; Mitsuba 3's twosided): the
-// nested material on both sides of the surface. Reflective materials already shade both
-// sides alike in musa (the integrator turns the frame toward the viewer), so for them it
-// changes nothing; an emitter (diffuse_light) emits from the back as from the front.
+// {"type": "two sided", "both sides": <material>} (darts' exporter; `nested` or `material`
+// also name it; Mitsuba 3's twosided): the nested material on both sides of the surface.
+// Reflective materials already shade both sides alike in musa (the integrator turns the
+// frame toward the viewer), so for them it changes nothing; an emitter (diffuse_light) emits from the back as from the front.
 #include "materials/factories.h"
 #include "scene/load_context.h"
 
@@ -22,14 +22,14 @@ public:
 }  // namespace
 
 MaterialPtr createTwoSided(const Props &p, LoadContext &ctx) {
-    MaterialPtr nested = ctx.material(p, {"nested", "material"}, nullptr);
-    if (!nested) p.fail("missing required \"nested\" (a material)");
+    MaterialPtr nested = ctx.material(p, {"both_sides", "nested", "material"}, nullptr);
+    if (!nested) p.fail("missing required \"both sides\" (a material)");
     // A transmissive material tells inside from outside: seen from both sides alike it
     // would enter the glass from both.
     if (!nested->twoSided() && !nested->isEmissive())
         p.fail("a two sided material wraps reflective materials and lights, not transmissive ones (such as "
                "dielectrics) or medium boundaries",
-               {"nested", "material"});
+               {"both_sides", "nested", "material"});
     return std::make_shared<TwoSided>(nested);
 }
 

@@ -47,6 +47,7 @@ Feature firstSurface(const Scene &scene, Sampler &sampler, Ray ray) {
         crossMedium(length(h.p - ray.o));
         const Material *m = h.material;
         if (!m || m->isInterface()) {
+            if (m) tint *= m->transparency(h);
             medium = scene.mediumAfter(h, ray.d, medium);
             ray = Ray(h.p, ray.d, 1e-4f * (1 + maxComponent(abs(h.p))), INFINITY);
             continue;

@@ -8,6 +8,9 @@ void Scene::build() {
     lights.clear();
     shapeLights_.clear();
     infinite_.clear();
+    passThrough_ = false;
+    for (const auto &s : shapes)
+        for (const Material *m : s->materials()) passThrough_ = passThrough_ || (m && m->isInterface());
     for (const auto &s : shapes) {
         // A per-primitive emission mask only for shapes that emit at all (a mask for every
         // triangle of a big mesh would be wasted memory).
@@ -54,6 +57,7 @@ Color3 Scene::transmittance(Ray ray, const Medium *m) const {
                                           : (std::isinf(ray.tmax) ? INFINITY : length(end - segmentStart)));
         if (!hit) return Tr;
         if (!h.material || !h.material->isInterface()) return Color3(0);
+        Tr *= h.material->transparency(h);
         if (Tr.isBlack()) return Tr;
         m = mediumAfter(h, ray.d, m);
         segmentStart = h.p;
@@ -76,6 +80,7 @@ bool Scene::intersectThroughInterfaces(Ray ray, const Medium *m, SurfaceHit &hit
         if (m) Tr *= m->transmittance(found ? length(hit.p - segmentStart) : INFINITY);
         if (!found) return false;
         if (!hit.material || !hit.material->isInterface() || Tr.isBlack()) return true;
+        Tr *= hit.material->transparency(hit);
         m = mediumAfter(hit, ray.d, m);
         segmentStart = hit.p;
         ray = Ray(offsetRayOrigin(hit, ray.d), ray.d);

@@ -28,6 +28,9 @@ public:
     std::vector<MediumPtr> media;          ///< owns every medium the shapes refer to
     const Medium *cameraMedium = nullptr;  ///< the medium the camera is in
     bool hasMedia() const { return !media.empty(); }
+    /// Whether shadow rays must walk through surfaces (media, or pass-through surfaces
+    /// such as `transparent`) rather than stop at the first: then transmittance().
+    bool shadowsCrossSurfaces() const { return hasMedia() || passThrough_; }
 
     /// The medium a ray is in after crossing surface `h` in direction `d` (unchanged if
     /// the surface separates no media).
@@ -36,8 +39,8 @@ public:
         if (!mi.set) return current;
         return dot(d, h.ng) < 0 ? mi.inside : mi.outside;
     }
-    /// Transmittance along a shadow ray in medium `m`: through medium interfaces,
-    /// blocked (0) by any other surface.
+    /// Transmittance along a shadow ray in medium `m`: through pass-through surfaces
+    /// (medium interfaces, transparent), blocked (0) by any other surface.
     Color3 transmittance(Ray ray, const Medium *m) const;
     /// The first surface along the ray that is not a medium interface, and the
     /// transmittance up to it (or to infinity: false when the ray leaves the scene).
@@ -87,6 +90,7 @@ private:
     EmbreeScene accel_;
     std::unordered_map<const Shape *, const Light *> shapeLights_;
     std::vector<const Light *> infinite_;
+    bool passThrough_ = false;  // some surface is pass-through (see shadowsCrossSurfaces)
 };
 
 }  // namespace musa
