@@ -185,6 +185,29 @@ TEST(SceneLoad, MaterialsMayNameTheMediaOfTheirShapes) {
     EXPECT_FALSE(scene->shapes[3]->mediumInterface().set);
 }
 
+// An OBJ's usemtl materials carry the media they name too; faces that disagree are an error
+// (a shape has one inside and one outside medium).
+TEST(SceneLoad, ObjMaterialsNameTheMediaOfTheirMesh) {
+    auto dir = test::tempDir("objmedia");
+    test::writeFile(dir / "two.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                     "usemtl glass\nf 1 3 2\nf 1 2 4\nusemtl frosted\nf 1 4 3\nf 2 3 4\n");
+    auto load = [&](const std::string &frosted) {
+        return loadSceneFromString(std::string("{") + kCamera + R"(,
+            "media": [{"type": "homogeneous", "name": "water", "total": 1},
+                      {"type": "homogeneous", "name": "ink", "total": 3}],
+            "materials": [{"name": "glass", "type": "dielectric", "interior medium": "water"},
+                          {"name": "frosted", "type": "rough dielectric", )" + frosted + R"(}],
+            "surfaces": [{"type": "mesh", "filename": "two.obj"}]})",
+                                   (dir / "m.json").string(), {false});
+    };
+    auto same = load(R"("interior medium": "water")");
+    ASSERT_EQ(same->shapes.size(), 1u);
+    EXPECT_TRUE(same->shapes[0]->mediumInterface().set);
+    EXPECT_EQ(same->shapes[0]->mediumInterface().inside, same->media[0].get());
+    EXPECT_THROW(load(R"("interior medium": "ink")"), SceneError);
+    EXPECT_THROW(load(R"("ior": 1.5)"), SceneError);  // only some faces name a medium
+}
+
 TEST(SceneErrors, MissingFileGivesWrittenAndResolvedPath) {
     std::string m = loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "mesh", "filename": "nope/x.obj"}]})");
     EXPECT_NE(m.find("surfaces[0].filename: file \"nope/x.obj\" not found (looked for "), std::string::npos) << m;

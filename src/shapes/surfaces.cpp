@@ -258,19 +258,38 @@ void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, Mate
     if (hasMedia && !outside) outside = ctx.haze;
     if (hasMedia && !p.has({"material"}) && !inherited) inherited = interfaceMaterial();
     MaterialPtr mat = isLight ? nullptr : ctx.material(p, {"material"}, inherited);
-    // Or named by the material (darts' exporter puts them there); the surface's own win.
-    auto named = ctx.materialMedia.find(mat.get());
-    if (!hasMedia && named != ctx.materialMedia.end()) {
-        inside = named->second.interior;
-        outside = named->second.exterior ? named->second.exterior : ctx.haze;
-        hasMedia = true;
-    }
     p.ignore({"name"});
     size_t first = out.shapes.size();
     it->second(p, ctx, xf, mat, out);
-    if (hasMedia)
-        for (size_t i = first; i < out.shapes.size(); ++i)
-            std::const_pointer_cast<Shape>(out.shapes[i])->setMediumInterface({inside, outside, true});
+    for (size_t i = first; i < out.shapes.size(); ++i) {
+        Shape &shape = const_cast<Shape &>(*out.shapes[i]);
+        if (hasMedia) {
+            shape.setMediumInterface({inside, outside, true});
+            continue;
+        }
+        // Or named by its materials (darts' exporter puts them there, and an OBJ's usemtl
+        // picks them per face); the surface's own win. A shape has one medium interface,
+        // so all its faces must agree.
+        const LoadContext::Media *media = nullptr;
+        bool some = false, all = true;
+        for (const Material *m : shape.materials()) {
+            auto named = ctx.materialMedia.find(m);
+            if (named == ctx.materialMedia.end()) {
+                all = false;
+                continue;
+            }
+            if (some && (named->second.interior != media->interior || named->second.exterior != media->exterior))
+                all = false;
+            media = &named->second;
+            some = true;
+        }
+        if (!some) continue;
+        if (!all)
+            p.fail("the materials of this surface's faces name different media (or only some name any); a "
+                   "surface has one inside and one outside medium, so split it by material or name its media on "
+                   "the surface (\"interior\", \"exterior\")");
+        shape.setMediumInterface({media->interior, media->exterior ? media->exterior : ctx.haze, true});
+    }
     p.checkUnused();
 }
 
