@@ -7,6 +7,7 @@
 #include "core/warp.h"
 #include "integrators/integrator.h"
 #include "render/ray_probe.h"
+#include "scene/json_locate.h"
 #include "scene/names.h"
 #include "scene/registries.h"
 #include "tests/helpers.h"
@@ -206,6 +207,28 @@ TEST(SceneLoad, ObjMaterialsNameTheMediaOfTheirMesh) {
     EXPECT_EQ(same->shapes[0]->mediumInterface().inside, same->media[0].get());
     EXPECT_THROW(load(R"("interior medium": "ink")"), SceneError);
     EXPECT_THROW(load(R"("ior": 1.5)"), SceneError);  // only some faces name a medium
+}
+
+// Nesting is bounded (the loader recurses through groups, blends and textures): the first
+// bracket too deep is found without recursion, past brackets in strings and comments.
+TEST(SceneErrors, NestingDeeperThanTheLimitIsAnError) {
+    EXPECT_EQ(findNestingDeeperThan("[[[]]]", 3), std::nullopt);
+    EXPECT_EQ(findNestingDeeperThan("[[[]]]", 2), std::optional<size_t>(2));
+    EXPECT_EQ(findNestingDeeperThan(R"({"a": "[[[[", "b": [1] /* [[[[ */ // [[[[
+                                      })", 2), std::nullopt);
+    EXPECT_EQ(findNestingDeeperThan(R"({"a\"[": [[0]]})", 2), std::optional<size_t>(10));
+    std::string deep = std::string("{") + kCamera + R"(, "surfaces": )";
+    for (int i = 0; i < 200; ++i) deep += R"([{"type": "group", "children": )";
+    deep += "[]";
+    for (int i = 0; i < 200; ++i) deep += "}]";
+    deep += "}";
+    try {
+        loadSceneFromString(deep, "deep.json", {false});
+        FAIL() << "no error";
+    } catch (const SceneError &e) {
+        EXPECT_NE(std::string(e.what()).find("deep.json:1:"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("nested more than 256 levels deep"), std::string::npos) << e.what();
+    }
 }
 
 TEST(SceneErrors, MissingFileGivesWrittenAndResolvedPath) {

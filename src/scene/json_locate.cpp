@@ -95,6 +95,28 @@ struct Scanner {
 
 }  // namespace
 
+std::optional<size_t> findNestingDeeperThan(std::string_view t, size_t limit) {
+    size_t depth = 0;
+    for (size_t i = 0; i < t.size(); ++i) {
+        char c = t[i];
+        if (c == '"') {  // skip the string, escapes included
+            for (++i; i < t.size() && t[i] != '"'; ++i)
+                if (t[i] == '\\') ++i;
+        } else if (c == '/' && i + 1 < t.size() && t[i + 1] == '/') {
+            while (i < t.size() && t[i] != '\n') ++i;
+        } else if (c == '/' && i + 1 < t.size() && t[i + 1] == '*') {
+            size_t e = t.find("*/", i + 2);
+            if (e == std::string_view::npos) return std::nullopt;
+            i = e + 1;
+        } else if (c == '[' || c == '{') {
+            if (++depth > limit) return i;
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+    return std::nullopt;
+}
+
 std::optional<size_t> locateJsonPath(std::string_view text, const JsonPath &path, bool atKey) {
     Scanner s{text};
     s.ws();

@@ -27,6 +27,10 @@ std::string formatJsonPath(const JsonPath &path);
 /// may contain // and /* */ comments; nothing if the path cannot be followed.
 std::optional<size_t> locateJsonPath(std::string_view text, const JsonPath &path, bool atKey = false);
 
+/// Byte offset of the first `[` or `{` nested deeper than `limit` levels in JSON text that
+/// may contain comments (found without recursion); nothing if none is.
+std::optional<size_t> findNestingDeeperThan(std::string_view text, size_t limit);
+
 /// 1-based line and column of a byte offset.
 std::pair<int, int> lineColumn(std::string_view text, size_t offset);
 

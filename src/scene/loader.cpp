@@ -56,7 +56,16 @@ std::string parseErrorDetail(const std::string &msg) {
     return msg.substr(e + 2);
 }
 
+// Scene objects nest (groups, blends of blends, mixes of textures) and are loaded
+// recursively: a bound on the nesting keeps absurd files from exhausting the stack.
+constexpr size_t kMaxNesting = 256;
+
 json parseJson(const std::string &text, const std::string &filename) {
+    if (auto at = findNestingDeeperThan(text, kMaxNesting)) {
+        auto [line, col] = lineColumn(text, *at);
+        throw SceneError(filename + ":" + std::to_string(line) + ":" + std::to_string(col) + ": nested more than " +
+                         std::to_string(kMaxNesting) + " levels deep");
+    }
     try {
         return json::parse(text, nullptr, true, /*ignore_comments=*/true);
     } catch (const json::parse_error &e) {
