@@ -111,6 +111,41 @@ TEST(PointLight, InverseSquareFalloff) {
     EXPECT_EQ(irradiance(*spot->lights[0], {3, 0, 0}, {0, 1, 0}, 10), 0);  // outside the cone
 }
 
+// With a radius (Blender's, from darts' exporter) the light is a ball: on a plane facing
+// it the irradiance is still exactly I / d^2, at any distance beyond the radius (also for a
+// tiny ball far away), its directions fill the cone the ball subtends, each reaching the
+// ball's surface, and points inside get nothing.
+TEST(PointLight, RadiusMakesABallWithThePointsIrradiance) {
+    auto s = sceneWith(R"({"type": "point light", "position": [0, 2, 0], "power": 50, "radius": 0.5},
+                          {"type": "point light", "position": [0, 2, 0], "power": 50, "radius": 1e-4})");
+    const Light &ball = *s->lights[0], &tiny = *s->lights[1];
+    double I = 50 / (4 * M_PI);
+    for (float d : {0.6f, 1.0f, 2.0f}) {
+        Vec3f p(0, 2 - d, 0);
+        EXPECT_NEAR(irradiance(ball, p, {0, 1, 0}, 100000), I / (d * d), 2e-3 * I / (d * d)) << d;
+        EXPECT_NEAR(irradiance(tiny, p, {0, 1, 0}, 1000), I / (d * d), 1e-3 * I / (d * d)) << d;
+    }
+    PCG32 rng(1, 2);
+    float cosMax = std::sqrt(1 - 0.25f / 4);  // seen from 2 units away
+    bool spread = false;
+    for (int i = 0; i < 2000; ++i) {
+        LightSample ls;
+        ASSERT_TRUE(ball.sample({0, 0, 0}, rng.next2D(), rng.nextFloat(), ls));
+        EXPECT_GE(ls.wi.y, cosMax - 1e-5f);
+        EXPECT_NEAR(length(ls.p - Vec3f(0, 2, 0)), 0.5f, 1e-4f);
+        EXPECT_NEAR(length(ls.p), ls.dist, 1e-4f);
+        spread = spread || ls.wi.y < 0.5f * (1 + cosMax);
+    }
+    EXPECT_TRUE(spread);  // soft shadows: directions across the cone, not only the centre
+    LightSample ls;
+    EXPECT_FALSE(ball.sample({0, 1.8f, 0.1f}, {0.5f, 0.5f}, 0.5f, ls));
+    EXPECT_TRUE(ball.isDelta());  // still only light sampling can see it
+    auto spot = sceneWith(R"({"type": "spot light", "position": [0, 2, 0], "direction": [0, -1, 0], "intensity": 2,
+                              "cutoff angle": 30, "radius": 0.2})");
+    EXPECT_NEAR(irradiance(*spot->lights[0], {0, 0, 0}, {0, 1, 0}, 100000), 0.5, 1e-3);
+    EXPECT_EQ(irradiance(*spot->lights[0], {3, 0, 0}, {0, 1, 0}, 100), 0);
+}
+
 TEST(PointLight, BsdfOnlyIntegratorWarns) {
     auto s = loadSceneFromString(R"({"camera": {}, "integrator": {"type": "path_tracer_mats"},
         "surfaces": [{"type": "point light", "position": [0, 1, 0]}]})",

@@ -1,5 +1,11 @@
 // Lights at a point: `point light` (isotropic) and `spot light` (a cone with a smooth
-// edge). Both are delta lights: only light sampling (NEE, MIS) can see them.
+// edge). Only light sampling (NEE, MIS) can see them: they are not surfaces that camera or
+// BSDF rays could hit. With a `radius` (Blender's, which darts' exporter writes) the light
+// leaves a ball of that radius around the point, as Blender's point and spot lights do:
+// each direction toward the ball is drawn uniformly in the cone the ball subtends, with
+// radiance I / (pi r^2), which gives exactly the irradiance I / d^2 of the point at any
+// distance d > r, now with soft shadows. Points inside the ball get no light from it.
+#include "core/frame.h"
 #include "core/warp.h"
 #include "lights/factories.h"
 #include "scene/load_context.h"
@@ -9,19 +15,36 @@ namespace musa {
 namespace {
 class PointLight final : public Light {
 public:
-    PointLight(Vec3f p, Color3 intensity, Vec3f axis, float cosOuter, float cosInner)
-        : p_(p), I_(intensity), axis_(axis), cosOuter_(cosOuter), cosInner_(cosInner) {}
+    PointLight(Vec3f p, Color3 intensity, Vec3f axis, float cosOuter, float cosInner, float radius)
+        : p_(p), I_(intensity), axis_(axis), cosOuter_(cosOuter), cosInner_(cosInner), radius_(radius) {}
 
-    bool sample(const Vec3f &ref, Vec2f, float, LightSample &s) const override {
+    bool sample(const Vec3f &ref, Vec2f u, float, LightSample &s) const override {
         Vec3f d = p_ - ref;
         float d2 = lengthSquared(d);
         if (!(d2 > 0)) return false;
         float dist = std::sqrt(d2);
-        s.wi = d / dist;
+        Vec3f toCentre = d / dist;
+        s.delta = true;  // (no other technique can find the light: no MIS)
+        if (radius_ > 0) {
+            if (!(dist > radius_)) return false;
+            // The cone of the ball: 1 - cos(theta_max) without the cancellation of small cones.
+            float sin2 = radius_ * radius_ / d2, cosMax = std::sqrt(std::max(0.0f, 1 - sin2));
+            float oneMinusCos = sin2 / (1 + cosMax);
+            float w = u.x * oneMinusCos;  // 1 - cos(theta) of the drawn direction
+            float z = 1 - w, r = std::sqrt(std::max(0.0f, w * (2 - w))), phi = 2 * kPi * u.y;
+            s.wi = normalize(Frame(toCentre).toWorld(Vec3f(r * std::cos(phi), r * std::sin(phi), z)));
+            // Where it meets the ball: the nearer root of |ref + t wi - p|^2 = radius^2.
+            float b = dist * z, disc = radius_ * radius_ - d2 * r * r;
+            s.dist = std::max(0.0f, b - std::sqrt(std::max(0.0f, disc)));
+            s.p = ref + s.wi * s.dist;
+            s.pdf = 1 / (2 * kPi * oneMinusCos);
+            s.L = I_ * (falloff(-toCentre) / (kPi * radius_ * radius_));
+            return !s.L.isBlack();
+        }
+        s.wi = toCentre;
         s.dist = dist;
         s.p = p_;
         s.pdf = 1;
-        s.delta = true;
         s.L = I_ * (falloff(-s.wi) / d2);
         return !s.L.isBlack();
     }
@@ -50,6 +73,7 @@ private:
     Color3 I_;
     Vec3f axis_;
     float cosOuter_, cosInner_;
+    float radius_;  // 0: a point
 };
 
 Vec3f lightPosition(const Props &p, const Transform &xf) {
@@ -65,15 +89,12 @@ Color3 lightIntensity(const Props &p, float solidAngle) {
 }  // namespace
 
 LightPtr createPointLight(const Props &p, LoadContext &, const Transform &xf) {
-    if (p.getPositive({"radius"}, 0, true) > 0)
-        p.warn("point light radius is ignored: the light is a point (use a sphere with diffuse_light for a ball)",
-               {"radius"});
     Color3 I = lightIntensity(p, 4 * kPi);
-    return std::make_shared<PointLight>(lightPosition(p, xf), I, Vec3f(0, 0, -1), -2, -2);
+    return std::make_shared<PointLight>(lightPosition(p, xf), I, Vec3f(0, 0, -1), -2, -2, p.getPositive({"radius"}, 0, true));
 }
 
 LightPtr createSpotLight(const Props &p, LoadContext &, const Transform &xf) {
-    p.ignore({"radius"});
+    float radius = p.getPositive({"radius"}, 0, true);
     float cutoff = p.getPositive({"cutoff_angle", "angle"}, 30);
     if (cutoff > 180) p.fail("expected a cutoff angle in (0, 180] degrees", {"cutoff_angle"});
     float blur = p.getPositive({"cutoff_blur", "blur"}, 0, true);
@@ -83,7 +104,7 @@ LightPtr createSpotLight(const Props &p, LoadContext &, const Transform &xf) {
     float cosOuter = std::cos(radians(cutoff)), cosInner = std::cos(radians(cutoff * (1 - blur)));
     float c = 0.5f * (cosOuter + cosInner);
     Color3 I = lightIntensity(p, 2 * kPi * (1 - c));
-    return std::make_shared<PointLight>(lightPosition(p, xf), I, normalize(axis), cosOuter, cosInner);
+    return std::make_shared<PointLight>(lightPosition(p, xf), I, normalize(axis), cosOuter, cosInner, radius);
 }
 
 }  // namespace musa
