@@ -264,15 +264,13 @@ TEST(Furnace, EmittingBoxWithLightSampling) {
     }
 }
 
-// Renders `scene` (its "integrator" type written as INTEGRATOR) with BSDF sampling, NEE
-// and MIS, 4 seeds each, and checks that 8x8-pixel blocks agree within noise (standard
-// errors from the seeds). Returns the summed block variance of each integrator.
 /// Renders `scene` with each integrator (its text replaces INTEGRATOR, or `token`, so it may
 /// add keys: `volpath", "in_scatter": "forced`) and 4 seeds; every pair must agree per 8x8 block
-/// within 5 standard errors. Returns each integrator's summed variance of the mean.
+/// within 5 standard errors. Returns each integrator's summed variance of the mean. By
+/// default: BSDF sampling, NEE, MIS and darts' mixture.
 std::vector<double> expectEstimatorsAgree(const std::filesystem::path &dir, const std::string &scene,
                                           std::vector<std::string> names = {"path_tracer_mats", "path_tracer_nee",
-                                                                            "path_tracer_mis"},
+                                                                            "path_tracer_mis", "path_tracer_mixture"},
                                           const std::string &token = "INTEGRATOR") {
     const int seeds = 4, B = 8;
     const size_t n = names.size();
@@ -314,8 +312,8 @@ std::vector<double> expectEstimatorsAgree(const std::filesystem::path &dir, cons
     return total;
 }
 
-// BSDF sampling, NEE and MIS are unbiased estimators of the same image: on a scene lit
-// by an environment map and an area light, they agree within noise.
+// BSDF sampling, NEE, MIS and the mixture are unbiased estimators of the same image: on a
+// scene lit by an environment map and an area light, they agree within noise.
 TEST(Integrators, MatsNeeAndMisConverge) {
     auto dir = writeSky("converge", false);
     auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.4, 0]},
@@ -365,6 +363,26 @@ TEST(Integrators, EstimatorsAgreeOnExporterMaterials) {
     EXPECT_LT(var[2], var[0]);
 }
 
+// darts' mixture draws a direction toward one light that may pass through another first
+// (a small lamp hangs below a big one and hides part of it): its density counts both. A
+// point light, which no direction finds, gets a light sample of its own.
+TEST(Integrators, MixtureCountsEveryLightAlongADirection) {
+    auto dir = test::tempDir("converge_mixture");
+    expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.2, 3.5], "at": [0, 0.6, 0]},
+            "vfov": 45, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 128},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 3},
+            "surfaces": [{"type": "quad", "size": 8, "material": {"type": "diffuse", "color": 0.7},
+                          "transform": {"rotate": [-90, 1, 0, 0]}},
+                         {"type": "sphere", "radius": 0.3, "material": {"type": "diffuse", "color": 0.5},
+                          "transform": {"translate": [0.6, 0.3, 0]}},
+                         {"type": "quad", "size": 2, "material": {"type": "diffuse_light", "emit": 2},
+                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0, 2.5, 0]}]},
+                         {"type": "quad", "size": 0.8, "material": {"type": "diffuse_light", "emit": 4},
+                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [-0.2, 1.8, 0]}]},
+                         {"type": "point light", "position": [1, 1.2, 1], "power": 10, "radius": 0.1}]})",
+                          {"path_tracer_mis", "path_tracer_mixture"});
+}
+
 // The same with narrow (20 degree) tilted directional_light cones on a quad and a sphere.
 TEST(Integrators, EstimatorsAgreeWithDirectionalLights) {
     auto dir = test::tempDir("converge_dir");
@@ -399,7 +417,7 @@ TEST(Integrators, EstimatorsAgreeInMedia) {
                          {"type": "quad", "size": 1.5, "material": {"type": "diffuse_light", "emit": 5},
                           "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.5, 2.5, 0.5]}]}]})",
         {"path_tracer_mats", "path_tracer_nee", "volpath", "path_tracer_nee\", \"in_scatter\": \"forced",
-         "volpath\", \"in_scatter\": \"forced"});
+         "volpath\", \"in_scatter\": \"forced", "path_tracer_mixture"});
     EXPECT_LT(var[2], var[0]);
     EXPECT_LT(var[4], var[0]);
 }

@@ -22,5 +22,6 @@ IntegratorPtr createAOIntegrator(const Props &p, LoadContext &ctx);
 IntegratorPtr createPathMatsIntegrator(const Props &p, LoadContext &ctx);
 IntegratorPtr createPathNeeIntegrator(const Props &p, LoadContext &ctx);
 IntegratorPtr createPathMisIntegrator(const Props &p, LoadContext &ctx);
+IntegratorPtr createPathMixtureIntegrator(const Props &p, LoadContext &ctx);
 
 }  // namespace musa

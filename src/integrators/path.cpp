@@ -1,8 +1,15 @@
-// The path tracers. One loop, three strategies for finding light:
-//   mats - BSDF sampling only; emission counts where a path happens to hit it.
-//   nee  - a light sample (next-event estimation) at every non-specular vertex;
-//          emission hit by the BSDF sample counts only after a specular bounce.
-//   mis  - both, weighted by the power heuristic (Veach 1995).
+// The path tracers. One loop, four strategies for finding light:
+//   mats    - BSDF sampling only; emission counts where a path happens to hit it.
+//   nee     - a light sample (next-event estimation) at every non-specular vertex;
+//             emission hit by the BSDF sample counts only after a specular bounce.
+//   mis     - both, weighted by the power heuristic (Veach 1995).
+//   mixture - darts' path_tracer_mixture: each next direction is drawn from the mixture,
+//             half and half, of BSDF sampling and light sampling, and weighted by the
+//             mixture's density (one-sample MIS, balance heuristic); emission counts
+//             wherever the path finds it. The light half's density of a direction counts
+//             every light that could have drawn it, occluded or not (a ray through the
+//             emitters alone finds them). Delta lights, which no direction finds, get a
+//             light sample of their own.
 // Infinite lights (environment map, colour background) are lights like the others.
 // max_bounces as in darts: 1 = direct lighting only. Russian roulette from rr_depth.
 // light_sampler picks one light per light sample (by power, or uniformly) or takes all of
@@ -33,19 +40,24 @@ namespace musa {
 
 namespace {
 
-enum class Strategy { Mats, Nee, Mis };
+enum class Strategy { Mats, Nee, Mis, Mixture };
 
 class PathIntegrator final : public Integrator {
 public:
     PathIntegrator(Strategy s, PathSettings settings, float power, LightSampler::Mode lightMode, bool forcedInScatter,
                    bool equiangular, bool regularize)
         : strategy_(s), settings_(settings), power_(power), lightMode_(lightMode),
-          forcedInScatter_(forcedInScatter && s != Strategy::Mats), equiangular_(equiangular && forcedInScatter_),
+          forcedInScatter_(forcedInScatter && (s == Strategy::Nee || s == Strategy::Mis)),
+          equiangular_(equiangular && forcedInScatter_),
           regularize_(regularize) {}
 
     bool samplesLights() const override { return strategy_ != Strategy::Mats; }
     void preprocess(const Scene &scene) override {
-        lights_ = LightSampler(scene.lights, lightMode_);
+        if (strategy_ == Strategy::Mixture) {
+            preprocessMixture(scene);
+        } else {
+            lights_ = LightSampler(scene.lights, lightMode_);
+        }
         std::vector<LightPtr> positional;
         Vec3f c;
         for (const LightPtr &l : scene.lights)
@@ -82,13 +94,30 @@ public:
                     if (mediumDepth >= settings_.maxMediumBounces) break;
                     Vec3f p = ray(ms.t), wo = -ray.d;
                     const HenyeyGreenstein &phase = medium->phase();
-                    if (strategy_ != Strategy::Mats && !forcedSegment)
-                        L += beta * sampleLight(scene, sampler, p, medium, [&](const Vec3f &wi, float &pdf) {
-                                 pdf = phase.eval(wo, wi);
-                                 return Color3(pdf);
-                             }, [&](const Vec3f &wi, float dist, const Vec3f &target) { return mediumShadowRay(p, wi, dist, target); });
+                    auto phaseValue = [&](const Vec3f &wi, float &pdf) {
+                        pdf = phase.eval(wo, wi);
+                        return Color3(pdf);
+                    };
+                    auto shadowRay = [&](const Vec3f &wi, float dist, const Vec3f &target) {
+                        return mediumShadowRay(p, wi, dist, target);
+                    };
                     Vec3f wi;
-                    prevPdf = phase.sample(wo, sampler.next2D(), wi);  // weight 1
+                    if (strategy_ == Strategy::Mixture) {
+                        L += beta * sampleDeltaLights(scene, sampler, p, medium, phaseValue, shadowRay);
+                        bool delta;
+                        if (!sampleMixture(scene, sampler, p, phaseValue, [&](Vec3f &w, Color3 &weight, float &pdf, bool &d) {
+                                pdf = phase.sample(wo, sampler.next2D(), w);
+                                weight = Color3(1);
+                                d = false;
+                                return pdf > 0;
+                            }, [&](const Vec3f &w) { return Ray(p, w); }, wi, beta, delta))
+                            break;
+                        prevPdf = 0;
+                    } else {
+                        if (strategy_ != Strategy::Mats && !forcedSegment)
+                            L += beta * sampleLight(scene, sampler, p, medium, phaseValue, shadowRay);
+                        prevPdf = phase.sample(wo, sampler.next2D(), wi);  // weight 1
+                    }
                     directFromScatterCovered = forcedSegment;
                     specular = false;
                     nonSpecularBefore = true;
@@ -134,31 +163,55 @@ public:
             directFromScatterCovered = false;
             if (depth >= settings_.maxBounces) break;
 
-            if (strategy_ != Strategy::Mats && !m.isDeltaOnly())
-                L += beta * sampleLight(scene, sampler, h.p, scene.mediumAfter(h, h.toViewer, medium),
-                                        [&](const Vec3f &wiWorld, float &pdf) {
-                                            if (!geometricallyConsistent(h, m, wiWorld)) {
-                                                pdf = 0;
-                                                return Color3(0);
-                                            }
-                                            Vec3f wi = h.shading.toLocal(wiWorld);
-                                            pdf = m.pdf(h, wo, wi);
-                                            return m.eval(h, wo, wi);
-                                        }, [&](const Vec3f &wi, float dist, const Vec3f &target) {
-                                            return std::isinf(dist) ? spawnRay(h, wi) : spawnRayTo(h, target);
-                                        });
-
-            BSDFSample bs;
-            Vec2f u = sampler.next2D();
-            float uc = sampler.next1D();
-            if (!m.sample(h, wo, u, uc, bs)) break;
-            Vec3f wiWorld = h.shading.toWorld(bs.wi);
-            if (!geometricallyConsistent(h, m, wiWorld)) break;
-            beta *= bs.weight;
+            auto bsdfValue = [&](const Vec3f &wiWorld, float &pdf) {
+                if (!geometricallyConsistent(h, m, wiWorld)) {
+                    pdf = 0;
+                    return Color3(0);
+                }
+                Vec3f wi = h.shading.toLocal(wiWorld);
+                pdf = m.pdf(h, wo, wi);
+                return m.eval(h, wo, wi);
+            };
+            auto shadowRay = [&](const Vec3f &wi, float dist, const Vec3f &target) {
+                return std::isinf(dist) ? spawnRay(h, wi) : spawnRayTo(h, target);
+            };
+            const Medium *lightMedium = scene.mediumAfter(h, h.toViewer, medium);
+            Vec3f wiWorld;
+            if (strategy_ == Strategy::Mixture) {
+                if (!m.isDeltaOnly()) L += beta * sampleDeltaLights(scene, sampler, h.p, lightMedium, bsdfValue, shadowRay);
+                bool delta;
+                auto bsdfSample = [&](Vec3f &w, Color3 &weight, float &pdf, bool &d) {
+                    BSDFSample bs;
+                    Vec2f u = sampler.next2D();
+                    float uc = sampler.next1D();
+                    if (!m.sample(h, wo, u, uc, bs)) return false;
+                    w = h.shading.toWorld(bs.wi);
+                    weight = bs.weight;
+                    pdf = bs.pdf;
+                    d = bs.delta;
+                    return geometricallyConsistent(h, m, w);
+                };
+                if (!sampleMixture(scene, sampler, h.p, bsdfValue, bsdfSample, [&](const Vec3f &w) { return spawnRay(h, w); },
+                                   wiWorld, beta, delta, m.isDeltaOnly()))
+                    break;
+                specular = delta;
+                nonSpecularBefore = nonSpecularBefore || !delta;
+                prevPdf = 0;
+            } else {
+                if (strategy_ != Strategy::Mats && !m.isDeltaOnly())
+                    L += beta * sampleLight(scene, sampler, h.p, lightMedium, bsdfValue, shadowRay);
+                BSDFSample bs;
+                Vec2f u = sampler.next2D();
+                float uc = sampler.next1D();
+                if (!m.sample(h, wo, u, uc, bs)) break;
+                wiWorld = h.shading.toWorld(bs.wi);
+                if (!geometricallyConsistent(h, m, wiWorld)) break;
+                beta *= bs.weight;
+                specular = bs.delta;
+                nonSpecularBefore = nonSpecularBefore || !bs.delta;
+                prevPdf = bs.pdf;
+            }
             if (beta.isBlack()) break;
-            specular = bs.delta;
-            nonSpecularBefore = nonSpecularBefore || !bs.delta;
-            prevPdf = bs.pdf;
             prevP = h.p;
             medium = scene.mediumAfter(h, wiWorld, medium);
             ++depth;
@@ -312,7 +365,7 @@ private:
     /// Weight of emission on `light` found by the BSDF sample (pdf prevPdf) whose direction
     /// the light samples with solid-angle density lightPdf (read only if weighsEmission).
     float emissionWeight(bool specular, float prevPdf, const Light *light, float lightPdf) const {
-        if (strategy_ == Strategy::Mats || specular) return 1;
+        if (strategy_ == Strategy::Mats || strategy_ == Strategy::Mixture || specular) return 1;
         if (strategy_ == Strategy::Nee) return light ? 0 : 1;  // lights were sampled; others can't be
         if (!light) return 1;
         return mis(prevPdf, lights_.pmf(light) * lightPdf);
@@ -393,6 +446,93 @@ private:
         return f * ls.L * Tr * (weight(light, lightPdf, scatterPdf, ls.delta) / lightPdf);
     }
 
+    /// The mixture strategy's lights: those a direction can find (sampled by power or
+    /// uniformly, in lights_), the delta ones apart, and the emissive shapes alone in a
+    /// BVH of their own, so that the light half's density of a direction counts every
+    /// light along it.
+    void preprocessMixture(const Scene &scene) {
+        std::vector<LightPtr> found;
+        deltaLights_.clear();
+        for (const LightPtr &l : scene.lights) {
+            if (l->isDelta()) deltaLights_.push_back(l.get());
+            else found.push_back(l);
+        }
+        lights_ = LightSampler(found, lightMode_ == LightSampler::Mode::Uniform ? LightSampler::Mode::Uniform
+                                                                               : LightSampler::Mode::Power);
+        std::vector<ShapePtr> emitters;
+        for (const ShapePtr &s : scene.shapes)
+            if (scene.areaLight(s.get())) emitters.push_back(s);
+        emitters_ = std::make_shared<EmbreeScene>();
+        emitters_->build(emitters);
+    }
+
+    /// The density (solid angle) with which the mixture's light half draws direction wi
+    /// from p: every light that could have drawn it, whatever lies between. `probe` is the
+    /// ray from p along wi (offset off the surface p lies on).
+    float lightDirectionPdf(const Scene &scene, const Vec3f &p, const Vec3f &wi, Ray probe) const {
+        float pdf = 0;
+        for (const Light *l : scene.infiniteLights())
+            if (!l->isDelta()) pdf += lights_.pmf(l) * l->pdf(p, wi, nullptr);
+        for (int i = 0; i < 64; ++i) {  // every emitter surface along the line
+            SurfaceHit h;
+            if (!emitters_->intersect(probe, h)) break;
+            if (const Light *l = scene.areaLight(h.shape)) pdf += lights_.pmf(l) * l->pdf(p, wi, &h);
+            probe = Ray(offsetRayOrigin(h, probe.d), probe.d);
+        }
+        return pdf;
+    }
+
+    /// The mixture strategy's next direction from p: with probability 1/2 (1 for a purely
+    /// specular material, or with no lights a direction can find) the scattering
+    /// function's own sample, else a light sample; weighted by value / mixture density.
+    /// Multiplies beta by that weight; false if no direction was drawn.
+    template <class Value, class Sample, class Probe>
+    bool sampleMixture(const Scene &scene, Sampler &sampler, const Vec3f &p, Value &&value, Sample &&sampleScatter,
+                       Probe probe, Vec3f &wi, Color3 &beta, bool &delta, bool scatterOnly = false) const {
+        float pScatter = scatterOnly || lights_.empty() ? 1.0f : 0.5f;
+        float pick = sampler.next1D();
+        delta = false;
+        float scatterPdf = 0;
+        Color3 f;
+        if (pick < pScatter) {
+            Color3 weight;
+            if (!sampleScatter(wi, weight, scatterPdf, delta)) return false;
+            if (delta) {  // only this half draws it: its weight over the chance of this half
+                beta *= weight / pScatter;
+                return true;
+            }
+            f = value(wi, scatterPdf);
+        } else {
+            float pmf, uc = sampler.next1D();
+            Vec2f u = sampler.next2D();
+            const Light *light = lights_.sample(sampler.next1D(), &pmf);
+            LightSample ls;
+            if (!light || !light->sample(p, u, uc, ls) || !(ls.pdf > 0)) return false;
+            wi = ls.wi;
+            f = value(wi, scatterPdf);
+        }
+        if (f.isBlack()) return false;
+        float pdf = pScatter * scatterPdf;
+        if (pScatter < 1) pdf += (1 - pScatter) * lightDirectionPdf(scene, p, wi, probe(wi));
+        if (!(pdf > 0)) return false;
+        beta *= f / pdf;
+        return true;
+    }
+
+    /// The mixture strategy's light samples of the delta lights (which no direction finds):
+    /// one of each, unweighted.
+    template <class Scatter, class ShadowRay>
+    Color3 sampleDeltaLights(const Scene &scene, Sampler &sampler, const Vec3f &p, const Medium *medium,
+                             Scatter &scatter, ShadowRay &shadowRay) const {
+        Color3 sum(0);
+        auto one = [](const Light *, float, float, bool) { return 1.0f; };
+        for (const Light *l : deltaLights_) {
+            Vec2f u = sampler.next2D();
+            sum += sampleOneLight(scene, l, 1, u, sampler.next1D(), p, medium, scatter, shadowRay, one);
+        }
+        return sum;
+    }
+
     static constexpr int kMaxEvents = 1 << 22;  // a guard against endless walks (e.g. lossless unbounded haze)
     Strategy strategy_;
     PathSettings settings_;
@@ -403,6 +543,8 @@ private:
     bool regularize_;
     LightSampler lights_;
     LightSampler positionalLights_;  // the lights technique B of the forced estimate draws toward
+    std::vector<const Light *> deltaLights_;  // mixture: the lights no direction finds
+    std::shared_ptr<EmbreeScene> emitters_;    // mixture: the emissive shapes alone
 };
 
 IntegratorPtr create(Strategy s, const Props &p) {
@@ -415,6 +557,9 @@ IntegratorPtr create(Strategy s, const Props &p) {
         if (ls != "power" && ls != "uniform" && ls != "all")
             p.fail("expected light_sampler \"power\", \"uniform\" or \"all\", got \"" + ls + "\"", {"light_sampler"});
         lightMode = ls == "uniform" ? LightSampler::Mode::Uniform : ls == "all" ? LightSampler::Mode::All : LightSampler::Mode::Power;
+        if (s == Strategy::Mixture && lightMode == LightSampler::Mode::All)
+            p.fail("the mixture draws one direction per vertex: expected light_sampler \"power\" or \"uniform\"",
+                   {"light_sampler"});
     }
     std::string inScatter = p.getString({"in_scatter"}, "mis");
     if (inScatter != "mis" && inScatter != "forced")
@@ -429,5 +574,6 @@ IntegratorPtr create(Strategy s, const Props &p) {
 IntegratorPtr createPathMatsIntegrator(const Props &p, LoadContext &) { return create(Strategy::Mats, p); }
 IntegratorPtr createPathNeeIntegrator(const Props &p, LoadContext &) { return create(Strategy::Nee, p); }
 IntegratorPtr createPathMisIntegrator(const Props &p, LoadContext &) { return create(Strategy::Mis, p); }
+IntegratorPtr createPathMixtureIntegrator(const Props &p, LoadContext &) { return create(Strategy::Mixture, p); }
 
 }  // namespace musa

@@ -25,6 +25,7 @@ const Registry<Integrator> &integratorRegistry() {
         reg.add({"ao", "ambient_occlusion"}, createAOIntegrator);
         reg.add({"path_tracer_mats", "path_mats"}, createPathMatsIntegrator);
         reg.add({"path_tracer_nee", "path_nee"}, createPathNeeIntegrator);
+        reg.add({"path_tracer_mixture", "path_mixture"}, createPathMixtureIntegrator);
         reg.add({"path_tracer_mis", "path_mis", "path_tracer_env_map", "path_tracer", "path",
                  "volpath", "path_tracer_volume"}, createPathMisIntegrator);
         return reg;
