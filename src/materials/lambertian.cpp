@@ -22,22 +22,22 @@ public:
         s.wi = warp::squareToCosineHemisphere(u);
         s.pdf = warp::squareToCosineHemispherePdf(s.wi);
         if (!(s.pdf > 0)) return false;
-        s.weight = albedo_->eval(h) * (kPi * shape(h, wo, s.wi));
+        s.weight = roughness_ ? albedo_->eval(h) * (kPi * orenNayar(h, wo, s.wi)) : albedo_->eval(h);
         s.delta = false;
         return true;
     }
     Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
         if (wo.z <= 0 || wi.z <= 0) return Color3(0);
-        return albedo_->eval(h) * (wi.z * shape(h, wo, wi));
+        if (!roughness_) return albedo_->eval(h) * (wi.z * kInvPi);
+        return albedo_->eval(h) * (wi.z * orenNayar(h, wo, wi));
     }
     float pdf(const SurfaceHit &, const Vec3f &wo, const Vec3f &wi) const override {
         return wo.z > 0 ? warp::squareToCosineHemispherePdf(wi) : 0;
     }
 
 private:
-    /// f / albedo: 1 / pi for a smooth surface, Oren-Nayar's A + B s / t for a rough one.
-    float shape(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const {
-        if (!roughness_) return kInvPi;
+    /// f / albedo of the rough surface: Oren-Nayar's A + B s / t.
+    float orenNayar(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const {
         float sigma = std::clamp(roughness_->evalScalar(h), 0.0f, 1.0f);
         float a = 1 / (kPi + (kPi / 2 - 2.0f / 3.0f) * sigma), b = sigma * a;
         float s = wi.x * wo.x + wi.y * wo.y;  // cos(wi, wo) - cos(theta_i) cos(theta_o)
