@@ -419,9 +419,16 @@ TEST(Transparent, PassesLightThroughTinted) {
     SurfaceHit h;
     for (const MaterialPtr &m : {bare, red}) {
         EXPECT_TRUE(m->isInterface());
-        BSDFSample s;
-        EXPECT_FALSE(m->sample(h, dirAt(10), {0.5f, 0.5f}, 0.5f, s));
+        EXPECT_TRUE(m->isDeltaOnly());
+        BSDFSample s;  // (sampled only inside a blend: straight on, tinted)
+        ASSERT_TRUE(m->sample(h, dirAt(10), {0.5f, 0.5f}, 0.5f, s));
+        EXPECT_TRUE(s.delta);
+        test::expectNear(s.wi, -dirAt(10));
+        EXPECT_EQ(s.weight.r, m->transparency(h).r);
     }
+    // Wrappers keep it a pass-through surface.
+    EXPECT_TRUE(test::makeMaterial(R"({"type": "two sided", "both sides": {"type": "transparent", "color": 0.5}})")
+                    ->isInterface());
     EXPECT_EQ(bare->transparency(h).g, 1);
     EXPECT_NEAR(red->transparency(h).r, 0.8f, 1e-6f);
     EXPECT_NEAR(red->transparency(h).g, 0.1f, 1e-6f);

@@ -333,7 +333,7 @@ TEST(Integrators, MatsNeeAndMisConverge) {
 }
 
 // What darts' exporter writes: a tinted `transparent` pane (its shadow tinted: shadow rays
-// cross it), a `transparent` boundary around smoke, Oren-Nayar `diffuse`, `add`, `mix`, a
+// cross it), a cut-out leaf (a mix with `transparent`), a `transparent` boundary around smoke, Oren-Nayar `diffuse`, `add`, `mix`, a
 // `two sided` `emission` lamp and a glass ball with its own reflectance and transmittance.
 TEST(Integrators, EstimatorsAgreeOnExporterMaterials) {
     auto dir = test::tempDir("converge_exporter");
@@ -354,6 +354,9 @@ TEST(Integrators, EstimatorsAgreeOnExporterMaterials) {
             "surfaces": [{"type": "quad", "size": 8, "material": "floor", "transform": {"rotate": [-90, 1, 0, 0]}},
                          {"type": "quad", "size": [1.2, 1], "material": "pane",
                           "transform": [{"rotate": [-70, 1, 0, 0]}, {"translate": [0.2, 1.2, 0.3]}]},
+                         {"type": "quad", "size": [0.6, 0.8], "transform": [{"rotate": [60, 0, 1, 0]}, {"translate": [-1.3, 0.9, -0.6]}],
+                          "material": {"type": "mix", "factor": 0.6, "a": {"type": "transparent"},
+                                       "b": {"type": "diffuse", "color": [0.3, 0.6, 0.2]}}},
                          {"type": "sphere", "radius": 0.4, "material": "cloud", "transform": {"translate": [-1, 0.4, 0.4]}},
                          {"type": "sphere", "radius": 0.35, "material": "coat", "transform": {"translate": [0.2, 0.35, 0]}},
                          {"type": "sphere", "radius": 0.35, "material": "mixed", "transform": {"translate": [1.1, 0.35, -0.2]}},

@@ -163,6 +163,31 @@ TEST(SceneLoad, TransparentSurfacesTintWhatCrossesThem) {
     EXPECT_EQ(t.g, 1);
 }
 
+// Blender's cut-outs: a mix of `transparent` and another material lets through the share
+// of rays it picks the transparent part for, seen from either side.
+TEST(SceneLoad, MixWithTransparentLetsItsShareThrough) {
+    for (const char *from : {"[0, 0, 1]", "[0, 0, -5]"}) {
+        Image img = test::renderScene(std::string(R"({"camera": {"resolution": [8, 8], "vfov": 20,
+            "transform": {"from": )") + from + R"(, "at": [0, 0, -2]}},
+            "sampler": {"samples": 256}, "integrator": {"type": "path_tracer_mis"},
+            "surfaces": [{"type": "sphere", "radius": 20, "material": {"type": "two sided", "both sides":
+                              {"type": "diffuse_light", "emit": 2}}},
+                         {"type": "quad", "size": 10, "transform": {"translate": [0, 0, -2]},
+                          "material": {"type": "mix", "factor": 0.25, "a": {"type": "transparent", "color": [1, 0.5, 1]},
+                                       "b": {"type": "diffuse", "color": 0}}}]})");
+        double r = 0, g = 0;
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 8; ++x) {
+                r += img.at(x, y).r / 64;
+                g += img.at(x, y).g / 64;
+            }
+        // 0.75 of the rays cross (tinted), 0.25 meet black diffuse: a mean of 1.5 (and 0.75
+        // in green); per pixel a Bernoulli of 256 draws, so the mean's sigma is 0.0068.
+        EXPECT_NEAR(r, 1.5, 0.035) << from;
+        EXPECT_NEAR(g, 0.75, 0.02) << from;
+    }
+}
+
 // darts' exporter names a shape's media in its material ("interior medium"): the shapes
 // that use that material, by name or inline, get them; media the surface names win.
 TEST(SceneLoad, MaterialsMayNameTheMediaOfTheirShapes) {

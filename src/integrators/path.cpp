@@ -338,12 +338,14 @@ private:
     }
 
     /// Shading normals (interpolated, normal- or bump-mapped) can put a reflected
-    /// direction on the other side of the actual surface. A reflective material's wi
-    /// must leave on the viewer's side of the geometric normal, or the light would leak
-    /// through the surface; such directions carry nothing.
+    /// direction on the other side of the actual surface. A two-sided material's wi must
+    /// reflect (or, for a pass-through part, go through) about the geometric normal as it
+    /// does about the shading normal, or the light would leak through the surface; such
+    /// directions carry nothing.
     static bool geometricallyConsistent(const SurfaceHit &h, const Material &m, const Vec3f &wi) {
         if (!m.twoSided()) return true;  // transmissive materials choose their own side
-        return dot(wi, h.ng) * dot(h.toViewer, h.ng) > 0;
+        bool reflects = dot(wi, h.shading.n) * dot(h.toViewer, h.shading.n) > 0;
+        return (dot(wi, h.ng) * dot(h.toViewer, h.ng) > 0) == reflects;
     }
 
     float mis(float a, float b) const { return misWeight(a, b, 0); }

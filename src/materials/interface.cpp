@@ -1,6 +1,7 @@
 // Pass-through surfaces: rays cross them undeviated. A bare medium boundary changes only
 // the medium; darts' `transparent` (Blender's Transparent BSDF) also tints what crosses it
-// by its `color`, and with an `interior medium` it is the boundary of a volume.
+// by its `color`, and with an `interior medium` it is the boundary of a volume. Mixed
+// with another material (`mix`, `add`) it lets the share it is picked with through.
 #include "materials/factories.h"
 #include "scene/load_context.h"
 #include "textures/texture.h"
@@ -8,15 +9,23 @@
 namespace musa {
 
 namespace {
-class PassThrough final : public Material {
+class PassThrough final : public DeltaMaterial {
 public:
     explicit PassThrough(TexturePtr tint = nullptr) : tint_(std::move(tint)) {}
-    bool sample(const SurfaceHit &, const Vec3f &, Vec2f, float, BSDFSample &) const override { return false; }
-    Color3 eval(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return Color3(0); }
-    float pdf(const SurfaceHit &, const Vec3f &, const Vec3f &) const override { return 0; }
+    // The integrators cross a bare pass-through surface without sampling it; inside a blend
+    // (Blender's Mix Shader of a Transparent BSDF and another, for cut-outs) it is sampled:
+    // straight on, tinted.
+    bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f, float, BSDFSample &s) const override {
+        s.wi = -wo;
+        s.weight = transparency(h);
+        s.pdf = 1;
+        s.delta = true;
+        return true;
+    }
     bool isInterface() const override { return true; }
     Color3 transparency(const SurfaceHit &h) const override { return tint_ ? tint_->eval(h) : Color3(1); }
-    bool twoSided() const override { return false; }
+    // The same from both sides (so a blend with a reflective material stays two-sided).
+    bool twoSided() const override { return true; }
 
 private:
     TexturePtr tint_;  // null: 1

@@ -76,6 +76,8 @@ public:
     bool isEmissive() const override { return nested_->isEmissive(); }
     Color3 emittedAverage() const override { return nested_->emittedAverage(); }
     bool isDeltaOnly() const override { return nested_->isDeltaOnly(); }
+    bool isInterface() const override { return nested_->isInterface(); }
+    Color3 transparency(const SurfaceHit &h) const override { return nested_->transparency(h); }
     void adjustShading(SurfaceHit &h) const override { nested_->adjustShading(h); }
     bool twoSided() const override { return nested_->twoSided(); }
 

@@ -27,8 +27,8 @@ MaterialPtr createTwoSided(const Props &p, LoadContext &ctx) {
     // A transmissive material tells inside from outside: seen from both sides alike it
     // would enter the glass from both.
     if (!nested->twoSided() && !nested->isEmissive())
-        p.fail("a two sided material wraps reflective materials and lights, not transmissive ones (such as "
-               "dielectrics) or medium boundaries",
+        p.fail("a two sided material wraps reflective materials, lights and transparent surfaces, not "
+               "transmissive ones (such as dielectrics)",
                {"both_sides", "nested", "material"});
     return std::make_shared<TwoSided>(nested);
 }
