@@ -1,6 +1,6 @@
 // Two materials in one: a stochastic blend (b with probability `amount`, a texture, else
 // a) or their sum (`add`). eval and pdf are the mixtures of the non-specular lobes; a
-// sampled specular lobe keeps its own weight over the chance of picking it.
+// sampled specular lobe is weighted by its share over the chance of picking it.
 #include "materials/factories.h"
 #include "scene/load_context.h"
 #include "scene/registries.h"
@@ -49,9 +49,8 @@ public:
     }
     bool isEmissive() const override { return a_->isEmissive() || b_->isEmissive(); }
     Color3 emittedAverage() const override {
-        float t = amount_ ? clamp(amount_->average().luminance(), 0, 1) : 0.5f;
-        float wa = amount_ ? 1 - t : 1, wb = amount_ ? t : 1;
-        return a_->emittedAverage() * wa + b_->emittedAverage() * wb;
+        Weights w = amount_ ? blendWeights(amount_->average().luminance()) : kSum;
+        return a_->emittedAverage() * w.a + b_->emittedAverage() * w.b;
     }
     bool isDeltaOnly() const override { return a_->isDeltaOnly() && b_->isDeltaOnly(); }
     bool twoSided() const override { return a_->twoSided() && b_->twoSided(); }
@@ -60,11 +59,12 @@ private:
     struct Weights {
         float a, b, pb;
     };
-    Weights weights(const SurfaceHit &h) const {
-        if (!amount_) return {1, 1, 0.5f};
-        float t = clamp(amount_->evalScalar(h), 0, 1);
+    static constexpr Weights kSum{1, 1, 0.5f};
+    static Weights blendWeights(float amount) {
+        float t = clamp(amount, 0, 1);
         return {1 - t, t, t};
     }
+    Weights weights(const SurfaceHit &h) const { return amount_ ? blendWeights(amount_->evalScalar(h)) : kSum; }
     Color3 mixEval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi, const Weights &w) const {
         return a_->eval(h, wo, wi) * w.a + b_->eval(h, wo, wi) * w.b;
     }

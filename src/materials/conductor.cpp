@@ -1,8 +1,8 @@
 // Metals. Rough: a GGX microfacet conductor, f = F(wo.m) D(m) G(wo, wi) / (4 cos_o cos_i),
 // sampled by visible normals; `roughness` r gives alpha = r^2 (`alpha` sets it directly);
 // `anisotropy` in [-1, 1] stretches it along the tangent (> 0) or the bitangent (< 0), and
-// `rotation` (in turns, Blender's) turns that stretch about the normal. Smooth ("conductor", darts' exporter and Mitsuba 3): a mirror
-// weighted by the Fresnel reflectance. Fresnel, for both: complex (eta, k) from `material`
+// `rotation` (in turns, Blender's) turns that stretch about the normal. Smooth
+// ("conductor", darts' exporter and Mitsuba 3): a mirror weighted by the Fresnel reflectance. Fresnel, for both: complex (eta, k) from `material`
 // presets or given directly, else Schlick with `albedo` (or `color`, the exporter's) as
 // the reflectance at normal incidence.
 #include <map>

@@ -13,16 +13,16 @@ public:
                bool clampResult)
         : a_(a), b_(b), amount_(amount), mask_(mask), clampResult_(clampResult), lo_(threshold - softness),
           hi_(threshold + softness) {}
-    Color3 eval(const SurfaceHit &h) const override {
-        Color3 c = mix(h);
-        return clampResult_ ? Color3(clamp(c.r, 0, 1), clamp(c.g, 0, 1), clamp(c.b, 0, 1)) : c;
-    }
+    Color3 eval(const SurfaceHit &h) const override { return result(mix(h)); }
     Color3 average() const override {
         float t = clamp(amount_->average().luminance(), 0, 1);
-        return lerp(t, a_->average(), b_->average());
+        return result(lerp(t, a_->average(), b_->average()));
     }
 
 private:
+    Color3 result(const Color3 &c) const {
+        return clampResult_ ? Color3(clamp(c.r, 0, 1), clamp(c.g, 0, 1), clamp(c.b, 0, 1)) : c;
+    }
     Color3 mix(const SurfaceHit &h) const {
         float t = clamp(amount_->evalScalar(h), 0, 1);
         if (mask_) {
