@@ -211,6 +211,38 @@ TEST(SceneLoad, MaterialsMayNameTheMediaOfTheirShapes) {
     EXPECT_FALSE(scene->shapes[3]->mediumInterface().set);
 }
 
+// A medium whose mean free path is below the spacing of float coordinates where it is
+// cannot be walked (a density of 1e30 in a unit sphere, albedo 1, hung the renderer):
+// refused at the medium, with the limit for the scene's size. The limit follows the
+// coordinates: 2^23 / (largest coordinate) of the shapes it fills, or of the camera for
+// the scene-wide medium.
+TEST(SceneErrors, MediaDenserThanFloatCoordinatesAreRefused) {
+    auto scene = [](const std::string &total, const std::string &translate) {
+        return std::string("{") + kCamera + R"(, "media": [{"name": "m", "type": "homogeneous", "total": )" + total +
+               R"(}], "surfaces": [{"type": "sphere", "transform": {"translate": )" + translate +
+               R"(}, "material": {"type": "transparent", "interior medium": "m"}}]})";
+    };
+    std::string e = loadError(scene("1e30", "[0, 0, 0]"));
+    EXPECT_NE(e.find("bad.json:1:"), std::string::npos) << e;
+    EXPECT_NE(e.find("media[0]: a density (sigma_t) of 1e+30 has a mean free path of 1e-30"), std::string::npos) << e;
+    EXPECT_NE(e.find("expected a density below 8.39e+06"), std::string::npos) << e;
+    EXPECT_NO_THROW(loadSceneFromString(scene("8e6", "[0, 0, 0]"), "ok.json", {false}));  // 1 from the origin
+    EXPECT_NO_THROW(loadSceneFromString(scene("[1e6, 1, 1]", "[0, 0, 0]"), "ok.json", {false}));
+    // 1001 from the origin, coordinates are 1024 times coarser.
+    EXPECT_NO_THROW(loadSceneFromString(scene("8e3", "[1000, 0, 0]"), "ok.json", {false}));
+    e = loadError(scene("[1, 1e6, 1]", "[1000, 0, 0]"));
+    EXPECT_NE(e.find("expected a density below 8.38e+03"), std::string::npos) << e;
+    // The scene-wide medium is where the camera is.
+    std::string haze = std::string(R"({"camera": {"resolution": [4, 4], "transform": {"from": [0, 0, 5000]}},
+        "medium": {"type": "homogeneous", "total": 1e4}, "surfaces": [{"type": "sphere"}]})");
+    e = loadError(haze);
+    EXPECT_NE(e.find("medium: a density (sigma_t) of 1e+04"), std::string::npos) << e;
+    // A medium nothing uses is never walked.
+    EXPECT_NO_THROW(loadSceneFromString(std::string("{") + kCamera +
+                                            R"(, "media": [{"name": "m", "type": "homogeneous", "total": 1e30}]})",
+                                        "ok.json", {false}));
+}
+
 // An OBJ's usemtl materials carry the media they name too; faces that disagree are an error
 // (a shape has one inside and one outside medium).
 TEST(SceneLoad, ObjMaterialsNameTheMediaOfTheirMesh) {

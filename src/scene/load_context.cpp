@@ -61,6 +61,12 @@ MaterialPtr LoadContext::createMaterial(const Props &mp) {
     return m;
 }
 
+const Medium *LoadContext::keepMedium(MediumPtr m, const Props &origin) {
+    allMedia.push_back(std::move(m));
+    mediumOrigins.emplace_back(allMedia.back().get(), origin);
+    return allMedia.back().get();
+}
+
 const Medium *LoadContext::medium(const Props &p, Keys keys) {
     const json *v = p.find(keys);
     if (!v) return nullptr;
@@ -68,8 +74,7 @@ const Medium *LoadContext::medium(const Props &p, Keys keys) {
     if (v->is_string()) return findNamed(namedMedia, p, at, v->get<std::string>(), "medium", "media").get();
     if (v->is_object()) {
         Props mp(*v, p.sourcePtr(), at);
-        allMedia.push_back(createMedium(mp));
-        return allMedia.back().get();
+        return keepMedium(createMedium(mp), mp);
     }
     p.failAt(at, "expected a medium name or an object, got " + describeJson(*v));
 }

@@ -24,6 +24,12 @@ public:
     MaterialPtr defaultMaterial;
     std::map<std::string, MediumPtr> namedMedia;
     std::vector<MediumPtr> allMedia;  ///< every medium created (the scene keeps them alive)
+    /// Each medium with the object it was read from, for the checks made once the scene's
+    /// size is known (the loader's checkMediaResolvable).
+    std::vector<std::pair<const Medium *, Props>> mediumOrigins;
+    /// Keeps a medium read from `origin` (a value of the scene file, which outlives the
+    /// load) and returns it.
+    const Medium *keepMedium(MediumPtr m, const Props &origin);
     const Medium *haze = nullptr;     ///< the scene-wide medium ("medium" at the top level)
 
     /// A medium parameter: a string names an entry of "media", an object is inline.

@@ -1,6 +1,8 @@
 #include "scene/loader.h"
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -264,7 +266,7 @@ void loadMedia(const Props &root, LoadContext &ctx) {
         if (!m.isObject()) m.fail("expected a medium object, got " + describeJson(m.raw()));
         std::string name = m.getString({"name"});
         if (ctx.namedMedia.count(name)) m.fail("a medium named \"" + name + "\" already exists", {"name"});
-        ctx.allMedia.push_back(createMedium(m));
+        ctx.keepMedium(createMedium(m), m);
         ctx.namedMedia[name] = ctx.allMedia.back();
     }
     ctx.haze = ctx.medium(root, {"medium"});
@@ -276,6 +278,41 @@ void loadMaterials(const Props &root, LoadContext &ctx) {
         std::string name = m.getString({"name"});
         if (ctx.namedMaterials.count(name)) m.fail("a material named \"" + name + "\" already exists", {"name"});
         ctx.namedMaterials[name] = ctx.createMaterial(m);
+    }
+}
+
+/// A free-flight step shorter than the spacing of float coordinates where a medium is
+/// cannot move a point: a walk inside it stays where it entered, lights it wrongly, and
+/// with an albedo of 1 never ends (a density of 1e30 in a unit sphere hung the render).
+/// So the mean free path 1 / sigma_t must be at least that spacing: 2^-23 of the largest
+/// coordinate of the shapes the medium fills or surrounds, or of the camera for its
+/// medium and the scene-wide one.
+void checkMediaResolvable(const Scene &scene, const LoadContext &ctx) {
+    auto largest = [](const Bounds3 &b) { return std::max(maxComponent(abs(b.lo)), maxComponent(abs(b.hi))); };
+    Vec3f eye = scene.camera.toWorld().point(Vec3f(0));
+    for (const auto &[m, origin] : ctx.mediumOrigins) {
+        float scale = 0;
+        bool used = false;
+        if (m == scene.cameraMedium || m == ctx.haze) {
+            scale = maxComponent(abs(eye));
+            used = true;
+        }
+        for (const auto &shape : scene.shapes) {
+            const MediumInterface &mi = shape->mediumInterface();
+            if (!mi.set || (mi.inside != m && mi.outside != m)) continue;
+            Bounds3 b = shape->bounds();
+            if (b.valid()) scale = std::max(scale, largest(b));
+            used = true;
+        }
+        float sigmaT = m->sigmaT().maxComponent(), spacing = std::ldexp(std::max(scale, 1e-30f), -23);
+        if (!used || !(sigmaT * spacing > 1)) continue;
+        char msg[400];
+        std::snprintf(msg, sizeof msg,
+                      "a density (sigma_t) of %.3g has a mean free path of %.3g, shorter than the spacing of float "
+                      "coordinates where the medium is (%.3g, at %.3g from the origin), so walks in it cannot move; "
+                      "expected a density below %.3g",
+                      double(sigmaT), 1 / double(sigmaT), double(spacing), double(scale), 1 / double(spacing));
+        origin.fail(msg);
     }
 }
 
@@ -321,6 +358,7 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
     } else if (!scene->media.empty()) {
         scene->cameraMedium = scene->mediumAt(scene->camera.toWorld().point(Vec3f(0)), ctx.haze);
     }
+    checkMediaResolvable(*scene, ctx);
     scene->warnings = src->warnings;
     return scene;
 }

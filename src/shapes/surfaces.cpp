@@ -161,9 +161,8 @@ void loadConstantMedium(const Props &p, LoadContext &ctx, const Transform &xf, M
     if (const json *ph = p.find({"phase_function", "phase", "material"})) mj["phase_function"] = *ph;
     if (const json *a = p.find({"albedo"})) mj["albedo"] = *a;
     Props mp(mj, p.sourcePtr(), p.path());
-    ctx.allMedia.push_back(createHomogeneousMedium(mp));
     MediumInterface mi;
-    mi.inside = ctx.allMedia.back().get();
+    mi.inside = ctx.keepMedium(createHomogeneousMedium(mp), p);  // (kept with p: mp reads a local copy)
     mi.outside = ctx.haze;
     mi.set = true;
     size_t first = out.shapes.size();

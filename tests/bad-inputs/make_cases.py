@@ -138,6 +138,13 @@ case("medium_bad_phase", '{' + CAM + ', "media": [{"name": "m", "type": "homogen
      "g in (-1, 1)")
 case("medium_unknown_type", '{' + CAM + ', "media": [{"name": "m", "type": "heterogenous"}]}', "unknown medium type")
 case("constant_medium_no_boundary", surf('{"type": "constant_medium", "density": 1}'), 'missing required "boundary"')
+# A density whose mean free path is below the spacing of float coordinates: walks could not
+# move (and with an albedo of 1, never ended: this scene hung the renderer).
+case("medium_denser_than_floats", '{' + CAM + ', "media": [{"name": "m", "type": "homogeneous", "total": 1e30}], '
+     '"surfaces": [{"type": "sphere", "material": {"type": "transparent", "interior medium": "m"}}]}',
+     "media[0]: a density (sigma_t) of 1e+30 has a mean free path of 1e-30, shorter than the spacing of float coordinates")
+case("constant_medium_denser_than_floats", surf('{"type": "constant_medium", "density": 1e12, "boundary": {"type": "sphere"}}'),
+     "surfaces[0]: a density (sigma_t) of 1e+12")
 case("background_unknown_type", '{' + CAM + ', "background": {"type": "skybox"}}', 'unknown background type "skybox"')
 case("background_negative", '{' + CAM + ', "background": [-1, 0, 0]}', "non-negative colour")
 case("envmap_missing_file", '{' + CAM + ', "background": {"type": "envmap", "filename": "sky.exr"}}', 'file "sky.exr" not found')
@@ -209,6 +216,20 @@ case("image_huge_pfm_header", tex('{"type": "image", "filename": "data/huge_head
 data("unknown_format.tga", b"\0\0\2\0\0\0\0\0" + b"\0" * 40)
 case("image_unknown_format", tex('{"type": "image", "filename": "data/unknown_format.tga"}'),
      "not a PNG, JPEG, BMP, HDR, EXR or PFM image")
+
+# Keys of darts' Blender exporter, and a file nested too deep for the loader's recursion.
+case("texture_wrap_mode_unknown", '{' + CAM + ', "materials": [{"name": "m", "type": "diffuse", "color": {"type": "image", '
+     '"filename": "../../scenes/textures/Bricks075B_1K-PNG_NormalGL.png", "wrap mode x": "mirror"}}]}',
+     'unknown wrap mode "mirror" (expected repeat, clamp or black)')
+case("medium_real_fraction", '{' + CAM + ', "media": [{"type": "homogeneous", "name": "fog", "total": 1, "real fraction": 0.5}]}',
+     "medium_real_fraction.json:1:114: media[0].real fraction: only a real fraction of 1 is supported")
+case("background_wrapper_no_color", '{' + CAM + ', "background": {"type": "background"}}',
+     'missing required "color" (a colour or an envmap)')
+case("material_anisotropy_range", '{' + CAM + ', "materials": [{"name": "m", "type": "rough conductor", "anisotropy": 2}]}',
+     "expected anisotropy in [-1, 1]")
+case("nesting_too_deep", surf('{"type": "sphere", "material": {"type": "lambertian", "albedo": ' +
+                              '{"type": "mix", "a": ' * 300 + '0.5' + '}' * 300 + '}}'),
+     "nesting_too_deep.json:1:5405: nested more than 256 levels deep")
 
 with open(os.path.join(HERE, "expected.tsv"), "w") as f:
     f.write("# scene\texpected substring of its one-line error\n")
