@@ -95,6 +95,21 @@ TEST(SceneErrors, UnknownKeysAreErrorsWithSuggestion) {
         << w[1];
 }
 
+// A key far from every known one lists the keys the object knows instead (each once, in
+// the underscore spelling), so the user need not look them up.
+TEST(SceneErrors, UnknownKeysFarFromAnyListTheKnownKeys) {
+    std::string m = loadError(std::string("{") + kCamera + R"(, "surfaces": [{"type": "sphere",
+        "material": {"type": "lambertian", "albedo": {"type": "wood", "scale": 2}}}]})");
+    EXPECT_NE(m.find("surfaces[0].material.albedo.scale: unknown key \"scale\" (known keys here: axis, "), std::string::npos)
+        << m;
+    EXPECT_NE(m.find(", noise_scale, ring_frequency, "), std::string::npos) << m;
+    m = loadError(std::string("{") + kCamera + R"(, "zzzz": 1})");
+    EXPECT_NE(m.find("zzzz: unknown key \"zzzz\" (known keys here: accelerator, background, camera, "), std::string::npos)
+        << m;
+    EXPECT_EQ(didYouMeanOrList("qqqqqq", {"b", "a c", "a_c", "d"}, 2), " (known keys here: a_c, b, ...)");
+    EXPECT_EQ(didYouMeanOrList("radus", {"radius", "zzz"}), " (did you mean \"radius\"?)");
+}
+
 TEST(SceneErrors, SuggestionsCountSwappedLettersAsOneEdit) {
     EXPECT_EQ(editDistance("fvo", "fov"), 1u);
     EXPECT_EQ(editDistance("ab", "ba"), 1u);

@@ -49,4 +49,17 @@ std::string didYouMean(std::string_view name, const std::vector<std::string> &ca
     return n.empty() ? std::string() : " (did you mean \"" + n + "\"?)";
 }
 
+std::string didYouMeanOrList(std::string_view name, const std::vector<std::string> &candidates, size_t maxListed) {
+    std::string near = didYouMean(name, candidates);
+    if (!near.empty() || candidates.empty()) return near;
+    std::vector<std::string> names;
+    for (const auto &c : candidates) names.push_back(canonicalName(c));
+    std::sort(names.begin(), names.end());
+    names.erase(std::unique(names.begin(), names.end()), names.end());
+    std::string list;
+    for (size_t i = 0; i < names.size() && i < maxListed; ++i) list += (i ? ", " : "") + names[i];
+    if (names.size() > maxListed) list += ", ...";
+    return " (known keys here: " + list + ")";
+}
+
 }  // namespace musa

@@ -22,4 +22,9 @@ std::string nearestName(std::string_view name, const std::vector<std::string> &c
 /// " (did you mean "x"?)" or "".
 std::string didYouMean(std::string_view name, const std::vector<std::string> &candidates);
 
+/// didYouMean's suggestion or, when no candidate is close, " (known keys here: a, b, ...)":
+/// the candidates in darts' underscore spelling, sorted, each once, at most `maxListed`.
+std::string didYouMeanOrList(std::string_view name, const std::vector<std::string> &candidates,
+                             size_t maxListed = 24);
+
 }  // namespace musa

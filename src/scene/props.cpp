@@ -240,8 +240,8 @@ void Props::checkUnused(const std::vector<std::string> &validKeys) const {
         if (used_->count(canonicalName(it.key()))) continue;
         JsonPath at = pathOf(it.key());
         std::string message = src_->where(at, true) + ": " + formatJsonPath(at) + ": unknown key \"" + it.key() + "\"";
-        if (!src_->allowUnknownKeys) throw SceneError(message + didYouMean(it.key(), known));
-        src_->warn(message + " ignored" + didYouMean(it.key(), known));
+        if (!src_->allowUnknownKeys) throw SceneError(message + didYouMeanOrList(it.key(), known));
+        src_->warn(message + " ignored" + didYouMeanOrList(it.key(), known));
     }
 }
 
