@@ -7,6 +7,7 @@
 #include "lights/light.h"
 #include "lights/light_sampler.h"
 #include "scene/scene.h"
+#include "shapes/instanced_mesh.h"
 #include "shapes/triangle_mesh.h"
 #include "tests/helpers.h"
 #include "tests/stats.h"
@@ -177,6 +178,24 @@ TEST(AreaLight, TriangleMesh) {
     d.indices = {0, 1, 2, 1, 3, 2};
     LightScene m(std::make_shared<TriangleMesh>(d, Transform::rotate(10, {0, 1, 0})));
     checkLight(m.light(), m.scene, {0.5f, 0, 0}, "mesh");
+}
+
+// A copy of a mesh placed by an instance transform (rotated, sheared by a non-uniform
+// scale, mirrored) samples its world-space triangles: areas, densities and directions as
+// for the mesh built with that transform.
+TEST(AreaLight, InstancedMesh) {
+    MeshData d;
+    d.positions = {{-0.5f, -1, -1}, {-0.5f, -1, 1}, {-0.5f, 1, 0}, {0.5f, 1, 1}};
+    d.indices = {0, 1, 2, 1, 3, 2};
+    Transform place = Transform::translate({-1.5f, 0, 0}) * Transform::rotate(40, {0.2f, 1, 0.1f}) *
+                      Transform::scale({1.3f, 0.6f, -0.9f});
+    auto proto = std::make_shared<MeshPrototype>(std::make_shared<TriangleMesh>(d, Transform()));
+    LightScene inst(std::make_shared<InstancedMesh>(proto, place));
+    TriangleMesh baked(d, place);
+    for (unsigned t = 0; t < 2; ++t) EXPECT_NEAR(inst.scene.shapes[0]->area(t), baked.area(t), 1e-5f * baked.area(t));
+    EXPECT_NEAR(inst.scene.shapes[0]->sampledArea(), baked.area(0) + baked.area(1), 1e-5f);
+    checkLight(inst.light(), inst.scene, {0.5f, 0.1f, 0}, "instanced mesh");
+    checkLight(inst.light(), inst.scene, {-3.5f, -0.2f, 0.3f}, "instanced mesh from the other side");
 }
 
 TEST(EnvironmentMap, RealHdriSamplesFollowThePdf) {

@@ -1,6 +1,9 @@
 // Every shape's intersection, normals, UVs and tangents, also under transforms.
 #include <gtest/gtest.h>
+#include "core/rng.h"
+#include "scene/loader.h"
 #include "scene/scene.h"
+#include "shapes/instanced_mesh.h"
 #include "shapes/triangle_mesh.h"
 #include "tests/helpers.h"
 
@@ -238,4 +241,83 @@ TEST(Accelerator, CompactLayoutAboveAMillionPrimitivesAndSameHits) {
     big.bvhLayout = EmbreeScene::Layout::Fast;
     big.build();
     EXPECT_FALSE(big.accelerator().compact());
+}
+
+// An OBJ file the scene uses more than once is read once and its uses are instances of
+// one object-space mesh; each keeps its own transform (here rotated, non-uniformly scaled,
+// mirrored, and inside a transformed group) and its own materials (the usemtl names
+// through each use's material_prefix). Every hit of random rays agrees with the scene
+// built with "instancing": false (each copy baked into world space): distance, point,
+// normals, UV, tangents and material.
+TEST(Mesh, RepeatedObjFilesAreInstancesOfOneMesh) {
+    auto dir = test::tempDir("instancing");
+    test::writeFile(dir / "tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                     "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                                     "vn -1 -1 -1\nvn 1 -0.2 -0.2\nvn -0.2 1 -0.2\nvn -0.2 -0.2 1\n"
+                                     "usemtl a\nf 1/1/1 3/3/3 2/2/2\nf 1/1/1 2/2/2 4/4/4\n"
+                                     "usemtl b\nf 1/1/1 4/4/4 3/3/3\nf 2/2/2 3/3/3 4/4/4\n");
+    auto load = [&](bool instancing) {
+        std::string text = std::string(R"({"camera": {"resolution": [4, 4]},
+            "accelerator": {"instancing": )") + (instancing ? "true" : "false") + R"(},
+            "materials": [{"name": "a", "type": "lambertian", "albedo": 0.1},
+                          {"name": "b", "type": "lambertian", "albedo": 0.2},
+                          {"name": "x.a", "type": "lambertian", "albedo": 0.3},
+                          {"name": "x.b", "type": "diffuse_light", "emit": 1}],
+            "surfaces": [
+                {"type": "mesh", "filename": "tet.obj"},
+                {"type": "mesh", "filename": "tet.obj", "material_prefix": "x.",
+                 "transform": [{"scale": [1.5, 0.5, -1]}, {"rotate": [30, 1, 1, 0]}, {"translate": [2, 0, 0]}]},
+                {"type": "group", "transform": {"rotate": [75, 0, 0, 1]}, "children": [
+                    {"type": "mesh", "filename": "tet.obj", "transform": {"translate": [0, 0, 2]}}]},
+                {"type": "sphere", "radius": 0.3, "transform": {"translate": [0, -2, 0]}}]})";
+        return loadSceneFromString(text, (dir / "i.json").string(), {false});
+    };
+    auto inst = load(true), baked = load(false);
+    ASSERT_EQ(inst->shapes.size(), 4u);
+    ASSERT_EQ(baked->shapes.size(), 4u);
+    const MeshPrototype *shared = nullptr;
+    for (int i = 0; i < 3; ++i) {
+        auto *m = dynamic_cast<const InstancedMesh *>(inst->shapes[size_t(i)].get());
+        ASSERT_NE(m, nullptr) << i;
+        if (!shared) shared = &m->prototype();
+        EXPECT_EQ(&m->prototype(), shared) << i;
+        EXPECT_NE(dynamic_cast<const TriangleMesh *>(baked->shapes[size_t(i)].get()), nullptr) << i;
+    }
+    EXPECT_EQ(inst->lights.size(), baked->lights.size());  // the x.b faces of the second copy emit
+    auto materialIndex = [](const SurfaceHit &h) {
+        auto list = h.shape->materials();
+        return std::find(list.begin(), list.end(), h.material) - list.begin();
+    };
+    auto shapeIndex = [](const Scene &s, const SurfaceHit &h) {
+        for (size_t i = 0; i < s.shapes.size(); ++i)
+            if (s.shapes[i].get() == h.shape) return int(i);
+        return -1;
+    };
+    PCG32 rng(5, 2);
+    int hits = 0, disagree = 0;
+    for (int k = 0; k < 20000; ++k) {
+        Vec3f o(6 * rng.nextFloat() - 3, 6 * rng.nextFloat() - 3, 6 * rng.nextFloat() - 3);
+        Vec3f target(4 * rng.nextFloat() - 1, 4 * rng.nextFloat() - 2, 4 * rng.nextFloat() - 1);
+        Ray r(o, normalize(target - o));
+        SurfaceHit a, b;
+        bool ha = inst->intersect(r, a), hb = baked->intersect(r, b);
+        if (ha != hb || (ha && shapeIndex(*inst, a) != shapeIndex(*baked, b))) {
+            ++disagree;  // grazing an edge: one representation's rounding finds it
+            continue;
+        }
+        if (!ha) continue;
+        ++hits;
+        EXPECT_NEAR(a.t, b.t, 1e-4f * (1 + b.t));
+        expectNear(a.p, b.p, 2e-4f);
+        EXPECT_GT(dot(a.ng, b.ng), 0.9999f);
+        EXPECT_GT(dot(a.ns, b.ns), 0.9999f);
+        EXPECT_NEAR(a.uv.x, b.uv.x, 2e-4f);
+        EXPECT_NEAR(a.uv.y, b.uv.y, 2e-4f);
+        expectNear(a.dpdu, b.dpdu, 1e-3f * (1 + length(b.dpdu)));
+        expectNear(a.dpdv, b.dpdv, 1e-3f * (1 + length(b.dpdv)));
+        EXPECT_EQ(materialIndex(a), materialIndex(b));
+        EXPECT_EQ(a.material->isEmissive(), b.material->isEmissive());
+    }
+    EXPECT_GT(hits, 2000);
+    EXPECT_LE(disagree, 20) << hits;
 }

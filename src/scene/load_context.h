@@ -15,6 +15,8 @@ class Material;
 using TexturePtr = std::shared_ptr<const Texture>;
 using MaterialPtr = std::shared_ptr<const Material>;
 
+struct SharedMesh;  // shapes/surfaces.cpp: an OBJ file read once for all its uses
+
 class LoadContext {
 public:
     explicit LoadContext(std::shared_ptr<SceneSource> src) : source(std::move(src)) {}
@@ -52,6 +54,13 @@ public:
     };
     /// The media a material's object named, for the surfaces that use it.
     std::map<const Material *, Media> materialMedia;
+
+    /// How many "mesh" surfaces name each OBJ file (resolved path): a file used more than
+    /// once is read once, and its uses are instances of it (unless the accelerator's
+    /// "instancing" is false).
+    std::map<std::string, int> meshFileUses;
+    bool instancing = true;
+    std::map<std::string, std::shared_ptr<SharedMesh>> sharedMeshes;
 
     /// Loads (once) an image named in the scene; errors give the path as written and resolved.
     std::shared_ptr<const Image> image(const Props &p, Keys keys, bool raw);

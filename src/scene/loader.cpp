@@ -155,9 +155,10 @@ void loadSampler(const Props &root, Scene &scene) {
 
 // darts' "accelerator" picks its own BVH ("bbh", split method, leaf size): Embree builds
 // musa's, so those keys are accepted and ignored; "compact" picks the BVH's memory layout.
-void loadAccelerator(const Props &root, Scene &scene) {
+void loadAccelerator(const Props &root, LoadContext &ctx, Scene &scene) {
     if (!root.has({"accelerator"})) return;
     Props a = root.child({"accelerator"});
+    ctx.instancing = a.getBool({"instancing"}, true);
     a.ignore({"type", "split_method", "max_leaf_size", "max_prims_in_node", "max_depth"});
     if (const json *c = a.find({"compact"})) {
         if (c->is_string() && c->get<std::string>() == "auto") scene.bvhLayout = EmbreeScene::Layout::Auto;
@@ -331,8 +332,9 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
     loadMaterials(root, ctx);  // before surfaces, whatever the order in the file
     loadIntegrator(root, ctx, *scene);
     loadBackground(root, ctx, *scene);
-    loadAccelerator(root, *scene);
+    loadAccelerator(root, ctx, *scene);
     scene->media = ctx.allMedia;
+    countMeshFiles(root, ctx);
     SurfaceOutput surfaces;
     for (const Props &s : root.array({"surfaces"})) loadSurface(s, ctx, Transform(), nullptr, surfaces);
     scene->shapes = std::move(surfaces.shapes);

@@ -82,7 +82,10 @@ bool EmbreeScene::intersect(const Ray &ray, SurfaceHit &hit) const {
     ++rayCount;
     rtcIntersect1(scene_, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-    const Shape *s = byGeomId_[rh.hit.geomID];
+    // A hit inside an instance (InstancedMesh) names the instance in instID and the mesh's
+    // own geometry (0 in its scene) in geomID.
+    unsigned id = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
+    const Shape *s = byGeomId_[id];
     hit.t = rh.ray.tfar;
     hit.shape = s;
     hit.primId = rh.hit.primID;

@@ -7,6 +7,7 @@
 #include "scene/load_context.h"
 #include "scene/names.h"
 #include "scene/registries.h"
+#include "shapes/instanced_mesh.h"
 #include "shapes/obj_loader.h"
 #include "shapes/triangle_mesh.h"
 #include "lights/factories.h"
@@ -87,18 +88,77 @@ void loadTriangle(const Props &p, LoadContext &ctx, const Transform &xf, Materia
     out.shapes.push_back(mesh);
 }
 
+}  // namespace
+
+/// An OBJ file that several mesh surfaces use: read once, its mesh kept in object space.
+struct SharedMesh {
+    std::shared_ptr<const MeshPrototype> prototype;
+    std::vector<uint32_t> faceMaterial;  // OBJ material per (kept) triangle, or empty
+    std::vector<ObjMaterial> materials;
+    std::map<uint32_t, MaterialPtr> fromMtl;  // the lambertians made from the .mtl, per OBJ material
+};
+
+void countMeshFiles(const Props &root, LoadContext &ctx) {
+    std::function<void(const json &)> walk = [&](const json &v) {
+        if (v.is_array()) {
+            for (const json &e : v) walk(e);
+        } else if (v.is_object()) {
+            auto type = v.find("type"), file = v.find("filename");
+            if (type != v.end() && type->is_string() && canonicalName(type->get<std::string>()) == "mesh" &&
+                file != v.end() && file->is_string())
+                ++ctx.meshFileUses[ctx.source->resolve(file->get<std::string>()).string()];
+            for (const auto &e : v.items()) walk(e.value());
+        }
+    };
+    if (const json *surfaces = root.has({"surfaces"}) ? &root.raw().at(root.keyOf({"surfaces"})) : nullptr) walk(*surfaces);
+}
+
+namespace {
+
 void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     std::string written = p.getString({"filename"});
     std::string resolved = ctx.source->resolve(written).string();
     if (!std::filesystem::exists(resolved))
         p.fail("file \"" + written + "\" not found (looked for " + resolved + ")", {"filename"});
+    auto read = [&]() {
+        ObjData obj;
+        try {
+            obj = loadObj(resolved);
+        } catch (const std::exception &e) {
+            p.fail("cannot read OBJ \"" + written + "\" (" + resolved + "): " + e.what(), {"filename"});
+        }
+        for (const auto &w : obj.warnings) p.warn("OBJ " + written + ": " + w, {"filename"});
+        return obj;
+    };
+    // The shape, the OBJ's materials, and its material per triangle.
+    std::shared_ptr<Shape> mesh;
+    std::vector<uint32_t> per;
+    const std::vector<ObjMaterial> *objMaterials;
+    std::map<uint32_t, MaterialPtr> ownMtl, *fromMtl = &ownMtl;
     ObjData obj;
-    try {
-        obj = loadObj(resolved);
-    } catch (const std::exception &e) {
-        p.fail("cannot read OBJ \"" + written + "\" (" + resolved + "): " + e.what(), {"filename"});
+    if (ctx.instancing && ctx.meshFileUses[resolved] > 1) {
+        std::shared_ptr<SharedMesh> &shared = ctx.sharedMeshes[resolved];
+        if (!shared) {
+            obj = read();
+            auto m = std::make_shared<SharedMesh>();
+            m->faceMaterial = std::move(obj.faceMaterial);
+            auto local = std::make_shared<TriangleMesh>(std::move(obj.mesh), Transform(), &m->faceMaterial);
+            if (local->primitiveCount() == 0) p.fail("mesh \"" + written + "\" has only degenerate faces", {"filename"});
+            m->prototype = std::make_shared<MeshPrototype>(std::move(local));
+            m->materials = std::move(obj.materials);
+            shared = std::move(m);
+        }
+        mesh = std::make_shared<InstancedMesh>(shared->prototype, xf);
+        per = shared->faceMaterial;
+        objMaterials = &shared->materials;
+        fromMtl = &shared->fromMtl;  // (an image's texture is made once for all the copies)
+    } else {
+        obj = read();
+        per = std::move(obj.faceMaterial);
+        mesh = std::make_shared<TriangleMesh>(std::move(obj.mesh), xf, &per);
+        if (mesh->primitiveCount() == 0) p.fail("mesh \"" + written + "\" has only degenerate faces", {"filename"});
+        objMaterials = &obj.materials;
     }
-    for (const auto &w : obj.warnings) p.warn("OBJ " + written + ": " + w, {"filename"});
     std::string prefix = p.getString({"material_prefix"}, "");
     bool explicitMat = p.has({"material"});
 
@@ -112,7 +172,7 @@ void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
         if (it != slot.end()) return it->second;
         MaterialPtr m;
         if (objMat != kNoObjMaterial) {
-            const ObjMaterial &om = obj.materials[objMat];
+            const ObjMaterial &om = (*objMaterials)[objMat];
             auto named = ctx.namedMaterials.find(prefix + om.name);
             if (named != ctx.namedMaterials.end()) {
                 m = named->second;
@@ -122,6 +182,8 @@ void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
                                "\"; using \"material\"",
                            {"material_prefix"});
                 m = mat;
+            } else if (MaterialPtr &made = (*fromMtl)[objMat]) {
+                m = made;
             } else {
                 TexturePtr albedo = std::make_shared<ConstantTexture>(om.kd);
                 if (!om.mapKd.empty()) {
@@ -131,7 +193,7 @@ void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
                         p.fail("OBJ " + written + ": material \"" + om.name + "\": map_Kd: " + e.what(), {"filename"});
                     }
                 }
-                m = makeLambertian(albedo);
+                m = made = makeLambertian(albedo);
             }
         } else {
             m = requireMaterial(p, mat, ctx);
@@ -141,10 +203,7 @@ void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
         slot[objMat] = s;
         return s;
     };
-    std::vector<uint32_t> per = std::move(obj.faceMaterial);  // OBJ material, then scene material, per face
-    auto mesh = std::make_shared<TriangleMesh>(std::move(obj.mesh), xf, &per);
-    if (mesh->primitiveCount() == 0) p.fail("mesh \"" + written + "\" has only degenerate faces", {"filename"});
-    for (auto &f : per) f = materialFor(f);
+    for (auto &f : per) f = materialFor(f);  // OBJ material, then scene material, per face
     if (per.empty()) materialFor(kNoObjMaterial);  // no usemtl: the one material for every face
     if (list.size() == 1) mesh->setMaterial(list[0]);
     else mesh->setMaterials(list, std::move(per));

@@ -21,6 +21,10 @@ struct SurfaceOutput {
 void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, MaterialPtr inherited,
                  SurfaceOutput &out);
 
+/// Counts the "mesh" surfaces naming each OBJ file, anywhere in `surfaces` (groups and
+/// boundaries included), into ctx.meshFileUses; before the surfaces are read.
+void countMeshFiles(const Props &root, LoadContext &ctx);
+
 /// The surface type names (for suggestions and docs).
 const std::vector<std::string> &surfaceTypeNames();
 

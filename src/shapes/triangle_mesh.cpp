@@ -44,32 +44,7 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
     }
 }
 
-void TriangleMesh::setSamplingWeights(const std::vector<float> &mask) {
-    std::vector<float> w(primitiveCount());
-    float total = 0;
-    for (size_t i = 0; i < w.size(); ++i) {
-        w[i] = mask.empty() || mask[i] > 0 ? area(unsigned(i)) : 0;
-        total += w[i];
-    }
-    triangles_ = Distribution1D(w);
-    sampledArea_ = total;
-}
-
-float TriangleMesh::sampleArea(Vec2f u, float uc, SurfaceHit &pt) const {
-    if (!(sampledArea_ > 0)) return 0;
-    float pmf;
-    size_t prim = triangles_.sampleDiscrete(uc, &pmf);
-    Vec2f b = warp::squareToUniformTriangle(u);
-    fillHit(Ray(), unsigned(prim), b.x, b.y, 0, pt);
-    pt.primId = unsigned(prim);
-    pt.shading = Frame(pt.ns, pt.dpdu);
-    return pmf / area(unsigned(prim));
-}
-
-float TriangleMesh::pdfArea(const SurfaceHit &pt) const {
-    if (!(sampledArea_ > 0)) return 0;
-    return triangles_.pmf(pt.primId) / area(pt.primId);
-}
+Vec2f TriangleAreaSampler::squareToTriangle(Vec2f u) { return warp::squareToUniformTriangle(u); }
 
 unsigned TriangleMesh::attach(RTCDevice device, RTCScene scene) const {
     // Embree reads the mesh's own arrays (no copy); the vertex array has one spare element
@@ -85,9 +60,33 @@ unsigned TriangleMesh::attach(RTCDevice device, RTCScene scene) const {
     return id;
 }
 
-void TriangleMesh::fillHit(const Ray &, unsigned prim, float b1, float b2, float, SurfaceHit &h) const {
+namespace {
+/// Reads a mesh's vertex data as stored (world space, for meshes built with their
+/// transform baked in).
+struct AsStored {
+    const Vec3f &point(const Vec3f &p) const { return p; }
+    const Vec3f &vector(const Vec3f &v) const { return v; }
+    const Vec3f &unitNormal(const Vec3f &n) const { return n; }
+};
+/// Reads it as placed by a transform (an instance): what the constructor would have
+/// stored had it been given that transform.
+struct Placed {
+    const Transform &xf;
+    Vec3f point(const Vec3f &p) const { return xf.point(p); }
+    Vec3f vector(const Vec3f &v) const { return xf.vector(v); }
+    Vec3f unitNormal(const Vec3f &n) const {
+        Vec3f w = xf.normal(n);
+        float l = length(w);
+        return l > 0 ? w / l : Vec3f(0);
+    }
+};
+}  // namespace
+
+template <class Space>
+void TriangleMesh::fillHitIn(const Space &space, unsigned prim, float b1, float b2, SurfaceHit &h) const {
     const uint32_t *i = &d_.indices[3 * size_t(prim)];
-    const Vec3f &p0 = d_.positions[i[0]], &p1 = d_.positions[i[1]], &p2 = d_.positions[i[2]];
+    const Vec3f p0 = space.point(d_.positions[i[0]]), p1 = space.point(d_.positions[i[1]]),
+                p2 = space.point(d_.positions[i[2]]);
     float b0 = 1 - b1 - b2;
     h.p = p0 * b0 + p1 * b1 + p2 * b2;
     Vec3f e1 = p1 - p0, e2 = p2 - p0;
@@ -111,19 +110,34 @@ void TriangleMesh::fillHit(const Ray &, unsigned prim, float b1, float b2, float
     }
     if (!ok) coordinateSystem(h.ng, h.dpdu, h.dpdv);
     if (!tangents_.empty()) {
-        Vec3f t = tangents_[i[0]] * b0 + tangents_[i[1]] * b1 + tangents_[i[2]] * b2;
+        Vec3f t = space.vector(tangents_[i[0]] * b0 + tangents_[i[1]] * b1 + tangents_[i[2]] * b2);
         float lt = length(t), lu = length(h.dpdu);
         if (lt > 0 && std::isfinite(lt)) h.dpdu = t * (lu / lt);
     }
     h.ns = h.ng;
     if (!d_.normals.empty()) {
-        Vec3f n = d_.normals[i[0]] * b0 + d_.normals[i[1]] * b1 + d_.normals[i[2]] * b2;
+        Vec3f n = space.unitNormal(d_.normals[i[0]]) * b0 + space.unitNormal(d_.normals[i[1]]) * b1 +
+                  space.unitNormal(d_.normals[i[2]]) * b2;
         float l = length(n);
         if (l > 0) {
             h.ns = n / l;
             if (dot(h.ng, h.ns) < 0) h.ng = -h.ng;  // the geometric normal follows the shading side
         }
     }
+}
+
+void TriangleMesh::fillHit(const Ray &, unsigned prim, float b1, float b2, float, SurfaceHit &h) const {
+    fillHitIn(AsStored{}, prim, b1, b2, h);
+}
+
+void TriangleMesh::fillHitPlaced(const Transform &toWorld, unsigned prim, float b1, float b2, SurfaceHit &h) const {
+    fillHitIn(Placed{toWorld}, prim, b1, b2, h);
+}
+
+float TriangleMesh::areaPlaced(const Transform &toWorld, unsigned prim) const {
+    const uint32_t *i = &d_.indices[3 * size_t(prim)];
+    Vec3f p0 = toWorld.point(d_.positions[i[0]]);
+    return 0.5f * length(cross(toWorld.point(d_.positions[i[1]]) - p0, toWorld.point(d_.positions[i[2]]) - p0));
 }
 
 Bounds3 TriangleMesh::bounds() const {

@@ -14,6 +14,45 @@ struct MeshData {
     std::vector<uint32_t> indices;  ///< 3 per triangle
 };
 
+/// Area sampling among a mesh's triangles (those setWeights' mask keeps), in proportion to
+/// their areas: for TriangleMesh and its placed copies (InstancedMesh), whose area() and
+/// fillHit() give world-space values.
+class TriangleAreaSampler {
+public:
+    template <class Mesh>
+    void setWeights(const Mesh &mesh, const std::vector<float> &mask) {
+        std::vector<float> w(mesh.primitiveCount());
+        float total = 0;
+        for (size_t i = 0; i < w.size(); ++i) {
+            w[i] = mask.empty() || mask[i] > 0 ? mesh.area(unsigned(i)) : 0;
+            total += w[i];
+        }
+        triangles_ = Distribution1D(w);
+        total_ = total;
+    }
+    template <class Mesh>
+    float sample(const Mesh &mesh, Vec2f u, float uc, SurfaceHit &pt) const {
+        if (!(total_ > 0)) return 0;
+        float pmf;
+        size_t prim = triangles_.sampleDiscrete(uc, &pmf);
+        Vec2f b = squareToTriangle(u);
+        mesh.fillHit(Ray(), unsigned(prim), b.x, b.y, 0, pt);
+        pt.primId = unsigned(prim);
+        pt.shading = Frame(pt.ns, pt.dpdu);
+        return pmf / mesh.area(unsigned(prim));
+    }
+    template <class Mesh>
+    float pdf(const Mesh &mesh, const SurfaceHit &pt) const {
+        return total_ > 0 ? triangles_.pmf(pt.primId) / mesh.area(pt.primId) : 0;
+    }
+    float total() const { return total_; }
+
+private:
+    static Vec2f squareToTriangle(Vec2f u);  // warp::squareToUniformTriangle
+    Distribution1D triangles_;
+    float total_ = 0;
+};
+
 class TriangleMesh final : public Shape {
 public:
     /// Takes local-space data and bakes `toWorld` in. Degenerate triangles are dropped
@@ -29,16 +68,23 @@ public:
     float area(unsigned primId) const override;
     const MeshData &data() const { return d_; }
 
-    float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override;
-    float pdfArea(const SurfaceHit &pt) const override;
-    void setSamplingWeights(const std::vector<float> &emissive) override;
-    float sampledArea() const override { return sampledArea_; }
+    /// fillHit and area of a copy of this mesh placed by `toWorld` (an InstancedMesh): the
+    /// values a mesh built with that transform would give, up to rounding.
+    void fillHitPlaced(const Transform &toWorld, unsigned primId, float u, float v, SurfaceHit &h) const;
+    float areaPlaced(const Transform &toWorld, unsigned primId) const;
+
+    float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
+    float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(*this, pt); }
+    void setSamplingWeights(const std::vector<float> &emissive) override { sampler_.setWeights(*this, emissive); }
+    float sampledArea() const override { return sampler_.total(); }
 
 private:
+    template <class Space>
+    void fillHitIn(const Space &space, unsigned primId, float u, float v, SurfaceHit &h) const;
+
     MeshData d_;
     std::vector<Vec3f> tangents_;  // per-vertex dp/du directions (meshes with UVs and normals)
-    Distribution1D triangles_;     // area-weighted choice among sampled triangles
-    float sampledArea_ = 0;
+    TriangleAreaSampler sampler_;
 };
 
 }  // namespace musa
