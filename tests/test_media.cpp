@@ -2,6 +2,7 @@
 // equiangular), transmittance, furnaces (inside, outside, inside glass, non-convex
 // boundaries) and limits of density.
 #include <gtest/gtest.h>
+#include "media/density_grid.h"
 #include "media/equiangular.h"
 #include "media/medium.h"
 #include "media/phase.h"
@@ -277,4 +278,178 @@ TEST(Media, InwardFacingMeshBoundaryStillHoldsTheMedium) {
         EXPECT_NE(scene->mediumAt({0.1f, 0.2f, 0.3f}, nullptr), nullptr) << outward;
         EXPECT_EQ(scene->mediumAt({3, 0.2f, 0.3f}, nullptr), nullptr) << outward;
     }
+}
+
+namespace {
+
+// A heterogeneous medium for the tracking tests: a random 6x5x4 grid (a corner block
+// empty, so the walk crosses blocks with no density) in a rotated, stretched box.
+struct GridCase {
+    std::shared_ptr<const DensityGrid> grid;
+    Transform toWorld;
+    Medium medium;
+    // sigma_t of channel c at distance t along the unit ray (o, d), from the grid itself.
+    Color3 sigmaT(const Vec3f &o, const Vec3f &d, float t) const {
+        return medium.sigmaT() * grid->lookup(toWorld.inverse().point(o + d * t));
+    }
+    static std::vector<float> values() {
+        PCG32 rng(5, 9);
+        std::vector<float> v(6 * 5 * 4);
+        for (int z = 0; z < 4; ++z)
+            for (int y = 0; y < 5; ++y)
+                for (int x = 0; x < 6; ++x) v[size_t((z * 5 + y) * 6 + x)] = (x < 2 && y < 2) ? 0 : 3 * rng.nextFloat();
+        return v;
+    }
+    static std::shared_ptr<const DensityGrid> makeGrid() { return std::make_shared<const DensityGrid>(6, 5, 4, values()); }
+    GridCase(Color3 sigmaA, Color3 sigmaS)
+        : grid(makeGrid()),
+          toWorld(Transform::translate({-1, -0.5f, -0.8f}) * Transform::rotate(25, {0.3f, 1, 0.2f}) *
+                  Transform::scale({2, 1.2f, 1.5f})),
+          medium(sigmaA, sigmaS, 0, grid, toWorld) {}
+};
+
+// Optical depth from 0 to each of `steps` + 1 points of [0, tMax] (midpoint rule, fine).
+std::vector<Color3> opticalDepth(const GridCase &g, const Vec3f &o, const Vec3f &d, double tMax, int steps) {
+    std::vector<Color3> tau(size_t(steps) + 1);
+    for (int i = 0; i < steps; ++i)
+        tau[size_t(i) + 1] = tau[size_t(i)] + g.sigmaT(o, d, float((i + 0.5) * tMax / steps)) * float(tMax / steps);
+    return tau;
+}
+
+Color3 expTau(const Color3 &tau) { return Color3(std::exp(-tau.r), std::exp(-tau.g), std::exp(-tau.b)); }
+
+}  // namespace
+
+// Trilinear on cell centres (exact at the centres, clamped at the border, 0 outside) and
+// every block's maximum bounds the lookups inside the block.
+TEST(DensityGrid, LookupInterpolatesCellCentresAndBlocksBoundIt) {
+    auto grid = GridCase::makeGrid();
+    std::vector<float> v = GridCase::values();
+    PCG32 rng(3, 4);
+    for (int z = 0; z < 4; ++z)
+        for (int y = 0; y < 5; ++y)
+            for (int x = 0; x < 6; ++x)
+                ASSERT_NEAR(grid->lookup({(float(x) + 0.5f) / 6, (float(y) + 0.5f) / 5, (float(z) + 0.5f) / 4}),
+                            v[size_t((z * 5 + y) * 6 + x)], 1e-5f);
+    // Halfway between two centres along x: their mean.
+    float a = grid->lookup({2.5f / 6, 3.5f / 5, 1.5f / 4}), b = grid->lookup({3.5f / 6, 3.5f / 5, 1.5f / 4});
+    EXPECT_NEAR(grid->lookup({3.0f / 6, 3.5f / 5, 1.5f / 4}), 0.5f * (a + b), 1e-5f);
+    EXPECT_NEAR(grid->lookup({0.01f / 6, 3.5f / 5, 1.5f / 4}), grid->lookup({0.5f / 6, 3.5f / 5, 1.5f / 4}), 1e-6f);
+    EXPECT_EQ(grid->lookup({-0.01f, 0.5f, 0.5f}), 0.0f);
+    EXPECT_EQ(grid->lookup({0.5f, 1.01f, 0.5f}), 0.0f);
+    EXPECT_EQ(grid->lookup({0.1f, 0.1f, 0.5f}), 0.0f);  // the empty corner
+    for (int i = 0; i < 100000; ++i) {
+        Vec3f p(rng.nextFloat(), rng.nextFloat(), rng.nextFloat());
+        int bx = std::min(grid->blocks(0) - 1, int(p.x * grid->blocks(0)));
+        int by = std::min(grid->blocks(1) - 1, int(p.y * grid->blocks(1)));
+        int bz = std::min(grid->blocks(2) - 1, int(p.z * grid->blocks(2)));
+        ASSERT_LE(grid->lookup(p), grid->blockMax(bx, by, bz)) << p.x << " " << p.y << " " << p.z;
+        ASSERT_LE(grid->blockMax(bx, by, bz), grid->maxValue());
+    }
+    // A .vol file reads back as written.
+    VolFile vol{{6, 5, 4}, {}, {-1, 0, 2}, {1, 3, 4}};
+    for (int i = 0; i < 120; ++i) vol.values.push_back(float(i) * 0.25f);
+    auto path = test::tempDir("vol") / "g.vol";
+    writeVolFile(path, vol);
+    VolFile back = readVolFile(path);
+    EXPECT_EQ(back.resolution, vol.resolution);
+    EXPECT_EQ(back.values, vol.values);
+    EXPECT_EQ(back.boundsMax.y, 3.0f);
+}
+
+// Ratio tracking is an unbiased estimate of exp(-optical depth) per channel, for paths
+// that start outside the box, inside it, and end inside it.
+TEST(HeterogeneousMedium, RatioTrackingMatchesTheOpticalDepth) {
+    // Chromatic, denser, and grey and dense enough for Russian roulette on small estimates.
+    for (Color3 scale : {Color3(1), Color3(2.5f), Color3(3.75f, 2.5f, 11.25f)}) {
+    SCOPED_TRACE(scale.r);
+    GridCase g(Color3(0.4f, 1.2f, 0.1f) * scale, Color3(0.8f, 0.6f, 0.3f) * scale);
+    struct Path {
+        Vec3f o, d;
+        float dist;
+    };
+    std::vector<Path> paths = {{{-3, 0, 0}, normalize(Vec3f(1, 0.05f, 0.1f)), INFINITY},
+                               {{-0.2f, 0.1f, 0.2f}, normalize(Vec3f(0.2f, 1, -0.3f)), INFINITY},
+                               {{2, 1.5f, 0.5f}, normalize(Vec3f(-1, -0.6f, -0.2f)), 2.5f}};
+    for (const Path &p : paths) {
+        double tMax = std::isinf(p.dist) ? 8 : p.dist;  // (the box is well within 8 of the origins)
+        Color3 expected = expTau(opticalDepth(g, p.o, p.d, tMax, 40000).back());
+        ASSERT_LT(expected.maxComponent(), 0.95f);  // the path crosses real density
+        ASSERT_GT(std::min(expected.r, std::min(expected.g, expected.b)), 2e-4f);
+        const int n = 100000;
+        double s[3] = {}, s2[3] = {};
+        PCG32 rng(7, 1);
+        for (int k = 0; k < n; ++k) {  // the same path (to 1e-4 radians), seeded differently
+            Vec3f jitter(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f);
+            Color3 t = g.medium.transmittance(p.o, normalize(p.d + jitter * 2e-4f), p.dist);
+            for (int c = 0; c < 3; ++c) s[c] += t[c], s2[c] += double(t[c]) * t[c];
+        }
+        for (int c = 0; c < 3; ++c) {
+            double mean = s[c] / n, se = std::sqrt(std::max(0.0, s2[c] / n - mean * mean) / n);
+            EXPECT_NEAR(mean, expected[c], 4.5 * se + 1e-5) << "channel " << c << ", path from " << p.o.x;
+        }
+    }
+    }
+}
+
+// Delta tracking with spectral tracking: in a grey medium the scattering distance has
+// density sigma_t(t) T(t) (chi-square); in a chromatic one, the weighted events are
+// unbiased per channel: E[w 1(scatter in [a, b))] = integral of sigma_s T over [a, b), and
+// E[w 1(no scatter before tMax)] = T(tMax).
+TEST(HeterogeneousMedium, DeltaTrackingSamplesDistancesInProportionToDensityTimesTransmittance) {
+    const Vec3f o(-3, 0.1f, 0), d = normalize(Vec3f(1, 0.05f, 0.1f));
+    {
+        GridCase g(Color3(0.3f), Color3(0.9f));
+        const float tMax = 5.5f;  // ends inside the box
+        const int steps = 20000;
+        auto tau = opticalDepth(g, o, d, tMax, steps);
+        auto r = test::chi2Line([&](PCG32 &rng) -> std::optional<double> {
+            MediumSample m = g.medium.sample(Ray(o, d), tMax, rng.nextFloat(), rng.nextFloat());
+            if (!m.scattered) return std::nullopt;
+            EXPECT_NEAR(m.weight.r, 0.75f, 1e-5f);  // the albedo
+            return m.t;
+        }, [&](double t) {
+            size_t i = std::min(size_t(steps), size_t(t / tMax * steps));
+            return double(g.sigmaT(o, d, float(t)).r) * std::exp(-double(tau[i].r));
+        }, tMax, 1, 300000, 60, 0.01, 1, 1, 1024);  // (fine: the density jumps where the ray enters the box)
+        EXPECT_TRUE(r.passed) << r.message;
+        EXPECT_GT(r.accepted, 0.3);
+        EXPECT_NEAR(r.integral, 1 - std::exp(-double(tau.back().r)), 2e-3);
+    }
+    GridCase g(Color3(0.4f, 1.2f, 0.1f), Color3(0.8f, 0.6f, 0.3f));
+    const float tMax = INFINITY, span = 8;
+    const int steps = 16000, bins = 8, n = 200000;
+    auto tau = opticalDepth(g, o, d, span, steps);
+    std::vector<Color3> expected(bins + 1);
+    for (int i = 0; i < steps; ++i) {
+        float t = (float(i) + 0.5f) * span / steps;
+        Color3 ss = g.medium.sigmaS() * g.grid->lookup(g.toWorld.inverse().point(o + d * t));
+        expected[size_t(i * bins / steps)] += ss * expTau(tau[size_t(i)] * 0.5f + tau[size_t(i) + 1] * 0.5f) * (span / steps);
+    }
+    expected[bins] = expTau(tau.back());
+    std::vector<std::array<double, 3>> s(bins + 1), s2(bins + 1);
+    PCG32 rng(17, 3);
+    for (int k = 0; k < n; ++k) {
+        MediumSample m = g.medium.sample(Ray(o, d), tMax, rng.nextFloat(), rng.nextFloat());
+        size_t b = m.scattered ? std::min(size_t(bins - 1), size_t(m.t / span * bins)) : size_t(bins);
+        ASSERT_TRUE(!m.scattered || m.t < span);
+        for (int c = 0; c < 3; ++c) s[b][size_t(c)] += m.weight[c], s2[b][size_t(c)] += double(m.weight[c]) * m.weight[c];
+    }
+    for (int b = 0; b <= bins; ++b)
+        for (int c = 0; c < 3; ++c) {
+            double mean = s[size_t(b)][size_t(c)] / n;
+            double se = std::sqrt(std::max(0.0, s2[size_t(b)][size_t(c)] / n - mean * mean) / n);
+            EXPECT_NEAR(mean, expected[size_t(b)][c], 4.5 * se + 2e-4) << "bin " << b << " channel " << c;
+        }
+}
+
+// A grid in a sphere that lets every path out: white, as the homogeneous furnace.
+TEST(HeterogeneousMedium, WhiteGridUnderWhiteSkyIsWhite) {
+    Image img = renderText(furnace(R"({"type": "sphere", "radius": 1, "interior": "cloud"})",
+                                   R"("media": [{"name": "cloud", "type": "heterogeneous", "total": [4, 2, 6], "albedo": 1,
+                                       "resolution": [2, 2, 2], "values": [0, 1, 2, 0.5, 1.5, 0, 3, 1],
+                                       "bounds": [[-0.8, -0.8, -0.8], [0.8, 0.8, 0.8]],
+                                       "phase_function": {"type": "hg", "g": 0.4}}],)"));
+    Stats s = stats(img);
+    EXPECT_NEAR(s.mean, 1, 4 * s.se + 1e-3) << s.sigma;
 }

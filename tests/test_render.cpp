@@ -267,11 +267,12 @@ TEST(Furnace, EmittingBoxWithLightSampling) {
 /// Renders `scene` with each integrator (its text replaces INTEGRATOR, or `token`, so it may
 /// add keys: `volpath", "in_scatter": "forced`) and 4 seeds; every pair must agree per 8x8 block
 /// within 5 standard errors. Returns each integrator's summed variance of the mean. By
-/// default: BSDF sampling, NEE, MIS and darts' mixture.
+/// default: BSDF sampling, NEE, MIS and darts' mixture. The blocks compare the average of
+/// the colour channels, or each channel on its own with `perChannel`.
 std::vector<double> expectEstimatorsAgree(const std::filesystem::path &dir, const std::string &scene,
                                           std::vector<std::string> names = {"path_tracer_mats", "path_tracer_nee",
                                                                             "path_tracer_mis", "path_tracer_mixture"},
-                                          const std::string &token = "INTEGRATOR") {
+                                          const std::string &token = "INTEGRATOR", bool perChannel = false) {
     const int seeds = 4, B = 8;
     const size_t n = names.size();
     std::vector<std::vector<double>> mean(n), var(n);
@@ -286,9 +287,13 @@ std::vector<double> expectEstimatorsAgree(const std::filesystem::path &dir, cons
             Image img = renderFile(dir / "s.json", 100 + s);
             w = img.width();
             h = img.height();
-            std::vector<double> blocks(size_t((w / B) * (h / B)), 0);
+            const size_t nb = size_t((w / B) * (h / B)), channels = perChannel ? 3 : 1;
+            std::vector<double> blocks(nb * channels, 0);
             for (int y = 0; y < h / B * B; ++y)
-                for (int x = 0; x < w / B * B; ++x) blocks[size_t((y / B) * (w / B) + x / B)] += img.at(x, y).average() / (B * B);
+                for (int x = 0; x < w / B * B; ++x)
+                    for (size_t c = 0; c < channels; ++c)
+                        blocks[c * nb + size_t((y / B) * (w / B) + x / B)] +=
+                            (perChannel ? img.at(x, y)[int(c)] : img.at(x, y).average()) / (B * B);
             perSeed[s] = blocks;
         }
         size_t nb = perSeed[0].size();
@@ -423,6 +428,48 @@ TEST(Integrators, EstimatorsAgreeInMedia) {
          "volpath\", \"in_scatter\": \"forced", "path_tracer_mixture"});
     EXPECT_LT(var[2], var[0]);
     EXPECT_LT(var[4], var[0]);
+}
+
+// A heterogeneous medium (a chromatic 3x3x3 grid with empty cells, in a rotated box
+// inside a sphere): phase sampling alone, NEE, MIS (forced in-scattering asked for, which
+// falls back to light sampling at real events in a grid) and the mixture agree.
+TEST(Integrators, EstimatorsAgreeInHeterogeneousMedia) {
+    auto dir = test::tempDir("converge_grid");
+    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.5, 0]},
+            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 6}, "background": 0.2,
+            "media": [{"name": "smoke", "type": "heterogeneous", "total": [3, 2, 1.2], "albedo": 0.8,
+                       "resolution": [3, 3, 3], "values": [0, 1, 2, 0.5, 0, 3, 1, 1, 0, 2, 0, 1, 0, 4, 0.2, 1, 2, 0,
+                                                           3, 0.5, 0, 0, 1, 2, 1.5, 0, 1],
+                       "bounds": [[-0.5, -0.5, -0.5], [0.5, 0.5, 0.5]],
+                       "transform": [{"rotate": [30, 0.2, 1, 0.3]}, {"translate": [0, 0.7, 0]}],
+                       "phase_function": {"type": "hg", "g": 0.5}}],
+            "surfaces": [{"type": "quad", "size": 8, "transform": {"rotate": [-90, 1, 0, 0]},
+                          "material": {"type": "lambertian", "albedo": 0.6}},
+                         {"type": "sphere", "radius": 0.9, "interior": "smoke", "transform": {"translate": [0, 0.7, 0]}},
+                         {"type": "quad", "size": 1.5, "material": {"type": "diffuse_light", "emit": 5},
+                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.5, 2.5, 0.5]}]}]})",
+        {"path_tracer_mats", "path_tracer_nee", "volpath", "volpath\", \"in_scatter\": \"forced", "path_tracer_mixture"});
+    EXPECT_LT(var[2], var[0]);
+}
+
+// A grid of one constant density is the homogeneous medium: delta tracking and ratio
+// tracking against the closed forms, channel by channel (the medium is chromatic).
+TEST(Integrators, ConstantGridRendersAsTheHomogeneousMedium) {
+    auto dir = test::tempDir("converge_constant_grid");
+    expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.5, 0]},
+            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 256},
+            "integrator": {"type": "volpath", "max_bounces": 6}, "background": 0.2,
+            "media": [{"total": [1.5, 1, 0.6], "albedo": 0.8, "phase_function": {"type": "hg", "g": 0.5},
+                       "type": "INTEGRATOR"}],
+            "surfaces": [{"type": "quad", "size": 8, "transform": {"rotate": [-90, 1, 0, 0]},
+                          "material": {"type": "lambertian", "albedo": 0.6}},
+                         {"type": "sphere", "radius": 0.6, "interior": "smoke", "transform": {"translate": [0, 0.7, 0]}},
+                         {"type": "quad", "size": 1.5, "material": {"type": "diffuse_light", "emit": 5},
+                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.5, 2.5, 0.5]}]}]})",
+        {"homogeneous\", \"name\": \"smoke",
+         "heterogeneous\", \"resolution\": [1, 1, 1], \"values\": [1], \"bounds\": [[-0.7, 0, -0.7], [0.7, 1.4, 0.7]], \"name\": \"smoke"},
+        "INTEGRATOR", true);
 }
 
 // Haze around small lights (a sphere light and a point light inside the medium): the

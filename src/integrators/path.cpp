@@ -84,10 +84,11 @@ public:
             bool hit = scene.intersect(ray, h);
 
             // Free flight through the current medium: scatter inside it, or reach the hit.
-            bool forcedSegment = forcedInScatter_ && medium && mediumDepth < settings_.maxMediumBounces;
+            // (closed forms: homogeneous media only)
+            bool forcedSegment = forcedInScatter_ && medium && medium->homogeneous() && mediumDepth < settings_.maxMediumBounces;
             if (forcedSegment) L += beta * forcedInScatter(scene, sampler, ray, hit ? h.t : INFINITY, medium);
             if (medium) {
-                MediumSample ms = medium->sample(hit ? h.t : INFINITY, sampler.next1D(), sampler.next1D());
+                MediumSample ms = medium->sample(ray, hit ? h.t : INFINITY, sampler.next1D(), sampler.next1D());
                 beta *= ms.weight;
                 if (beta.isBlack()) break;
                 if (ms.scattered) {

@@ -9,7 +9,13 @@ namespace musa {
 /// (colour, default albedoDefault; darts' isotropic phase function may carry it), or
 /// "sigma_a" and "sigma_s"; "scale" (1); "phase_function": isotropic or {"type": "hg", "g"}.
 MediumPtr createHomogeneousMedium(const Props &p, Color3 albedoDefault = Color3(1));
-/// A medium of any type from its "type" key (only "homogeneous" exists; the default).
+/// The coefficients of the keys above (at density 1 for a heterogeneous medium), scaled.
+void readCoefficients(const Props &p, Color3 albedoDefault, Color3 &sigmaA, Color3 &sigmaS);
+/// A heterogeneous medium: those coefficients scaled by a density grid, from a Mitsuba
+/// "filename" (.vol) or "resolution" [nx, ny, nz] with "values" (x fastest), placed in
+/// the box "bounds" (the file's, or [0,0,0] to [1,1,1]) moved by "transform".
+MediumPtr createHeterogeneousMedium(const Props &p);
+/// A medium of any type from its "type" key ("homogeneous", the default, or "heterogeneous").
 MediumPtr createMedium(const Props &p);
 /// The Henyey-Greenstein g of a "phase_function" key (0 for isotropic).
 float readPhaseG(const Props &p);

@@ -28,8 +28,7 @@ float readPhaseG(const Props &p) {
     return g;
 }
 
-MediumPtr createHomogeneousMedium(const Props &p, Color3 albedoDefault) {
-    Color3 sigmaA, sigmaS;
+void readCoefficients(const Props &p, Color3 albedoDefault, Color3 &sigmaA, Color3 &sigmaS) {
     if (p.has({"sigma_a"}) || p.has({"sigma_s"})) {
         sigmaA = p.getColor({"sigma_a"}, Color3(0));
         sigmaS = p.getColor({"sigma_s"}, Color3(0));
@@ -59,6 +58,11 @@ MediumPtr createHomogeneousMedium(const Props &p, Color3 albedoDefault) {
     for (int c = 0; c < 3; ++c)
         if (!(sigmaA[c] >= 0) || !(sigmaS[c] >= 0))
             p.fail("expected non-negative coefficients (albedo in [0, 1], density >= 0)");
+}
+
+MediumPtr createHomogeneousMedium(const Props &p, Color3 albedoDefault) {
+    Color3 sigmaA, sigmaS;
+    readCoefficients(p, albedoDefault, sigmaA, sigmaS);
     return std::make_shared<Medium>(sigmaA, sigmaS, readPhaseG(p));
 }
 
@@ -68,12 +72,13 @@ namespace musa {
 
 MediumPtr createMedium(const Props &p) {
     std::string type = p.type("homogeneous");
-    if (type != "homogeneous") {
+    bool grid = type == "heterogeneous" || type == "grid" || type == "gridvolume" || type == "uniformgrid";
+    if (type != "homogeneous" && !grid) {
         std::string raw = p.has({"type"}) ? p.raw()["type"].get<std::string>() : type;
-        p.failAt(p.pathOf("type"), "unknown medium type \"" + raw + "\"" + didYouMean(type, {"homogeneous"}));
+        p.failAt(p.pathOf("type"), "unknown medium type \"" + raw + "\"" + didYouMean(type, {"homogeneous", "heterogeneous"}));
     }
     p.ignore({"name"});
-    MediumPtr m = createHomogeneousMedium(p);
+    MediumPtr m = grid ? createHeterogeneousMedium(p) : createHomogeneousMedium(p);
     p.checkUnused();
     return m;
 }

@@ -3,9 +3,20 @@
 // function. Distance sampling picks a colour channel uniformly and weights with the
 // average density over channels (one-sample MIS over channels, as pbrt-v3 / Mitsuba do
 // for chromatic media), so colour is not biased.
+//
+// A heterogeneous medium scales those coefficients by a density grid placed in the world
+// (media/density_grid.h; zero outside its box). Free flights are sampled by delta
+// tracking against the grid's block maxima, with the colour handled by spectral tracking
+// (Kutz et al. 2017: real and null collisions chosen by their average over channels,
+// each channel weighted by its own share), and transmittance is estimated by ratio
+// tracking; both are unbiased, and their random numbers come from a generator seeded by
+// the caller's sample (or the ray), so renders stay deterministic.
 #pragma once
+#include <cstring>
 #include <memory>
 #include "core/rng.h"
+#include "core/transform.h"
+#include "media/density_grid.h"
 #include "media/phase.h"
 
 namespace musa {
@@ -19,10 +30,26 @@ struct MediumSample {
 class Medium {
 public:
     Medium(Color3 sigmaA, Color3 sigmaS, float g) : sigmaA_(sigmaA), sigmaS_(sigmaS), sigmaT_(sigmaA + sigmaS), phase_(g) {}
+    /// Heterogeneous: the coefficients at density 1, and the grid whose unit cube
+    /// `gridToWorld` places.
+    Medium(Color3 sigmaA, Color3 sigmaS, float g, std::shared_ptr<const DensityGrid> grid, const Transform &gridToWorld)
+        : Medium(sigmaA, sigmaS, g) {
+        grid_ = std::move(grid);
+        worldToGrid_ = gridToWorld.inverse();
+        gridToWorld_ = gridToWorld;
+    }
 
-    /// Samples a free-flight distance along a unit-direction ray segment [0, tMax).
-    /// `uChannel` picks the channel, `uDist` the distance.
-    MediumSample sample(float tMax, float uChannel, float uDist) const {
+    bool homogeneous() const { return !grid_; }
+    /// The largest sigma_t of any channel anywhere in the medium.
+    float majorant() const { return sigmaT_.maxComponent() * (grid_ ? grid_->maxValue() : 1.0f); }
+    /// The grid's box in the world (heterogeneous media only).
+    const Transform &gridToWorld() const { return gridToWorld_; }
+
+    /// Samples a free-flight distance along the unit-direction ray's segment [0, tMax).
+    /// `uChannel` picks the channel, `uDist` the distance (for a heterogeneous medium the
+    /// two seed the tracking's own generator).
+    MediumSample sample(const Ray &ray, float tMax, float uChannel, float uDist) const {
+        if (grid_) return sampleGrid(ray, tMax, hashCombine(floatBits(uChannel), floatBits(uDist)));
         MediumSample m;
         int c = std::min(2, int(uChannel * 3));
         float st = sigmaT_[c];
@@ -40,6 +67,16 @@ public:
         }
         return m;
     }
+
+    /// Transmittance along the unit direction d from o over distance `dist` (may be infinite).
+    Color3 transmittance(const Vec3f &o, const Vec3f &d, float dist) const {
+        if (!grid_) return transmittance(dist);
+        return transmittanceGrid(o, d, dist, hashCombine(hashCombine(floatBits(o.x), floatBits(o.y)),
+                                                         hashCombine(hashCombine(floatBits(o.z), floatBits(d.x)),
+                                                                     hashCombine(floatBits(d.y), floatBits(d.z)))));
+    }
+
+    // The closed forms below hold for homogeneous media only.
 
     /// A distance in [0, tMax) with density proportional to transmittance (truncated
     /// exponential of a channel picked by uChannel, one-sample MIS over channels).
@@ -71,7 +108,7 @@ public:
         return pdf;
     }
 
-    /// exp(-sigma_t d)
+    /// exp(-sigma_t d) (homogeneous)
     Color3 transmittance(float d) const {
         if (!std::isfinite(d)) {
             return Color3(sigmaT_.r > 0 ? 0.0f : 1.0f, sigmaT_.g > 0 ? 0.0f : 1.0f, sigmaT_.b > 0 ? 0.0f : 1.0f);
@@ -84,8 +121,21 @@ public:
     const Color3 &sigmaS() const { return sigmaS_; }
 
 private:
+    static uint64_t floatBits(float f) {
+        uint32_t b;
+        std::memcpy(&b, &f, 4);
+        return b;
+    }
+    /// The part [t0, t1) of the ray (o, d) inside the grid's box, in the ray's parameter;
+    /// false if none of [0, tMax) is.
+    bool clipToGrid(const Vec3f &o, const Vec3f &d, float tMax, Vec3f &og, Vec3f &dg, float &t0, float &t1) const;
+    MediumSample sampleGrid(const Ray &ray, float tMax, uint64_t seed) const;
+    Color3 transmittanceGrid(const Vec3f &o, const Vec3f &d, float dist, uint64_t seed) const;
+
     Color3 sigmaA_, sigmaS_, sigmaT_;
     HenyeyGreenstein phase_;
+    std::shared_ptr<const DensityGrid> grid_;
+    Transform worldToGrid_, gridToWorld_;
 };
 
 using MediumPtr = std::shared_ptr<const Medium>;

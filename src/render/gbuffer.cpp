@@ -31,7 +31,7 @@ Feature firstSurface(const Scene &scene, Sampler &sampler, Ray ray) {
     const Medium *medium = scene.cameraMedium;
     auto crossMedium = [&](float distance) {
         if (!medium) return;
-        Color3 tr = medium->transmittance(distance), st = medium->sigmaT(), ss = medium->sigmaS();
+        Color3 tr = medium->transmittance(ray.o, normalize(ray.d), distance), st = medium->sigmaT(), ss = medium->sigmaS();
         Color3 albedo(st.r > 0 ? ss.r / st.r : 0, st.g > 0 ? ss.g / st.g : 0, st.b > 0 ? ss.b / st.b : 0);
         f.albedo += tint * (Color3(1) - tr) * albedo;
         tint *= tr;

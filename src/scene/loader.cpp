@@ -298,6 +298,9 @@ void checkMediaResolvable(const Scene &scene, const LoadContext &ctx) {
             scale = maxComponent(abs(eye));
             used = true;
         }
+        if (!m->homogeneous())  // walks step only inside the grid's box
+            for (int c = 0; c < 8; ++c)
+                scale = std::max(scale, maxComponent(abs(m->gridToWorld().point(Vec3f(float(c & 1), float(c >> 1 & 1), float(c >> 2))))));
         for (const auto &shape : scene.shapes) {
             const MediumInterface &mi = shape->mediumInterface();
             if (!mi.set || (mi.inside != m && mi.outside != m)) continue;
@@ -305,7 +308,7 @@ void checkMediaResolvable(const Scene &scene, const LoadContext &ctx) {
             if (b.valid()) scale = std::max(scale, largest(b));
             used = true;
         }
-        float sigmaT = m->sigmaT().maxComponent(), spacing = std::ldexp(std::max(scale, 1e-30f), -23);
+        float sigmaT = m->majorant(), spacing = std::ldexp(std::max(scale, 1e-30f), -23);
         if (!used || !(sigmaT * spacing > 1)) continue;
         char msg[400];
         std::snprintf(msg, sizeof msg,

@@ -49,12 +49,12 @@ Color3 Scene::transmittance(Ray ray, const Medium *m) const {
     // keep rays off the surfaces they start on do not shorten them.
     Color3 Tr(1);
     Vec3f segmentStart = ray(ray.tmin);
-    const Vec3f end = ray(std::isinf(ray.tmax) ? 0.0f : ray.tmax);
+    const Vec3f end = ray(std::isinf(ray.tmax) ? 0.0f : ray.tmax), dir = normalize(ray.d);
     for (int i = 0; i < 256; ++i) {
         SurfaceHit h;
         bool hit = accel_.intersect(ray, h);
-        if (m) Tr *= m->transmittance(hit ? length(h.p - segmentStart)
-                                          : (std::isinf(ray.tmax) ? INFINITY : length(end - segmentStart)));
+        if (m) Tr *= m->transmittance(segmentStart, dir, hit ? length(h.p - segmentStart)
+                                                        : (std::isinf(ray.tmax) ? INFINITY : length(end - segmentStart)));
         if (!hit) return Tr;
         if (!h.material || !h.material->isInterface()) return Color3(0);
         Tr *= h.material->transparency(h);
@@ -74,10 +74,11 @@ Color3 Scene::transmittance(Ray ray, const Medium *m) const {
 bool Scene::intersectThroughInterfaces(Ray ray, const Medium *m, SurfaceHit &hit, Color3 &Tr) const {
     Tr = Color3(1);
     Vec3f segmentStart = ray(ray.tmin);
+    const Vec3f dir = normalize(ray.d);
     for (int i = 0; i < 256; ++i) {
         hit = SurfaceHit();
         bool found = accel_.intersect(ray, hit);
-        if (m) Tr *= m->transmittance(found ? length(hit.p - segmentStart) : INFINITY);
+        if (m) Tr *= m->transmittance(segmentStart, dir, found ? length(hit.p - segmentStart) : INFINITY);
         if (!found) return false;
         if (!hit.material || !hit.material->isInterface() || Tr.isBlack()) return true;
         Tr *= hit.material->transparency(hit);

@@ -145,6 +145,38 @@ case("medium_denser_than_floats", '{' + CAM + ', "media": [{"name": "m", "type":
      "media[0]: a density (sigma_t) of 1e+30 has a mean free path of 1e-30, shorter than the spacing of float coordinates")
 case("constant_medium_denser_than_floats", surf('{"type": "constant_medium", "density": 1e12, "boundary": {"type": "sphere"}}'),
      "surfaces[0]: a density (sigma_t) of 1e+12")
+# --- heterogeneous media (density grids)
+def grid(keys):
+    return ('{' + CAM + ', "media": [{"name": "m", "type": "heterogeneous", ' + keys + '}], '
+            '"surfaces": [{"type": "sphere", "interior": "m"}]}')
+
+
+def vol(res, values, version=3, encoding=1, channels=1, box=(0, 0, 0, 1, 1, 1)):
+    return (b"VOL" + bytes([version]) + struct.pack("<iiiii", encoding, *res, channels) + struct.pack("<6f", *box)
+            + struct.pack("<%df" % len(values), *values))
+
+
+data("truncated.vol", vol((4, 4, 4), [1.0] * 10))
+data("claims_huge.vol", vol((4096, 4096, 4096), [1.0] * 4))  # 275 GB if believed
+data("version2.vol", vol((1, 1, 1), [1.0], version=2))
+data("rgb.vol", vol((1, 1, 1), [1.0] * 3, channels=3))
+data("negative.vol", vol((2, 1, 1), [1.0, -2.0]))
+data("flat_box.vol", vol((1, 1, 1), [1.0], box=(0, 0, 0, 1, 0, 1)))
+case("grid_no_data", grid('"total": 2'), 'expected a density grid: "filename"')
+case("grid_values_count", grid('"resolution": [2, 2, 2], "values": [1, 2, 3]'), "expected 8 numbers (nx * ny * nz, x fastest)")
+case("grid_resolution_zero", grid('"resolution": [0, 2, 2], "values": []'), "expected three whole numbers from 1 to 4096")
+case("grid_negative_value", grid('"resolution": [1, 1, 2], "values": [1, -1]'), "expected finite densities >= 0")
+case("grid_file_and_values", grid('"filename": "data/truncated.vol", "values": [1]'), 'either a "filename" or "resolution"')
+case("grid_missing_file", grid('"filename": "smoke.vol"'), 'file "smoke.vol" not found')
+case("grid_truncated_file", grid('"filename": "data/truncated.vol"'), "truncated: expected 64 values")
+case("grid_file_claims_huge", grid('"filename": "data/claims_huge.vol"'), "truncated: expected 68719476736 values")
+case("grid_file_version", grid('"filename": "data/version2.vol"'), "version 2 (expected 3)")
+case("grid_file_channels", grid('"filename": "data/rgb.vol"'), "3 channels (expected a single-channel density)")
+case("grid_file_negative", grid('"filename": "data/negative.vol"'), "expected finite densities >= 0")
+case("grid_file_flat_box", grid('"filename": "data/flat_box.vol"'), "second corner above the first")
+case("grid_not_a_vol", grid('"filename": "data/garbage.obj"'), "not a volume file")
+case("grid_bounds_shape", grid('"resolution": [1, 1, 1], "values": [1], "bounds": [[0, 0, 0]]'), "expected [[x0, y0, z0], [x1, y1, z1]]")
+case("grid_denser_than_floats", grid('"resolution": [1, 1, 1], "values": [1e12]'), "a density (sigma_t) of 1e+12")
 case("background_unknown_type", '{' + CAM + ', "background": {"type": "skybox"}}', 'unknown background type "skybox"')
 case("background_negative", '{' + CAM + ', "background": [-1, 0, 0]}', "non-negative colour")
 case("envmap_missing_file", '{' + CAM + ', "background": {"type": "envmap", "filename": "sky.exr"}}', 'file "sky.exr" not found')
