@@ -33,7 +33,7 @@ for octave in range(4):  # value noise: random lattices, trilinearly upsampled
         return lo * (1 - w) + hi * w
     noise += up(up(up(lattice, 0), 1), 2) / 2 ** octave
 noise /= 1.875
-density = np.clip(density * 2.2 - (noise - 0.35) * 0.9, 0, None)
+density = np.where(density > 0, np.clip(density * 2.2 - (noise - 0.35) * 0.9, 0, None), 0)
 density = (density / density.max()).astype("<f4")
 with open(out, "wb") as f:
     f.write(b"VOL" + bytes([3]) + struct.pack("<iiiii", 1, n, n, n, 1))
