@@ -15,6 +15,15 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(CLI11 REQUIRED)
+# Debian installs OpenVDB's find module (not a package config) beside its library.
+find_file(MUSA_FIND_OPENVDB FindOpenVDB.cmake
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB /usr/lib/cmake/OpenVDB /usr/local/lib/cmake/OpenVDB
+          NO_DEFAULT_PATH)
+if(MUSA_FIND_OPENVDB)
+  get_filename_component(MUSA_OPENVDB_MODULES ${MUSA_FIND_OPENVDB} DIRECTORY)
+  list(APPEND CMAKE_MODULE_PATH ${MUSA_OPENVDB_MODULES})
+endif()
+find_package(OpenVDB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
@@ -27,7 +36,7 @@ if(MUSA_ASSERTIONS)
   target_compile_options(musa_lib PUBLIC -UNDEBUG)
 endif()
 target_link_libraries(musa_lib PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json
-                      OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::STB)
+                      OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::STB OpenVDB::openvdb)
 
 add_executable(musa app/main.cpp)
 target_compile_options(musa PRIVATE -Wall -Wextra)

@@ -2,6 +2,7 @@
 // equiangular), transmittance, furnaces (inside, outside, inside glass, non-convex
 // boundaries) and limits of density.
 #include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
 #include "media/density_grid.h"
 #include "media/equiangular.h"
 #include "media/medium.h"
@@ -452,4 +453,67 @@ TEST(HeterogeneousMedium, WhiteGridUnderWhiteSkyIsWhite) {
                                        "phase_function": {"type": "hg", "g": 0.4}}],)"));
     Stats s = stats(img);
     EXPECT_NEAR(s.mean, 1, 4 * s.se + 1e-3) << s.sigma;
+}
+
+// An OpenVDB file (as Blender writes smoke): the "density" grid, made dense over its active
+// voxels, in the box their cells fill; values at voxel centres come back exactly.
+TEST(HeterogeneousMedium, ReadsOpenVdbGrids) {
+    openvdb::initialize();
+    auto dir = test::tempDir("vdb");
+    auto density = openvdb::FloatGrid::create(0.0f);
+    density->setName("density");
+    // Voxels 0.1 wide, index (0, 0, 0) centred on world (1, 2, 3).
+    auto xf = openvdb::math::Transform::createLinearTransform(0.1);
+    xf->postTranslate(openvdb::Vec3d(1, 2, 3));
+    density->setTransform(xf);
+    auto acc = density->getAccessor();
+    acc.setValue(openvdb::Coord(-2, 0, 1), 0.5f);
+    acc.setValue(openvdb::Coord(3, 4, 1), 2.0f);
+    acc.setValue(openvdb::Coord(0, 1, 5), 1.0f);
+    auto heat = openvdb::FloatGrid::create(0.0f);
+    heat->setName("temperature");
+    heat->getAccessor().setValue(openvdb::Coord(0, 0, 0), 7.0f);
+    openvdb::io::File out((dir / "smoke.vdb").string());
+    out.write({density, heat});
+    out.close();
+
+    VolFile vol = readVdbFile(dir / "smoke.vdb", "");
+    EXPECT_EQ(vol.resolution, (std::array<int, 3>{6, 5, 5}));  // x -2..3, y 0..4, z 1..5
+    EXPECT_NEAR(vol.boundsMin.x, 1 - 0.25f, 1e-6f);
+    EXPECT_NEAR(vol.boundsMin.y, 2 - 0.05f, 1e-6f);
+    EXPECT_NEAR(vol.boundsMax.z, 3 + 0.55f, 1e-6f);
+    auto at = [&](int x, int y, int z) { return vol.values[size_t(((z - 1) * 5 + y) * 6 + (x + 2))]; };
+    EXPECT_EQ(at(-2, 0, 1), 0.5f);
+    EXPECT_EQ(at(3, 4, 1), 2.0f);
+    EXPECT_EQ(at(0, 1, 5), 1.0f);
+    EXPECT_EQ(at(0, 0, 1), 0.0f);
+    EXPECT_EQ(readVdbFile(dir / "smoke.vdb", "temperature").values, std::vector<float>{7.0f});
+
+    // Through the scene: the medium's density at world points is the grid's.
+    test::writeFile(dir / "s.json", R"({"camera": {}, "media": [{"name": "m", "type": "heterogeneous", "filename": "smoke.vdb",
+        "total": 2}], "surfaces": [{"type": "sphere", "radius": 5, "interior": "m"}]})");
+    auto scene = loadScene((dir / "s.json").string(), {false});
+    const Medium &m = *scene->media[0];
+    EXPECT_EQ(m.majorant(), 4.0f);
+    EXPECT_FALSE(m.homogeneous());
+    // Along z through the centre of voxel (3, 4, 1), a corner of the box: the lookup is 2 from
+    // the box's face to the voxel's centre, then falls to 0 at the next centre, so the optical
+    // depth is 2 (sigma_t) * 2 * 0.1 (one voxel of density 2); a ratio-tracking average of it.
+    PCG32 rng(2, 2);
+    double sum = 0, sum2 = 0;
+    const int n = 20000;
+    for (int k = 0; k < n; ++k) {
+        Vec3f jitter(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, 0);
+        double t = m.transmittance({1.3f, 2.4f, 2}, normalize(Vec3f(0, 0, 1) + jitter * 2e-5f), 3).r;
+        sum += t, sum2 += t * t;
+    }
+    double mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
+    EXPECT_NEAR(mean, std::exp(-0.4), 4.5 * se + 1e-4);
+    EXPECT_THROW(readVdbFile(dir / "smoke.vdb", "velocity"), std::runtime_error);
+    try {
+        readVdbFile(dir / "smoke.vdb", "velocity");
+    } catch (const std::runtime_error &e) {
+        EXPECT_NE(std::string(e.what()).find("no grid called \"velocity\" (the file has density, temperature)"), std::string::npos)
+            << e.what();
+    }
 }

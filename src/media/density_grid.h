@@ -94,6 +94,11 @@ struct VolFile {
     Vec3f boundsMin, boundsMax;
 };
 VolFile readVolFile(const std::filesystem::path &path);
+/// A float grid read from an OpenVDB file (.vdb, as Blender writes smoke and fire caches):
+/// the grid called `name` (if empty: "density", Blender's name, or else the file's only
+/// float grid), densified over its active voxels, with the box their cells fill. Its voxels must be
+/// axis-aligned (scale and translation only). Throws std::runtime_error saying what is wrong.
+VolFile readVdbFile(const std::filesystem::path &path, const std::string &name);
 /// Writes one (for tests and asset scripts' checks).
 void writeVolFile(const std::filesystem::path &path, const VolFile &vol);
 

@@ -11,8 +11,9 @@ namespace musa {
 MediumPtr createHomogeneousMedium(const Props &p, Color3 albedoDefault = Color3(1));
 /// The coefficients of the keys above (at density 1 for a heterogeneous medium), scaled.
 void readCoefficients(const Props &p, Color3 albedoDefault, Color3 &sigmaA, Color3 &sigmaS);
-/// A heterogeneous medium: those coefficients scaled by a density grid, from a Mitsuba
-/// "filename" (.vol) or "resolution" [nx, ny, nz] with "values" (x fastest), placed in
+/// A heterogeneous medium: those coefficients scaled by a density grid, from a "filename"
+/// (Mitsuba's .vol, or OpenVDB's .vdb with its "grid" name) or "resolution" [nx, ny, nz]
+/// with "values" (x fastest), placed in
 /// the box "bounds" (the file's, or [0,0,0] to [1,1,1]) moved by "transform".
 MediumPtr createHeterogeneousMedium(const Props &p);
 /// A medium of any type from its "type" key ("homogeneous", the default, or "heterogeneous").

@@ -16,9 +16,11 @@ MediumPtr createHeterogeneousMedium(const Props &p) {
         std::filesystem::path resolved = p.source().resolve(written);
         if (!std::filesystem::exists(resolved))
             p.fail("file \"" + written + "\" not found (looked for " + resolved.string() + ")", {"filename"});
+        bool vdb = resolved.extension() == ".vdb";
+        std::string gridName = vdb ? p.getString({"grid"}, "") : "";
         VolFile vol;
         try {
-            vol = readVolFile(resolved);
+            vol = vdb ? readVdbFile(resolved, gridName) : readVolFile(resolved);
         } catch (const std::exception &e) {
             p.fail("cannot read volume \"" + written + "\" (" + resolved.string() + "): " + e.what(), {"filename"});
         }
