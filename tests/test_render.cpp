@@ -409,21 +409,27 @@ TEST(Integrators, EstimatorsAgreeWithDirectionalLights) {
     EXPECT_LT(var[2], var[0]);
 }
 
+// A medium in a sphere over a floor, under a quad light: the scene of the media agreement
+// tests. `media` is the "media" list (its medium named smoke), `spp` the samples per pixel.
+std::string mediumInSphereScene(const std::string &media, float radius, int spp = 64) {
+    return R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.5, 0]},
+            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": )" + std::to_string(spp) + R"(},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 6}, "background": 0.2, "media": )" + media + R"(,
+            "surfaces": [{"type": "quad", "size": 8, "transform": {"rotate": [-90, 1, 0, 0]},
+                          "material": {"type": "lambertian", "albedo": 0.6}},
+                         {"type": "sphere", "radius": )" + std::to_string(radius) + R"(, "interior": "smoke",
+                          "transform": {"translate": [0, 0.7, 0]}},
+                         {"type": "quad", "size": 1.5, "material": {"type": "diffuse_light", "emit": 5},
+                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.5, 2.5, 0.5]}]}]})";
+}
+
 // With media: phase-function sampling alone, NEE and MIS (light sampling at scattering
 // events, or forced once per medium segment) converge to the same image (a chromatic,
 // forward-scattering medium in a sphere and a box-shaped interface).
 TEST(Integrators, EstimatorsAgreeInMedia) {
     auto dir = test::tempDir("converge_media");
-    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.5, 0]},
-            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
-            "integrator": {"type": "INTEGRATOR", "max_bounces": 6}, "background": 0.2,
-            "media": [{"name": "smoke", "type": "homogeneous", "total": [1.5, 1, 0.6], "albedo": 0.8,
-                       "phase_function": {"type": "hg", "g": 0.5}}],
-            "surfaces": [{"type": "quad", "size": 8, "transform": {"rotate": [-90, 1, 0, 0]},
-                          "material": {"type": "lambertian", "albedo": 0.6}},
-                         {"type": "sphere", "radius": 0.6, "interior": "smoke", "transform": {"translate": [0, 0.7, 0]}},
-                         {"type": "quad", "size": 1.5, "material": {"type": "diffuse_light", "emit": 5},
-                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.5, 2.5, 0.5]}]}]})",
+    auto var = expectEstimatorsAgree(dir, mediumInSphereScene(R"([{"name": "smoke", "type": "homogeneous",
+            "total": [1.5, 1, 0.6], "albedo": 0.8, "phase_function": {"type": "hg", "g": 0.5}}])", 0.6f),
         {"path_tracer_mats", "path_tracer_nee", "volpath", "path_tracer_nee\", \"in_scatter\": \"forced",
          "volpath\", \"in_scatter\": \"forced", "path_tracer_mixture"});
     EXPECT_LT(var[2], var[0]);
@@ -435,20 +441,13 @@ TEST(Integrators, EstimatorsAgreeInMedia) {
 // falls back to light sampling at real events in a grid) and the mixture agree.
 TEST(Integrators, EstimatorsAgreeInHeterogeneousMedia) {
     auto dir = test::tempDir("converge_grid");
-    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.5, 0]},
-            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
-            "integrator": {"type": "INTEGRATOR", "max_bounces": 6}, "background": 0.2,
-            "media": [{"name": "smoke", "type": "heterogeneous", "total": [3, 2, 1.2], "albedo": 0.8,
-                       "resolution": [3, 3, 3], "values": [0, 1, 2, 0.5, 0, 3, 1, 1, 0, 2, 0, 1, 0, 4, 0.2, 1, 2, 0,
-                                                           3, 0.5, 0, 0, 1, 2, 1.5, 0, 1],
-                       "bounds": [[-0.5, -0.5, -0.5], [0.5, 0.5, 0.5]],
-                       "transform": [{"rotate": [30, 0.2, 1, 0.3]}, {"translate": [0, 0.7, 0]}],
-                       "phase_function": {"type": "hg", "g": 0.5}}],
-            "surfaces": [{"type": "quad", "size": 8, "transform": {"rotate": [-90, 1, 0, 0]},
-                          "material": {"type": "lambertian", "albedo": 0.6}},
-                         {"type": "sphere", "radius": 0.9, "interior": "smoke", "transform": {"translate": [0, 0.7, 0]}},
-                         {"type": "quad", "size": 1.5, "material": {"type": "diffuse_light", "emit": 5},
-                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.5, 2.5, 0.5]}]}]})",
+    auto var = expectEstimatorsAgree(dir, mediumInSphereScene(R"([{"name": "smoke", "type": "heterogeneous",
+            "total": [3, 2, 1.2], "albedo": 0.8,
+            "resolution": [3, 3, 3], "values": [0, 1, 2, 0.5, 0, 3, 1, 1, 0, 2, 0, 1, 0, 4, 0.2, 1, 2, 0,
+                                                3, 0.5, 0, 0, 1, 2, 1.5, 0, 1],
+            "bounds": [[-0.5, -0.5, -0.5], [0.5, 0.5, 0.5]],
+            "transform": [{"rotate": [30, 0.2, 1, 0.3]}, {"translate": [0, 0.7, 0]}],
+            "phase_function": {"type": "hg", "g": 0.5}}])", 0.9f),
         {"path_tracer_mats", "path_tracer_nee", "volpath", "volpath\", \"in_scatter\": \"forced", "path_tracer_mixture"});
     EXPECT_LT(var[2], var[0]);
 }
@@ -457,19 +456,13 @@ TEST(Integrators, EstimatorsAgreeInHeterogeneousMedia) {
 // tracking against the closed forms, channel by channel (the medium is chromatic).
 TEST(Integrators, ConstantGridRendersAsTheHomogeneousMedium) {
     auto dir = test::tempDir("converge_constant_grid");
-    expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.5, 0]},
-            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 256},
-            "integrator": {"type": "volpath", "max_bounces": 6}, "background": 0.2,
-            "media": [{"total": [1.5, 1, 0.6], "albedo": 0.8, "phase_function": {"type": "hg", "g": 0.5},
-                       "type": "INTEGRATOR"}],
-            "surfaces": [{"type": "quad", "size": 8, "transform": {"rotate": [-90, 1, 0, 0]},
-                          "material": {"type": "lambertian", "albedo": 0.6}},
-                         {"type": "sphere", "radius": 0.6, "interior": "smoke", "transform": {"translate": [0, 0.7, 0]}},
-                         {"type": "quad", "size": 1.5, "material": {"type": "diffuse_light", "emit": 5},
-                          "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.5, 2.5, 0.5]}]}]})",
+    std::string scene = mediumInSphereScene(R"([{"total": [1.5, 1, 0.6], "albedo": 0.8,
+            "phase_function": {"type": "hg", "g": 0.5}, "type": "MEDIUM"}])", 0.6f, 256);
+    scene.replace(scene.find("INTEGRATOR"), 10, "volpath");
+    expectEstimatorsAgree(dir, scene,
         {"homogeneous\", \"name\": \"smoke",
          "heterogeneous\", \"resolution\": [1, 1, 1], \"values\": [1], \"bounds\": [[-0.7, 0, -0.7], [0.7, 1.4, 0.7]], \"name\": \"smoke"},
-        "INTEGRATOR", true);
+        "MEDIUM", true);
 }
 
 // Haze around small lights (a sphere light and a point light inside the medium): the
