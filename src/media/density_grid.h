@@ -57,8 +57,8 @@ void DensityGrid::forEachBlock(const Vec3f &o, const Vec3f &d, float t0, float t
     Vec3f p = o + d * t0;
     for (int a = 0; a < 3; ++a) {
         int n = blocks_[size_t(a)];
-        float x = p[a] * float(n);
-        cell[a] = std::clamp(int(std::floor(x)), 0, n - 1);
+        float x = std::fmin(std::fmax(p[a] * float(n), 0.0f), float(n));  // (NaN becomes 0)
+        cell[a] = std::min(int(x), n - 1);
         if (d[a] > 0) {
             step[a] = 1, end[a] = n;
             next[a] = t0 + (float(cell[a] + 1) - x) / (d[a] * float(n));

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include "media/factories.h"
 
@@ -59,9 +60,12 @@ MediumPtr createHeterogeneousMedium(const Props &p) {
         lo = p.toVec3((*b)[0], at);
         hi = p.toVec3((*b)[1], at);
     }
-    for (int a = 0; a < 3; ++a)
-        if (!(hi[a] > lo[a]) || !std::isfinite(lo[a]) || !std::isfinite(hi[a]))
-            p.fail("expected a box with its second corner above the first on every axis", {"bounds", "filename"});
+    for (int a = 0; a < 3; ++a) {
+        float size = std::max({1.0f, std::abs(lo[a]), std::abs(hi[a])});
+        if (!(hi[a] - lo[a] > 1e-6f * size) || !std::isfinite(lo[a]) || !std::isfinite(hi[a]))
+            p.fail("expected a box with its second corner above the first on every axis (by at least 1e-6 of its size)",
+                   {"bounds", "filename"});
+    }
     Transform box = Transform::translate(lo) * Transform::scale(hi - lo);
     Transform toWorld = p.getTransform({"transform", "to_world"}) * box;
     auto grid = std::make_shared<const DensityGrid>(res[0], res[1], res[2], std::move(values));

@@ -5,6 +5,8 @@ namespace musa {
 bool Medium::clipToGrid(const Vec3f &o, const Vec3f &d, float tMax, Vec3f &og, Vec3f &dg, float &t0, float &t1) const {
     og = worldToGrid_.point(o);
     dg = worldToGrid_.vector(d);
+    for (int a = 0; a < 3; ++a)
+        if (!std::isfinite(og[a]) || !std::isfinite(dg[a])) return false;  // (a degenerate box)
     t0 = 0;
     t1 = tMax;
     for (int a = 0; a < 3; ++a) {
