@@ -11,7 +11,9 @@ so the two cannot drift. Conventions that must match:
   - materials: rough metal is GGX with Fresnel 1 (musa Schlick with albedo 1, Mitsuba
     roughconductor "none"), glass is a smooth dielectric of IOR 1.5, and the checker
     floor is made of quads, so no texture-coordinate conventions need to match;
-  - environment maps: the same lat-long convention (musa follows Mitsuba's envmap).
+  - environment maps: the same lat-long convention (musa follows Mitsuba's envmap);
+  - density grids: both read the .vol file's values at cell centres, trilinearly; Mitsuba's
+    gridvolume places its unit cube by to_world, musa's heterogeneous medium by "bounds".
 For each scene and renderer (musa; Mitsuba scalar_rgb and, when it runs, llvm_ad_rgb) it
 renders `--runs` times at equal spp and reports the median samples/s and its range, peak
 memory, and the RMSE against a high-spp musa reference (rendered once, cached in
@@ -41,6 +43,7 @@ REPO = os.path.dirname(HERE)
 CACHE = os.path.join(HERE, ".cache")
 CBOX = os.path.join(REPO, "scenes/meshes/cbox")
 HDRI = os.path.join(REPO, "scenes/envmaps/chinese_garden_1k.hdr")
+CLOUD = os.path.join(REPO, "scenes/media/cloud.vol")
 
 SCENES = {
     "cornell_box": {
@@ -96,6 +99,16 @@ SCENES = {
             {"cube_medium": 0.5, "translate": [0, 0.52, 0], "sigma_t": 2, "albedo": 0.8},  # not touching the floor
         ],
     },
+    "grid_medium_cube": {  # the same with scenes/media/cloud.vol filling the cube (heterogeneous)
+        "camera": {"from": [0, 2.2, 4.5], "at": [0, 0.6, 0], "up": [0, 1, 0], "vfov": 38},
+        "max_bounces": 100,
+        "env": None,
+        "shapes": [
+            {"rect": 6, "diffuse": [0.5, 0.5, 0.5]},
+            {"rect": 0.6, "facing": "down", "translate": [0, 3, 0], "emit": [40, 40, 40]},
+            {"cube_medium": 0.5, "translate": [0, 0.52, 0], "sigma_t": 12, "albedo": 0.8, "grid": CLOUD},
+        ],
+    },
 }
 
 
@@ -108,8 +121,12 @@ def musa_scene(d, res, spp, sampler="independent"):
             faces = [[{"translate": [0, 0, h]}], [{"rotate": [180, 0, 1, 0]}, {"translate": [0, 0, -h]}],
                      [{"rotate": [90, 0, 1, 0]}, {"translate": [h, 0, 0]}], [{"rotate": [-90, 0, 1, 0]}, {"translate": [-h, 0, 0]}],
                      [{"rotate": [-90, 1, 0, 0]}, {"translate": [0, h, 0]}], [{"rotate": [90, 1, 0, 0]}, {"translate": [0, -h, 0]}]]
-            surfaces.append({"type": "group", "transform": t,
-                             "interior": {"type": "homogeneous", "total": s["sigma_t"], "albedo": s["albedo"]},
+            medium = {"type": "homogeneous", "total": s["sigma_t"], "albedo": s["albedo"]}
+            if "grid" in s:  # the grid's unit cube fills the cube
+                c = s.get("translate", [0, 0, 0])
+                medium.update({"type": "heterogeneous", "filename": s["grid"],
+                               "bounds": [[x - h for x in c], [x + h for x in c]]})
+            surfaces.append({"type": "group", "transform": t, "interior": medium,
                              "children": [{"type": "quad", "size": 2 * h, "transform": f} for f in faces]})
             continue
         if "emit" in s:
@@ -156,8 +173,14 @@ def mitsuba_scene(mi, d, res, spp):
     for i, s in enumerate(d["shapes"]):
         t = T().translate(s.get("translate", [0, 0, 0]))
         if "cube_medium" in s:
-            scene["shape%d" % i] = {"type": "cube", "to_world": t @ T().scale(s["cube_medium"]), "bsdf": {"type": "null"},
-                                    "interior": {"type": "homogeneous", "sigma_t": float(s["sigma_t"]), "albedo": float(s["albedo"])}}
+            h = s["cube_medium"]
+            medium = {"type": "homogeneous", "sigma_t": float(s["sigma_t"]), "albedo": float(s["albedo"])}
+            if "grid" in s:  # gridvolume's to_world places its unit cube: onto the cube's [-h, h]^3
+                medium = {"type": "heterogeneous", "albedo": float(s["albedo"]), "scale": float(s["sigma_t"]),
+                          "sigma_t": {"type": "gridvolume", "filename": s["grid"],
+                                      "to_world": t @ T().translate([-h, -h, -h]) @ T().scale(2 * h)}}
+            scene["shape%d" % i] = {"type": "cube", "to_world": t @ T().scale(h), "bsdf": {"type": "null"},
+                                    "interior": medium}
             scene["integrator"]["type"] = "volpath"
             continue
         if "obj" in s:
