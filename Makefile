@@ -14,6 +14,10 @@ JOBS     ?= $(shell nproc)
 
 SECONDS  ?= 60
 TSAN_TESTS := test_render test_film test_denoise test_media test_directional
+# Not under TSan: the OpenVDB file test runs only OpenVDB's own (uninstrumented) code and
+# TBB tasks, whose locks and joins TSan cannot see (it reports them as races and as
+# unlocks of unlocked mutexes).
+TSAN_SKIP := HeterogeneousMedium.ReadsOpenVdbGrids
 
 .PHONY: render test test-sanitize fuzz deps build-release build-test bench clean
 
@@ -49,7 +53,8 @@ test-sanitize: deps
 	@cmake --preset tsan >/dev/null
 	@cmake --build --preset tsan -j $(JOBS) --target $(TSAN_TESTS)
 	@cd build/tsan && for t in $(TSAN_TESTS); do \
-	  TSAN_OPTIONS="suppressions=$(CURDIR)/tests/tsan.supp halt_on_error=1" tests/$$t --gtest_brief=1 || exit 1; done
+	  TSAN_OPTIONS="suppressions=$(CURDIR)/tests/tsan.supp halt_on_error=1" tests/$$t --gtest_brief=1 \
+	    --gtest_filter=-$(TSAN_SKIP) || exit 1; done
 	@echo "ThreadSanitizer: $(TSAN_TESTS) passed"
 
 # libFuzzer (clang, ASan + UBSan): each target for SECONDS seconds from the seed corpus
