@@ -99,17 +99,10 @@ SCENES = {
             {"cube_medium": 0.5, "translate": [0, 0.52, 0], "sigma_t": 2, "albedo": 0.8},  # not touching the floor
         ],
     },
-    "grid_medium_cube": {  # the same with scenes/media/cloud.vol filling the cube (heterogeneous)
-        "camera": {"from": [0, 2.2, 4.5], "at": [0, 0.6, 0], "up": [0, 1, 0], "vfov": 38},
-        "max_bounces": 100,
-        "env": None,
-        "shapes": [
-            {"rect": 6, "diffuse": [0.5, 0.5, 0.5]},
-            {"rect": 0.6, "facing": "down", "translate": [0, 3, 0], "emit": [40, 40, 40]},
-            {"cube_medium": 0.5, "translate": [0, 0.52, 0], "sigma_t": 12, "albedo": 0.8, "grid": CLOUD},
-        ],
-    },
 }
+# The same cube filled by scenes/media/cloud.vol (heterogeneous; denser, as the cloud fills part of it).
+SCENES["grid_medium_cube"] = dict(SCENES["medium_cube"], shapes=SCENES["medium_cube"]["shapes"][:2] + [
+    dict(SCENES["medium_cube"]["shapes"][2], sigma_t=12, grid=CLOUD)])
 
 
 def musa_scene(d, res, spp, sampler="independent"):

@@ -36,14 +36,13 @@ public:
         : Medium(sigmaA, sigmaS, g) {
         grid_ = std::move(grid);
         worldToGrid_ = gridToWorld.inverse();
-        gridToWorld_ = gridToWorld;
     }
 
     bool homogeneous() const { return !grid_; }
     /// The largest sigma_t of any channel anywhere in the medium.
     float majorant() const { return sigmaT_.maxComponent() * (grid_ ? grid_->maxValue() : 1.0f); }
     /// The grid's box in the world (heterogeneous media only).
-    const Transform &gridToWorld() const { return gridToWorld_; }
+    Transform gridToWorld() const { return worldToGrid_.inverse(); }
 
     /// Samples a free-flight distance along the unit-direction ray's segment [0, tMax).
     /// `uChannel` picks the channel, `uDist` the distance (for a heterogeneous medium the
@@ -135,7 +134,7 @@ private:
     Color3 sigmaA_, sigmaS_, sigmaT_;
     HenyeyGreenstein phase_;
     std::shared_ptr<const DensityGrid> grid_;
-    Transform worldToGrid_, gridToWorld_;
+    Transform worldToGrid_;  // (holds its inverse too)
 };
 
 using MediumPtr = std::shared_ptr<const Medium>;

@@ -1,11 +1,38 @@
 // Reading density grids from OpenVDB files.
 #include <openvdb/openvdb.h>
-#include <functional>
 #include <mutex>
 #include <stdexcept>
 #include "media/density_grid.h"
 
 namespace musa {
+
+namespace {
+
+/// Fills `vol` with the grid's values over its active voxels' bounding box (x fastest) and
+/// returns that box; errors if it is empty or too large once dense.
+template <class GridT>
+openvdb::CoordBBox densify(const GridT &grid, VolFile &vol) {
+    openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+    if (box.empty()) throw std::runtime_error("grid \"" + grid.getName() + "\" has no active voxels");
+    size_t count = 1;
+    for (int a = 0; a < 3; ++a) {
+        int n = box.dim()[a];
+        if (n > 4096) throw std::runtime_error("active voxels span " + std::to_string(n) + " voxels on one axis (expected at most 4096)");
+        vol.resolution[size_t(a)] = n;
+        count *= size_t(n);
+    }
+    if (count > (size_t(1) << 30))
+        throw std::runtime_error("active voxels span " + std::to_string(count) + " voxels (expected at most 2^30 once made dense)");
+    vol.values.resize(count);
+    auto acc = grid.getConstAccessor();
+    size_t i = 0;
+    for (int z = box.min().z(); z <= box.max().z(); ++z)
+        for (int y = box.min().y(); y <= box.max().y(); ++y)
+            for (int x = box.min().x(); x <= box.max().x(); ++x) vol.values[i++] = float(acc.getValue(openvdb::Coord(x, y, z)));
+    return box;
+}
+
+}  // namespace
 
 VolFile readVdbFile(const std::filesystem::path &path, const std::string &name) {
     static std::once_flag initialised;
@@ -40,18 +67,6 @@ VolFile readVdbFile(const std::filesystem::path &path, const std::string &name) 
     } catch (const openvdb::Exception &e) {
         throw std::runtime_error(e.what());
     }
-    // Values as floats through an accessor, for float and double grids alike.
-    std::function<float(const openvdb::Coord &)> value;
-    openvdb::CoordBBox box;
-    if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(base)) {
-        box = f->evalActiveVoxelBoundingBox();
-        value = [acc = f->getConstAccessor()](const openvdb::Coord &c) mutable { return acc.getValue(c); };
-    } else if (auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(base)) {
-        box = d->evalActiveVoxelBoundingBox();
-        value = [acc = d->getConstAccessor()](const openvdb::Coord &c) mutable { return float(acc.getValue(c)); };
-    } else {
-        throw std::runtime_error("grid \"" + base->getName() + "\" holds " + base->valueType() + " values (expected float)");
-    }
     const openvdb::math::Transform &xf = base->transform();
     bool diagonal = xf.isLinear();
     if (diagonal) {
@@ -62,22 +77,11 @@ VolFile readVdbFile(const std::filesystem::path &path, const std::string &name) 
     if (!diagonal)
         throw std::runtime_error("grid \"" + base->getName() + "\" has voxels that are not axis-aligned boxes (" +
                                  xf.baseMap()->type() + "); expected scale and translation only");
-    if (box.empty()) throw std::runtime_error("grid \"" + base->getName() + "\" has no active voxels");
     VolFile vol;
-    size_t count = 1;
-    for (int a = 0; a < 3; ++a) {
-        int n = box.dim()[a];
-        if (n > 4096) throw std::runtime_error("active voxels span " + std::to_string(n) + " voxels on one axis (expected at most 4096)");
-        vol.resolution[size_t(a)] = n;
-        count *= size_t(n);
-    }
-    if (count > (size_t(1) << 30))
-        throw std::runtime_error("active voxels span " + std::to_string(count) + " voxels (expected at most 2^30 once made dense)");
-    vol.values.resize(count);
-    size_t i = 0;
-    for (int z = box.min().z(); z <= box.max().z(); ++z)
-        for (int y = box.min().y(); y <= box.max().y(); ++y)
-            for (int x = box.min().x(); x <= box.max().x(); ++x) vol.values[i++] = value(openvdb::Coord(x, y, z));
+    openvdb::CoordBBox box;
+    if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(base)) box = densify(*f, vol);
+    else if (auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(base)) box = densify(*d, vol);
+    else throw std::runtime_error("grid \"" + base->getName() + "\" holds " + base->valueType() + " values (expected float)");
     // Voxel (i, j, k) is centred on index-space point (i, j, k): the cells fill
     // [min - 0.5, max + 0.5] in index space.
     openvdb::Vec3d lo = xf.indexToWorld(box.min().asVec3d() - openvdb::Vec3d(0.5));
