@@ -40,7 +40,7 @@ public:
     float area(unsigned primId) const override { return prototype_->mesh().areaPlaced(toWorld_, primId); }
 
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
-    float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(*this, pt); }
+    float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(pt); }
     void setSamplingWeights(const std::vector<float> &emissive) override { sampler_.setWeights(*this, emissive); }
     float sampledArea() const override { return sampler_.total(); }
     const MeshPrototype &prototype() const { return *prototype_; }

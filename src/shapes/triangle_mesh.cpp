@@ -85,28 +85,37 @@ struct Placed {
 template <class Space>
 void TriangleMesh::fillHitIn(const Space &space, unsigned prim, float b1, float b2, SurfaceHit &h) const {
     const uint32_t *i = &d_.indices[3 * size_t(prim)];
-    const Vec3f p0 = space.point(d_.positions[i[0]]), p1 = space.point(d_.positions[i[1]]),
-                p2 = space.point(d_.positions[i[2]]);
+    // (References, not copies, for the stored case: a copied Vec3f is moved as 8 + 4 bytes
+    // through integer registers and read back as floats, and the loads wait on the stores.)
+    const auto &p0 = space.point(d_.positions[i[0]]), &p1 = space.point(d_.positions[i[1]]),
+               &p2 = space.point(d_.positions[i[2]]);
     float b0 = 1 - b1 - b2;
     h.p = p0 * b0 + p1 * b1 + p2 * b2;
     Vec3f e1 = p1 - p0, e2 = p2 - p0;
-    h.ng = normalize(cross(e1, e2));
-    Vec2f uv0(0, 0), uv1(1, 0), uv2(0, 1);
-    if (!d_.uvs.empty()) {
-        uv0 = d_.uvs[i[0]];
-        uv1 = d_.uvs[i[1]];
-        uv2 = d_.uvs[i[2]];
-    }
-    h.uv = uv0 * b0 + uv1 * b1 + uv2 * b2;
-    // Tangents from the UV parameterisation (solve [e1 e2] = [dpdu dpdv] * duv).
-    Vec2f d1 = uv1 - uv0, d2 = uv2 - uv0;
-    float det = d1.x * d2.y - d1.y * d2.x;
-    bool ok = std::abs(det) > 1e-12f;
-    if (ok) {
-        float inv = 1 / det;
-        h.dpdu = (e1 * d2.y - e2 * d1.y) * inv;
-        h.dpdv = (e2 * d1.x - e1 * d2.x) * inv;
-        ok = lengthSquared(cross(h.dpdu, h.dpdv)) > 0 && std::isfinite(lengthSquared(h.dpdu));
+    Vec3f n = cross(e1, e2);
+    float n2 = lengthSquared(n);
+    h.ng = n / std::sqrt(n2);
+    bool ok;
+    if (d_.uvs.empty()) {
+        // The default parameterisation, uv = (b1, b2) (vertices at (0,0), (1,0), (0,1)):
+        // the general solve below reduces to dpdu = e1, dpdv = e2 exactly.
+        h.uv = Vec2f(b1, b2);
+        h.dpdu = e1;
+        h.dpdv = e2;
+        ok = n2 > 0 && std::isfinite(lengthSquared(e1));
+    } else {
+        const Vec2f uv0 = d_.uvs[i[0]], uv1 = d_.uvs[i[1]], uv2 = d_.uvs[i[2]];
+        h.uv = uv0 * b0 + uv1 * b1 + uv2 * b2;
+        // Tangents from the UV parameterisation (solve [e1 e2] = [dpdu dpdv] * duv).
+        Vec2f d1 = uv1 - uv0, d2 = uv2 - uv0;
+        float det = d1.x * d2.y - d1.y * d2.x;
+        ok = std::abs(det) > 1e-12f;
+        if (ok) {
+            float inv = 1 / det;
+            h.dpdu = (e1 * d2.y - e2 * d1.y) * inv;
+            h.dpdv = (e2 * d1.x - e1 * d2.x) * inv;
+            ok = lengthSquared(cross(h.dpdu, h.dpdv)) > 0 && std::isfinite(lengthSquared(h.dpdu));
+        }
     }
     if (!ok) coordinateSystem(h.ng, h.dpdu, h.dpdv);
     if (!tangents_.empty()) {

@@ -16,41 +16,37 @@ struct MeshData {
 
 /// Area sampling among a mesh's triangles (those setWeights' mask keeps), in proportion to
 /// their areas: for TriangleMesh and its placed copies (InstancedMesh), whose area() and
-/// fillHit() give world-space values.
+/// fillHit() give world-space values. A triangle drawn with probability area / total and
+/// then uniformly over its area has density 1 / total on every kept triangle, so neither
+/// sampling nor pdf() needs the triangle's area.
 class TriangleAreaSampler {
 public:
     template <class Mesh>
     void setWeights(const Mesh &mesh, const std::vector<float> &mask) {
         std::vector<float> w(mesh.primitiveCount());
-        float total = 0;
-        for (size_t i = 0; i < w.size(); ++i) {
-            w[i] = mask.empty() || mask[i] > 0 ? mesh.area(unsigned(i)) : 0;
-            total += w[i];
-        }
+        for (size_t i = 0; i < w.size(); ++i) w[i] = mask.empty() || mask[i] > 0 ? mesh.area(unsigned(i)) : 0;
         triangles_ = Distribution1D(w);
-        total_ = total;
+        double total = triangles_.sum();
+        total_ = float(total);
+        invTotal_ = total > 0 ? float(1 / total) : 0;
     }
     template <class Mesh>
     float sample(const Mesh &mesh, Vec2f u, float uc, SurfaceHit &pt) const {
         if (!(total_ > 0)) return 0;
-        float pmf;
-        size_t prim = triangles_.sampleDiscrete(uc, &pmf);
+        size_t prim = triangles_.sampleDiscrete(uc);
         Vec2f b = squareToTriangle(u);
         mesh.fillHit(Ray(), unsigned(prim), b.x, b.y, 0, pt);
         pt.primId = unsigned(prim);
         pt.shading = Frame(pt.ns, pt.dpdu);
-        return pmf / mesh.area(unsigned(prim));
+        return invTotal_;
     }
-    template <class Mesh>
-    float pdf(const Mesh &mesh, const SurfaceHit &pt) const {
-        return total_ > 0 ? triangles_.pmf(pt.primId) / mesh.area(pt.primId) : 0;
-    }
+    float pdf(const SurfaceHit &pt) const { return triangles_.pmf(pt.primId) > 0 ? invTotal_ : 0; }
     float total() const { return total_; }
 
 private:
     static Vec2f squareToTriangle(Vec2f u);  // warp::squareToUniformTriangle
     Distribution1D triangles_;
-    float total_ = 0;
+    float total_ = 0, invTotal_ = 0;
 };
 
 class TriangleMesh final : public Shape {
@@ -74,7 +70,7 @@ public:
     float areaPlaced(const Transform &toWorld, unsigned primId) const;
 
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
-    float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(*this, pt); }
+    float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(pt); }
     void setSamplingWeights(const std::vector<float> &emissive) override { sampler_.setWeights(*this, emissive); }
     float sampledArea() const override { return sampler_.total(); }
 
