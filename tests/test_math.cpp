@@ -133,3 +133,27 @@ TEST(Trig, PolynomialAtan2AndAcosAreAccurate) {
     EXPECT_EQ(acosPoly(1.5f), 0.0f);  // clamped
     EXPECT_NEAR(acosPoly(-7), kPi, 3e-7f);
 }
+
+// The small-angle sine and cosine stay within 2 ulps of the exact values (measured worst:
+// 0.8 and 1.0) over the concentric disk's angles, |x| <= pi/4 (both ends and tiny angles
+// included), and keep sin(0) = 0 and cos(0) = 1.
+TEST(Trig, SmallAngleSinCosIsAccurate) {
+    PCG32 rng(5, 2);
+    double worstSin = 0, worstCos = 0;
+    for (int i = 0; i < 2000000; ++i) {
+        float x = (2 * rng.nextFloat() - 1) * (kPi / 4);
+        if (i % 3 == 0) x *= 1e-4f;
+        if (i == 1) x = kPi / 4;
+        if (i == 2) x = -kPi / 4;
+        float s, c;
+        sinCosSmall(x, s, c);
+        worstSin = std::max(worstSin, ulps(s, std::sin(double(x))));
+        worstCos = std::max(worstCos, ulps(c, std::cos(double(x))));
+    }
+    EXPECT_LT(worstSin, 2.0);
+    EXPECT_LT(worstCos, 2.0);
+    float s, c;
+    sinCosSmall(0, s, c);
+    EXPECT_EQ(s, 0.0f);
+    EXPECT_EQ(c, 1.0f);
+}

@@ -1,8 +1,9 @@
-// atan2 and acos as short polynomials (the range reductions and minimax coefficients of
+// atan2, acos, and sin and cos of small angles, as short polynomials (the range reductions and minimax coefficients of
 // Moshier's Cephes library, as Mitsuba 3's Dr.Jit uses): within a few float ulps of the
 // correctly rounded result, inlined and without branches on the data. Direction-to-(u, v)
 // mappings (the environment map, sphere coordinates) call them for every escaped ray and
-// every hit; glibc's atan2f and acosf cost several times more.
+// every hit, the concentric disk (cosine-weighted hemisphere sampling) for every diffuse
+// bounce; glibc's atan2f, acosf and sincosf cost several times more.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -61,6 +62,13 @@ inline float acosPoly(float x) {
     float s = detail::asinSmall(select(outer, std::sqrt(0.5f * (1 - a)), a));
     float r = select(outer, 2 * s, 0.5f * kPi - s);
     return select(std::signbit(x), kPi - r, r);
+}
+
+/// sin(x) and cos(x) for |x| <= pi / 4 (no range reduction: the concentric disk's angles).
+inline void sinCosSmall(float x, float &s, float &c) {
+    float x2 = x * x;
+    s = ((-1.9515295891e-4f * x2 + 8.3321608736e-3f) * x2 - 1.6666654611e-1f) * x2 * x + x;
+    c = ((2.443315711809948e-5f * x2 - 1.388731625493765e-3f) * x2 + 4.166664568298827e-2f) * x2 * x2 - 0.5f * x2 + 1;
 }
 
 }  // namespace musa

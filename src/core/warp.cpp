@@ -1,19 +1,21 @@
 #include "core/warp.h"
+#include "core/trig.h"
 
 namespace musa::warp {
 
 Vec2f squareToUniformDisk(Vec2f u) {
+    // Shirley and Chiu's concentric map: the angle is pi/4 (b/a) within the wedges around
+    // the x axis, pi/2 - pi/4 (a/b) within those around y, so its sine and cosine come
+    // from those of an angle within pi/4 of 0.
     float a = 2 * u.x - 1, b = 2 * u.y - 1;
     if (a == 0 && b == 0) return {0, 0};
-    float r, phi;
+    float s, c;
     if (std::abs(a) > std::abs(b)) {
-        r = a;
-        phi = (kPi / 4) * (b / a);
-    } else {
-        r = b;
-        phi = kPi / 2 - (kPi / 4) * (a / b);
+        sinCosSmall((kPi / 4) * (b / a), s, c);
+        return {a * c, a * s};
     }
-    return {r * std::cos(phi), r * std::sin(phi)};
+    sinCosSmall((kPi / 4) * (a / b), s, c);
+    return {b * s, b * c};
 }
 
 Vec3f squareToUniformSphere(Vec2f u) {
