@@ -20,8 +20,11 @@ memory, and the RMSE against a high-spp musa reference (rendered once, cached in
 bench/.cache). Mean pixel values show that both renderers agree. For musa it also runs
 `musa raybench` on the scene's geometry and weighs Embree's raw closest-hit and any-hit
 rates by musa's own mix of rays: musa's rays/s as a share of that, and the samples/s that
-tracing alone would cap a render at, one ray at a time and in packets of 8. Last, it
-compares musa's samplers (`--samplers`) by RMSE at 16 spp and at --spp on every scene.
+tracing alone would cap a render at, one ray at a time and in packets of 8. The probe runs
+right after each musa render, and the share is the median over these pairs, so that a
+machine whose speed drifts (a shared virtual machine) does not compare a slow render with
+a fast probe. Last, it compares musa's samplers (`--samplers`) by RMSE at 16 spp and at
+--spp on every scene.
 
 Usage: bench/compare_mitsuba.py [--musa build/release/musa] [--runs 3] [--spp 64]
 It needs Python with mitsuba and numpy: `make bench` creates bench/.venv with them.
@@ -342,12 +345,15 @@ def main():
         results[name] = {}
         rows = [("musa", None)] + [("mitsuba " + v, v) for v in ("scalar_rgb", "llvm_ad_rgb")]
         for label, variant in rows:
-            rates, rmses, peak, rays, means = [], [], 0, None, []
+            rates, rmses, peak, rays, means, probes = [], [], 0, None, [], []
             try:
                 for k in range(args.runs):
                     if variant is None:
                         img, dt, rays, pk = run_musa(args.musa, musa_scene(d, res, args.spp), args.spp,
                                                      os.path.join(CACHE, name + "_musa"))
+                        # The probe right after each render, so that each render's share of
+                        # it compares the same state of a machine whose speed drifts.
+                        probes.append(run_probe(args.musa, os.path.join(CACHE, name + "_musa.json")))
                     else:
                         img, dt, pk = run_mitsuba(variant, name, res, args.spp)
                     rates.append(res[0] * res[1] * args.spp / dt)
@@ -366,17 +372,23 @@ def main():
                                     "peak_mib": peak / 1024, "rmse_median": statistics.median(rmses),
                                     "mean": statistics.median(means), "reference_mean": float(ref.mean())}
             if rays:
-                # The same rays/s figures as the render, against what Embree allows on this geometry.
-                probe = run_probe(args.musa, os.path.join(CACHE, name + "_musa.json"))
-                single, packet, cap1, cap8 = tracing_bound(probe, rays)
+                # The same rays/s figures as the render, against what Embree allows on this
+                # geometry: per run (render and its probe), then the median.
+                bounds = [tracing_bound(p, rays) for p in probes]
+                shares = [rate * rays["rays_per_sample"] / b[0] for rate, b in zip(rates, bounds)]
+                single, packet, cap1, cap8 = (statistics.median(b[i] for b in bounds) for i in range(4))
                 musa_rays = med * rays["rays_per_sample"]
                 print("%-14s %-18s %.2f rays/sample (%.0f%% any-hit); the probe traces that mix at %.2fM rays/s "
-                      "(%.2fM in packets of 8): musa at %.0f%%; tracing alone caps samples/s at %.0f (%.0f)" % (
+                      "(%.2fM in packets of 8): musa at %.0f%% (%.0f-%.0f%% over the runs); tracing alone caps "
+                      "samples/s at %.0f (%.0f)" % (
                           name, "  Embree probe", rays["rays_per_sample"], 100 * rays["shadow"], single / 1e6,
-                          packet / 1e6, 100 * musa_rays / single, cap1, cap8))
+                          packet / 1e6, 100 * statistics.median(shares), 100 * min(shares), 100 * max(shares),
+                          cap1, cap8))
                 results[name][label].update({"rays_per_s": musa_rays, "rays_per_sample": rays["rays_per_sample"],
-                                             "any_hit_fraction": rays["shadow"], "probe_rays_per_s": probe,
+                                             "any_hit_fraction": rays["shadow"], "probe_rays_per_s": probes,
                                              "probe_rays_per_s_for_mix": {"single": single, "packets_of_8": packet},
+                                             "share_of_probe_median": statistics.median(shares),
+                                             "share_of_probe_per_run": shares,
                                              "tracing_bound_samples_per_s": {"single": cap1, "packets_of_8": cap8}})
     samplers = [x for x in args.samplers.split(",") if x]
     if samplers:

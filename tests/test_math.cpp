@@ -157,3 +157,32 @@ TEST(Trig, SmallAngleSinCosIsAccurate) {
     EXPECT_EQ(s, 0.0f);
     EXPECT_EQ(c, 1.0f);
 }
+
+// sin(2 pi t) and cos(2 pi t) from turns: within 3 ulps of the exact values (measured
+// worst: 1.9) over several turns of either sign, tiny t, and t near the quarter turns where the reduction switches
+// quadrant (where the sine or cosine is near 0, so only an exact reduction keeps them
+// accurate); exact at the quarter turns themselves.
+TEST(Trig, SinCosOfTurnsIsAccurate) {
+    PCG32 rng(7, 3);
+    double worst = 0;
+    for (int i = 0; i < 2000000; ++i) {
+        float t = (2 * rng.nextFloat() - 1) * 3;
+        if (i % 3 == 0) t = rng.nextFloat();
+        if (i % 5 == 0) t *= 1e-5f;
+        if (i % 7 == 0) t = 0.25f * float(int(rng.nextFloat() * 9)) + (rng.nextFloat() - 0.5f) * 1e-4f;
+        if (t == 0.25f * std::nearbyint(4 * t)) continue;  // exact zeros: checked below
+        float s, c;
+        sinCos2Pi(t, s, c);
+        // (In long double: a double 2 pi t misses the zeros by 1e-16, a float's spacing there.)
+        long double a = 2 * 3.14159265358979323846264338327950288L * static_cast<long double>(t);
+        worst = std::max({worst, ulps(s, double(sinl(a))), ulps(c, double(cosl(a)))});
+    }
+    EXPECT_LT(worst, 3.0);
+    float s, c;
+    for (int k = -4; k <= 4; ++k) {
+        sinCos2Pi(0.25f * float(k), s, c);
+        int q = ((k % 4) + 4) % 4;
+        EXPECT_EQ(s, q == 1 ? 1.0f : q == 3 ? -1.0f : 0.0f) << k;
+        EXPECT_EQ(c, q == 0 ? 1.0f : q == 2 ? -1.0f : 0.0f) << k;
+    }
+}

@@ -71,4 +71,16 @@ inline void sinCosSmall(float x, float &s, float &c) {
     c = ((2.443315711809948e-5f * x2 - 1.388731625493765e-3f) * x2 + 4.166664568298827e-2f) * x2 * x2 - 0.5f * x2 + 1;
 }
 
+/// sin(2 pi t) and cos(2 pi t) for t in turns (sampling's phi = 2 pi u, and the
+/// environment map's angles): t less its nearest quarter turn is exact in float, so the
+/// reduction adds no error, and the polynomials above do the rest.
+inline void sinCos2Pi(float t, float &s, float &c) {
+    float q = std::nearbyint(4 * t);
+    float ss, cc;
+    sinCosSmall(2 * kPi * (t - 0.25f * q), ss, cc);
+    int k = int(int64_t(q) & 3);
+    s = k == 0 ? ss : k == 1 ? cc : k == 2 ? -ss : -cc;
+    c = k == 0 ? cc : k == 1 ? -ss : k == 2 ? -cc : ss;
+}
+
 }  // namespace musa

@@ -21,15 +21,17 @@ Vec2f squareToUniformDisk(Vec2f u) {
 Vec3f squareToUniformSphere(Vec2f u) {
     float z = 1 - 2 * u.x;
     float r = safeSqrt(1 - z * z);
-    float phi = 2 * kPi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    float sp, cp;
+    sinCos2Pi(u.y, sp, cp);
+    return {r * cp, r * sp, z};
 }
 
 Vec3f squareToUniformHemisphere(Vec2f u) {
     float z = u.x;
     float r = safeSqrt(1 - z * z);
-    float phi = 2 * kPi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    float sp, cp;
+    sinCos2Pi(u.y, sp, cp);
+    return {r * cp, r * sp, z};
 }
 
 Vec3f squareToCosineHemisphere(Vec2f u) {
@@ -41,8 +43,9 @@ Vec3f squareToCosineHemisphere(Vec2f u) {
 Vec3f squareToUniformCone(Vec2f u, float cosMax) {
     float z = lerp(u.x, 1.0f, cosMax);
     float r = safeSqrt(1 - z * z);
-    float phi = 2 * kPi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    float sp, cp;
+    sinCos2Pi(u.y, sp, cp);
+    return {r * cp, r * sp, z};
 }
 
 float squareToUniformConePdf(const Vec3f &v, float cosMax) {
@@ -57,8 +60,9 @@ Vec3f cubeToUniformBall(Vec2f u, float u3) {
 Vec3f squareToCosinePowerHemisphere(Vec2f u, float n) {
     float z = std::pow(u.x, 1 / (n + 1));
     float r = safeSqrt(1 - z * z);
-    float phi = 2 * kPi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    float sp, cp;
+    sinCos2Pi(u.y, sp, cp);
+    return {r * cp, r * sp, z};
 }
 
 float squareToCosinePowerHemispherePdf(const Vec3f &v, float n) {

@@ -58,9 +58,10 @@ Vec2f EnvironmentMap::directionToUV(const Vec3f &d) {
 }
 
 Vec3f EnvironmentMap::uvToDirection(Vec2f uv) {
-    float phi = 2 * kPi * uv.x, theta = kPi * uv.y;
-    float st = std::sin(theta);
-    return {st * std::sin(phi), std::cos(theta), -st * std::cos(phi)};
+    float sp, cp, st, ct;  // phi = 2 pi u, theta = pi v
+    sinCos2Pi(uv.x, sp, cp);
+    sinCos2Pi(0.5f * uv.y, st, ct);
+    return {st * sp, ct, -st * cp};
 }
 
 EnvironmentMap::Footprint EnvironmentMap::footprint(Vec2f uv, const Footprint *known) const {

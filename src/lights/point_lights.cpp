@@ -6,6 +6,7 @@
 // radiance I / (pi r^2), which gives exactly the irradiance I / d^2 of the point at any
 // distance d > r, now with soft shadows. Points inside the ball get no light from it.
 #include "core/frame.h"
+#include "core/trig.h"
 #include "core/warp.h"
 #include "lights/factories.h"
 #include "scene/load_context.h"
@@ -31,8 +32,9 @@ public:
             float sin2 = radius_ * radius_ / d2, cosMax = std::sqrt(std::max(0.0f, 1 - sin2));
             float oneMinusCos = sin2 / (1 + cosMax);
             float w = u.x * oneMinusCos;  // 1 - cos(theta) of the drawn direction
-            float z = 1 - w, r = std::sqrt(std::max(0.0f, w * (2 - w))), phi = 2 * kPi * u.y;
-            s.wi = normalize(Frame(toCentre).toWorld(Vec3f(r * std::cos(phi), r * std::sin(phi), z)));
+            float z = 1 - w, r = std::sqrt(std::max(0.0f, w * (2 - w))), sp, cp;
+            sinCos2Pi(u.y, sp, cp);
+            s.wi = normalize(Frame(toCentre).toWorld(Vec3f(r * cp, r * sp, z)));
             // Where it meets the ball: the nearer root of |ref + t wi - p|^2 = radius^2.
             float b = dist * z, disc = radius_ * radius_ - d2 * r * r;
             s.dist = std::max(0.0f, b - std::sqrt(std::max(0.0f, disc)));

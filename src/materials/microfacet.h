@@ -2,6 +2,7 @@
 // (Heitz 2018), isotropic or anisotropic. Local frame: z = macro normal.
 #pragma once
 #include <algorithm>
+#include "core/trig.h"
 #include <cmath>
 #include "core/vector.h"
 
@@ -47,8 +48,9 @@ public:
         float lensq = vh.x * vh.x + vh.y * vh.y;
         Vec3f t1 = lensq > 0 ? Vec3f(-vh.y, vh.x, 0) / std::sqrt(lensq) : Vec3f(1, 0, 0);
         Vec3f t2 = cross(vh, t1);
-        float r = std::sqrt(u.x), phi = 2 * kPi * u.y;
-        float p1 = r * std::cos(phi), p2 = r * std::sin(phi);
+        float r = std::sqrt(u.x), sp, cp;
+        sinCos2Pi(u.y, sp, cp);
+        float p1 = r * cp, p2 = r * sp;
         float s = 0.5f * (1 + vh.z);
         p2 = (1 - s) * safeSqrt(1 - p1 * p1) + s * p2;
         Vec3f nh = t1 * p1 + t2 * p2 + vh * safeSqrt(1 - p1 * p1 - p2 * p2);

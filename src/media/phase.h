@@ -4,6 +4,7 @@
 // weight 1.
 #pragma once
 #include "core/frame.h"
+#include "core/trig.h"
 #include "core/vector.h"
 
 namespace musa {
@@ -27,9 +28,10 @@ public:
             cosT = (1 + g_ * g_ - s * s) / (2 * g_);
         }
         cosT = clamp(cosT, -1, 1);
-        float sinT = safeSqrt(1 - cosT * cosT), phi = 2 * kPi * u.y;
+        float sinT = safeSqrt(1 - cosT * cosT), sp, cp;
+        sinCos2Pi(u.y, sp, cp);
         Frame f(-wo);  // around the direction of travel
-        wi = f.toWorld(Vec3f(sinT * std::cos(phi), sinT * std::sin(phi), cosT));
+        wi = f.toWorld(Vec3f(sinT * cp, sinT * sp, cosT));
         return hg(cosT);
     }
 

@@ -98,9 +98,10 @@ public:
         }
         float cosA = sin2T / sinMax + cosT * safeSqrt(1 - sin2T / std::min(1.0f, sin2Max));
         float sinA = safeSqrt(1 - cosA * cosA);
-        float phi = 2 * kPi * u.y;
+        float sp, cp;
+        sinCos2Pi(u.y, sp, cp);
         Frame f(normalize(ref - c));
-        Vec3f w = f.toWorld(Vec3f(sinA * std::cos(phi), sinA * std::sin(phi), cosA));
+        Vec3f w = f.toWorld(Vec3f(sinA * cp, sinA * sp, cosA));
         fillLocal(toLocal_.point(c + w * worldR_), pt);
         return 1 / (2 * kPi * oneMinusCosMax);
     }
