@@ -514,6 +514,12 @@ TEST(Distribution, OneDimensionalGuideTableFindsTheInverse) {
             ASSERT_LT(i, n);
             ASSERT_LE(d.cdf(i), double(u)) << "n " << n << ", u " << u;
             ASSERT_GT(d.cdf(i + 1), double(u)) << "n " << n << ", u " << u;
+            // The pmf and the remapped uniform (which a single entry returns without a search).
+            float pmf, ur;
+            ASSERT_EQ(d.sampleDiscrete(u, &pmf, &ur), i);
+            ASSERT_EQ(pmf, d.pmf(i));
+            ASSERT_NEAR(ur, (double(u) - d.cdf(i)) / (d.cdf(i + 1) - d.cdf(i)), 1e-6) << "n " << n << ", u " << u;
+            ASSERT_LT(ur, 1.0f);
         }
     }
     Distribution1D none(std::vector<float>{});

@@ -53,6 +53,11 @@ size_t Distribution1D::sampleDiscrete(float u, float *pmfOut, float *uRemapped) 
         if (uRemapped) *uRemapped = 0;
         return 0;
     }
+    if (n == 1) {  // (one light, say): no search
+        if (pmfOut) *pmfOut = 1;
+        if (uRemapped) *uRemapped = std::min(u, 0x1.fffffep-1f);
+        return 0;
+    }
     size_t lo = 0, hi = n - 1;
     if (!guide_.empty()) {
         size_t k = std::min(size_t(std::max(double(u), 0.0) * guideScale_), guide_.size() - 2);
