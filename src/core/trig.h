@@ -1,9 +1,10 @@
-// atan2, acos, and sin and cos of small angles, as short polynomials (the range reductions and minimax coefficients of
-// Moshier's Cephes library, as Mitsuba 3's Dr.Jit uses): within a few float ulps of the
-// correctly rounded result, inlined and without branches on the data. Direction-to-(u, v)
-// mappings (the environment map, sphere coordinates) call them for every escaped ray and
-// every hit, the concentric disk (cosine-weighted hemisphere sampling) for every diffuse
-// bounce; glibc's atan2f, acosf and sincosf cost several times more.
+// atan2, acos, and sine and cosine, as short polynomials (the range reductions and minimax
+// coefficients of Moshier's Cephes library, as Mitsuba 3's Dr.Jit uses): within a few
+// float ulps of the correctly rounded result, and inlined. Direction-to-(u, v) mappings
+// (the environment map, sphere coordinates) call them for every escaped ray and every hit,
+// and direction sampling (the concentric disk, phi = 2 pi u) for every bounce; glibc's
+// atan2f, acosf and sincosf cost several times more. atan2 and acos have no branches on
+// the data.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -73,7 +74,7 @@ inline void sinCosSmall(float x, float &s, float &c) {
 
 /// sin(2 pi t) and cos(2 pi t) for t in turns (sampling's phi = 2 pi u, and the
 /// environment map's angles): t less its nearest quarter turn is exact in float, so the
-/// reduction adds no error, and the polynomials above do the rest.
+/// reduction adds no error, and the polynomials above do the rest. t must be finite.
 inline void sinCos2Pi(float t, float &s, float &c) {
     float q = std::nearbyint(4 * t);
     float ss, cc;

@@ -2,8 +2,8 @@
 // (Heitz 2018), isotropic or anisotropic. Local frame: z = macro normal.
 #pragma once
 #include <algorithm>
-#include "core/trig.h"
 #include <cmath>
+#include "core/trig.h"
 #include "core/vector.h"
 
 namespace musa {
