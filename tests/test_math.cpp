@@ -56,6 +56,15 @@ TEST(Transform, LookAtMatchesDartsConvention) {
     EXPECT_THROW(Transform::lookAt({0, 1, 0}, {0, 0, 0}, {0, 1, 0}), std::invalid_argument);
 }
 
+TEST(Select, BranchlessSelectKeepsEveryBit) {
+    const float values[] = {0.0f, -0.0f, 1.5f, -3e-39f, INFINITY, -INFINITY, NAN, 0x1.fffffep127f};
+    for (float a : values)
+        for (float b : values) {
+            EXPECT_EQ(std::bit_cast<uint32_t>(selectBranchless(true, a, b)), std::bit_cast<uint32_t>(a));
+            EXPECT_EQ(std::bit_cast<uint32_t>(selectBranchless(false, a, b)), std::bit_cast<uint32_t>(b));
+        }
+}
+
 TEST(Frame, IsOrthonormalAndRoundTrips) {
     PCG32 rng(3, 4);
     for (int i = 0; i < 1000; ++i) {

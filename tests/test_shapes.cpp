@@ -1,6 +1,9 @@
 // Every shape's intersection, normals, UVs and tangents, also under transforms.
 #include <gtest/gtest.h>
+#include <cstring>
+#include <map>
 #include "core/rng.h"
+#include "core/warp.h"
 #include "scene/loader.h"
 #include "scene/scene.h"
 #include "shapes/instanced_mesh.h"
@@ -320,4 +323,58 @@ TEST(Mesh, RepeatedObjFilesAreInstancesOfOneMesh) {
     }
     EXPECT_GT(hits, 2000);
     EXPECT_LE(disagree, 20) << hits;
+}
+
+// The path tracers keep one hit record for a whole path, so every hit must write every
+// field a fresh record would hold (a field left over from the previous hit would be read
+// as this one's). Each hit into a record poisoned with NaNs and all-ones pointers must equal
+// the same hit into a fresh record, for every kind of shape, with and without UVs, normals
+// and normal maps, and in instances.
+TEST(Scene, EveryHitWritesTheWholeRecord) {
+    auto dir = test::tempDir("whole_record");
+    test::writeFile(dir / "tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                     "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                                     "vn -1 -1 -1\nvn 1 -0.2 -0.2\nvn -0.2 1 -0.2\nvn -0.2 -0.2 1\n"
+                                     "f 1/1/1 3/3/3 2/2/2\nf 1/1/1 2/2/2 4/4/4\nf 1/1/1 4/4/4 3/3/3\nf 2/2/2 3/3/3 4/4/4\n");
+    test::writeFile(dir / "plain.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+    std::string text = R"({"camera": {"resolution": [4, 4]},
+        "materials": [{"name": "bumpy", "type": "lambertian", "albedo": 0.5,
+                       "bump_map": {"type": "noise", "scale": 8}}],
+        "surfaces": [
+            {"type": "sphere", "radius": 0.5, "transform": {"translate": [-2, 0, 0]}},
+            {"type": "sphere", "radius": 0.4, "material": "bumpy", "transform": [{"scale": [1, 2, 1]}, {"translate": [0, -2, 0]}]},
+            {"type": "quad", "size": 1, "transform": [{"rotate": [40, 1, 1, 0]}, {"translate": [2, 0, 0]}]},
+            {"type": "disk", "radius": 0.5, "material": "bumpy", "transform": {"translate": [0, 2, 0]}},
+            {"type": "triangle", "positions": [[0, 0, 2], [1, 0, 2], [0, 1, 2]]},
+            {"type": "mesh", "filename": "tet.obj", "transform": {"translate": [-2, -2, -2]}},
+            {"type": "mesh", "filename": "tet.obj", "material": "bumpy", "transform": {"translate": [2, 2, -2]}},
+            {"type": "mesh", "filename": "plain.obj", "transform": {"translate": [0, 0, -2]}}]})";
+    auto scene = loadSceneFromString(text, (dir / "s.json").string(), {false});
+    auto same = [](const Vec3f &a, const Vec3f &b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
+    const Vec3f centres[] = {{-2, 0, 0},      {0, -2, 0},      {2, 0, 0},          {0, 2, 0},
+                             {0.3f, 0.3f, 2}, {-1.8f, -1.8f, -1.8f}, {2.2f, 2.2f, -1.8f}, {0.2f, 0.2f, -1.8f}};
+    std::map<const Shape *, int> hitsOn;
+    PCG32 rng(11, 3);
+    int hits = 0;
+    for (int k = 0; k < 20000; ++k) {  // from anywhere around, toward a shape
+        Vec3f o = warp::squareToUniformSphere({rng.nextFloat(), rng.nextFloat()}) * 6;
+        Vec3f d = centres[k % 8] + Vec3f(rng.nextFloat(), rng.nextFloat(), rng.nextFloat()) * 0.6f - Vec3f(0.3f) - o;
+        SurfaceHit fresh, reused;
+        std::memset(static_cast<void *>(&reused), 0xff, sizeof reused);
+        bool a = scene->intersect(Ray(o, d), fresh), b = scene->intersect(Ray(o, d), reused);
+        ASSERT_EQ(a, b);
+        if (!a) continue;
+        ++hits;
+        ASSERT_TRUE(fresh.t == reused.t && same(fresh.p, reused.p) && same(fresh.ng, reused.ng) &&
+                    same(fresh.ns, reused.ns) && fresh.uv.x == reused.uv.x && fresh.uv.y == reused.uv.y &&
+                    same(fresh.dpdu, reused.dpdu) && same(fresh.dpdv, reused.dpdv) &&
+                    same(fresh.toViewer, reused.toViewer) && same(fresh.shading.s, reused.shading.s) &&
+                    same(fresh.shading.t, reused.shading.t) && same(fresh.shading.n, reused.shading.n) &&
+                    fresh.shape == reused.shape && fresh.material == reused.material && fresh.primId == reused.primId)
+            << "ray " << k << " hit a record differently when it was not fresh";
+        ++hitsOn[fresh.shape];
+    }
+    EXPECT_GT(hits, 10000);
+    ASSERT_EQ(hitsOn.size(), scene->shapes.size());
+    for (const auto &[shape, n] : hitsOn) EXPECT_GT(n, 500);
 }

@@ -1,6 +1,7 @@
 // Small fixed-size vectors: Vec2f, Vec3f (points, directions, normals) and Color3.
 #pragma once
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -17,6 +18,12 @@ inline float sqr(float x) { return x * x; }
 inline float safeSqrt(float x) { return std::sqrt(std::max(0.0f, x)); }
 inline float clamp(float x, float lo, float hi) { return std::min(hi, std::max(lo, x)); }
 inline float lerp(float t, float a, float b) { return (1 - t) * a + t * b; }
+/// c ? a : b through bit masks: no branch for a choice that data decides at random (the
+/// compiler turns a plain ?: into a jump, mispredicted half the time on such choices).
+inline float selectBranchless(bool c, float a, float b) {
+    uint32_t m = 0u - uint32_t(c);
+    return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & m) | (std::bit_cast<uint32_t>(b) & ~m));
+}
 
 struct Vec2f {
     float x = 0, y = 0;

@@ -6,16 +6,15 @@ namespace musa::warp {
 Vec2f squareToUniformDisk(Vec2f u) {
     // Shirley and Chiu's concentric map: the angle is pi/4 (b/a) within the wedges around
     // the x axis, pi/2 - pi/4 (a/b) within those around y, so its sine and cosine come
-    // from those of an angle within pi/4 of 0.
+    // from those of an angle within pi/4 of 0. The wedge is chosen by selects, not a
+    // branch: which one a sample falls in is a coin toss that mispredicts half the time.
     float a = 2 * u.x - 1, b = 2 * u.y - 1;
-    if (a == 0 && b == 0) return {0, 0};
+    bool xMajor = std::abs(a) > std::abs(b);
+    float r = selectBranchless(xMajor, a, b), q = selectBranchless(xMajor, b, a);
+    if (r == 0) return {0, 0};  // a = b = 0
     float s, c;
-    if (std::abs(a) > std::abs(b)) {
-        sinCosSmall((kPi / 4) * (b / a), s, c);
-        return {a * c, a * s};
-    }
-    sinCosSmall((kPi / 4) * (a / b), s, c);
-    return {b * s, b * c};
+    sinCosSmall((kPi / 4) * (q / r), s, c);
+    return {r * selectBranchless(xMajor, c, s), r * selectBranchless(xMajor, s, c)};
 }
 
 Vec3f squareToUniformSphere(Vec2f u) {

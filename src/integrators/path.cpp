@@ -79,8 +79,11 @@ public:
         // forced light sample skips its own light sample, and emission its phase sample
         // finds directly is not counted: both belong to the forced estimate.
         bool directFromScatterCovered = false;
+        // One record for the whole path, not one per vertex: zeroing ~160 bytes per vertex
+        // showed as 2% of a Cornell box's time. Every hit writes every field of it
+        // (tested: Scene.EveryHitWritesTheWholeRecord).
+        SurfaceHit h;
         for (int events = 0; events < kMaxEvents; ++events) {
-            SurfaceHit h;
             bool hit = scene.intersect(ray, h);
 
             // Free flight through the current medium: scatter inside it, or reach the hit.

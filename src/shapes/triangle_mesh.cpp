@@ -94,7 +94,9 @@ void TriangleMesh::fillHitIn(const Space &space, unsigned prim, float b1, float 
     Vec3f e1 = p1 - p0, e2 = p2 - p0;
     Vec3f n = cross(e1, e2);
     float n2 = lengthSquared(n);
-    h.ng = n / std::sqrt(n2);
+    // The normals are kept in locals and stored once: copying h.ng to h.ns through memory
+    // would load 8 bytes across two 4-byte stores just made, which cannot be forwarded.
+    Vec3f ng = n / std::sqrt(n2), ns = ng;
     bool ok;
     if (d_.uvs.empty()) {
         // The default parameterisation, uv = (b1, b2) (vertices at (0,0), (1,0), (0,1)):
@@ -117,22 +119,23 @@ void TriangleMesh::fillHitIn(const Space &space, unsigned prim, float b1, float 
             ok = lengthSquared(cross(h.dpdu, h.dpdv)) > 0 && std::isfinite(lengthSquared(h.dpdu));
         }
     }
-    if (!ok) coordinateSystem(h.ng, h.dpdu, h.dpdv);
+    if (!ok) coordinateSystem(ng, h.dpdu, h.dpdv);
     if (!tangents_.empty()) {
         Vec3f t = space.vector(tangents_[i[0]] * b0 + tangents_[i[1]] * b1 + tangents_[i[2]] * b2);
         float lt = length(t), lu = length(h.dpdu);
         if (lt > 0 && std::isfinite(lt)) h.dpdu = t * (lu / lt);
     }
-    h.ns = h.ng;
     if (!d_.normals.empty()) {
         Vec3f n = space.unitNormal(d_.normals[i[0]]) * b0 + space.unitNormal(d_.normals[i[1]]) * b1 +
                   space.unitNormal(d_.normals[i[2]]) * b2;
         float l = length(n);
         if (l > 0) {
-            h.ns = n / l;
-            if (dot(h.ng, h.ns) < 0) h.ng = -h.ng;  // the geometric normal follows the shading side
+            ns = n / l;
+            if (dot(ng, ns) < 0) ng = -ng;  // the geometric normal follows the shading side
         }
     }
+    h.ng = ng;
+    h.ns = ns;
 }
 
 void TriangleMesh::fillHit(const Ray &, unsigned prim, float b1, float b2, float, SurfaceHit &h) const {
