@@ -395,3 +395,72 @@ TEST(LightSampler, PowerProportional) {
     EXPECT_EQ(all.pmf(nullptr), 0.0f);
     EXPECT_EQ(scene.areaLight(a.get()), scene.lights[0].get());
 }
+
+// Flat-shaded emitters keep each triangle's record and only place the point in it; the
+// record must be the one fillHit gives at the same barycentrics, bit for bit (with UVs,
+// without, and on a placed copy). Smooth-shaded ones (vertex normals) build it per sample.
+TEST(AreaLight, CachedTriangleRecordsAreFillHitsOwn) {
+    MeshData d;
+    d.positions = {{-0.5f, -1, -1}, {-0.5f, -1, 1}, {-0.5f, 1, 0}, {0.5f, 1, 1}};
+    d.indices = {0, 1, 2, 1, 3, 2};
+    MeshData uv = d;
+    uv.uvs = {{0.1f, 0.2f}, {0.9f, 0.3f}, {0.4f, 0.8f}, {0.7f, 0.95f}};
+    MeshData smooth = uv;
+    smooth.normals = {{-1, 0, 0}, {-1, 0.2f, 0}, {-1, 0, 0.3f}, {-0.8f, 0.1f, 0.1f}};
+    Transform place = Transform::rotate(40, {0.2f, 1, 0.1f}) * Transform::scale({1.3f, 0.6f, -0.9f});
+    auto same = [](const Vec3f &a, const Vec3f &b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
+    auto check = [&](const Shape &shape, auto recordAt, const char *what) {
+        PCG32 rng(7, 1);
+        for (int i = 0; i < 2000; ++i) {
+            Vec2f u = rng.next2D();
+            SurfaceHit pt;
+            ASSERT_GT(shape.sampleArea(u, rng.nextFloat(), pt), 0) << what;
+            SurfaceHit r = recordAt(pt.primId, warp::squareToUniformTriangle(u));
+            ASSERT_TRUE(same(pt.p, r.p) && same(pt.ng, r.ng) && same(pt.ns, r.ns) && pt.uv.x == r.uv.x &&
+                        pt.uv.y == r.uv.y && same(pt.dpdu, r.dpdu) && same(pt.dpdv, r.dpdv) &&
+                        same(pt.shading.s, r.shading.s) && same(pt.shading.t, r.shading.t) &&
+                        same(pt.shading.n, r.shading.n) && pt.primId == r.primId)
+                << what << ", sample " << i;
+        }
+    };
+    for (const MeshData *m : {&d, &uv, &smooth}) {
+        auto mesh = std::make_shared<TriangleMesh>(*m, place);
+        mesh->setSamplingWeights({});
+        EXPECT_EQ(mesh->areaSampler().cached(), m != &smooth);
+        check(*mesh, [&](unsigned prim, Vec2f b) { return TriangleAreaSampler::recordAt(*mesh, prim, b); }, "mesh");
+        auto proto = std::make_shared<MeshPrototype>(std::make_shared<TriangleMesh>(*m, Transform()));
+        InstancedMesh copy(proto, place);
+        copy.setSamplingWeights({});
+        check(copy, [&](unsigned prim, Vec2f b) { return TriangleAreaSampler::recordAt(copy, prim, b); }, "copy");
+    }
+}
+
+// A smooth-shaded mesh that emits from some of its faces only: samples come from those
+// faces, follow the pdf, and the others have density 0.
+TEST(AreaLight, SmoothMeshEmittingFromSomeFaces) {
+    MeshData d;
+    d.positions = {{-2, -1, -1}, {-2, -1, 1}, {-2, 1, 0}, {-1.5f, 1, 1}, {-2, 2, -1}};
+    d.normals = {{1, 0, 0}, {1, 0.2f, 0}, {1, 0, 0.3f}, {0.8f, 0.1f, 0.1f}, {1, 0, 0}};
+    d.indices = {0, 1, 2, 1, 3, 2, 0, 2, 4};
+    std::vector<uint32_t> faceMaterial = {0, 1, 0};
+    auto mesh = std::make_shared<TriangleMesh>(d, Transform::rotate(10, {0, 1, 0}), &faceMaterial);
+    mesh->setMaterials({test::makeMaterial(R"({"type": "diffuse_light", "emit": 1})"),
+                        test::makeMaterial(R"({"type": "lambertian"})")},
+                       faceMaterial);
+    Scene scene;
+    scene.shapes.push_back(mesh);
+    scene.build();
+    ASSERT_EQ(scene.lights.size(), 1u);
+    EXPECT_FALSE(mesh->areaSampler().cached());
+    EXPECT_NEAR(mesh->sampledArea(), mesh->area(0) + mesh->area(2), 1e-6f);
+    PCG32 rng(2, 2);
+    for (int i = 0; i < 1000; ++i) {
+        SurfaceHit pt;
+        ASSERT_GT(mesh->sampleArea(rng.next2D(), rng.nextFloat(), pt), 0);
+        EXPECT_NE(pt.primId, 1u);
+        EXPECT_GT(mesh->pdfArea(pt), 0);
+        pt.primId = 1;
+        EXPECT_EQ(mesh->pdfArea(pt), 0);
+    }
+    checkLight(*scene.lights[0], scene, {0.5f, 0, 0}, "smooth mesh, two of three faces");
+}

@@ -2,8 +2,8 @@
 // BVH per device, and each copy is an Embree instance of that BVH with its own transform,
 // materials and media (pbrt-v4's object instances, Mitsuba 3's shapegroup and instance).
 // The loader makes one for every use of an OBJ file that the scene uses more than once,
-// so N copies cost the mesh's memory once plus about 100 bytes each (and 12 bytes per
-// triangle for the copies that emit light, for their area sampling).
+// so N copies cost the mesh's memory once plus about 100 bytes each (and, for the copies
+// that emit light, their area sampling: see TriangleAreaSampler).
 #pragma once
 #include <mutex>
 #include <utility>
@@ -38,6 +38,7 @@ public:
     Bounds3 bounds() const override { return bounds_; }
     size_t primitiveCount() const override { return prototype_->mesh().primitiveCount(); }
     float area(unsigned primId) const override { return prototype_->mesh().areaPlaced(toWorld_, primId); }
+    bool flatShaded() const { return prototype_->mesh().flatShaded(); }
 
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
     float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(pt); }

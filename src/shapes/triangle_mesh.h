@@ -1,6 +1,7 @@
 // Triangle meshes (OBJ files and single "triangle" surfaces), stored in world space
 // and intersected by Embree's native triangle geometry.
 #pragma once
+#include <algorithm>
 #include <string>
 #include "core/distribution.h"
 #include "shapes/shape.h"
@@ -18,34 +19,98 @@ struct MeshData {
 /// their areas: for TriangleMesh and its placed copies (InstancedMesh), whose area() and
 /// fillHit() give world-space values. A triangle drawn with probability area / total and
 /// then uniformly over its area has density 1 / total on every kept triangle, so neither
-/// sampling nor pdf() needs the triangle's area.
+/// sampling nor pdf() needs the triangle's area. The distribution holds the kept triangles
+/// only (12 bytes each, plus their 4-byte index), so a big mesh with a few emitting faces
+/// pays for those alone.
+///
+/// On a flat-shaded mesh (no vertex normals) a sampled point's record is the same all over
+/// its triangle but for the position and uv, which are affine in the barycentrics. Up to
+/// kMaxCached kept triangles then keep their record, made once by fillHit, and a sample
+/// only places the point in it: no normal, tangents or shading frame to rebuild, each a
+/// square root and a division long. The cached records equal what fillHit gives, bit for
+/// bit (tested).
 class TriangleAreaSampler {
 public:
+    static constexpr size_t kMaxCached = 16384;  // about 3.3 MB of records at most
+
     template <class Mesh>
     void setWeights(const Mesh &mesh, const std::vector<float> &mask) {
-        std::vector<float> w(mesh.primitiveCount());
-        for (size_t i = 0; i < w.size(); ++i) w[i] = mask.empty() || mask[i] > 0 ? mesh.area(unsigned(i)) : 0;
+        std::vector<float> w;
+        prims_.clear();
+        cache_.clear();
+        size_t n = mesh.primitiveCount();
+        for (size_t i = 0; i < n; ++i) {
+            float a = mask.empty() || mask[i] > 0 ? mesh.area(unsigned(i)) : 0;
+            if (!(a > 0)) continue;
+            prims_.push_back(uint32_t(i));
+            w.push_back(a);
+        }
+        allKept_ = prims_.size() == n;
         triangles_ = Distribution1D(w);
         double total = triangles_.sum();
         total_ = float(total);
         invTotal_ = total > 0 ? float(1 / total) : 0;
+        if (!mesh.flatShaded() || prims_.size() > kMaxCached) return;
+        cache_.resize(prims_.size());
+        for (size_t k = 0; k < prims_.size(); ++k) {
+            FlatTriangle &f = cache_[k];
+            const Vec2f corners[3] = {{0, 0}, {1, 0}, {0, 1}};
+            for (int c = 0; c < 3; ++c) {  // exactly the vertices (and their uvs), placed
+                SurfaceHit h;
+                mesh.fillHit(Ray(), prims_[k], corners[c].x, corners[c].y, 0, h);
+                f.p[c] = h.p;
+                f.uv[c] = h.uv;
+            }
+            f.at = recordAt(mesh, prims_[k], {1.0f / 3, 1.0f / 3});
+        }
     }
     template <class Mesh>
     float sample(const Mesh &mesh, Vec2f u, float uc, SurfaceHit &pt) const {
         if (!(total_ > 0)) return 0;
-        size_t prim = triangles_.sampleDiscrete(uc);
+        size_t k = triangles_.sampleDiscrete(uc);
         Vec2f b = squareToTriangle(u);
-        mesh.fillHit(Ray(), unsigned(prim), b.x, b.y, 0, pt);
-        pt.primId = unsigned(prim);
-        pt.shading = Frame(pt.ns, pt.dpdu);
+        if (cache_.empty()) {
+            pt = recordAt(mesh, prims_[k], b);
+        } else {
+            // fillHit's own expressions for the two that vary, so the record is its own.
+            const FlatTriangle &f = cache_[k];
+            float b0 = 1 - b.x - b.y;
+            pt = f.at;
+            pt.p = f.p[0] * b0 + f.p[1] * b.x + f.p[2] * b.y;
+            pt.uv = f.uv[0] * b0 + f.uv[1] * b.x + f.uv[2] * b.y;
+        }
         return invTotal_;
     }
-    float pdf(const SurfaceHit &pt) const { return triangles_.pmf(pt.primId) > 0 ? invTotal_ : 0; }
+    float pdf(const SurfaceHit &pt) const {
+        bool kept = allKept_ ? pt.primId < prims_.size() : std::binary_search(prims_.begin(), prims_.end(), pt.primId);
+        return kept ? invTotal_ : 0;
+    }
     float total() const { return total_; }
+    /// Whether sampled points come from cached records (for tests).
+    bool cached() const { return !cache_.empty(); }
+
+    /// The record of the point with barycentrics b on triangle prim, as a sample gives it:
+    /// fillHit's, with the triangle's index and the shading frame.
+    template <class Mesh>
+    static SurfaceHit recordAt(const Mesh &mesh, unsigned prim, Vec2f b) {
+        SurfaceHit h;
+        mesh.fillHit(Ray(), prim, b.x, b.y, 0, h);
+        h.primId = prim;
+        h.shading = Frame(h.ns, h.dpdu);
+        return h;
+    }
 
 private:
+    struct FlatTriangle {
+        SurfaceHit at;  // the record at any point (its p and uv are replaced)
+        Vec3f p[3];
+        Vec2f uv[3];
+    };
     static Vec2f squareToTriangle(Vec2f u);  // warp::squareToUniformTriangle
-    Distribution1D triangles_;
+    std::vector<uint32_t> prims_;  // the kept triangles, in increasing order
+    Distribution1D triangles_;     // over prims_
+    std::vector<FlatTriangle> cache_;  // per kept triangle, or empty
+    bool allKept_ = false;
     float total_ = 0, invTotal_ = 0;
 };
 
@@ -54,7 +119,8 @@ public:
     /// Takes local-space data and bakes `toWorld` in. Degenerate triangles are dropped
     /// (their per-triangle entries in `faceMaterial`, if given and not empty, too). Area
     /// sampling needs setSamplingWeights() first (Scene::build does it for emitters only:
-    /// the distribution costs 12 bytes per triangle).
+    /// 16 bytes per emitting triangle, and on flat-shaded meshes with up to
+    /// TriangleAreaSampler::kMaxCached of them, about 200 bytes each for their records).
     TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial = nullptr);
 
     unsigned attach(RTCDevice device, RTCScene scene) const override;
@@ -63,6 +129,8 @@ public:
     size_t primitiveCount() const override { return d_.indices.size() / 3; }
     float area(unsigned primId) const override;
     const MeshData &data() const { return d_; }
+    /// No vertex normals: the shading normal and tangents are constant on each triangle.
+    bool flatShaded() const { return d_.normals.empty(); }
 
     /// fillHit and area of a copy of this mesh placed by `toWorld` (an InstancedMesh): the
     /// values a mesh built with that transform would give, up to rounding.
@@ -73,6 +141,7 @@ public:
     float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(pt); }
     void setSamplingWeights(const std::vector<float> &emissive) override { sampler_.setWeights(*this, emissive); }
     float sampledArea() const override { return sampler_.total(); }
+    const TriangleAreaSampler &areaSampler() const { return sampler_; }
 
 private:
     template <class Space>
