@@ -3,18 +3,28 @@
 
 namespace musa::warp {
 
-Vec2f squareToUniformDisk(Vec2f u) {
-    // Shirley and Chiu's concentric map: the angle is pi/4 (b/a) within the wedges around
-    // the x axis, pi/2 - pi/4 (a/b) within those around y, so its sine and cosine come
-    // from those of an angle within pi/4 of 0. The wedge is chosen by selects, not a
-    // branch: which one a sample falls in is a coin toss that mispredicts half the time.
+namespace {
+/// Shirley and Chiu's concentric map: the point, and its signed radius r (|r| is its
+/// distance from the centre), which the cosine-weighted hemisphere needs before the angle.
+Vec2f concentricDisk(Vec2f u, float &r) {
+    // The angle is pi/4 (b/a) within the wedges around the x axis, pi/2 - pi/4 (a/b) within
+    // those around y, so its sine and cosine come from those of an angle within pi/4 of 0.
+    // The wedge is chosen by selects, not a branch: which one a sample falls in is a coin
+    // toss that mispredicts half the time.
     float a = 2 * u.x - 1, b = 2 * u.y - 1;
     bool xMajor = std::abs(a) > std::abs(b);
-    float r = selectBranchless(xMajor, a, b), q = selectBranchless(xMajor, b, a);
+    r = selectBranchless(xMajor, a, b);
+    float q = selectBranchless(xMajor, b, a);
     if (r == 0) return {0, 0};  // a = b = 0
     float s, c;
     sinCosSmall((kPi / 4) * (q / r), s, c);
     return {r * selectBranchless(xMajor, c, s), r * selectBranchless(xMajor, s, c)};
+}
+}  // namespace
+
+Vec2f squareToUniformDisk(Vec2f u) {
+    float r;
+    return concentricDisk(u, r);
 }
 
 Vec3f squareToUniformSphere(Vec2f u) {
@@ -34,9 +44,11 @@ Vec3f squareToUniformHemisphere(Vec2f u) {
 }
 
 Vec3f squareToCosineHemisphere(Vec2f u) {
-    Vec2f d = squareToUniformDisk(u);
-    float z = safeSqrt(1 - d.x * d.x - d.y * d.y);
-    return {d.x, d.y, z};
+    // z from the radius (z^2 = 1 - r^2), not from the point: the square root then runs
+    // beside the angle's division and polynomials instead of after them.
+    float r;
+    Vec2f d = concentricDisk(u, r);
+    return {d.x, d.y, safeSqrt(1 - r * r)};
 }
 
 Vec3f squareToUniformCone(Vec2f u, float cosMax) {
