@@ -24,6 +24,15 @@ inline std::shared_ptr<SceneSource> testSource(const std::string &text = "{}") {
     return src;
 }
 
+/// Whether two hit records hold the same surface point, bit for bit: position, normals,
+/// uv, tangents, shading frame and primitive.
+inline bool samePoint(const SurfaceHit &a, const SurfaceHit &b) {
+    auto same = [](const Vec3f &x, const Vec3f &y) { return x.x == y.x && x.y == y.y && x.z == y.z; };
+    return same(a.p, b.p) && same(a.ng, b.ng) && same(a.ns, b.ns) && a.uv.x == b.uv.x && a.uv.y == b.uv.y &&
+           same(a.dpdu, b.dpdu) && same(a.dpdv, b.dpdv) && same(a.shading.s, b.shading.s) &&
+           same(a.shading.t, b.shading.t) && same(a.shading.n, b.shading.n) && a.primId == b.primId;
+}
+
 inline MaterialPtr makeMaterial(const std::string &jsonText) {
     static json keep;  // Props refers to the json while the factory runs
     keep = json::parse(jsonText);

@@ -408,7 +408,6 @@ TEST(AreaLight, CachedTriangleRecordsAreFillHitsOwn) {
     MeshData smooth = uv;
     smooth.normals = {{-1, 0, 0}, {-1, 0.2f, 0}, {-1, 0, 0.3f}, {-0.8f, 0.1f, 0.1f}};
     Transform place = Transform::rotate(40, {0.2f, 1, 0.1f}) * Transform::scale({1.3f, 0.6f, -0.9f});
-    auto same = [](const Vec3f &a, const Vec3f &b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
     auto check = [&](const Shape &shape, auto recordAt, const char *what) {
         PCG32 rng(7, 1);
         for (int i = 0; i < 2000; ++i) {
@@ -416,11 +415,7 @@ TEST(AreaLight, CachedTriangleRecordsAreFillHitsOwn) {
             SurfaceHit pt;
             ASSERT_GT(shape.sampleArea(u, rng.nextFloat(), pt), 0) << what;
             SurfaceHit r = recordAt(pt.primId, warp::squareToUniformTriangle(u));
-            ASSERT_TRUE(same(pt.p, r.p) && same(pt.ng, r.ng) && same(pt.ns, r.ns) && pt.uv.x == r.uv.x &&
-                        pt.uv.y == r.uv.y && same(pt.dpdu, r.dpdu) && same(pt.dpdv, r.dpdv) &&
-                        same(pt.shading.s, r.shading.s) && same(pt.shading.t, r.shading.t) &&
-                        same(pt.shading.n, r.shading.n) && pt.primId == r.primId)
-                << what << ", sample " << i;
+            ASSERT_TRUE(test::samePoint(pt, r)) << what << ", sample " << i;
         }
     };
     for (const MeshData *m : {&d, &uv, &smooth}) {

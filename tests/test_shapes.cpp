@@ -350,7 +350,6 @@ TEST(Scene, EveryHitWritesTheWholeRecord) {
             {"type": "mesh", "filename": "tet.obj", "material": "bumpy", "transform": {"translate": [2, 2, -2]}},
             {"type": "mesh", "filename": "plain.obj", "transform": {"translate": [0, 0, -2]}}]})";
     auto scene = loadSceneFromString(text, (dir / "s.json").string(), {false});
-    auto same = [](const Vec3f &a, const Vec3f &b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
     const Vec3f centres[] = {{-2, 0, 0},      {0, -2, 0},      {2, 0, 0},          {0, 2, 0},
                              {0.3f, 0.3f, 2}, {-1.8f, -1.8f, -1.8f}, {2.2f, 2.2f, -1.8f}, {0.2f, 0.2f, -1.8f}};
     std::map<const Shape *, int> hitsOn;
@@ -365,12 +364,9 @@ TEST(Scene, EveryHitWritesTheWholeRecord) {
         ASSERT_EQ(a, b);
         if (!a) continue;
         ++hits;
-        ASSERT_TRUE(fresh.t == reused.t && same(fresh.p, reused.p) && same(fresh.ng, reused.ng) &&
-                    same(fresh.ns, reused.ns) && fresh.uv.x == reused.uv.x && fresh.uv.y == reused.uv.y &&
-                    same(fresh.dpdu, reused.dpdu) && same(fresh.dpdv, reused.dpdv) &&
-                    same(fresh.toViewer, reused.toViewer) && same(fresh.shading.s, reused.shading.s) &&
-                    same(fresh.shading.t, reused.shading.t) && same(fresh.shading.n, reused.shading.n) &&
-                    fresh.shape == reused.shape && fresh.material == reused.material && fresh.primId == reused.primId)
+        const Vec3f &va = fresh.toViewer, &vb = reused.toViewer;
+        ASSERT_TRUE(test::samePoint(fresh, reused) && fresh.t == reused.t && va.x == vb.x && va.y == vb.y &&
+                    va.z == vb.z && fresh.shape == reused.shape && fresh.material == reused.material)
             << "ray " << k << " hit a record differently when it was not fresh";
         ++hitsOn[fresh.shape];
     }
