@@ -23,7 +23,10 @@ rates by musa's own mix of rays: musa's rays/s as a share of that, and the sampl
 tracing alone would cap a render at, one ray at a time and in packets of 8. The probe runs
 right after each musa render, and the share is the median over these pairs, so that a
 machine whose speed drifts (a shared virtual machine) does not compare a slow render with
-a fast probe. Last, it compares musa's samplers (`--samplers`) by RMSE at 16 spp and at
+a fast probe. Both renderers are timed over the render alone: Mitsuba around mi.render()
+(after load_dict), musa by its own summary line (after loading, before writing the image).
+For musa the rates by wall time, with start-up, loading and output, are printed beside
+them. Last, it compares musa's samplers (`--samplers`) by RMSE at 16 spp and at
 --spp on every scene.
 
 Usage: bench/compare_mitsuba.py [--musa build/release/musa] [--runs 3] [--spp 64]
@@ -224,7 +227,10 @@ def run_musa(musa, scene_json, spp, out, seed=53):
         raise RuntimeError(r.stderr)
     line = [l for l in r.stderr.splitlines() if l.startswith("rendered")][0]
     m = re.search(r"([0-9.]+ ?[kMG]?)samples/s, ([0-9.]+ ?[kMG]?)rays/s \(([0-9]+)% any-hit\)", line)
-    rays = {"rays_per_sample": parse_count(m.group(2)) / parse_count(m.group(1)), "shadow": float(m.group(3)) / 100}
+    # The render's own rate (musa's summary line: the render, without start-up, loading and
+    # writing the image), as Mitsuba's is timed around mi.render() alone.
+    rays = {"rays_per_sample": parse_count(m.group(2)) / parse_count(m.group(1)), "shadow": float(m.group(3)) / 100,
+            "samples_per_s": parse_count(m.group(1))}
     peak_kib = int(r.stderr.strip().splitlines()[-1])
     return read_pfm(out + ".pfm"), dt, rays, peak_kib
 
@@ -345,7 +351,7 @@ def main():
         results[name] = {}
         rows = [("musa", None)] + [("mitsuba " + v, v) for v in ("scalar_rgb", "llvm_ad_rgb")]
         for label, variant in rows:
-            rates, rmses, peak, rays, means, probes = [], [], 0, None, [], []
+            rates, walls, rmses, peak, rays, means, probes = [], [], [], 0, None, [], []
             try:
                 for k in range(args.runs):
                     if variant is None:
@@ -354,9 +360,11 @@ def main():
                         # The probe right after each render, so that each render's share of
                         # it compares the same state of a machine whose speed drifts.
                         probes.append(run_probe(args.musa, os.path.join(CACHE, name + "_musa.json")))
+                        walls.append(res[0] * res[1] * args.spp / dt)
+                        rates.append(rays["samples_per_s"])
                     else:
                         img, dt, pk = run_mitsuba(variant, name, res, args.spp)
-                    rates.append(res[0] * res[1] * args.spp / dt)
+                        rates.append(res[0] * res[1] * args.spp / dt)
                     rmses.append(float(np.sqrt(np.mean((img - ref) ** 2))))
                     means.append(float(img.mean()))
                     peak = max(peak, pk)
@@ -371,11 +379,17 @@ def main():
             results[name][label] = {"samples_per_s_median": med, "samples_per_s_range": [min(rates), max(rates)],
                                     "peak_mib": peak / 1024, "rmse_median": statistics.median(rmses),
                                     "mean": statistics.median(means), "reference_mean": float(ref.mean())}
+            if walls:
+                print("%-14s %-18s %14.0f %5.0f-%-6.0f   (samples/s by wall time: start-up, loading and output too)"
+                      % (name, "  musa, wall time", statistics.median(walls), min(walls), max(walls)))
+                results[name][label]["samples_per_s_wall_median"] = statistics.median(walls)
+                results[name][label]["samples_per_s_wall_range"] = [min(walls), max(walls)]
             if rays:
                 # The same rays/s figures as the render, against what Embree allows on this
                 # geometry: per run (render and its probe), then the median.
                 bounds = [tracing_bound(p, rays) for p in probes]
                 shares = [rate * rays["rays_per_sample"] / b[0] for rate, b in zip(rates, bounds)]
+                wall_shares = [rate * rays["rays_per_sample"] / b[0] for rate, b in zip(walls, bounds)]
                 single, packet, cap1, cap8 = (statistics.median(b[i] for b in bounds) for i in range(4))
                 musa_rays = med * rays["rays_per_sample"]
                 print("%-14s %-18s %.2f rays/sample (%.0f%% any-hit); the probe traces that mix at %.2fM rays/s "
@@ -384,11 +398,14 @@ def main():
                           name, "  Embree probe", rays["rays_per_sample"], 100 * rays["shadow"], single / 1e6,
                           packet / 1e6, 100 * statistics.median(shares), 100 * min(shares), 100 * max(shares),
                           cap1, cap8))
+                print("%-14s %-18s by wall time: musa at %.0f%% (%.0f-%.0f%%)" % (
+                    name, "", 100 * statistics.median(wall_shares), 100 * min(wall_shares), 100 * max(wall_shares)))
                 results[name][label].update({"rays_per_s": musa_rays, "rays_per_sample": rays["rays_per_sample"],
                                              "any_hit_fraction": rays["shadow"], "probe_rays_per_s": probes,
                                              "probe_rays_per_s_for_mix": {"single": single, "packets_of_8": packet},
                                              "share_of_probe_median": statistics.median(shares),
                                              "share_of_probe_per_run": shares,
+                                             "share_of_probe_by_wall_time_median": statistics.median(wall_shares),
                                              "tracing_bound_samples_per_s": {"single": cap1, "packets_of_8": cap8}})
     samplers = [x for x in args.samplers.split(",") if x]
     if samplers:
