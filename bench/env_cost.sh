@@ -24,13 +24,13 @@ if ! perf record -q --call-graph dwarf,16384 -F 1999 -o "$out/perf.data" \
   exit 0
 fi
 perf report -i "$out/perf.data" --children --stdio -g none --sort sym 2>/dev/null > "$out/report.txt"
-share() {  # inclusive % of the first symbol matching $1 (empty if none)
-  { grep -F "$1" "$out/report.txt" || true; } | head -1 | awk '{gsub("%", "", $1); print $1}'
-}
 symbol() {  # inclusive % of the symbol named exactly $1 (empty if none)
   awk -v name="$1" '$3 == "[.]" && $4 == name && NF == 4 {gsub("%", "", $1); print $1; exit}' "$out/report.txt"
 }
-render=$(share 'musa::render(musa::Scene const&')
+# The render loop's inclusive share: the largest of its frames'. (perf may list the loop's
+# own lambda twice, splitting its samples between the two, but the inlined frames that call
+# it hold them all.)
+render=$( { grep -F 'musa::render(' "$out/report.txt" || true; } | awk '{gsub("%", "", $1); if ($1 > m) m = $1} END {print m}')
 sample=$(symbol 'musa::EnvironmentMap::sampleMap')
 pdf=$(symbol 'musa::EnvironmentMap::pdfMap')
 uvpdf=$(symbol 'musa::EnvironmentMap::uvPdf')

@@ -74,16 +74,8 @@ size_t Distribution1D::sampleDiscrete(float u, float *pmfOut, float *uRemapped) 
 float Distribution1D::pmf(size_t i) const { return i < size() ? float(cdf_[i + 1] - cdf_[i]) : 0; }
 
 namespace {
-constexpr size_t kFan = 16;  // floats per cache line: one line per level of the row search
+constexpr size_t kFan = BilinearDistribution2D::kFan;
 size_t roundUp(size_t n, size_t m) { return (n + m - 1) / m * m; }
-
-/// How many of the `n` values lerp(alpha, a[k], b[k]) are <= u (a loop the compiler
-/// vectorises). A blend of two non-decreasing rows is non-decreasing.
-inline size_t countNotAbove(const float *a, const float *b, float alpha, size_t n, float u) {
-    size_t c = 0;
-    for (size_t k = 0; k < n; ++k) c += (1 - alpha) * a[k] + alpha * b[k] <= u;
-    return c;
-}
 
 /// t in [0, 1] where the integral of the linear density from a (at 0) to b (at 1)
 /// reaches the fraction u of its total: the root of (b - a) t^2 / 2 + a t = u (a + b) / 2,
@@ -105,31 +97,28 @@ inline float pointIn(float lo, float hi, float t) {
 BilinearDistribution2D::BilinearDistribution2D(std::vector<float> values, int nx, std::vector<float> rowY,
                                                bool keepValues)
     : nx_(size_t(nx)), values_(std::move(values)), rowY_(std::move(rowY)) {
-    const size_t ny = rowY_.size(), n = nx_;
+    const size_t ny = rowY_.size(), n = nx_, bands = ny - 1;
     for (float &v : values_) v = std::isfinite(v) ? std::max(0.0f, v) : 0;
     n0_ = roundUp(n, kFan);
     n1_ = roundUp(n0_ / kFan, kFan);
     n2_ = n1_ / kFan;
-    level0_.assign(n0_ * ny, 2.0f);
-    level1_.assign(n1_ * ny, 2.0f);
-    level2_.assign(n2_ * ny, 2.0f);
-    rowIntegral_.resize(ny);
+    level0_.assign(n0_ * bands, 2.0f);
+    level1_.assign(n1_ * bands, 2.0f);
+    level2_.assign(n2_ * bands, 2.0f);
     std::vector<double> acc(n);
-    for (size_t y = 0; y < ny; ++y) {
-        const float *row = &values_[y * n];
-        acc[0] = 0;  // the trapezoids' areas, in units of one column spacing
-        for (size_t x = 0; x + 1 < n; ++x) acc[x + 1] = acc[x] + 0.5 * (double(row[x]) + double(row[x + 1]));
+    std::vector<float> mass(bands);
+    for (size_t y = 0; y < bands; ++y) {
+        const float *r0 = &values_[y * n], *r1 = r0 + n;
+        acc[0] = 0;  // the cells' integrals: the mean of their corners, in units of one cell's area
+        for (size_t x = 0; x + 1 < n; ++x)
+            acc[x + 1] = acc[x] + 0.25 * ((double(r0[x]) + double(r0[x + 1])) + (double(r1[x]) + double(r1[x + 1])));
         double total = acc[n - 1];
-        rowIntegral_[y] = float(total / double(n - 1));
         float *cdf = &level0_[y * n0_];
         for (size_t x = 0; x < n; ++x) cdf[x] = total > 0 ? float(acc[x] / total) : float(double(x) / double(n - 1));
         cdf[n - 1] = 1;
         for (size_t k = 0; k * kFan < n0_; ++k) level1_[y * n1_ + k] = cdf[k * kFan];
         for (size_t k = 0; k * kFan < n1_; ++k) level2_[y * n2_ + k] = level1_[y * n1_ + k * kFan];
-    }
-    std::vector<float> mass(ny - 1);  // of each interval between rows: a trapezoid in y
-    for (size_t y = 0; y + 1 < ny; ++y) {
-        double m = 0.5 * (double(rowIntegral_[y]) + double(rowIntegral_[y + 1])) * (double(rowY_[y + 1]) - double(rowY_[y]));
+        double m = total / double(n - 1) * (double(rowY_[y + 1]) - double(rowY_[y]));
         mass[y] = float(m);
         integral_ += m;
     }
@@ -153,41 +142,15 @@ float BilinearDistribution2D::densityAt(size_t j, size_t i, const float v[4], Ve
     return float(double((1 - tx) * a + tx * b) * invIntegral_);
 }
 
-size_t BilinearDistribution2D::searchRows(size_t row, float alpha, float u) const {
-    // The largest i with c(i) <= u (c(0) = 0 <= u), c the blend of rows row and row + 1:
-    // at each level, count the values <= u in the one line the level above points to.
-    const float *a2 = &level2_[row * n2_], *a1 = &level1_[row * n1_], *a0 = &level0_[row * n0_];
-    size_t j2 = countNotAbove(a2, a2 + n2_, alpha, n2_, u) - 1;
-    size_t j1 = j2 * kFan + countNotAbove(a1 + j2 * kFan, a1 + n1_ + j2 * kFan, alpha, kFan, u) - 1;
-    size_t i = j1 * kFan + countNotAbove(a0 + j1 * kFan, a0 + n0_ + j1 * kFan, alpha, kFan, u) - 1;
-    return std::min(i, nx_ - 2);
-}
-
-bool BilinearDistribution2D::locate(Vec2f u, Cell &c) const {
-    if (!(integral_ > 0)) return false;
-    // y: the interval between two rows, then the linear density between their integrals.
-    float uy;
-    c.j = marginal_.sampleDiscrete(u.y, nullptr, &uy);
-    float r0 = rowIntegral_[c.j], r1 = rowIntegral_[c.j + 1];
-    c.ty = invertLinear(r0, r1, uy);
-    // x: the conditional at that y blends the two rows' cdfs in proportion to what each
-    // contributes there.
-    float w0 = (1 - c.ty) * r0, w1 = c.ty * r1;
-    float alpha = w0 + w1 > 0 ? w1 / (w0 + w1) : 0.5f;
-    c.i = searchRows(c.j, alpha, u.x);
-    const float *c0 = &level0_[c.j * n0_ + c.i], *c1 = c0 + n0_;
-    float lo = (1 - alpha) * c0[0] + alpha * c1[0], hi = (1 - alpha) * c0[1] + alpha * c1[1];
-    c.ux = hi > lo ? std::min((u.x - lo) / (hi - lo), 0x1.fffffep-1f) : 0;
-    return true;
-}
-
 bool BilinearDistribution2D::place(const Cell &c, const float v[4], Vec2f &p, float &pdfOut) const {
-    // Within the interval, the density is linear between the blended vertex values.
-    float a = (1 - c.ty) * v[0] + c.ty * v[2], b = (1 - c.ty) * v[1] + c.ty * v[3];
+    // The patch's marginal in y is linear between its two edges' sums; at the drawn y,
+    // the conditional in x is linear between the blended vertex values.
+    float ty = invertLinear(v[0] + v[1], v[2] + v[3], c.uy);
+    float a = (1 - ty) * v[0] + ty * v[2], b = (1 - ty) * v[1] + ty * v[3];
     float tx = invertLinear(a, b, c.ux);
     float step = 1.0f / float(nx_ - 1);
     p = Vec2f(pointIn(float(c.i) * step, c.i + 2 == nx_ ? 1.0f : float(c.i + 1) * step, tx),
-              pointIn(rowY_[c.j], rowY_[c.j + 1], c.ty));
+              pointIn(rowY_[c.j], rowY_[c.j + 1], ty));
     pdfOut = densityAt(c.j, c.i, v, p);  // at the point as rounded, exactly as pdf() computes it
     return pdfOut > 0;
 }

@@ -26,6 +26,8 @@ public:
         const uint16_t *t = &bits_[3 * (size_t(y) * size_t(width_) + size_t(x))];
         return Color3(decode(t[0]), decode(t[1]), decode(t[2]));
     }
+    /// Where texel (x, y) is held (texels of a row are contiguous).
+    const void *address(int x, int y) const { return &bits_[3 * (size_t(y) * size_t(width_) + size_t(x))]; }
     /// Bytes held.
     size_t bytes() const { return bits_.size() * sizeof(uint16_t); }
 

@@ -1,6 +1,7 @@
 #include "lights/environment_map.h"
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include "core/trig.h"
@@ -101,6 +102,16 @@ void EnvironmentMap::fetchTexels(Footprint &f) const {
     f.t[3] = texel(f.x1, f.y1);
 }
 
+inline void EnvironmentMap::prefetchCells(int row, int column, int count) const {
+    int last = std::min(column + count, width_ - 1);  // (the wrapped column is not prefetched)
+    for (int y : {std::clamp(row - 1, 0, height_ - 1), std::min(row, height_ - 1)}) {
+        const char *a = static_cast<const char *>(half_.empty() ? &image_->at(column, y) : half_.address(column, y));
+        const char *b = static_cast<const char *>(half_.empty() ? &image_->at(last, y) : half_.address(last, y));
+        for (uintptr_t line = uintptr_t(a) & ~uintptr_t(63); line <= uintptr_t(b); line += 64)
+            __builtin_prefetch(reinterpret_cast<const void *>(line));
+    }
+}
+
 Color3 EnvironmentMap::lookup(const Footprint &f) const {
     Color3 c = (f.t[0] * (1 - f.tx) + f.t[1] * f.tx) * (1 - f.ty) + (f.t[2] * (1 - f.tx) + f.t[3] * f.tx) * f.ty;
     return c * scale_;
@@ -152,7 +163,12 @@ bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
     Vec2f uv;
     float pdfUV, v[4];
     BilinearDistribution2D::Cell cell;
-    if (!dist_.locate(u, cell)) return false;
+    // The texels the cell's vertex values come from are fetched while the search reads
+    // the cell's cdf: both are mostly cache misses, and the second waits on the first.
+    auto prefetch = [this](size_t band, size_t column) {
+        prefetchCells(int(band), int(column), int(BilinearDistribution2D::kFan));
+    };
+    if (!dist_.locate(u, cell, prefetch)) return false;
     Footprint fc = cellFootprint(int(cell.j), int(cell.i));
     cellValues(fc, v);
     if (!dist_.place(cell, v, uv, pdfUV)) return false;

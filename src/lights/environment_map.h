@@ -7,8 +7,8 @@
 // distribution whose density (w.r.t. du dv) is the bilinear interpolation of luminance x
 // sin(theta) between the texel centres, the lookup's own interpolation, so every direction
 // the lookup lights has a non-zero pdf and a small sun is drawn in proportion to its
-// radiance within each texel. (An interval lighter than float resolution of its row's
-// cdf, under 6e-8 of the row, is never drawn, though its pdf is not 0; with MIS the BSDF
+// radiance within each texel. (A cell lighter than float resolution of its band's
+// cdf, under 6e-8 of the band, is never drawn, though its pdf is not 0; with MIS the BSDF
 // samples still find it.)
 //
 // Portals (pbrt-v4's name) are rectangles, such as windows, through which the map lights
@@ -74,6 +74,10 @@ private:
     /// The grid cell between grid rows j, j + 1 and columns i, i + 1, as a footprint.
     Footprint cellFootprint(int row, int x0) const;
     void fetchTexels(Footprint &f) const;
+    /// Prefetches the texels of the sampling grid's cells `column` .. `column` + count - 1
+    /// in the band between grid rows `row` and `row` + 1. (Inlined: GCC would take an
+    /// out-of-line call for one without side effects, and drop it.)
+    [[gnu::always_inline]] inline void prefetchCells(int row, int column, int count) const;
     Color3 texel(int x, int y) const { return half_.empty() ? image_->at(x, y) : half_.at(x, y); }
     Color3 lookup(const Footprint &f) const;
     /// A vertex of the sampling grid: a texel's luminance x sin(theta) of the grid row.
