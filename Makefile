@@ -77,12 +77,12 @@ bench: build-release
 	@bench/run.sh
 	@bench/scaling.sh
 	@python3 bench/portal.py
-	@bench/env_cost.sh
 	@bench/robust_leaks.sh
 	@dpkg-query -W -f='$${Status}' libllvm19 2>/dev/null | grep -q "install ok installed" || \
 	  (apt-get install -y -q libllvm19 >/dev/null 2>&1 || sudo -n apt-get install -y -q libllvm19 >/dev/null 2>&1 || \
 	   echo "Mitsuba's llvm_ad_rgb needs libllvm19: apt-get install libllvm19")
 	@[ -x bench/.venv/bin/python ] || (python3 -m venv bench/.venv && bench/.venv/bin/pip install -q mitsuba numpy)
+	@bench/env_cost.sh
 	@bench/.venv/bin/python bench/compare_mitsuba.py
 
 clean:

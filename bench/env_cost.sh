@@ -9,6 +9,10 @@
 # caller: before escaped rays went through LeAndPdf, this script counted 5-6% for their
 # radiance where about a quarter of the time went.) Needs perf (Debian: linux-perf); prints a note and exits
 # 0 without it.
+# The same for Mitsuba 3 (scalar_rgb, the harness's envmap_sphere, which is this scene) when
+# bench/.venv has it (make bench makes it): sampling = EnvironmentMapEmitter's
+# sample_direction + pdf_direction, radiance = its eval, over render_block, so musa's
+# share can be read against a peer's measured in the same run.
 # Usage: bench/env_cost.sh [musa binary]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,4 +53,39 @@ if render <= 0:
 print("== Environment map's share of render time (perf, 1 thread, envmap_sphere, 32 spp)")
 print("sampling (sampleMap + MIS pdf): %.1f%%   radiance of escaped rays (LeAndPdf, Le): %.1f%%"
       % (100 * (sample + pdf) / render, 100 * le / render))
+EOF
+
+py=bench/.venv/bin/python
+if ! { [ -x "$py" ] && "$py" -c "import mitsuba" 2>/dev/null; }; then
+  echo "Mitsuba 3: not in bench/.venv (make bench installs it); its share skipped"
+  exit 0
+fi
+cat > "$out/mi.py" <<'EOF'
+import sys
+sys.path.insert(0, "bench")
+import compare_mitsuba as cm, mitsuba as mi
+mi.set_variant("scalar_rgb")
+scene = mi.load_dict(cm.mitsuba_scene(mi, cm.SCENES["envmap_sphere"], [256, 256], 32))
+mi.render(scene, spp=32)
+EOF
+if ! perf record -q --call-graph dwarf,16384 -F 999 -o "$out/mi.data" "$py" "$out/mi.py" 2>"$out/mi.err"; then
+  echo "Mitsuba 3: perf record failed ($(tail -1 "$out/mi.err")); its share skipped"
+  exit 0
+fi
+perf report -i "$out/mi.data" --children --stdio -g none --sort sym 2>/dev/null > "$out/mi.txt"
+python3 - "$out/mi.txt" <<'EOF'
+import re, sys
+share = {}  # (class, method): the largest inclusive share among its entries
+for line in open(sys.argv[1]):
+    m = re.match(r"\s*([\d.]+)%\s+[\d.]+%\s+\[\.\]\s+mitsuba::(\w+)<.*>::(\w+)$", line.rstrip())
+    if m:
+        key = (m.group(2), m.group(3))
+        share[key] = max(share.get(key, 0.0), float(m.group(1)))
+render = share.get(("SamplingIntegrator", "render_block"), 0.0)
+if render <= 0:
+    sys.exit("env_cost: no Mitsuba render samples in the profile")
+env = lambda f: share.get(("EnvironmentMapEmitter", f), 0.0)
+print("Mitsuba 3 scalar_rgb (perf, all threads, the same scene, 32 spp)")
+print("sampling (sample_direction + pdf_direction): %.1f%%   radiance of escaped rays (eval): %.1f%%"
+      % (100 * (env("sample_direction") + env("pdf_direction")) / render, 100 * env("eval") / render))
 EOF
