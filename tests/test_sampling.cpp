@@ -466,7 +466,7 @@ TEST(Distribution, BilinearOfZeroValuesDrawsNothing) {
 // A distribution that keeps no copy of its values, given them cell by cell by its owner,
 // draws exactly the points and densities of one that keeps them.
 TEST(Distribution, BilinearWithValuesSuppliedByTheOwner) {
-    const int nx = 9;
+    const int nx = 41;  // more than one block of kFan cells
     std::vector<float> rowY = {0, 0.1f, 0.45f, 0.5f, 1}, values(rowY.size() * nx);
     PCG32 rng(4, 2);
     for (float &v : values) v = rng.nextFloat() < 0.2f ? 0 : rng.nextFloat() * 3;
@@ -477,7 +477,20 @@ TEST(Distribution, BilinearWithValuesSuppliedByTheOwner) {
         float pdf = 0, pdfBare = 0;
         bool a = kept.sample(u, p, pdf);
         BilinearDistribution2D::Cell c;
-        ASSERT_TRUE(bare.locate(u, c));
+        // The block it reports before its last read holds the cell it finds.
+        int blocks = 0;
+        size_t first = 0, band = 0;
+        ASSERT_TRUE(bare.locate(u, c, [&](size_t b, size_t column) {
+            ++blocks;
+            band = b;
+            first = column;
+        }));
+        ASSERT_EQ(blocks, 1);
+        EXPECT_EQ(band, c.j);
+        EXPECT_TRUE(first <= c.i && c.i < first + BilinearDistribution2D::kFan) << first << " " << c.i;
+        BilinearDistribution2D::Cell plain;
+        ASSERT_TRUE(bare.locate(u, plain));
+        EXPECT_TRUE(plain.j == c.j && plain.i == c.i && plain.ux == c.ux && plain.uy == c.uy);
         const float *r0 = &values[c.j * nx + c.i], *r1 = r0 + nx;
         float v[4] = {r0[0], r0[1], r1[0], r1[1]};
         bool b = bare.place(c, v, q, pdfBare);
