@@ -88,8 +88,7 @@ EnvironmentMap::Footprint EnvironmentMap::cellFootprint(int row, int x0) const {
     f.x0 = x0;
     f.x1 = x0 + 1 == width_ ? 0 : x0 + 1;  // grid column w repeats column 0
     f.row = row;
-    f.y0 = std::clamp(row - 1, 0, height_ - 1);
-    f.y1 = std::min(row, height_ - 1);
+    texelRows(row, f.y0, f.y1);
     f.tx = f.ty = 0;
     fetchTexels(f);
     return f;
@@ -104,10 +103,11 @@ void EnvironmentMap::fetchTexels(Footprint &f) const {
 
 inline void EnvironmentMap::prefetchCells(int row, int column, int count) const {
     int last = std::min(column + count, width_ - 1);  // (the wrapped column is not prefetched)
-    for (int y : {std::clamp(row - 1, 0, height_ - 1), std::min(row, height_ - 1)}) {
-        const char *a = static_cast<const char *>(half_.empty() ? &image_->at(column, y) : half_.address(column, y));
-        const char *b = static_cast<const char *>(half_.empty() ? &image_->at(last, y) : half_.address(last, y));
-        for (uintptr_t line = uintptr_t(a) & ~uintptr_t(63); line <= uintptr_t(b); line += 64)
+    int y[2];
+    texelRows(row, y[0], y[1]);
+    for (int k = 0; k < 2; ++k) {
+        auto a = uintptr_t(texelAddress(column, y[k])), b = uintptr_t(texelAddress(last, y[k]));
+        for (uintptr_t line = a & ~uintptr_t(63); line <= b; line += 64)
             __builtin_prefetch(reinterpret_cast<const void *>(line));
     }
 }

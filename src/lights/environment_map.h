@@ -18,6 +18,7 @@
 // image is the same with or without portals, and openings that are not portals still
 // let light in.
 #pragma once
+#include <algorithm>
 #include <vector>
 #include "core/distribution.h"
 #include "core/half_image.h"
@@ -79,6 +80,15 @@ private:
     /// out-of-line call for one without side effects, and drop it.)
     [[gnu::always_inline]] inline void prefetchCells(int row, int column, int count) const;
     Color3 texel(int x, int y) const { return half_.empty() ? image_->at(x, y) : half_.at(x, y); }
+    const void *texelAddress(int x, int y) const {
+        return half_.empty() ? static_cast<const void *>(&image_->at(x, y)) : half_.address(x, y);
+    }
+    /// The two texel rows whose centres bound grid row `row` and the one below it (a pole's
+    /// band repeats the first or last row).
+    void texelRows(int row, int &y0, int &y1) const {
+        y0 = std::clamp(row - 1, 0, height_ - 1);
+        y1 = std::min(row, height_ - 1);
+    }
     Color3 lookup(const Footprint &f) const;
     /// A vertex of the sampling grid: a texel's luminance x sin(theta) of the grid row.
     float vertexValue(const Color3 &texel, int row) const;
