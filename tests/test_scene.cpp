@@ -178,6 +178,46 @@ TEST(SceneLoad, TransparentSurfacesTintWhatCrossesThem) {
     EXPECT_EQ(t.g, 1);
 }
 
+// Shadow rays ask whether any opaque surface lies on the whole segment, and then walk the
+// pass-through surfaces alone. A ray aimed just above the top of an opaque sphere, at a
+// grazing slope, after crossing a pane near its start: offsetting the ray past the pane
+// (about 1e-4 along the pane's normal) would move its end inside the sphere, and the
+// target would be wrongly shadowed.
+TEST(SceneLoad, ShadowRaysMeetOpaqueSurfacesOnTheSegmentItself) {
+    auto s = loadSceneFromString(std::string("{") + kCamera + R"(,
+        "surfaces": [{"type": "quad", "size": 10, "material": {"type": "transparent", "color": [0.5, 1, 1]},
+                      "transform": {"translate": [0, 0, -0.01]}},
+                     {"type": "sphere", "radius": 1, "transform": {"translate": [2, 0, -1.2]}},
+                     {"type": "quad", "size": 1, "transform": {"translate": [-2, 0, -2]}}]})",
+                                 "grazing.json", {false});
+    // To 2e-5 above the sphere's top (2, 0, -0.2): seen, through the pane.
+    Color3 t = s->transmittance(Ray({0, 0, 0}, {2, 0, -0.2f}, 0, 1 - 1e-4f), nullptr);
+    EXPECT_NEAR(t.r, 0.5f, 1e-6f);
+    EXPECT_NEAR(t.g, 1.0f, 1e-6f);
+    // On into the sphere: blocked.
+    EXPECT_EQ(s->transmittance(Ray({0, 0, 0}, {2, 0, -0.2f}, 0, 1.5f), nullptr).r, 0);
+    // Through the pane onto the small opaque quad behind it: blocked; stopping short: not.
+    EXPECT_EQ(s->transmittance(Ray({-2, 0, 1}, {0, 0, -4}, 0, 1), nullptr).r, 0);
+    EXPECT_NEAR(s->transmittance(Ray({-2, 0, 1}, {0, 0, -4}, 0, 0.7f), nullptr).r, 0.5f, 1e-6f);
+}
+
+// A mesh whose faces are partly pass-through and partly opaque: a shadow ray crosses the
+// first kind (tinted) and is stopped by the second.
+TEST(SceneLoad, ShadowRaysCrossOnlyThePassThroughFacesOfAMesh) {
+    auto dir = test::tempDir("mixedmesh");
+    test::writeFile(dir / "two.obj", "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\n"
+                                     "usemtl pane\nf 1 2 3\nusemtl wall\nf 1 3 4\n");
+    auto s = loadSceneFromString(std::string("{") + kCamera + R"(,
+        "materials": [{"name": "pane", "type": "transparent", "color": [0.25, 1, 1]},
+                      {"name": "wall", "type": "lambertian"}],
+        "surfaces": [{"type": "mesh", "filename": ")" + (dir / "two.obj").string() + R"("}]})",
+                                 (dir / "s.json").string(), {false});
+    EXPECT_TRUE(s->shadowsCrossSurfaces());
+    EXPECT_NEAR(s->transmittance(Ray({0.5f, -0.5f, 1}, {0, 0, -2}, 0, 1), nullptr).r, 0.25f, 1e-6f);
+    EXPECT_EQ(s->transmittance(Ray({-0.5f, 0.5f, 1}, {0, 0, -2}, 0, 1), nullptr).r, 0);
+    EXPECT_EQ(s->transmittance(Ray({3, 0, 1}, {0, 0, -2}, 0, 1), nullptr).r, 1);  // beside it
+}
+
 // Blender's cut-outs: a mix of `transparent` and another material lets through the share
 // of rays it picks the transparent part for, seen from either side.
 TEST(SceneLoad, MixWithTransparentLetsItsShareThrough) {

@@ -45,6 +45,10 @@ void Scene::build() {
 namespace musa {
 
 Color3 Scene::transmittance(Ray ray, const Medium *m) const {
+    // An opaque surface anywhere on the segment blocks it, whatever lies before it: one
+    // any-hit query over the opaque shapes settles most shadow rays. The rest walk the
+    // pass-through shapes alone (a scene of their own) for the media between crossings.
+    if (accel_.occludedByOpaque(ray)) return Color3(0);
     // Medium lengths are measured between actual crossing points, so the offsets that
     // keep rays off the surfaces they start on do not shorten them.
     Color3 Tr(1);
@@ -52,7 +56,7 @@ Color3 Scene::transmittance(Ray ray, const Medium *m) const {
     const Vec3f end = ray(std::isinf(ray.tmax) ? 0.0f : ray.tmax), dir = normalize(ray.d);
     for (int i = 0; i < 256; ++i) {
         SurfaceHit h;
-        bool hit = accel_.intersect(ray, h);
+        bool hit = accel_.intersectPassThrough(ray, h);
         if (m) Tr *= m->transmittance(segmentStart, dir, hit ? length(h.p - segmentStart)
                                                         : (std::isinf(ray.tmax) ? INFINITY : length(end - segmentStart)));
         if (!hit) return Tr;

@@ -25,11 +25,30 @@ EmbreeScene::EmbreeScene() {
 
 EmbreeScene::~EmbreeScene() {
     if (scene_) rtcReleaseScene(scene_);
+    if (passScene_) rtcReleaseScene(passScene_);
     if (device_) rtcReleaseDevice(device_);
 }
 
+namespace {
+bool passesThrough(const Shape &s) {
+    for (const Material *m : s.materials())
+        if (m && m->isInterface()) return true;
+    return false;
+}
+void attachTo(RTCDevice device, RTCScene scene, const Shape &s, unsigned mask, std::vector<const Shape *> &byGeomId) {
+    unsigned id = s.attach(device, scene);
+    RTCGeometry g = rtcGetGeometry(scene, id);
+    rtcSetGeometryMask(g, mask);
+    rtcCommitGeometry(g);
+    if (id >= byGeomId.size()) byGeomId.resize(id + 1, nullptr);
+    byGeomId[id] = &s;
+}
+}  // namespace
+
 void EmbreeScene::build(const std::vector<ShapePtr> &shapes, Layout layout) {
     if (scene_) rtcReleaseScene(scene_);
+    if (passScene_) rtcReleaseScene(passScene_);
+    passScene_ = nullptr;
     scene_ = rtcNewScene(device_);
     primitives_ = 0;  // triangles, plus one per sphere or quad
     for (const auto &s : shapes) primitives_ += s->primitiveCount();
@@ -37,12 +56,20 @@ void EmbreeScene::build(const std::vector<ShapePtr> &shapes, Layout layout) {
     rtcSetSceneFlags(scene_, compact_ ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT : RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
     byGeomId_.clear();
+    byPassGeomId_.clear();
     for (const auto &s : shapes) {
-        unsigned id = s->attach(device_, scene_);
-        if (id >= byGeomId_.size()) byGeomId_.resize(id + 1, nullptr);
-        byGeomId_[id] = s.get();
+        bool pass = passesThrough(*s);
+        attachTo(device_, scene_, *s, pass ? kPassThroughMask : kOpaqueMask, byGeomId_);
+        if (!pass) continue;
+        if (!passScene_) {
+            passScene_ = rtcNewScene(device_);
+            rtcSetSceneFlags(passScene_, RTC_SCENE_FLAG_ROBUST);
+            rtcSetSceneBuildQuality(passScene_, RTC_BUILD_QUALITY_HIGH);
+        }
+        attachTo(device_, passScene_, *s, ~0u, byPassGeomId_);
     }
     rtcCommitScene(scene_);
+    if (passScene_) rtcCommitScene(passScene_);
     checkEmbree(device_, "build the scene");
 }
 
@@ -75,17 +102,18 @@ float EmbreeScene::nearestHitDistance(const Ray &ray) const {
     return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? INFINITY : rh.ray.tfar;
 }
 
-bool EmbreeScene::intersect(const Ray &ray, SurfaceHit &hit) const {
+bool EmbreeScene::intersectIn(RTCScene scene, const std::vector<const Shape *> &byGeomId, const Ray &ray,
+                              SurfaceHit &hit) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh = toEmbree(ray);
     ++rayCount;
-    rtcIntersect1(scene_, &ctx, &rh);
+    rtcIntersect1(scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     // A hit inside an instance (InstancedMesh) names the instance in instID and the mesh's
     // own geometry (0 in its scene) in geomID.
     unsigned id = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
-    const Shape *s = byGeomId_[id];
+    const Shape *s = byGeomId[id];
     hit.t = rh.ray.tfar;
     hit.shape = s;
     hit.primId = rh.hit.primID;
@@ -95,7 +123,7 @@ bool EmbreeScene::intersect(const Ray &ray, SurfaceHit &hit) const {
     return true;
 }
 
-bool EmbreeScene::occluded(const Ray &ray) const {
+bool EmbreeScene::occludedBy(const Ray &ray, unsigned mask) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRay r;
@@ -108,7 +136,7 @@ bool EmbreeScene::occluded(const Ray &ray) const {
     r.tnear = ray.tmin;
     r.tfar = ray.tmax;
     r.time = 0;
-    r.mask = ~0u;
+    r.mask = mask;
     r.id = 0;
     r.flags = 0;
     ++rayCount;

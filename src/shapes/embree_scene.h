@@ -24,12 +24,26 @@ public:
     bool compact() const { return compact_; }
     size_t primitives() const { return primitives_; }
     /// Nearest hit in (ray.tmin, ray.tmax); fills `hit` (except material frame work).
-    bool intersect(const Ray &ray, SurfaceHit &hit) const;
+    bool intersect(const Ray &ray, SurfaceHit &hit) const { return intersectIn(scene_, byGeomId_, ray, hit); }
     /// Distance to the nearest hit (infinity if none), and nothing else: Embree's raw
     /// traversal cost, for the throughput probe.
     float nearestHitDistance(const Ray &ray) const;
     /// Any hit in (ray.tmin, ray.tmax).
-    bool occluded(const Ray &ray) const;
+    bool occluded(const Ray &ray) const { return occludedBy(ray, ~0u); }
+
+    /// Shadow rays through pass-through surfaces (medium boundaries, `transparent`): a
+    /// shape with any pass-through material is kept apart from the opaque ones, by its
+    /// Embree mask in the whole scene and in a small scene of its own, so that one any-hit
+    /// query settles whether an opaque surface blocks the ray, and only the pass-through
+    /// shapes are walked for the media between them.
+    /// Any hit on a shape without pass-through materials in (ray.tmin, ray.tmax).
+    bool occludedByOpaque(const Ray &ray) const { return occludedBy(ray, kOpaqueMask); }
+    /// Nearest hit on a shape with pass-through materials (false when there are none).
+    bool intersectPassThrough(const Ray &ray, SurfaceHit &hit) const {
+        return passScene_ && intersectIn(passScene_, byPassGeomId_, ray, hit);
+    }
+    /// Whether any shape has a pass-through material.
+    bool hasPassThrough() const { return passScene_ != nullptr; }
     /// The same two queries for kPacket rays at once, through Embree's packet traversal
     /// (for the throughput probe: what a renderer tracing rays in packets could reach).
     static constexpr int kPacket = 8;
@@ -42,9 +56,14 @@ public:
     inline static thread_local uint64_t shadowRayCount = 0;
 
 private:
+    static constexpr unsigned kOpaqueMask = 1, kPassThroughMask = 2;
+    bool intersectIn(RTCScene scene, const std::vector<const Shape *> &byGeomId, const Ray &ray, SurfaceHit &hit) const;
+    bool occludedBy(const Ray &ray, unsigned mask) const;
+
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
-    std::vector<const Shape *> byGeomId_;
+    RTCScene passScene_ = nullptr;  // the pass-through shapes alone, or none
+    std::vector<const Shape *> byGeomId_, byPassGeomId_;
     bool compact_ = false;
     size_t primitives_ = 0;
 };
