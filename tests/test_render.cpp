@@ -436,6 +436,42 @@ TEST(Integrators, EstimatorsAgreeInMedia) {
     EXPECT_LT(var[4], var[0]);
 }
 
+// Fog around a one-sided light made of triangles, close above the camera: forced
+// in-scattering's phase samples that reach the light must see its emitting side as
+// intersect() does (the scene sets a hit's shading frame, not every shape: a first version
+// left it unset for meshes and took the light's side by chance, 3% too dark here). The
+// image means of forced and plain MIS in-scattering agree within 4 standard errors (about
+// 0.5% each, from 6 seeds).
+TEST(Integrators, ForcedInScatteringSeesTheEmittingSideOfATriangleLight) {
+    auto dir = test::tempDir("fog_tri");
+    auto mean = [&](const char *inScatter) {
+        test::writeFile(dir / "s.json", std::string(R"({"camera": {"transform": {"from": [0, -0.5, 3], "at": [0, 0, 0]},
+            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
+            "integrator": {"type": "volpath", "max_bounces": 4, "in_scatter": ")") + inScatter + R"("},
+            "media": [{"name": "fog", "type": "homogeneous", "total": 0.5, "albedo": 0.9}],
+            "materials": [{"name": "lamp", "type": "diffuse_light", "emit": 4}],
+            "surfaces": [{"type": "triangle", "material": "lamp", "positions": [[-1, 1, -1], [1, 1, -1], [1, 1, 1]]},
+                         {"type": "triangle", "material": "lamp", "positions": [[-1, 1, -1], [1, 1, 1], [-1, 1, 1]]},
+                         {"type": "sphere", "radius": 10, "interior": "fog"}]})");
+        std::vector<double> m;
+        for (int seed = 0; seed < 6; ++seed) {
+            Image img = renderFile(dir / "s.json", 200 + seed);
+            double sum = 0;
+            for (int y = 0; y < img.height(); ++y)
+                for (int x = 0; x < img.width(); ++x) sum += img.at(x, y).average();
+            m.push_back(sum / (img.width() * img.height()));
+        }
+        double mu = 0, var = 0;
+        for (double v : m) mu += v / m.size();
+        for (double v : m) var += (v - mu) * (v - mu) / (m.size() - 1);
+        return std::pair{mu, var / m.size()};
+    };
+    auto [forced, varF] = mean("forced");
+    auto [plain, varP] = mean("mis");
+    EXPECT_NEAR(forced, plain, 4 * std::sqrt(varF + varP)) << "forced " << forced << ", mis " << plain;
+    EXPECT_LT(std::sqrt(varF + varP), 0.01 * plain);  // precise enough to see a 3% bias
+}
+
 // A heterogeneous medium (a chromatic 3x3x3 grid with empty cells, in a rotated box
 // inside a sphere): phase sampling alone, NEE, MIS (forced in-scattering asked for, which
 // falls back to light sampling at real events in a grid) and the mixture agree.

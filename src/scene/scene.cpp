@@ -84,7 +84,11 @@ bool Scene::intersectThroughInterfaces(Ray ray, const Medium *m, SurfaceHit &hit
         bool found = accel_.intersect(ray, hit);
         if (m) Tr *= m->transmittance(segmentStart, dir, found ? length(hit.p - segmentStart) : INFINITY);
         if (!found) return false;
-        if (!hit.material || !hit.material->isInterface() || Tr.isBlack()) return true;
+        if (!hit.material || !hit.material->isInterface() || Tr.isBlack()) {
+            hit.shading = Frame(hit.ns, hit.dpdu);  // as intersect() gives it
+            if (hit.material) hit.material->adjustShading(hit);
+            return true;
+        }
         Tr *= hit.material->transparency(hit);
         m = mediumAfter(hit, ray.d, m);
         segmentStart = hit.p;
