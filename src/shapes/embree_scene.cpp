@@ -107,7 +107,6 @@ bool EmbreeScene::intersectIn(RTCScene scene, const std::vector<const Shape *> &
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh = toEmbree(ray);
-    ++rayCount;
     rtcIntersect1(scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     // A hit inside an instance (InstancedMesh) names the instance in instID and the mesh's

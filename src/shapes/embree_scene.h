@@ -24,7 +24,10 @@ public:
     bool compact() const { return compact_; }
     size_t primitives() const { return primitives_; }
     /// Nearest hit in (ray.tmin, ray.tmax); fills `hit` (except material frame work).
-    bool intersect(const Ray &ray, SurfaceHit &hit) const { return intersectIn(scene_, byGeomId_, ray, hit); }
+    bool intersect(const Ray &ray, SurfaceHit &hit) const {
+        ++rayCount;
+        return intersectIn(scene_, byGeomId_, ray, hit);
+    }
     /// Distance to the nearest hit (infinity if none), and nothing else: Embree's raw
     /// traversal cost, for the throughput probe.
     float nearestHitDistance(const Ray &ray) const;
@@ -38,7 +41,9 @@ public:
     /// shapes are walked for the media between them.
     /// Any hit on a shape without pass-through materials in (ray.tmin, ray.tmax).
     bool occludedByOpaque(const Ray &ray) const { return occludedBy(ray, kOpaqueMask); }
-    /// Nearest hit on a shape with pass-through materials (false when there are none).
+    /// Nearest hit on a shape with pass-through materials (false when there are none). Not
+    /// counted in rayCount: the shadow ray was, by its any-hit query, and these walk a scene
+    /// of a few shapes (counting them would flatter rays/s against the throughput probe).
     bool intersectPassThrough(const Ray &ray, SurfaceHit &hit) const {
         return passScene_ && intersectIn(passScene_, byPassGeomId_, ray, hit);
     }
