@@ -44,57 +44,56 @@ void Scene::build() {
 
 namespace musa {
 
+bool Scene::walkPassThrough(Ray ray, const Medium *m, SurfaceHit &hit, Color3 &Tr) const {
+    // Medium lengths are measured between actual crossing points, so the offsets that
+    // keep rays off the surfaces they start on do not shorten them.
+    Vec3f segmentStart = ray(ray.tmin);
+    const bool bounded = !std::isinf(ray.tmax);
+    const Vec3f end = ray(bounded ? ray.tmax : 0.0f), dir = normalize(ray.d);
+    for (int i = 0; i < 256; ++i) {
+        bool crossed = accel_.intersectPassThrough(ray, hit);
+        if (m)
+            Tr *= m->transmittance(segmentStart, dir, crossed ? length(hit.p - segmentStart)
+                                                      : bounded ? length(end - segmentStart) : INFINITY);
+        if (!crossed || Tr.isBlack()) return false;
+        if (!hit.material || !hit.material->isInterface()) return true;
+        Tr *= hit.material->transparency(hit);
+        if (Tr.isBlack()) return false;
+        m = mediumAfter(hit, ray.d, m);
+        segmentStart = hit.p;
+        // Continue beyond the crossing toward the same end point.
+        Vec3f o = offsetRayOrigin(hit, ray.d);
+        float tRest = bounded ? dot(end - o, ray.d) / lengthSquared(ray.d) : INFINITY;
+        if (!(tRest > 0)) return false;  // the end lies within the offset
+        ray = Ray(o, ray.d, 0, tRest);
+    }
+    Tr = Color3(0);
+    return false;
+}
+
 Color3 Scene::transmittance(Ray ray, const Medium *m) const {
     // An opaque surface anywhere on the segment blocks it, whatever lies before it: one
     // any-hit query over the opaque shapes settles most shadow rays. The rest walk the
     // pass-through shapes alone (a scene of their own) for the media between crossings.
     if (accel_.occludedByOpaque(ray)) return Color3(0);
-    // Medium lengths are measured between actual crossing points, so the offsets that
-    // keep rays off the surfaces they start on do not shorten them.
     Color3 Tr(1);
-    Vec3f segmentStart = ray(ray.tmin);
-    const Vec3f end = ray(std::isinf(ray.tmax) ? 0.0f : ray.tmax), dir = normalize(ray.d);
-    for (int i = 0; i < 256; ++i) {
-        SurfaceHit h;
-        bool hit = accel_.intersectPassThrough(ray, h);
-        if (m) Tr *= m->transmittance(segmentStart, dir, hit ? length(h.p - segmentStart)
-                                                        : (std::isinf(ray.tmax) ? INFINITY : length(end - segmentStart)));
-        if (!hit) return Tr;
-        if (!h.material || !h.material->isInterface()) return Color3(0);
-        Tr *= h.material->transparency(h);
-        if (Tr.isBlack()) return Tr;
-        m = mediumAfter(h, ray.d, m);
-        segmentStart = h.p;
-        // Continue beyond the interface toward the same end point.
-        Vec3f o = offsetRayOrigin(h, ray.d);
-        float tRest = INFINITY;
-        if (!std::isinf(ray.tmax)) tRest = dot(end - o, ray.d) / lengthSquared(ray.d);
-        if (!(tRest > 0)) return Tr;
-        ray = Ray(o, ray.d, 0, tRest);
-    }
-    return Tr;
+    SurfaceHit h;
+    return walkPassThrough(ray, m, h, Tr) ? Color3(0) : Tr;
 }
 
 bool Scene::intersectThroughInterfaces(Ray ray, const Medium *m, SurfaceHit &hit, Color3 &Tr) const {
+    // The nearest opaque surface in one query over the opaque shapes, then the
+    // pass-through shapes up to it.
     Tr = Color3(1);
-    Vec3f segmentStart = ray(ray.tmin);
-    const Vec3f dir = normalize(ray.d);
-    for (int i = 0; i < 256; ++i) {
-        hit = SurfaceHit();
-        bool found = accel_.intersect(ray, hit);
-        if (m) Tr *= m->transmittance(segmentStart, dir, found ? length(hit.p - segmentStart) : INFINITY);
-        if (!found) return false;
-        if (!hit.material || !hit.material->isInterface() || Tr.isBlack()) {
-            hit.shading = Frame(hit.ns, hit.dpdu);  // as intersect() gives it
-            if (hit.material) hit.material->adjustShading(hit);
-            return true;
-        }
-        Tr *= hit.material->transparency(hit);
-        m = mediumAfter(hit, ray.d, m);
-        segmentStart = hit.p;
-        ray = Ray(offsetRayOrigin(hit, ray.d), ray.d);
+    SurfaceHit opaque;
+    const bool blocked = accel_.intersectOpaque(ray, opaque);
+    if (blocked) ray.tmax = opaque.t;
+    if (!walkPassThrough(ray, m, hit, Tr)) {
+        if (!blocked) return false;
+        hit = opaque;
     }
-    Tr = Color3(0);
+    hit.shading = Frame(hit.ns, hit.dpdu);  // the record intersect() gives
+    if (hit.material) hit.material->adjustShading(hit);
     return true;
 }
 

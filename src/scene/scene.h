@@ -87,6 +87,12 @@ public:
     }
 
 private:
+    /// Walks the pass-through shapes along the ray (up to ray.tmax), multiplying Tr by the
+    /// media between crossings and the surfaces' transparencies. True when it stops at a
+    /// face that is not pass-through (a pass-through shape's opaque face, in hit); false at
+    /// the end of the ray, or when Tr became black.
+    bool walkPassThrough(Ray ray, const Medium *m, SurfaceHit &hit, Color3 &Tr) const;
+
     EmbreeScene accel_;
     std::unordered_map<const Shape *, const Light *> shapeLights_;
     std::vector<const Light *> infinite_;

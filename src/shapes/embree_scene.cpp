@@ -103,10 +103,11 @@ float EmbreeScene::nearestHitDistance(const Ray &ray) const {
 }
 
 bool EmbreeScene::intersectIn(RTCScene scene, const std::vector<const Shape *> &byGeomId, const Ray &ray,
-                              SurfaceHit &hit) const {
+                              SurfaceHit &hit, unsigned mask) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh = toEmbree(ray);
+    rh.ray.mask = mask;
     rtcIntersect1(scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     // A hit inside an instance (InstancedMesh) names the instance in instID and the mesh's

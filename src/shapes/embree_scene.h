@@ -26,7 +26,7 @@ public:
     /// Nearest hit in (ray.tmin, ray.tmax); fills `hit` (except material frame work).
     bool intersect(const Ray &ray, SurfaceHit &hit) const {
         ++rayCount;
-        return intersectIn(scene_, byGeomId_, ray, hit);
+        return intersectIn(scene_, byGeomId_, ray, hit, ~0u);
     }
     /// Distance to the nearest hit (infinity if none), and nothing else: Embree's raw
     /// traversal cost, for the throughput probe.
@@ -45,7 +45,12 @@ public:
     /// counted in rayCount: the shadow ray was, by its any-hit query, and these walk a scene
     /// of a few shapes (counting them would flatter rays/s against the throughput probe).
     bool intersectPassThrough(const Ray &ray, SurfaceHit &hit) const {
-        return passScene_ && intersectIn(passScene_, byPassGeomId_, ray, hit);
+        return passScene_ && intersectIn(passScene_, byPassGeomId_, ray, hit, ~0u);
+    }
+    /// Nearest hit on a shape without pass-through materials.
+    bool intersectOpaque(const Ray &ray, SurfaceHit &hit) const {
+        ++rayCount;
+        return intersectIn(scene_, byGeomId_, ray, hit, kOpaqueMask);
     }
     /// Whether any shape has a pass-through material.
     bool hasPassThrough() const { return passScene_ != nullptr; }
@@ -62,7 +67,8 @@ public:
 
 private:
     static constexpr unsigned kOpaqueMask = 1, kPassThroughMask = 2;
-    bool intersectIn(RTCScene scene, const std::vector<const Shape *> &byGeomId, const Ray &ray, SurfaceHit &hit) const;
+    bool intersectIn(RTCScene scene, const std::vector<const Shape *> &byGeomId, const Ray &ray, SurfaceHit &hit,
+                     unsigned mask) const;
     bool occludedBy(const Ray &ray, unsigned mask) const;
 
     RTCDevice device_ = nullptr;
