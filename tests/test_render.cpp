@@ -436,6 +436,24 @@ TEST(Integrators, EstimatorsAgreeInMedia) {
     EXPECT_LT(var[4], var[0]);
 }
 
+/// The mean over pixels and colour channels of `scene` rendered with `seeds` seeds, and the
+/// variance of that mean (from the spread between seeds).
+std::pair<double, double> imageMean(const std::filesystem::path &dir, const std::string &scene, int seeds) {
+    test::writeFile(dir / "s.json", scene);
+    std::vector<double> m;
+    for (int seed = 0; seed < seeds; ++seed) {
+        Image img = renderFile(dir / "s.json", 200 + seed);
+        double sum = 0;
+        for (int y = 0; y < img.height(); ++y)
+            for (int x = 0; x < img.width(); ++x) sum += img.at(x, y).average();
+        m.push_back(sum / (img.width() * img.height()));
+    }
+    double mu = 0, var = 0;
+    for (double v : m) mu += v / m.size();
+    for (double v : m) var += (v - mu) * (v - mu) / (m.size() - 1);
+    return {mu, var / m.size()};
+}
+
 // Fog around a one-sided light made of triangles, close above the camera: forced
 // in-scattering's phase samples that reach the light must see its emitting side as
 // intersect() does (the scene sets a hit's shading frame, not every shape: a first version
@@ -444,32 +462,48 @@ TEST(Integrators, EstimatorsAgreeInMedia) {
 // 0.5% each, from 6 seeds).
 TEST(Integrators, ForcedInScatteringSeesTheEmittingSideOfATriangleLight) {
     auto dir = test::tempDir("fog_tri");
-    auto mean = [&](const char *inScatter) {
-        test::writeFile(dir / "s.json", std::string(R"({"camera": {"transform": {"from": [0, -0.5, 3], "at": [0, 0, 0]},
+    auto scene = [](const char *inScatter) {
+        return std::string(R"({"camera": {"transform": {"from": [0, -0.5, 3], "at": [0, 0, 0]},
             "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
             "integrator": {"type": "volpath", "max_bounces": 4, "in_scatter": ")") + inScatter + R"("},
             "media": [{"name": "fog", "type": "homogeneous", "total": 0.5, "albedo": 0.9}],
             "materials": [{"name": "lamp", "type": "diffuse_light", "emit": 4}],
             "surfaces": [{"type": "triangle", "material": "lamp", "positions": [[-1, 1, -1], [1, 1, -1], [1, 1, 1]]},
                          {"type": "triangle", "material": "lamp", "positions": [[-1, 1, -1], [1, 1, 1], [-1, 1, 1]]},
-                         {"type": "sphere", "radius": 10, "interior": "fog"}]})");
-        std::vector<double> m;
-        for (int seed = 0; seed < 6; ++seed) {
-            Image img = renderFile(dir / "s.json", 200 + seed);
-            double sum = 0;
-            for (int y = 0; y < img.height(); ++y)
-                for (int x = 0; x < img.width(); ++x) sum += img.at(x, y).average();
-            m.push_back(sum / (img.width() * img.height()));
-        }
-        double mu = 0, var = 0;
-        for (double v : m) mu += v / m.size();
-        for (double v : m) var += (v - mu) * (v - mu) / (m.size() - 1);
-        return std::pair{mu, var / m.size()};
+                         {"type": "sphere", "radius": 10, "interior": "fog"}]})";
     };
-    auto [forced, varF] = mean("forced");
-    auto [plain, varP] = mean("mis");
+    auto [forced, varF] = imageMean(dir, scene("forced"), 6);
+    auto [plain, varP] = imageMean(dir, scene("mis"), 6);
     EXPECT_NEAR(forced, plain, 4 * std::sqrt(varF + varP)) << "forced " << forced << ", mis " << plain;
     EXPECT_LT(std::sqrt(varF + varP), 0.01 * plain);  // precise enough to see a 3% bias
+}
+
+// Two fog-filled cubes (OBJ meshes) on a floor under a small sphere light: light sampling
+// through the cubes' faces and phase sampling alone give the same image mean. Shadow rays
+// once re-spawned past each face about 2.5e-4 off their line, so that their end, 1e-4 short
+// of the light, often fell inside the sphere: 1.1% too dark here (the image means were
+// 0.258 and 0.261), 4% with the cubes higher up.
+TEST(Integrators, ShadowRaysThroughMeshBoundariesReachASphereLight) {
+    auto dir = test::tempDir("fog_cubes");
+    test::writeFile(dir / "cube.obj", "v -0.5 -0.5 -0.5\nv 0.5 -0.5 -0.5\nv 0.5 0.5 -0.5\nv -0.5 0.5 -0.5\n"
+                                      "v -0.5 -0.5 0.5\nv 0.5 -0.5 0.5\nv 0.5 0.5 0.5\nv -0.5 0.5 0.5\n"
+                                      "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n");
+    auto scene = [&](const char *integrator, int spp) {
+        return std::string(R"({"camera": {"transform": {"from": [0, 1, 4], "at": [0, 0.3, 0]}, "vfov": 40,
+            "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": )") + std::to_string(spp) + R"(},
+            "integrator": {"type": ")" + integrator + R"(", "max_bounces": 6}, "background": 0.3,
+            "media": [{"name": "fog", "type": "homogeneous", "total": 2, "albedo": 0.8}],
+            "surfaces": [{"type": "quad", "size": 8, "transform": {"rotate": [-90, 1, 0, 0]},
+                          "material": {"type": "lambertian", "albedo": 0.6}},
+                         {"type": "mesh", "filename": "cube.obj", "interior": "fog", "transform": {"translate": [-0.7, 0.6, 0]}},
+                         {"type": "mesh", "filename": "cube.obj", "interior": "fog", "transform": {"translate": [0.7, 0.6, 0]}},
+                         {"type": "sphere", "radius": 0.3, "material": {"type": "diffuse_light", "emit": 10},
+                          "transform": {"translate": [0, 2, 1]}}]})";
+    };
+    auto [nee, varN] = imageMean(dir, scene("volpath", 64), 8);
+    auto [mats, varM] = imageMean(dir, scene("path_tracer_mats", 256), 8);
+    EXPECT_NEAR(nee, mats, 4 * std::sqrt(varN + varM)) << "volpath " << nee << ", phase sampling alone " << mats;
+    EXPECT_LT(std::sqrt(varN + varM), 0.0025 * mats);  // precise enough to see a 1% bias
 }
 
 // A heterogeneous medium (a chromatic 3x3x3 grid with empty cells, in a rotated box
