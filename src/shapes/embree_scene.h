@@ -34,11 +34,12 @@ public:
     /// Any hit in (ray.tmin, ray.tmax).
     bool occluded(const Ray &ray) const { return occludedBy(ray, ~0u); }
 
-    /// Shadow rays through pass-through surfaces (medium boundaries, `transparent`): a
-    /// shape with any pass-through material is kept apart from the opaque ones, by its
-    /// Embree mask in the whole scene and in a small scene of its own, so that one any-hit
-    /// query settles whether an opaque surface blocks the ray, and only the pass-through
-    /// shapes are walked for the media between them.
+    // Rays through pass-through surfaces (medium boundaries, `transparent`): a shape with
+    // any pass-through material is kept apart from the opaque ones, by its Embree mask in
+    // the whole scene and in a small scene of its own, so that one query over the opaque
+    // shapes settles what blocks the ray, and only the pass-through shapes are walked for
+    // the media between them.
+
     /// Any hit on a shape without pass-through materials in (ray.tmin, ray.tmax).
     bool occludedByOpaque(const Ray &ray) const { return occludedBy(ray, kOpaqueMask); }
     /// Nearest hit on a shape with pass-through materials (false when there are none). Not
@@ -52,8 +53,6 @@ public:
         ++rayCount;
         return intersectIn(scene_, byGeomId_, ray, hit, kOpaqueMask);
     }
-    /// Whether any shape has a pass-through material.
-    bool hasPassThrough() const { return passScene_ != nullptr; }
     /// The same two queries for kPacket rays at once, through Embree's packet traversal
     /// (for the throughput probe: what a renderer tracing rays in packets could reach).
     static constexpr int kPacket = 8;
