@@ -92,8 +92,7 @@ bool Scene::intersectThroughInterfaces(Ray ray, const Medium *m, SurfaceHit &hit
         if (!blocked) return false;
         hit = opaque;
     }
-    hit.shading = Frame(hit.ns, hit.dpdu);  // the record intersect() gives
-    if (hit.material) hit.material->adjustShading(hit);
+    if (hit.material) hit.material->adjustShading(hit);  // the record intersect() gives
     return true;
 }
 

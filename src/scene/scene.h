@@ -65,10 +65,10 @@ public:
     }
     const std::vector<const Light *> &infiniteLights() const { return infinite_; }
 
-    /// Nearest hit; on success also sets up the shading frame (around ns, following dpdu).
+    /// Nearest hit; on success the shape's shading frame, as the material adjusts it
+    /// (normal and bump maps).
     bool intersect(const Ray &ray, SurfaceHit &hit) const {
         if (!accel_.intersect(ray, hit)) return false;
-        hit.shading = Frame(hit.ns, hit.dpdu);
         if (hit.material) hit.material->adjustShading(hit);
         return true;
     }

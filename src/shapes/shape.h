@@ -23,7 +23,8 @@ public:
     virtual ~Shape() = default;
     /// Creates the Embree geometry, attaches it to `scene` and returns its geometry id.
     virtual unsigned attach(RTCDevice device, RTCScene scene) const = 0;
-    /// Fills position, normals, UV and tangents for a hit found by Embree.
+    /// Fills position, normals, UV, tangents and the shading frame (around ns, following
+    /// dpdu) for a hit found by Embree.
     virtual void fillHit(const Ray &ray, unsigned primId, float u, float v, float t, SurfaceHit &h) const = 0;
     virtual Bounds3 bounds() const = 0;
     virtual size_t primitiveCount() const { return 1; }

@@ -136,6 +136,7 @@ void TriangleMesh::fillHitIn(const Space &space, unsigned prim, float b1, float 
     }
     h.ng = ng;
     h.ns = ns;
+    h.shading = Frame(ns, h.dpdu);
 }
 
 void TriangleMesh::fillHit(const Ray &, unsigned prim, float b1, float b2, float, SurfaceHit &h) const {

@@ -90,13 +90,12 @@ public:
     bool cached() const { return !cache_.empty(); }
 
     /// The record of the point with barycentrics b on triangle prim, as a sample gives it:
-    /// fillHit's, with the triangle's index and the shading frame.
+    /// fillHit's, with the triangle's index.
     template <class Mesh>
     static SurfaceHit recordAt(const Mesh &mesh, unsigned prim, Vec2f b) {
         SurfaceHit h;
         mesh.fillHit(Ray(), prim, b.x, b.y, 0, h);
         h.primId = prim;
-        h.shading = Frame(h.ns, h.dpdu);
         return h;
     }
 
