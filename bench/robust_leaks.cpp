@@ -1,8 +1,11 @@
 // Why musa builds its Embree scenes with RTC_SCENE_FLAG_ROBUST: rays shot from inside
 // closed meshes (a UV sphere and a cube whose faces are grids, both with shared vertices)
 // must all hit them; this counts the ones that slip through an edge or a vertex, with and
-// without the flag, and the single-thread rays/s of each.
-// Usage (bench/robust_leaks.sh builds and runs it): robust_leaks [segments] [rays] [0 sphere | 1 cube]
+// without the flag, and the single-thread rays/s of each; as Embree triangles, or as the
+// quads musa gives Embree for big meshes (consecutive triangles that share an edge, p x y
+// and s y x, as the quad p x s y; both meshes here pair up entirely).
+// Usage (bench/robust_leaks.sh builds and runs it):
+//   robust_leaks [segments] [rays] [0 sphere | 1 cube] [0 triangles | 1 quads]
 #include <embree3/rtcore.h>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +18,7 @@ int main(int argc, char **argv) {
     int seg = argc > 1 ? atoi(argv[1]) : 256;
     long rays = argc > 2 ? atol(argv[2]) : 20000000;
     int kind = argc > 3 ? atoi(argv[3]) : 0;  // 0 UV sphere, 1 cube grid
+    bool quads = argc > 4 && atoi(argv[4]) == 1;
     std::vector<V> v; std::vector<unsigned> idx;
     if (kind == 0) {
         int rings = seg / 2;
@@ -52,14 +56,30 @@ int main(int argc, char **argv) {
         }
     }
     v.push_back({0, 0, 0});  // spare element for Embree's 16-byte loads
+    std::vector<unsigned> quad;  // consecutive pairs; a triangle left alone repeats its last vertex
+    for (size_t f = 0; quads && f < idx.size() / 3; ++f) {
+        const unsigned *a = &idx[3 * f], *b = a + 3;
+        bool paired = false;
+        for (int r = 0; r < 3 && !paired && f + 1 < idx.size() / 3; ++r)
+            for (int k = 0; k < 3 && !paired; ++k)
+                if (b[k] == a[(r + 1) % 3] && b[(k + 1) % 3] == a[r]) {
+                    quad.insert(quad.end(), {a[(r + 2) % 3], a[r], b[(k + 2) % 3], a[(r + 1) % 3]});
+                    paired = true;
+                }
+        if (!paired) quad.insert(quad.end(), {a[0], a[1], a[2], a[2]});
+        f += paired;
+    }
     for (int robust = 0; robust < 2; ++robust) {
         RTCDevice dev = rtcNewDevice(nullptr);
         RTCScene sc = rtcNewScene(dev);
         rtcSetSceneFlags(sc, robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
         rtcSetSceneBuildQuality(sc, RTC_BUILD_QUALITY_HIGH);
-        RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+        RTCGeometry g = rtcNewGeometry(dev, quads ? RTC_GEOMETRY_TYPE_QUAD : RTC_GEOMETRY_TYPE_TRIANGLE);
         rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, v.data(), 0, sizeof(V), v.size() - 1);
-        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, idx.data(), 0, 12, idx.size() / 3);
+        if (quads)
+            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, quad.data(), 0, 16, quad.size() / 4);
+        else
+            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, idx.data(), 0, 12, idx.size() / 3);
         rtcCommitGeometry(g); rtcAttachGeometry(sc, g); rtcReleaseGeometry(g); rtcCommitScene(sc);
         std::mt19937_64 rng(7);
         std::uniform_real_distribution<float> U(-1, 1);
@@ -81,8 +101,9 @@ int main(int argc, char **argv) {
             if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) ++miss;
         }
         double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        printf("%s: %zu triangles, %ld rays, %ld escaped (%.3g per million), %.2f Mrays/s\n", robust ? "robust" : "none  ",
-               idx.size() / 3, rays, miss, 1e6 * double(miss) / double(rays), rays / s / 1e6);
+        printf("%s: %zu triangles as %zu %s, %ld rays, %ld escaped (%.3g per million), %.2f Mrays/s\n",
+               robust ? "robust" : "none  ", idx.size() / 3, quads ? quad.size() / 4 : idx.size() / 3,
+               quads ? "quads" : "triangles", rays, miss, 1e6 * double(miss) / double(rays), rays / s / 1e6);
         rtcReleaseScene(sc); rtcReleaseDevice(dev);
     }
 }

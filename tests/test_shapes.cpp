@@ -1,5 +1,7 @@
 // Every shape's intersection, normals, UVs and tangents, also under transforms.
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <array>
 #include <cstring>
 #include <map>
 #include "core/rng.h"
@@ -244,6 +246,138 @@ TEST(Accelerator, CompactLayoutAboveAMillionPrimitivesAndSameHits) {
     big.bvhLayout = EmbreeScene::Layout::Fast;
     big.build();
     EXPECT_FALSE(big.accelerator().compact());
+}
+
+namespace {
+// A closed, bumpy, smooth-shaded sphere with UVs (a lat-long grid whose vertices are
+// jittered), its triangles shuffled and each turned by a random number of places, so
+// that no two neighbours are consecutive; with one lone triangle floating outside it.
+MeshData bumpySphere(int rows, int cols) {
+    PCG32 rng(3, 9);
+    MeshData d;
+    auto vertex = [&](int j, int i) { return uint32_t(j * (cols + 1) + i); };
+    for (int j = 0; j <= rows; ++j)
+        for (int i = 0; i <= cols; ++i) {
+            float theta = kPi * float(j) / float(rows), phi = 2 * kPi * float(i % cols) / float(cols);
+            float r = 1 + 0.15f * (rng.nextFloat() - 0.5f) * (j > 0 && j < rows);
+            if (i == cols) r = length(d.positions[vertex(j, 0)]);  // the seam repeats column 0
+            Vec3f n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+            d.positions.push_back(n * r);
+            d.normals.push_back(n);
+            d.uvs.emplace_back(float(i) / float(cols), float(j) / float(rows));
+        }
+    std::vector<std::array<uint32_t, 3>> tris;
+    for (int j = 0; j < rows; ++j)
+        for (int i = 0; i < cols; ++i) {
+            uint32_t a = vertex(j, i), b = vertex(j, i + 1), c = vertex(j + 1, i + 1), e = vertex(j + 1, i);
+            if (j > 0) tris.push_back({a, c, b});
+            if (j < rows - 1) tris.push_back({a, e, c});
+        }
+    for (size_t k = tris.size(); k > 1; --k) std::swap(tris[k - 1], tris[rng.nextUInt(uint32_t(k))]);
+    for (auto &t : tris) std::rotate(t.begin(), t.begin() + rng.nextUInt(3), t.end());
+    uint32_t lone = uint32_t(d.positions.size());
+    d.positions.insert(d.positions.end(), {{1.5f, 0, 0}, {1.5f, 0.5f, 0}, {1.5f, 0, 0.5f}});
+    d.normals.insert(d.normals.end(), {{1, 0, 0}, {1, 0, 0}, {1, 0, 0}});
+    d.uvs.insert(d.uvs.end(), {{0, 0}, {1, 0}, {0, 1}});
+    tris.push_back({lone, lone + 1, lone + 2});
+    for (auto &t : tris) d.indices.insert(d.indices.end(), t.begin(), t.end());
+    return d;
+}
+}  // namespace
+
+// Small meshes go to Embree as triangles and big ones as quads. Triangles that are
+// neighbours in the file pair up in the first pass (all of a grid's); the greedy pass
+// pairs neighbours wherever they are (most of the shuffled sphere's).
+TEST(Mesh, BigMeshesAreTracedAsQuadsOfTriangleNeighbours) {
+    EXPECT_EQ(gridMesh(8)->quadCount(), 0u);
+    auto grid = gridMesh(100);  // 20000 triangles
+    ASSERT_GT(grid->primitiveCount(), TriangleMesh::kPairAbove);
+    EXPECT_EQ(grid->quadCount(), grid->primitiveCount() / 2);
+    TriangleMesh sphere(bumpySphere(40, 80), Transform(), nullptr, TriangleMesh::Pairing::Always);
+    size_t n = sphere.primitiveCount();  // 40 * 80 * 2 - 2 * 80 + 1
+    ASSERT_EQ(n, 6241u);
+    EXPECT_LT(sphere.quadCount(), n * 6 / 10);
+    EXPECT_GE(sphere.quadCount(), (n + 1) / 2);
+}
+
+// A paired mesh gives the hits of the same mesh as triangles: the same triangle, point,
+// normals, UV, tangents and per-face material, for rays in every direction and rays at the
+// long edge of the lone triangle (its quad's other triangle is nothing); and a copy of it
+// (InstancedMesh) those of the mesh built in place, for the rays in every direction (at
+// an edge, the copy's rays, in its own space, may pass on the other side of it). With
+// UVs and vertex normals, and
+// without (where the default UVs follow each triangle's own vertex order).
+TEST(Mesh, QuadPairsHitWhereTheirTrianglesDo) {
+    MeshData smooth = bumpySphere(24, 48), flat = smooth;
+    flat.uvs.clear();
+    flat.normals.clear();
+    std::vector<uint32_t> faces(smooth.indices.size() / 3);
+    for (size_t f = 0; f < faces.size(); ++f) faces[f] = uint32_t(f % 3);
+    std::vector<MaterialPtr> materials;
+    for (int k = 0; k < 3; ++k)
+        materials.push_back(test::makeMaterial(R"({"type": "lambertian", "albedo": 0.)" + std::to_string(k + 1) + "}"));
+    Transform place = Transform::rotate(35, {0.3f, 1, 0.2f}) * Transform::scale({1.2f, 0.8f, -1});
+    for (const MeshData *data : {&smooth, &flat}) {
+        SCOPED_TRACE(data == &smooth ? "with UVs and normals" : "flat, without UVs");
+        auto make = [&](TriangleMesh::Pairing pairing, const Transform &xf) {
+            std::vector<uint32_t> f = faces;
+            auto m = std::make_shared<TriangleMesh>(*data, xf, &f, pairing);
+            m->setMaterials(materials, f);
+            return m;
+        };
+        auto quads = make(TriangleMesh::Pairing::Always, place), tris = make(TriangleMesh::Pairing::Never, place);
+        ASSERT_GT(quads->quadCount(), 0u);
+        ASSERT_EQ(tris->quadCount(), 0u);
+        auto proto = std::make_shared<MeshPrototype>(make(TriangleMesh::Pairing::Always, Transform()));
+        auto copy = std::make_shared<InstancedMesh>(proto, place);
+        copy->setMaterials(materials, faces);
+        OneShape a(quads), b(tris), c(copy);
+        PCG32 rng(12, 5);
+        int hits = 0, edges = 0;
+        for (int i = 0; i < 4400; ++i) {
+            Vec3f o, d;
+            if (i < 4000) {
+                o = warp::squareToUniformSphere(rng.next2D()) * 4;
+                d = normalize(warp::squareToUniformSphere(rng.next2D()) * 1.2f - o);
+            } else {  // at the lone triangle's long edge, from (1.5, 0.5, 0) to (1.5, 0, 0.5)
+                float s = rng.nextFloat(), jitter = (rng.nextFloat() - 0.5f) * 4e-7f;
+                o = place.point({3, 0.3f, 0.2f});
+                d = normalize(place.point({1.5f, 0.5f * (1 - s) + jitter, 0.5f * s}) - o);
+            }
+            SurfaceHit ha, hb, hc;
+            bool hitA = a.hit(o, d, ha), hitB = b.hit(o, d, hb), withCopy = i < 4000;
+            ASSERT_EQ(hitA, hitB) << "ray " << i;
+            if (withCopy) {
+                ASSERT_EQ(hitA, c.hit(o, d, hc)) << "ray " << i;
+            }
+            if (!hitA) continue;
+            ++hits;
+            EXPECT_LT(length(ha.p - (o + d * ha.t)), 1e-5f) << "ray " << i;  // the barycentrics place the hit
+            EXPECT_NEAR(ha.t, hb.t, 1e-5f) << "ray " << i;
+            if (withCopy) {
+                EXPECT_LT(length(hc.p - (o + d * hc.t)), 1e-4f) << "ray " << i;
+                EXPECT_NEAR(ha.t, hc.t, 1e-4f) << "ray " << i;
+            }
+            for (const SurfaceHit *h : {&hb, &hc}) {
+                if (h == &hc && !withCopy) continue;
+                if (h->primId != ha.primId) {  // on a shared edge, either triangle
+                    ++edges;
+                    EXPECT_LT(length(h->p - ha.p), 1e-4f) << "ray " << i;
+                    continue;
+                }
+                EXPECT_LT(length(h->p - ha.p), 1e-4f) << "ray " << i;
+                EXPECT_LT(length(h->ns - ha.ns), 1e-4f) << "ray " << i;
+                EXPECT_LT(length(h->ng - ha.ng), 1e-4f) << "ray " << i;
+                EXPECT_LT(std::abs(h->uv.x - ha.uv.x) + std::abs(h->uv.y - ha.uv.y), 1e-4f) << "ray " << i;
+                EXPECT_LT(length(h->dpdu - ha.dpdu), 1e-3f * length(ha.dpdu)) << "ray " << i;
+                EXPECT_LT(length(h->dpdv - ha.dpdv), 1e-3f * length(ha.dpdv)) << "ray " << i;
+                EXPECT_EQ(h->material, ha.material) << "ray " << i;
+            }
+            EXPECT_EQ(ha.material, materials[faces[ha.primId]].get()) << "ray " << i;
+        }
+        EXPECT_GT(hits, 1900);
+        EXPECT_LT(edges, 8);
+    }
 }
 
 // An OBJ file the scene uses more than once is read once and its uses are instances of

@@ -118,7 +118,7 @@ bool EmbreeScene::intersectIn(RTCScene scene, const std::vector<const Shape *> &
     hit.shape = s;
     hit.primId = rh.hit.primID;
     s->fillHit(ray, rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar, hit);
-    hit.material = s->material(rh.hit.primID);
+    hit.material = s->material(hit.primId);  // (fillHit may have mapped Embree's primitive to its own)
     hit.toViewer = -normalize(ray.d);
     return true;
 }

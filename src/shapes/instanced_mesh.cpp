@@ -39,8 +39,8 @@ unsigned InstancedMesh::attach(RTCDevice device, RTCScene scene) const {
     return id;
 }
 
-void InstancedMesh::fillHit(const Ray &, unsigned prim, float b1, float b2, float, SurfaceHit &h) const {
-    prototype_->mesh().fillHitPlaced(toWorld_, prim, b1, b2, h);
+void InstancedMesh::fillHit(const Ray &, unsigned prim, float u, float v, float, SurfaceHit &h) const {
+    prototype_->mesh().fillHitPlaced(toWorld_, prim, u, v, h);
 }
 
 }  // namespace musa

@@ -35,6 +35,10 @@ public:
 
     unsigned attach(RTCDevice device, RTCScene scene) const override;
     void fillHit(const Ray &ray, unsigned primId, float u, float v, float t, SurfaceHit &h) const override;
+    /// TriangleMesh::fillTriangle for this copy.
+    void fillTriangle(unsigned tri, float b1, float b2, SurfaceHit &h) const {
+        prototype_->mesh().fillTrianglePlaced(toWorld_, tri, b1, b2, h);
+    }
     Bounds3 bounds() const override { return bounds_; }
     size_t primitiveCount() const override { return prototype_->mesh().primitiveCount(); }
     float area(unsigned primId) const override { return prototype_->mesh().areaPlaced(toWorld_, primId); }

@@ -4,7 +4,8 @@
 
 namespace musa {
 
-TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial)
+TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial,
+                           Pairing pairing)
     : d_(std::move(data)) {
     d_.positions.reserve(d_.positions.size() + 1);  // the spare element Embree may read (attach())
     for (auto &p : d_.positions) p = toWorld.point(p);
@@ -27,7 +28,9 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
         ++kept;
     }
     d_.indices.resize(3 * kept);
+    d_.indices.shrink_to_fit();
     if (faceMaterial) faceMaterial->resize(kept);
+    if (pairing == Pairing::Always || (pairing == Pairing::Auto && primitiveCount() > kPairAbove)) pairTriangles();
     // Smooth tangents for shading frames (normal maps): the area-weighted average of the
     // faces' dp/du at each vertex, so frames do not jump at triangle edges.
     if (!d_.uvs.empty() && !d_.normals.empty()) {
@@ -46,14 +49,114 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
 
 Vec2f TriangleAreaSampler::squareToTriangle(Vec2f u) { return warp::squareToUniformTriangle(u); }
 
+namespace {
+constexpr uint32_t kUnpaired = ~0u;
+/// The edge of triangle a (a[r] -> a[r + 1]) that triangle b holds the other way round
+/// (b[k] -> b[k + 1] is a[r + 1] -> a[r]): r and k, or false when they share none. (Two
+/// triangles that share an edge the same way round face opposite sides: not a quad.)
+bool sharedEdge(const uint32_t *a, const uint32_t *b, int &r, int &k) {
+    for (r = 0; r < 3; ++r)
+        for (k = 0; k < 3; ++k)
+            if (b[k] == a[(r + 1) % 3] && b[(k + 1) % 3] == a[r]) return true;
+    return false;
+}
+}  // namespace
+
+void TriangleMesh::pairTriangles() {
+    size_t n = primitiveCount();
+    if (n >= size_t(1) << kTurnShift) return;  // (the index would not leave room for the turn)
+    const uint32_t *idx = d_.indices.data();
+    std::vector<uint32_t> partner(n, kUnpaired);
+    int r, k;
+    for (size_t f = 0; f + 1 < n; ++f)
+        if (sharedEdge(idx + 3 * f, idx + 3 * f + 3, r, k)) {
+            partner[f] = uint32_t(f + 1);
+            partner[f + 1] = uint32_t(f);
+            ++f;
+        }
+    // The rest: every edge of an unpaired triangle, bucketed by the vertex it starts at
+    // (counting sort; 12 bytes per such triangle and 4 per vertex, freed on return), so
+    // that the twin of a -> b is looked for among the edges that start at b.
+    size_t left = size_t(std::count(partner.begin(), partner.end(), kUnpaired));
+    if (left > 1) {
+        std::vector<uint32_t> start(d_.positions.size() + 1, 0), edges(3 * left);
+        for (size_t f = 0; f < n; ++f)
+            if (partner[f] == kUnpaired)
+                for (int e = 0; e < 3; ++e) ++start[idx[3 * f + size_t(e)] + 1];
+        for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+        std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+        for (size_t f = 0; f < n; ++f)
+            if (partner[f] == kUnpaired)
+                for (int e = 0; e < 3; ++e) edges[fill[idx[3 * f + size_t(e)]]++] = uint32_t(3 * f + size_t(e));
+        fill = {};
+        for (size_t f = 0; f < n; ++f) {
+            for (int e = 0; e < 3 && partner[f] == kUnpaired; ++e) {
+                uint32_t from = idx[3 * f + size_t(e)], to = idx[3 * f + size_t((e + 1) % 3)];
+                for (uint32_t j = start[to]; j < start[to + 1]; ++j) {
+                    size_t g = edges[j] / 3;
+                    int ge = int(edges[j] % 3);  // g's edge to -> idx[g's next vertex]
+                    if (g == f || partner[g] != kUnpaired || idx[3 * g + size_t((ge + 1) % 3)] != from) continue;
+                    partner[f] = uint32_t(g);
+                    partner[g] = uint32_t(f);
+                    break;
+                }
+            }
+        }
+    }
+    // A pair (a, b) sharing a's edge x -> y: the quad p x s y, with p and s the vertices
+    // off the edge, is Embree's triangles p x y (a) and s y x (b).
+    auto entry = [idx](size_t tri, uint32_t c0, uint32_t c1) {  // Embree's corners c0 c1 c2
+        uint32_t first = idx[3 * tri], turn = first == c0 ? 0 : first == c1 ? 1 : 2;
+        return uint32_t(tri) | turn << kTurnShift;
+    };
+    size_t paired = size_t(std::count_if(partner.begin(), partner.end(), [](uint32_t p) { return p != kUnpaired; }));
+    quads_.reserve(n - paired / 2);
+    for (size_t f = 0; f < n; ++f) {
+        const uint32_t *a = idx + 3 * f;
+        if (partner[f] == kUnpaired) {
+            uint32_t t = entry(f, a[0], a[1]);
+            quads_.push_back({{a[0], a[1], a[2], a[2]}, {t, t}});
+        } else if (partner[f] > f) {
+            const uint32_t *b = idx + 3 * size_t(partner[f]);
+            sharedEdge(a, b, r, k);
+            uint32_t p = a[(r + 2) % 3], x = a[r], y = a[(r + 1) % 3], s = b[(k + 2) % 3];
+            quads_.push_back({{p, x, s, y}, {entry(f, p, x), entry(partner[f], s, y)}});
+        }
+    }
+}
+
+unsigned TriangleMesh::quadHitToTriangle(unsigned quad, float &u, float &v, uint32_t i[3]) const {
+    // Embree's quad coordinates: weights 1 - u - v, u, v on v0 v1 v3 where u + v <= 1, and
+    // u + v - 1, 1 - u, 1 - v on v2 v3 v1 elsewhere. (A lone triangle's quad has no
+    // second triangle; rounding may put a hit on its long edge just past u + v = 1.)
+    const Quad &q = quads_[quad];
+    bool second = u + v > 1 && q.v[2] != q.v[3];
+    uint32_t c[3] = {q.v[0], q.v[1], q.v[3]};
+    float w[3] = {1 - u - v, u, v};
+    if (second) {
+        c[0] = q.v[2], c[1] = q.v[3], c[2] = q.v[1];
+        w[0] = u + v - 1, w[1] = 1 - u, w[2] = 1 - v;
+    }
+    uint32_t t = q.tri[second], turn = t >> kTurnShift;
+    for (uint32_t k = 0; k < 3; ++k) i[k] = c[(turn + k) % 3];
+    u = w[(turn + 1) % 3];
+    v = w[(turn + 2) % 3];
+    return t & ((1u << kTurnShift) - 1);
+}
+
 unsigned TriangleMesh::attach(RTCDevice device, RTCScene scene) const {
     // Embree reads the mesh's own arrays (no copy); the vertex array has one spare element
     // because Embree may load 16 bytes at the last vertex.
-    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    bool quads = !quads_.empty();
+    RTCGeometry g = rtcNewGeometry(device, quads ? RTC_GEOMETRY_TYPE_QUAD : RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, d_.positions.data(), 0, sizeof(Vec3f),
                                d_.positions.size());
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, d_.indices.data(), 0, 3 * sizeof(uint32_t),
-                               d_.indices.size() / 3);
+    if (quads)
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, quads_.data(), 0, sizeof(Quad),
+                                   quads_.size());
+    else
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, d_.indices.data(), 0,
+                                   3 * sizeof(uint32_t), primitiveCount());
     rtcCommitGeometry(g);
     unsigned id = rtcAttachGeometry(scene, g);
     rtcReleaseGeometry(g);
@@ -83,8 +186,7 @@ struct Placed {
 }  // namespace
 
 template <class Space>
-void TriangleMesh::fillHitIn(const Space &space, unsigned prim, float b1, float b2, SurfaceHit &h) const {
-    const uint32_t *i = &d_.indices[3 * size_t(prim)];
+void TriangleMesh::fillHitIn(const Space &space, const uint32_t *i, float b1, float b2, SurfaceHit &h) const {
     // (References, not copies, for the stored case: a copied Vec3f is moved as 8 + 4 bytes
     // through integer registers and read back as floats, and the loads wait on the stores.)
     const auto &p0 = space.point(d_.positions[i[0]]), &p1 = space.point(d_.positions[i[1]]),
@@ -139,12 +241,32 @@ void TriangleMesh::fillHitIn(const Space &space, unsigned prim, float b1, float 
     h.shading = Frame(ns, h.dpdu);
 }
 
-void TriangleMesh::fillHit(const Ray &, unsigned prim, float b1, float b2, float, SurfaceHit &h) const {
-    fillHitIn(AsStored{}, prim, b1, b2, h);
+template <class Space>
+void TriangleMesh::fillEmbreeHit(const Space &space, unsigned prim, float u, float v, SurfaceHit &h) const {
+    if (quads_.empty()) {
+        fillHitIn(space, &d_.indices[3 * size_t(prim)], u, v, h);
+        h.primId = prim;
+        return;
+    }
+    uint32_t i[3];
+    h.primId = quadHitToTriangle(prim, u, v, i);
+    fillHitIn(space, i, u, v, h);
 }
 
-void TriangleMesh::fillHitPlaced(const Transform &toWorld, unsigned prim, float b1, float b2, SurfaceHit &h) const {
-    fillHitIn(Placed{toWorld}, prim, b1, b2, h);
+void TriangleMesh::fillHit(const Ray &, unsigned prim, float u, float v, float, SurfaceHit &h) const {
+    fillEmbreeHit(AsStored{}, prim, u, v, h);
+}
+
+void TriangleMesh::fillHitPlaced(const Transform &toWorld, unsigned prim, float u, float v, SurfaceHit &h) const {
+    fillEmbreeHit(Placed{toWorld}, prim, u, v, h);
+}
+
+void TriangleMesh::fillTriangle(unsigned tri, float b1, float b2, SurfaceHit &h) const {
+    fillHitIn(AsStored{}, &d_.indices[3 * size_t(tri)], b1, b2, h);
+}
+
+void TriangleMesh::fillTrianglePlaced(const Transform &toWorld, unsigned tri, float b1, float b2, SurfaceHit &h) const {
+    fillHitIn(Placed{toWorld}, &d_.indices[3 * size_t(tri)], b1, b2, h);
 }
 
 float TriangleMesh::areaPlaced(const Transform &toWorld, unsigned prim) const {

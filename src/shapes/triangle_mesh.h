@@ -1,5 +1,11 @@
 // Triangle meshes (OBJ files and single "triangle" surfaces), stored in world space
-// and intersected by Embree's native triangle geometry.
+// and intersected by Embree's native geometry. Big meshes go to Embree as quads:
+// triangles that share an edge are paired into a quad (Embree tests a quad v0 v1 v2 v3
+// as the two triangles v0 v1 v3 and v2 v3 v1, so a pair is its two triangles exactly),
+// and the others become quads whose last two vertices are one. Half the primitives make
+// the build's references and the BVH about half the size; on small meshes Embree's
+// triangles trace faster, so they stay triangles (see kPairAbove).
+// Everything else (materials, areas, sampling, primId in hit records) counts triangles.
 #pragma once
 #include <algorithm>
 #include <string>
@@ -57,7 +63,7 @@ public:
             const Vec2f corners[3] = {{0, 0}, {1, 0}, {0, 1}};
             for (int c = 0; c < 3; ++c) {  // exactly the vertices (and their uvs), placed
                 SurfaceHit h;
-                mesh.fillHit(Ray(), prims_[k], corners[c].x, corners[c].y, 0, h);
+                mesh.fillTriangle(prims_[k], corners[c].x, corners[c].y, h);
                 f.p[c] = h.p;
                 f.uv[c] = h.uv;
             }
@@ -90,11 +96,11 @@ public:
     bool cached() const { return !cache_.empty(); }
 
     /// The record of the point with barycentrics b on triangle prim, as a sample gives it:
-    /// fillHit's, with the triangle's index.
+    /// fillTriangle's, with the triangle's index.
     template <class Mesh>
     static SurfaceHit recordAt(const Mesh &mesh, unsigned prim, Vec2f b) {
         SurfaceHit h;
-        mesh.fillHit(Ray(), prim, b.x, b.y, 0, h);
+        mesh.fillTriangle(prim, b.x, b.y, h);
         h.primId = prim;
         return h;
     }
@@ -115,15 +121,34 @@ private:
 
 class TriangleMesh final : public Shape {
 public:
+    /// Whether the triangles go to Embree paired into quads: Auto pairs meshes of more
+    /// than kPairAbove triangles. (Measured with `musa raybench`, closest hits on wavy
+    /// grids, quads against triangles: 1k triangles -8%, 10k -5%, 30k +10%, 100k +10%,
+    /// 1M even; the Cornell box's meshes, 36 triangles, -30%. Peak memory on the 1M grid,
+    /// bench/scaling.sh: 109 bytes per triangle as triangles, 85 as quads; 83 and 63 in
+    /// the compact layout.)
+    enum class Pairing { Auto, Always, Never };
+    static constexpr size_t kPairAbove = 16384;
+
     /// Takes local-space data and bakes `toWorld` in. Degenerate triangles are dropped
-    /// (their per-triangle entries in `faceMaterial`, if given and not empty, too). Area
+    /// (their per-triangle entries in `faceMaterial`, if given and not empty, too), and
+    /// the others paired into quads for Embree as `pairing` says. Area
     /// sampling needs setSamplingWeights() first (Scene::build does it for emitters only:
     /// 16 bytes per emitting triangle, and on flat-shaded meshes with up to
     /// TriangleAreaSampler::kMaxCached of them, about 200 bytes each for their records).
-    TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial = nullptr);
+    TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial = nullptr,
+                 Pairing pairing = Pairing::Auto);
 
     unsigned attach(RTCDevice device, RTCScene scene) const override;
+    /// A hit Embree reports on its primitive primId (a triangle, or a quad at quad
+    /// coordinates (u, v)): the record of the point on the triangle it falls in, whose
+    /// index goes into h.primId.
     void fillHit(const Ray &ray, unsigned primId, float u, float v, float t, SurfaceHit &h) const override;
+    /// The record at barycentrics (b1, b2) of triangle `tri` (its second and third
+    /// vertices' weights), as fillHit gives it there; h.primId is not set.
+    void fillTriangle(unsigned tri, float b1, float b2, SurfaceHit &h) const;
+    /// How many quads Embree intersects (0 when it intersects triangles).
+    size_t quadCount() const { return quads_.size(); }
     Bounds3 bounds() const override;
     size_t primitiveCount() const override { return d_.indices.size() / 3; }
     float area(unsigned primId) const override;
@@ -131,9 +156,11 @@ public:
     /// No vertex normals: the shading normal and tangents are constant on each triangle.
     bool flatShaded() const { return d_.normals.empty(); }
 
-    /// fillHit and area of a copy of this mesh placed by `toWorld` (an InstancedMesh): the
-    /// values a mesh built with that transform would give, up to rounding.
-    void fillHitPlaced(const Transform &toWorld, unsigned primId, float u, float v, SurfaceHit &h) const;
+    /// fillHit, fillTriangle and area of a copy of this mesh placed by `toWorld` (an
+    /// InstancedMesh): the values a mesh built with that transform would give, up to
+    /// rounding.
+    void fillHitPlaced(const Transform &toWorld, unsigned prim, float u, float v, SurfaceHit &h) const;
+    void fillTrianglePlaced(const Transform &toWorld, unsigned tri, float b1, float b2, SurfaceHit &h) const;
     float areaPlaced(const Transform &toWorld, unsigned primId) const;
 
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
@@ -143,10 +170,29 @@ public:
     const TriangleAreaSampler &areaSampler() const { return sampler_; }
 
 private:
+    /// The record at barycentrics (b1, b2) of the triangle with vertices i[0], i[1], i[2].
     template <class Space>
-    void fillHitIn(const Space &space, unsigned primId, float u, float v, SurfaceHit &h) const;
+    void fillHitIn(const Space &space, const uint32_t *i, float b1, float b2, SurfaceHit &h) const;
+    template <class Space>
+    void fillEmbreeHit(const Space &space, unsigned prim, float u, float v, SurfaceHit &h) const;
+    /// The triangle a hit on a quad falls in: its index and vertices, and (u, v) made its
+    /// barycentrics.
+    unsigned quadHitToTriangle(unsigned quad, float &u, float &v, uint32_t i[3]) const;
+    /// Fills quads_: consecutive triangles that share an edge first (OBJ quads and
+    /// strips), then any two that do (greedy, in triangle order).
+    void pairTriangles();
 
     MeshData d_;
+    /// A quad as Embree reads it (v, with a stride of the whole record), and its two
+    /// triangles, v0 v1 v3 then v2 v3 v1 (a lone triangle twice): each one's index, and in
+    /// the top two bits by how many places its own vertex order turns Embree's. A hit
+    /// then reads this record alone to know its triangle and the triangle's vertices.
+    struct Quad {
+        uint32_t v[4];
+        uint32_t tri[2];
+    };
+    static constexpr int kTurnShift = 30;
+    std::vector<Quad> quads_;  // paired meshes only (meshes of fewer than 2^30 triangles)
     std::vector<Vec3f> tangents_;  // per-vertex dp/du directions (meshes with UVs and normals)
     TriangleAreaSampler sampler_;
 };
