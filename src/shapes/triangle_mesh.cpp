@@ -28,7 +28,7 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
         ++kept;
     }
     d_.indices.resize(3 * kept);
-    d_.indices.shrink_to_fit();
+    d_.indices.shrink_to_fit();  // (the loader's growth slack: up to as much again)
     if (faceMaterial) faceMaterial->resize(kept);
     if (pairing == Pairing::Always || (pairing == Pairing::Auto && primitiveCount() > kPairAbove)) pairTriangles();
     // Smooth tangents for shading frames (normal maps): the area-weighted average of the
