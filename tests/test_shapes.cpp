@@ -304,9 +304,9 @@ TEST(Mesh, BigMeshesAreTracedAsQuadsOfTriangleNeighbours) {
 // normals, UV, tangents and per-face material, for rays in every direction and rays at the
 // long edge of the lone triangle (its quad's other triangle is nothing); and a copy of it
 // (InstancedMesh) those of the mesh built in place, for the rays in every direction (at
-// an edge, the copy's rays, in its own space, may pass on the other side of it). With
-// UVs and vertex normals, and
-// without (where the default UVs follow each triangle's own vertex order).
+// an edge, the copy's rays, in its own space, may pass on the other side of it). With UVs
+// and vertex normals, and without (where the default UVs follow each triangle's own
+// vertex order).
 TEST(Mesh, QuadPairsHitWhereTheirTrianglesDo) {
     MeshData smooth = bumpySphere(24, 48), flat = smooth;
     flat.uvs.clear();
