@@ -292,6 +292,32 @@ def run_mitsuba(variant, name, res, spp):
     return np.load(out).astype(np.float64), float(dt), int(peak)
 
 
+def machine_info(musa):
+    """What the ratios depend on besides the two renderers' code: the CPU and its vector
+    units (Mitsuba's llvm variant compiles its kernels for the widest one the CPU has,
+    Embree picks its kernels by them too, and musa's own code uses SSE2 alone), the core
+    count, and the versions measured."""
+    info = {"cpu": "unknown", "cores": os.cpu_count(), "vector_isa": []}
+    try:
+        with open("/proc/cpuinfo") as f:
+            text = f.read()
+        fields = dict(re.findall(r"^(model name|cpu family|model)\s*:\s*(.*)$", text, re.M))
+        info["cpu"] = "%s (family %s, model %s)" % (fields.get("model name", "?"), fields.get("cpu family", "?"),
+                                                    fields.get("model", "?"))
+        flags = set(re.search(r"^flags\s*:(.*)$", text, re.M).group(1).split())
+        info["vector_isa"] = [x for x in ("sse4_2", "avx", "avx2", "fma", "avx512f") if x in flags]
+    except (OSError, AttributeError):
+        pass
+    try:
+        from importlib.metadata import version
+        info["mitsuba"], info["drjit"] = version("mitsuba"), version("drjit")
+    except Exception:  # not installed: the Mitsuba rows say so
+        info["mitsuba"] = info["drjit"] = None
+    r = subprocess.run([musa, "--version"], capture_output=True, text=True)
+    info["musa"] = r.stdout.strip() or None
+    return info
+
+
 def compare_samplers(args, samplers, res, results):
     """musa's RMSE at equal spp for each sampler, one render each (seed 53), against the cached
     reference. The reference (independent samples) has noise of its own, in quadrature with
@@ -338,7 +364,13 @@ def main():
     args = ap.parse_args()
     os.makedirs(CACHE, exist_ok=True)
     res = [args.res, args.res]
-    results = {}
+    machine = machine_info(args.musa)
+    results = {"machine": machine}
+    print("machine: %s, %s cores, vector units %s; %s, Mitsuba %s (Dr.Jit %s)" % (
+        machine["cpu"], machine["cores"], " ".join(machine["vector_isa"]) or "?", machine["musa"],
+        machine["mitsuba"], machine["drjit"]))
+    if "avx512f" in machine["vector_isa"]:
+        print("(AVX-512 present: Mitsuba's llvm_ad_rgb runs 16 lanes wide, twice AVX2's 8)")
     print("%-14s %-18s %14s %12s %10s %10s %10s" % ("scene", "renderer", "samples/s", "range", "rays/s", "peak MiB",
                                                      "RMSE"))
     for name in args.scenes.split(","):
@@ -407,6 +439,14 @@ def main():
                                              "share_of_probe_per_run": shares,
                                              "share_of_probe_by_wall_time_median": statistics.median(wall_shares),
                                              "tracing_bound_samples_per_s": {"single": cap1, "packets_of_8": cap8}})
+        # The issue's measure: musa against the faster Mitsuba variant measured in this run.
+        peers = [(results[name][k]["samples_per_s_median"], k) for k in results[name] if k.startswith("mitsuba")]
+        if "musa" in results[name] and peers:
+            rate, peer = max(peers)
+            ratio = results[name]["musa"]["samples_per_s_median"] / rate
+            print("%-14s %-18s %.2fx the samples/s of %s (the faster variant here; target 1.5x)" % (
+                name, "  musa vs Mitsuba", ratio, peer))
+            results[name]["musa_vs_fastest_mitsuba"] = {"ratio": ratio, "peer": peer}
     samplers = [x for x in args.samplers.split(",") if x]
     if samplers:
         compare_samplers(args, samplers, res, results)
