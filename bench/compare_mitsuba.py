@@ -26,8 +26,10 @@ machine whose speed drifts (a shared virtual machine) does not compare a slow re
 a fast probe. Both renderers are timed over the render alone: Mitsuba around mi.render()
 (after load_dict), musa by its own summary line (after loading, before writing the image).
 For musa the rates by wall time, with start-up, loading and output, are printed beside
-them. Last, it compares musa's samplers (`--samplers`) by RMSE at 16 spp and at
---spp on every scene.
+them. Each scene ends with musa's samples/s over the faster Mitsuba variant's (the target is
+1.5x), and the report opens with the CPU, its vector units and the versions measured (also
+in the JSON, under "machine"), which those ratios depend on. Last, it compares musa's
+samplers (`--samplers`) by RMSE at 16 spp and at --spp on every scene.
 
 Usage: bench/compare_mitsuba.py [--musa build/release/musa] [--runs 3] [--spp 64]
 It needs Python with mitsuba and numpy: `make bench` creates bench/.venv with them.
@@ -313,8 +315,10 @@ def machine_info(musa):
         info["mitsuba"], info["drjit"] = version("mitsuba"), version("drjit")
     except Exception:  # not installed: the Mitsuba rows say so
         info["mitsuba"] = info["drjit"] = None
-    r = subprocess.run([musa, "--version"], capture_output=True, text=True)
-    info["musa"] = r.stdout.strip() or None
+    try:
+        info["musa"] = subprocess.run([musa, "--version"], capture_output=True, text=True).stdout.strip() or None
+    except OSError:  # no binary: its first render says so
+        info["musa"] = None
     return info
 
 
