@@ -15,7 +15,8 @@ so the two cannot drift. Conventions that must match:
   - density grids: both read the .vol file's values at cell centres, trilinearly; Mitsuba's
     gridvolume places its unit cube by to_world, musa's heterogeneous medium by "bounds".
 For each scene and renderer (musa; Mitsuba scalar_rgb and, when it runs, llvm_ad_rgb) it
-renders `--runs` times at equal spp and reports the median samples/s and its range, peak
+renders at equal spp in `--runs` rounds, each round one render by each renderer in turn (so
+that a drifting machine slows all of them alike), and reports the median samples/s and its range, peak
 memory, and the RMSE against a high-spp musa reference (rendered once, cached in
 bench/.cache). Mean pixel values show that both renderers agree. For musa it also runs
 `musa raybench` on the scene's geometry and weighs Embree's raw closest-hit and any-hit
@@ -27,7 +28,7 @@ a fast probe. Both renderers are timed over the render alone: Mitsuba around mi.
 (after load_dict), musa by its own summary line (after loading, before writing the image).
 For musa the rates by wall time, with start-up, loading and output, are printed beside
 them. Each scene ends with musa's samples/s over the faster Mitsuba variant's (the target is
-1.5x), and the report opens with the CPU, its vector units and the versions measured (also
+1.5x: the median of the rounds' ratios, and their range), and the report opens with the CPU, its vector units and the versions measured (also
 in the JSON, under "machine"), which those ratios depend on. Last, it compares musa's
 samplers (`--samplers`) by RMSE at 16 spp and at --spp on every scene.
 
@@ -386,27 +387,40 @@ def main():
         ref = read_pfm(ref_path + ".pfm")
         results[name] = {}
         rows = [("musa", None)] + [("mitsuba " + v, v) for v in ("scalar_rgb", "llvm_ad_rgb")]
-        for label, variant in rows:
-            rates, walls, rmses, peak, rays, means, probes = [], [], [], 0, None, [], []
-            try:
-                for k in range(args.runs):
+        # Rounds of one run of each renderer in turn, rather than all of one renderer's runs
+        # and then the next's, so that a machine whose speed drifts slows all of them alike,
+        # and each round's ratio compares renders made minutes apart at most.
+        runs = {label: {"rates": [], "walls": [], "rmses": [], "peak": 0, "rays": None, "means": [], "probes": [],
+                        "error": None} for label, _ in rows}
+        for k in range(args.runs):
+            for label, variant in rows:
+                r = runs[label]
+                if r["error"]:
+                    continue
+                try:
                     if variant is None:
-                        img, dt, rays, pk = run_musa(args.musa, musa_scene(d, res, args.spp), args.spp,
-                                                     os.path.join(CACHE, name + "_musa"))
+                        img, dt, r["rays"], pk = run_musa(args.musa, musa_scene(d, res, args.spp), args.spp,
+                                                          os.path.join(CACHE, name + "_musa"))
                         # The probe right after each render, so that each render's share of
                         # it compares the same state of a machine whose speed drifts.
-                        probes.append(run_probe(args.musa, os.path.join(CACHE, name + "_musa.json")))
-                        walls.append(res[0] * res[1] * args.spp / dt)
-                        rates.append(rays["samples_per_s"])
+                        r["probes"].append(run_probe(args.musa, os.path.join(CACHE, name + "_musa.json")))
+                        r["walls"].append(res[0] * res[1] * args.spp / dt)
+                        r["rates"].append(r["rays"]["samples_per_s"])
                     else:
                         img, dt, pk = run_mitsuba(variant, name, res, args.spp)
-                        rates.append(res[0] * res[1] * args.spp / dt)
-                    rmses.append(float(np.sqrt(np.mean((img - ref) ** 2))))
-                    means.append(float(img.mean()))
-                    peak = max(peak, pk)
-            except Exception as e:  # e.g. llvm_ad_rgb without a usable libLLVM
-                print("%-14s %-18s unavailable: %s" % (name, label, str(e)[:80]))
+                        r["rates"].append(res[0] * res[1] * args.spp / dt)
+                    r["rmses"].append(float(np.sqrt(np.mean((img - ref) ** 2))))
+                    r["means"].append(float(img.mean()))
+                    r["peak"] = max(r["peak"], pk)
+                except Exception as e:  # e.g. llvm_ad_rgb without a usable libLLVM
+                    r["error"] = str(e)
+        for label, variant in rows:
+            r = runs[label]
+            if r["error"]:
+                print("%-14s %-18s unavailable: %s" % (name, label, r["error"][:80]))
                 continue
+            rates, walls, rmses, peak, rays, means, probes = (r[x] for x in ("rates", "walls", "rmses", "peak", "rays",
+                                                                                "means", "probes"))
             med = statistics.median(rates)
             rays_s = "%.2fM" % (med * rays["rays_per_sample"] / 1e6) if rays else "-"
             print("%-14s %-18s %14.0f %5.0f-%-6.0f %10s %10.1f %10.4f   (mean %.4f, reference %.4f)" % (
@@ -443,14 +457,17 @@ def main():
                                              "share_of_probe_per_run": shares,
                                              "share_of_probe_by_wall_time_median": statistics.median(wall_shares),
                                              "tracing_bound_samples_per_s": {"single": cap1, "packets_of_8": cap8}})
-        # The issue's measure: musa against the faster Mitsuba variant measured in this run.
+        # The issue's measure: musa against the faster Mitsuba variant (by median) measured
+        # in this run, as the median of the rounds' ratios.
         peers = [(results[name][k]["samples_per_s_median"], k) for k in results[name] if k.startswith("mitsuba")]
         if "musa" in results[name] and peers:
-            rate, peer = max(peers)
-            ratio = results[name]["musa"]["samples_per_s_median"] / rate
-            print("%-14s %-18s %.2fx the samples/s of %s (the faster variant here; target 1.5x)" % (
-                name, "  musa vs Mitsuba", ratio, peer))
-            results[name]["musa_vs_fastest_mitsuba"] = {"ratio": ratio, "peer": peer}
+            peer = max(peers)[1]
+            ratios = [a / b for a, b in zip(runs["musa"]["rates"], runs[peer]["rates"])]
+            print("%-14s %-18s %.2fx the samples/s of %s (%.2f-%.2fx over the rounds; the faster variant here; "
+                  "target 1.5x)" % (name, "  musa vs Mitsuba", statistics.median(ratios), peer, min(ratios),
+                                     max(ratios)))
+            results[name]["musa_vs_fastest_mitsuba"] = {"ratio_median": statistics.median(ratios),
+                                                        "ratio_per_round": ratios, "peer": peer}
     samplers = [x for x in args.samplers.split(",") if x]
     if samplers:
         compare_samplers(args, samplers, res, results)
