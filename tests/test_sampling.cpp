@@ -136,6 +136,33 @@ TEST(Sampler, SobolDimensionOneMatchesItsDirectionNumbersAtEveryIndexBit) {
     }
 }
 
+TEST(Sampler, SobolDrawsFollowTheirDefinitionInEveryDimension) {
+    // The sampler's shortcuts (the reversed index kept per sample, the dimension hash's
+    // table for the first dimensions, dimension 1 tabulated reversed) against the
+    // definition: index shuffled by an Owen scramble, then dimensions 0 and 1 of it
+    // scrambled, with seeds from hashing (pixel, dimension). Past the table too.
+    auto unit = [](uint32_t bits) { return std::min(float(bits >> 8) * 0x1p-24f, 0x1.fffffep-1f); };
+    const uint64_t seed = 77;
+    SobolSampler s(64, seed);
+    for (int index : {0, 1, 37, 63}) {
+        const int x = 5, y = 9;
+        s.startPixelSample(x, y, index);
+        const uint64_t pixelHash = hashCombine(seed ^ 0x50b01u, (uint64_t(y) << 32) | uint64_t(x));
+        for (uint32_t dim = 0; dim < 600; ++dim) {
+            uint64_t d = hashCombine(pixelHash, dim);
+            uint32_t i = sobol::owenScramble(uint32_t(index), uint32_t(d));
+            float x0 = unit(sobol::owenScramble(sobol::dim0(i), uint32_t(d >> 32)));
+            if (dim % 3 == 2) {
+                ASSERT_EQ(s.next1D(), x0) << "index " << index << " dimension " << dim;
+                continue;
+            }
+            Vec2f u = s.next2D();
+            ASSERT_EQ(u.x, x0) << "index " << index << " dimension " << dim;
+            ASSERT_EQ(u.y, unit(sobol::owenScramble(sobol::dim1(i), uint32_t(mixBits(d))))) << "dimension " << dim;
+        }
+    }
+}
+
 TEST(Sampler, SobolIsANetInEveryDimension) {
     // The raw sequence first: Sobol' dimensions 0 and 1 of 2^m points are a (0,m,2)-net.
     for (int m : {4, 5, 6}) {

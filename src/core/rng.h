@@ -40,12 +40,12 @@ private:
 };
 
 /// 64-bit finaliser (MurmurHash3 fmix64), used to derive independent seeds.
-inline uint64_t mixBits(uint64_t v) {
+constexpr uint64_t mixBits(uint64_t v) {
     v ^= v >> 33; v *= 0xff51afd7ed558ccdULL;
     v ^= v >> 33; v *= 0xc4ceb9fe1a85ec53ULL;
     v ^= v >> 33;
     return v;
 }
-inline uint64_t hashCombine(uint64_t a, uint64_t b) { return mixBits(a ^ (mixBits(b) + 0x9e3779b97f4a7c15ULL)); }
+constexpr uint64_t hashCombine(uint64_t a, uint64_t b) { return mixBits(a ^ (mixBits(b) + 0x9e3779b97f4a7c15ULL)); }
 
 }  // namespace musa

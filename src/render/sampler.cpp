@@ -13,12 +13,13 @@ void IndependentSampler::startPixelSample(int x, int y, int index) {
 namespace sobol {
 
 namespace {
-uint32_t reverseBits(uint32_t v) {
+/// The bits reversed within each byte, then the bytes (one bswap for the last two of the
+/// five swap steps).
+constexpr uint32_t reverseBits(uint32_t v) {
     v = ((v >> 1) & 0x55555555u) | ((v & 0x55555555u) << 1);
     v = ((v >> 2) & 0x33333333u) | ((v & 0x33333333u) << 2);
     v = ((v >> 4) & 0x0f0f0f0fu) | ((v & 0x0f0f0f0fu) << 4);
-    v = ((v >> 8) & 0x00ff00ffu) | ((v & 0x00ff00ffu) << 8);
-    return (v >> 16) | (v << 16);
+    return __builtin_bswap32(v);
 }
 }  // namespace
 
@@ -29,7 +30,7 @@ namespace {
 // right (the rows of Pascal's triangle mod 2). The point is the xor of those whose bit is
 // set in the index; tabulated per byte of the index, that is four lookups instead of a
 // loop over 32 unpredictable bits.
-constexpr std::array<std::array<uint32_t, 256>, 4> dim1Table() {
+constexpr std::array<std::array<uint32_t, 256>, 4> dim1Table(bool reversed) {
     std::array<uint32_t, 32> v{};
     v[0] = 1u << 31;
     for (int k = 1; k < 32; ++k) v[size_t(k)] = v[size_t(k - 1)] ^ (v[size_t(k - 1)] >> 1);
@@ -39,16 +40,20 @@ constexpr std::array<std::array<uint32_t, 256>, 4> dim1Table() {
             uint32_t r = 0;
             for (size_t j = 0; j < 8; ++j)
                 if (byte & (1u << j)) r ^= v[8 * b + j];
-            t[b][byte] = r;
+            t[b][byte] = reversed ? reverseBits(r) : r;
         }
     return t;
 }
-constexpr auto kDim1 = dim1Table();
+// (and the same with each entry's bits reversed: reversal commutes with xor, so their xor is
+// dim1's value reversed, which the scramble takes)
+constexpr auto kDim1 = dim1Table(false), kDim1Reversed = dim1Table(true);
+uint32_t fromTable(const std::array<std::array<uint32_t, 256>, 4> &t, uint32_t i) {
+    return t[0][i & 0xff] ^ t[1][(i >> 8) & 0xff] ^ t[2][(i >> 16) & 0xff] ^ t[3][i >> 24];
+}
+uint32_t dim1Reversed(uint32_t i) { return fromTable(kDim1Reversed, i); }
 }  // namespace
 
-uint32_t dim1(uint32_t i) {
-    return kDim1[0][i & 0xff] ^ kDim1[1][(i >> 8) & 0xff] ^ kDim1[2][(i >> 16) & 0xff] ^ kDim1[3][i >> 24];
-}
+uint32_t dim1(uint32_t i) { return fromTable(kDim1, i); }
 
 namespace {
 /// Owen scrambling of the bit-reversed value r (returned in natural bit order). Laine and
@@ -65,6 +70,8 @@ uint32_t scrambleReversed(uint32_t r, uint32_t seed) {
 }
 /// owenScramble(dim0(i), seed): dim0 is the reversed index, so no reversal is needed.
 uint32_t scrambledDim0(uint32_t i, uint32_t seed) { return scrambleReversed(i, seed); }
+/// owenScramble(dim1(i), seed), from the reversed table.
+uint32_t scrambledDim1(uint32_t i, uint32_t seed) { return scrambleReversed(dim1Reversed(i), seed); }
 }  // namespace
 
 uint32_t owenScramble(uint32_t x, uint32_t seed) { return scrambleReversed(reverseBits(x), seed); }
@@ -73,27 +80,43 @@ uint32_t owenScramble(uint32_t x, uint32_t seed) { return scrambleReversed(rever
 
 namespace {
 float toUnit(uint32_t bits) { return std::min(float(bits >> 8) * 0x1p-24f, 0x1.fffffep-1f); }
+
+/// hashCombine(a, dim), with the inner mix of the first dimensions tabulated: every
+/// number a sampler draws hashes its dimension, and the two mixes are a chain of four
+/// 64-bit multiplies.
+constexpr size_t kTabulatedDims = 256;
+constexpr std::array<uint64_t, kTabulatedDims> dimMixTable() {
+    std::array<uint64_t, kTabulatedDims> t{};
+    for (size_t d = 0; d < kTabulatedDims; ++d) t[d] = mixBits(d) + 0x9e3779b97f4a7c15ULL;
+    return t;
+}
+constexpr auto kDimMix = dimMixTable();
+static_assert(mixBits(12345 ^ kDimMix[7]) == hashCombine(12345, 7), "kDimMix must follow hashCombine");
+uint64_t hashDimension(uint64_t a, uint32_t dim) {
+    return dim < kTabulatedDims ? mixBits(a ^ kDimMix[dim]) : hashCombine(a, dim);
+}
 }  // namespace
 
 void SobolSampler::startPixelSample(int x, int y, int index) {
     uint64_t pixel = (uint64_t(uint32_t(y)) << 32) | uint32_t(x);
     pixelHash_ = hashCombine(seed_ ^ 0x50b01u, pixel);
     index_ = uint32_t(index);
+    reversedIndex_ = sobol::dim0(index_);
     dim_ = 0;
 }
 
 // The three 32-bit scramble seeds of a dimension (index shuffle, x, y) come from one
 // 64-bit hash of (pixel, dimension) and one more mix of it.
 Vec2f SobolSampler::next2D() {
-    uint64_t d = hashCombine(pixelHash_, dim_++), e = mixBits(d);
-    uint32_t i = sobol::owenScramble(index_, uint32_t(d));
+    uint64_t d = hashDimension(pixelHash_, dim_++), e = mixBits(d);
+    uint32_t i = sobol::scrambleReversed(reversedIndex_, uint32_t(d));
     return {toUnit(sobol::scrambledDim0(i, uint32_t(d >> 32))),
-            toUnit(sobol::owenScramble(sobol::dim1(i), uint32_t(e)))};
+            toUnit(sobol::scrambledDim1(i, uint32_t(e)))};
 }
 
 float SobolSampler::next1D() {
-    uint64_t d = hashCombine(pixelHash_, dim_++);
-    uint32_t i = sobol::owenScramble(index_, uint32_t(d));
+    uint64_t d = hashDimension(pixelHash_, dim_++);
+    uint32_t i = sobol::scrambleReversed(reversedIndex_, uint32_t(d));
     return toUnit(sobol::scrambledDim0(i, uint32_t(d >> 32)));
 }
 
@@ -163,13 +186,13 @@ Vec2f ZSobolSampler::next2D() {
     uint32_t d = dim_;
     dim_ += 2;
     uint32_t i = permutedIndex(d);
-    uint64_t h = hashCombine(blockHash_, d);
-    return {toUnit(sobol::scrambledDim0(i, uint32_t(h))), toUnit(sobol::owenScramble(sobol::dim1(i), uint32_t(h >> 32)))};
+    uint64_t h = hashDimension(blockHash_, d);
+    return {toUnit(sobol::scrambledDim0(i, uint32_t(h))), toUnit(sobol::scrambledDim1(i, uint32_t(h >> 32)))};
 }
 
 float ZSobolSampler::next1D() {
     uint32_t d = dim_++;
-    return toUnit(sobol::scrambledDim0(permutedIndex(d), uint32_t(hashCombine(blockHash_, d))));
+    return toUnit(sobol::scrambledDim0(permutedIndex(d), uint32_t(hashDimension(blockHash_, d))));
 }
 
 namespace cmj {
@@ -217,7 +240,7 @@ void CMJSampler::startPixelSample(int x, int y, int index) {
     dim_ = 0;
 }
 
-uint32_t CMJSampler::dimHash() { return uint32_t(hashCombine(pixelHash_, dim_++)); }
+uint32_t CMJSampler::dimHash() { return uint32_t(hashDimension(pixelHash_, dim_++)); }
 
 Vec2f CMJSampler::next2D() {
     // With N = m*n >= spp, the first spp samples of the pattern are used; when spp is

@@ -85,7 +85,7 @@ public:
     Vec2f next2D() override;
 
 private:
-    uint32_t index_ = 0, dim_ = 0;
+    uint32_t index_ = 0, reversedIndex_ = 0, dim_ = 0;
     uint64_t pixelHash_ = 0;
 };
 
