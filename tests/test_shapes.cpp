@@ -380,6 +380,59 @@ TEST(Mesh, QuadPairsHitWhereTheirTrianglesDo) {
     }
 }
 
+// Small meshes whose triangles are all flat keep each triangle's frame, and their hits
+// are the records the full computation gives: bit for bit without vertex normals (with
+// and without UVs); with each triangle's three normals the same (tilted off the face),
+// the same but for the rounding of the normal's interpolation. Smooth normals, paired
+// meshes and big meshes compute every hit.
+TEST(Mesh, SmallFlatMeshesKeepTheirFramesAndHitAsWithout) {
+    MeshData smooth = bumpySphere(8, 16), plain = smooth, uvOnly = smooth, faceNormals;
+    plain.uvs.clear();
+    plain.normals.clear();
+    uvOnly.normals.clear();
+    PCG32 rng(8, 2);
+    for (size_t f = 0; f * 3 < smooth.indices.size(); ++f) {  // unshared vertices, one normal per face
+        const uint32_t *i = &smooth.indices[3 * f];
+        const Vec3f &a = smooth.positions[i[0]], &b = smooth.positions[i[1]], &c = smooth.positions[i[2]];
+        Vec3f n = normalize(normalize(cross(b - a, c - a)) + Vec3f(rng.nextFloat(), rng.nextFloat(), rng.nextFloat()) * 0.3f);
+        for (int k = 0; k < 3; ++k) {
+            faceNormals.positions.push_back(smooth.positions[i[k]]);
+            faceNormals.uvs.push_back(smooth.uvs[i[k]]);
+            faceNormals.normals.push_back(n);
+            faceNormals.indices.push_back(uint32_t(faceNormals.positions.size() - 1));
+        }
+    }
+    faceNormals.uvs.clear();  // (UVs and normals together get smooth tangents)
+    Transform place = Transform::rotate(25, {0.3f, 1, 0.2f}) * Transform::scale({1.2f, 0.8f, -1});
+    EXPECT_FALSE(TriangleMesh(smooth, place).keepsFrames());
+    EXPECT_FALSE(TriangleMesh(plain, place, nullptr, TriangleMesh::Pairing::Always).keepsFrames());
+    EXPECT_FALSE(gridMesh(40)->keepsFrames());  // 3200 triangles, flat
+    EXPECT_TRUE(gridMesh(20)->keepsFrames());   // 800
+    for (const MeshData *data : {&plain, &uvOnly, &faceNormals}) {
+        SCOPED_TRACE(data == &plain ? "plain" : data == &uvOnly ? "UVs, no normals" : "a normal per face");
+        TriangleMesh mesh(*data, place);
+        ASSERT_LE(mesh.primitiveCount(), TriangleMesh::kFramesUpTo);
+        ASSERT_TRUE(mesh.keepsFrames());
+        for (int k = 0; k < 4000; ++k) {
+            unsigned prim = unsigned(rng.nextUInt() % mesh.primitiveCount());
+            float u = rng.nextFloat(), v = rng.nextFloat() * (1 - u);
+            SurfaceHit hit, full;
+            mesh.fillHit(Ray(Vec3f(0), Vec3f(0, 0, 1)), prim, u, v, 1, hit);
+            mesh.fillTriangle(prim, u, v, full);
+            full.primId = prim;
+            if (data != &faceNormals) {
+                ASSERT_TRUE(test::samePoint(hit, full)) << "triangle " << prim << " at " << u << ", " << v;
+                continue;
+            }
+            ASSERT_TRUE(hit.p == full.p && hit.uv.x == full.uv.x && hit.uv.y == full.uv.y && hit.ng == full.ng &&
+                        hit.dpdu == full.dpdu && hit.dpdv == full.dpdv && hit.primId == prim);
+            for (const auto &[a, b] : {std::pair{hit.ns, full.ns}, {hit.shading.s, full.shading.s},
+                                       {hit.shading.t, full.shading.t}, {hit.shading.n, full.shading.n}})
+                ASSERT_LT(length(a - b), 1e-6f) << "triangle " << prim;
+        }
+    }
+}
+
 // An OBJ file the scene uses more than once is read once and its uses are instances of
 // one object-space mesh; each keeps its own transform (here rotated, non-uniformly scaled,
 // mirrored, and inside a transformed group) and its own materials (the usemtl names

@@ -1,5 +1,6 @@
 #include "shapes/triangle_mesh.h"
 #include <cstring>
+#include <type_traits>
 #include "core/warp.h"
 
 namespace musa {
@@ -44,6 +45,25 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
             Vec3f dpdu = (e1 * d2.y - e2 * d1.y) * (std::copysign(1.0f, det));  // length ~ area
             for (int k = 0; k < 3; ++k) tangents_[i[k]] += dpdu;
         }
+    }
+    // Small meshes whose triangles are all flat keep their frames (kFramesUpTo). Flat: no
+    // vertex normals, or a triangle's three the same (a box's face normals), where the
+    // interpolated normal is that one, up to the rounding of the interpolation. Without
+    // smooth tangents: they vary over a triangle.
+    auto flat = [&](size_t f) {
+        const uint32_t *i = &d_.indices[3 * f];
+        return d_.normals.empty() || (d_.normals[i[0]] == d_.normals[i[1]] && d_.normals[i[0]] == d_.normals[i[2]]);
+    };
+    bool keep = tangents_.empty() && quads_.empty() && primitiveCount() <= kFramesUpTo;
+    for (size_t f = 0; keep && f < primitiveCount(); ++f) keep = flat(f);
+    if (keep) {
+        std::vector<FlatFrame> frames(primitiveCount());
+        for (size_t f = 0; f < frames.size(); ++f) {
+            SurfaceHit h;
+            fillTriangle(unsigned(f), 0, 0, h);  // at the first vertex, whose normal is the triangle's
+            frames[f] = {h.ng, h.ns, h.dpdu, h.dpdv, h.shading};
+        }
+        frames_ = std::move(frames);
     }
 }
 
@@ -185,6 +205,14 @@ struct Placed {
 };
 }  // namespace
 
+void TriangleMesh::placeIn(const Vec3f &p0, const Vec3f &p1, const Vec3f &p2, const uint32_t *i, float b1, float b2,
+                           SurfaceHit &h) const {
+    float b0 = 1 - b1 - b2;
+    h.p = p0 * b0 + p1 * b1 + p2 * b2;
+    // (Without UVs, the default parameterisation uv = (b1, b2): vertices at (0,0), (1,0), (0,1).)
+    h.uv = d_.uvs.empty() ? Vec2f(b1, b2) : d_.uvs[i[0]] * b0 + d_.uvs[i[1]] * b1 + d_.uvs[i[2]] * b2;
+}
+
 template <class Space>
 void TriangleMesh::fillHitIn(const Space &space, const uint32_t *i, float b1, float b2, SurfaceHit &h) const {
     // (References, not copies, for the stored case: a copied Vec3f is moved as 8 + 4 bytes
@@ -192,7 +220,7 @@ void TriangleMesh::fillHitIn(const Space &space, const uint32_t *i, float b1, fl
     const auto &p0 = space.point(d_.positions[i[0]]), &p1 = space.point(d_.positions[i[1]]),
                &p2 = space.point(d_.positions[i[2]]);
     float b0 = 1 - b1 - b2;
-    h.p = p0 * b0 + p1 * b1 + p2 * b2;
+    placeIn(p0, p1, p2, i, b1, b2, h);
     Vec3f e1 = p1 - p0, e2 = p2 - p0;
     Vec3f n = cross(e1, e2);
     float n2 = lengthSquared(n);
@@ -201,15 +229,13 @@ void TriangleMesh::fillHitIn(const Space &space, const uint32_t *i, float b1, fl
     Vec3f ng = n / std::sqrt(n2), ns = ng;
     bool ok;
     if (d_.uvs.empty()) {
-        // The default parameterisation, uv = (b1, b2) (vertices at (0,0), (1,0), (0,1)):
-        // the general solve below reduces to dpdu = e1, dpdv = e2 exactly.
-        h.uv = Vec2f(b1, b2);
+        // With the default parameterisation (placeIn), the general solve below reduces to
+        // dpdu = e1, dpdv = e2 exactly.
         h.dpdu = e1;
         h.dpdv = e2;
         ok = n2 > 0 && std::isfinite(lengthSquared(e1));
     } else {
         const Vec2f uv0 = d_.uvs[i[0]], uv1 = d_.uvs[i[1]], uv2 = d_.uvs[i[2]];
-        h.uv = uv0 * b0 + uv1 * b1 + uv2 * b2;
         // Tangents from the UV parameterisation (solve [e1 e2] = [dpdu dpdv] * duv).
         Vec2f d1 = uv1 - uv0, d2 = uv2 - uv0;
         float det = d1.x * d2.y - d1.y * d2.x;
@@ -244,8 +270,22 @@ void TriangleMesh::fillHitIn(const Space &space, const uint32_t *i, float b1, fl
 template <class Space>
 void TriangleMesh::fillEmbreeHit(const Space &space, unsigned prim, float u, float v, SurfaceHit &h) const {
     if (quads_.empty()) {
-        fillHitIn(space, &d_.indices[3 * size_t(prim)], u, v, h);
+        const uint32_t *i = &d_.indices[3 * size_t(prim)];
         h.primId = prim;
+        if constexpr (std::is_same_v<Space, AsStored>) {
+            if (!frames_.empty()) {
+                // The point and uv as fillHitIn places them, the rest as it gave it.
+                placeIn(d_.positions[i[0]], d_.positions[i[1]], d_.positions[i[2]], i, u, v, h);
+                const FlatFrame &f = frames_[prim];
+                h.ng = f.ng;
+                h.ns = f.ns;
+                h.dpdu = f.dpdu;
+                h.dpdv = f.dpdv;
+                h.shading = f.shading;
+                return;
+            }
+        }
+        fillHitIn(space, i, u, v, h);
         return;
     }
     uint32_t i[3];

@@ -129,6 +129,12 @@ public:
     /// the compact layout.)
     enum class Pairing { Auto, Always, Never };
     static constexpr size_t kPairAbove = 16384;
+    /// Meshes of up to this many triangles, all of them flat (no vertex normals, or the
+    /// same three on each triangle), keep each triangle's normals, tangents and shading
+    /// frame (84 bytes a triangle, 84 KiB at most), so that a hit computes only its point
+    /// and uv: the rest is the same all over a flat triangle, and each costs a square root
+    /// and a division to rebuild. (Small: a bigger mesh's hits would miss in its records.)
+    static constexpr size_t kFramesUpTo = 1024;
 
     /// Takes local-space data and bakes `toWorld` in. Degenerate triangles are dropped
     /// (their per-triangle entries in `faceMaterial`, if given and not empty, too), and
@@ -155,6 +161,8 @@ public:
     const MeshData &data() const { return d_; }
     /// No vertex normals: the shading normal and tangents are constant on each triangle.
     bool flatShaded() const { return d_.normals.empty(); }
+    /// Whether hits read their triangles' kept frames (kFramesUpTo; for tests).
+    bool keepsFrames() const { return !frames_.empty(); }
 
     /// fillHit, fillTriangle and area of a copy of this mesh placed by `toWorld` (an
     /// InstancedMesh): the values a mesh built with that transform would give, up to
@@ -175,6 +183,10 @@ private:
     void fillHitIn(const Space &space, const uint32_t *i, float b1, float b2, SurfaceHit &h) const;
     template <class Space>
     void fillEmbreeHit(const Space &space, unsigned prim, float u, float v, SurfaceHit &h) const;
+    /// The parts of that record that vary over a flat triangle: the point (from its
+    /// vertices p0, p1, p2 as read) and the uv.
+    void placeIn(const Vec3f &p0, const Vec3f &p1, const Vec3f &p2, const uint32_t *i, float b1, float b2,
+                 SurfaceHit &h) const;
     /// The triangle a hit on a quad falls in: its index and vertices, and (u, v) made its
     /// barycentrics.
     unsigned quadHitToTriangle(unsigned quad, float &u, float &v, uint32_t i[3]) const;
@@ -194,6 +206,12 @@ private:
     static constexpr int kTurnShift = 30;
     std::vector<Quad> quads_;  // paired meshes only (meshes of fewer than 2^30 triangles)
     std::vector<Vec3f> tangents_;  // per-vertex dp/du directions (meshes with UVs and normals)
+    /// What a hit's record holds that is constant over a flat triangle.
+    struct FlatFrame {
+        Vec3f ng, ns, dpdu, dpdv;
+        Frame shading;
+    };
+    std::vector<FlatFrame> frames_;  // per triangle (kFramesUpTo), or empty
     TriangleAreaSampler sampler_;
 };
 
