@@ -414,7 +414,7 @@ def main():
                     r["peak"] = max(r["peak"], pk)
                 except Exception as e:  # e.g. llvm_ad_rgb without a usable libLLVM
                     r["error"] = str(e)
-        for label, variant in rows:
+        for label, _ in rows:
             r = runs[label]
             if r["error"]:
                 print("%-14s %-18s unavailable: %s" % (name, label, r["error"][:80]))

@@ -74,7 +74,6 @@ size_t Distribution1D::sampleDiscrete(float u, float *pmfOut, float *uRemapped) 
 float Distribution1D::pmf(size_t i) const { return i < size() ? float(cdf_[i + 1] - cdf_[i]) : 0; }
 
 namespace {
-constexpr size_t kFan = BilinearDistribution2D::kFan;
 size_t roundUp(size_t n, size_t m) { return (n + m - 1) / m * m; }
 
 /// t in [0, 1] where the integral of the linear density from a (at 0) to b (at 1)
