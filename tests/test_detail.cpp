@@ -1,5 +1,9 @@
 // Surface detail: normal and bump maps, tangent frames, procedural noise, wood and mix.
 #include <gtest/gtest.h>
+#include <array>
+#include <cmath>
+#include <set>
+#include "core/perlin.h"
 #include "render/renderer.h"
 #include "tests/helpers.h"
 
@@ -137,6 +141,36 @@ TEST(Noise, RangeContinuityAndDeterminism) {
         }
         EXPECT_GT(hi - lo, 0.3f) << type;
     }
+}
+
+// Perlin's improved noise: zero at the lattice points, where its gradient is one of the
+// 12 cube-edge directions (each of them met somewhere, all 16 table entries used over 512
+// points); and its values bit for bit those of the branching form of Perlin's gradient
+// function (recorded from it), so that textures keep their look.
+TEST(Noise, PerlinNoiseHasCubeEdgeGradientsAtTheLattice) {
+    std::set<std::array<int, 3>> seen;
+    const float e = 1e-3f;
+    for (int i = 0; i < 512; ++i) {
+        Vec3f p(float(i % 8) - 3, float((i / 8) % 8) + 17, float(i / 64) - 40);
+        ASSERT_EQ(perlinNoise(p), 0) << i;
+        std::array<int, 3> g{};
+        for (int k = 0; k < 3; ++k) {
+            Vec3f d(0);
+            d[k] = e;
+            float slope = (perlinNoise(p + d) - perlinNoise(p - d)) / (2 * e);
+            g[size_t(k)] = int(std::lround(slope));
+            ASSERT_NEAR(slope, float(g[size_t(k)]), 0.01f) << i;
+        }
+        ASSERT_EQ(std::abs(g[0]) + std::abs(g[1]) + std::abs(g[2]), 2) << i;  // two of +-1, one 0
+        ASSERT_TRUE(g[0] == 0 || g[1] == 0 || g[2] == 0) << i;
+        seen.insert(g);
+    }
+    EXPECT_EQ(seen.size(), 12u);
+    const std::pair<Vec3f, float> recorded[] = {
+        {{0.5f, 0.25f, 0.125f}, -0x1.d33a5ep-4f}, {{3.7f, -2.2f, 9.1f}, 0x1.4cc11ap-3f},
+        {{-11.3f, 4.05f, 0.77f}, 0x1.642d72p-6f},  {{100.9f, 250.1f, -3.3f}, 0x1.4a8416p-3f},
+        {{0.01f, 0.99f, 0.5f}, 0x1.051ae4p-2f},    {{7.25f, 7.75f, -7.5f}, 0x1.d50a8p-3f}};
+    for (const auto &[p, v] : recorded) EXPECT_EQ(perlinNoise(p), v) << p.x << " " << p.y << " " << p.z;
 }
 
 TEST(Wood, RingsAlternateAcrossTheAxisAndAreDeterministic) {

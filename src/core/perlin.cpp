@@ -21,12 +21,28 @@ const Permutation kPerm;
 
 inline float fade(float t) { return t * t * t * (t * (t * 6 - 15) + 10); }
 
+// The 12 cube-edge gradient directions (4 of them repeated to fill 16), as Perlin's
+// improved noise picks them from a hash's low 4 bits: u +- v with u, v two of x, y, z.
+// A table, not his branches: the hash is random, so they would be mispredicted.
+struct Gradient {
+    float x, y, z, pad;
+};
+constexpr std::array<Gradient, 16> kGradients = [] {
+    std::array<Gradient, 16> g{};
+    for (int h = 0; h < 16; ++h) {
+        float c[3] = {0, 0, 0};  // the coefficients of x, y, z
+        int u = h < 8 ? 0 : 1, v = h < 4 ? 1 : (h == 12 || h == 14 ? 0 : 2);
+        c[u] += (h & 1) ? -1 : 1;
+        c[v] += (h & 2) ? -1 : 1;
+        g[size_t(h)] = {c[0], c[1], c[2], 0};
+    }
+    return g;
+}();
+
+/// The gradient's dot product with (x, y, z): +-u +- v exactly (the third product is 0).
 inline float grad(int hash, float x, float y, float z) {
-    // The 12 cube-edge gradient directions (with 4 repeated to fill 16).
-    int h = hash & 15;
-    float u = h < 8 ? x : y;
-    float v = h < 4 ? y : (h == 12 || h == 14 ? x : z);
-    return ((h & 1) ? -u : u) + ((h & 2) ? -v : v);
+    const Gradient &g = kGradients[size_t(hash & 15)];
+    return g.x * x + g.y * y + g.z * z;
 }
 
 }  // namespace
