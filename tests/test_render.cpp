@@ -4,6 +4,9 @@
 #include "lights/environment_map.h"
 #include <algorithm>
 #include <array>
+#include "core/rng.h"
+#include "core/warp.h"
+#include "render/camera.h"
 #include "render/renderer.h"
 #include "tests/helpers.h"
 
@@ -203,6 +206,35 @@ TEST(Camera, PixelZeroIsTopLeftAndFovIsVertical) {
     Vec3f pa = a.o + a.d * (-3 / a.d.z), pb = b.o + b.d * (-3 / b.d.z);
     EXPECT_NEAR(length(pa - pb), 0, 1e-4f);
     EXPECT_GT(length(a.o - b.o), 0.1f);
+}
+
+// The camera's precomputed world-space film mapping gives the rays of its definition: the
+// camera-space point ((x / w - 1/2) planeW, (1/2 - y / h) planeH, -fdist) seen from the
+// lens point (lens offset, 0), both placed by the camera's transform (here rotated,
+// scaled and moved), with and without a lens.
+TEST(Camera, RaysFollowTheirDefinitionUnderTheCameraTransform) {
+    Transform toWorld = Transform::translate({1, -2, 3}) * Transform::rotate(37, {0.2f, 1, -0.4f}) *
+                        Transform::scale({1.5f, 1.5f, 1.5f});
+    PCG32 rng(3, 1);
+    for (float aperture : {0.0f, 0.3f}) {
+        const int w = 96, h = 64;
+        const float vfov = 50, fdist = 2.5f;
+        Camera cam(toWorld, vfov, fdist, aperture, w, h);
+        float planeH = 2 * std::tan(radians(vfov) / 2) * fdist, planeW = planeH * w / h;
+        for (int k = 0; k < 200; ++k) {
+            Vec2f film(rng.nextFloat() * w, rng.nextFloat() * h), uLens(rng.nextFloat(), rng.nextFloat());
+            Vec3f target((film.x / w - 0.5f) * planeW, (0.5f - film.y / h) * planeH, -fdist), lens(0);
+            if (aperture > 0) {
+                Vec2f d = warp::squareToUniformDisk(uLens) * aperture;
+                lens = Vec3f(d.x, d.y, 0);
+            }
+            Ray r = cam.generateRay(film, uLens);
+            Vec3f o = toWorld.point(lens), d = normalize(toWorld.vector(target - lens));
+            EXPECT_LT(length(r.o - o), 1e-5f) << "aperture " << aperture << ", ray " << k;
+            EXPECT_LT(length(r.d - d), 1e-5f) << "aperture " << aperture << ", ray " << k;
+            EXPECT_NEAR(length(r.d), 1, 1e-6f);
+        }
+    }
 }
 
 namespace {

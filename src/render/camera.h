@@ -27,6 +27,10 @@ private:
     float vfov_ = 90, fdist_ = 1, aperture_ = 0;
     int width_ = 512, height_ = 512;
     float planeW_ = 2, planeH_ = 2;
+    // The film mapping in world space (setResolution): the direction through film (x, y)
+    // from the lens centre is base_ + x dirX_ + y dirY_; a lens offset (a, b) moves the
+    // origin by a lensX_ + b lensY_. Each camera ray then costs no division or matrix.
+    Vec3f origin_, base_, dirX_, dirY_, lensX_, lensY_;
 };
 
 }  // namespace musa
