@@ -2,6 +2,9 @@
 // directions follow the reported pdf (chi-square), the pdf integrates to one, and
 // pdf() agrees with the pdf reported at sampling; also under transforms.
 #include <gtest/gtest.h>
+#include <cmath>
+#include "core/rng.h"
+#include "core/spherical_rectangle.h"
 #include "core/warp.h"
 #include "lights/environment_map.h"
 #include "lights/light.h"
@@ -156,6 +159,39 @@ TEST(AreaLight, RectangleSamplingIsUniformInSolidAngle) {
         EXPECT_LE(std::abs(s.p.x), 0.025f + 1e-6f);
         EXPECT_LE(std::abs(s.p.y), 0.025f + 1e-6f);
     }
+}
+
+// The solid angle of rectangles seen from near and far (1e-9 sr to nearly 2 pi), against
+// the closed form sum over the corners of atan(x y / (z r)) in long double: relative
+// error below 1e-5 everywhere (the sum of four acos it replaced was off by 1e-3 at
+// 1e-9 sr); where it is too small to be accurate, init declines (area sampling then).
+TEST(AreaLight, RectangleSolidAngleIsAccurateNearAndFar) {
+    auto F = [](long double x, long double y, long double z) { return atanl(x * y / (z * sqrtl(x * x + y * y + z * z))); };
+    PCG32 rng(4, 7);
+    int far = 0, near = 0, declined = 0;
+    for (int c = 0; c < 20000; ++c) {
+        float scale = std::pow(10.0f, rng.nextFloat() * 6 - 3);
+        Vec3f ref = Vec3f(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f) *
+                    (c % 3 == 0 ? 400.0f : c % 5 == 0 ? 0.04f : 4.0f);
+        Vec3f ex = normalize(Vec3f(1, 0.3f, -0.2f)), ey = normalize(cross(ex, Vec3f(0.1f, 1, 0.4f)));
+        SphericalRectangle::Rectangle r;
+        ASSERT_TRUE(SphericalRectangle::rectangle(Vec3f(-0.3f, 0.2f, 0.1f) * scale, ex * (0.2f + rng.nextFloat()) * scale,
+                                                  ey * (0.2f + rng.nextFloat()) * scale, r));
+        Vec3f d = r.corner - ref;
+        long double x0 = dot(d, r.x), y0 = dot(d, r.y), z = std::abs(dot(d, r.z)), x1 = x0 + r.lengthX, y1 = y0 + r.lengthY;
+        long double S = fabsl(F(x1, y1, z) - F(x0, y1, z) - F(x1, y0, z) + F(x0, y0, z));
+        SphericalRectangle sr;
+        if (!sr.init(ref, r)) {
+            ++declined;
+            continue;
+        }
+        ASSERT_NEAR(sr.solidAngle() / double(S), 1, 1e-5) << "S = " << double(S) << ", case " << c;
+        far += S < 1e-6;
+        near += S > 3;
+    }
+    EXPECT_GT(far, 500);
+    EXPECT_GT(near, 100);
+    EXPECT_LT(declined, 2000);
 }
 
 TEST(AreaLight, DiskUnderRotationAndNonUniformScale) {

@@ -1,8 +1,28 @@
 #include "core/spherical_rectangle.h"
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace musa {
+
+namespace {
+struct Complex {
+    double re, im;
+    Complex operator*(const Complex &o) const { return {re * o.re - im * o.im, re * o.im + im * o.re}; }
+};
+/// A power of two within a factor of 4 of 1 / m^2 (m > 0 and finite), from m's exponent:
+/// an exact scale, without a division.
+double inverseSquareScale(double m) {
+    uint64_t bits;
+    std::memcpy(&bits, &m, sizeof bits);
+    uint64_t e = (bits >> 52) & 0x7ff;  // m in [2^(e - 1023), 2^(e - 1022))
+    uint64_t sb = (2046 - e) << 52;     // 2^(1023 - e), within a factor 2 of 1 / m
+    double s;
+    std::memcpy(&s, &sb, sizeof s);
+    return s * s;
+}
+}  // namespace
 
 bool SphericalRectangle::rectangle(const Vec3f &corner, const Vec3f &ex, const Vec3f &ey, Rectangle &r) {
     double exl = length(ex), eyl = length(ey);
@@ -13,6 +33,8 @@ bool SphericalRectangle::rectangle(const Vec3f &corner, const Vec3f &ex, const V
     r.z = cross(r.x, r.y);
     r.lengthX = exl;
     r.lengthY = eyl;
+    r.invLengthX = 1 / exl;
+    r.invLengthY = 1 / eyl;
     return true;
 }
 
@@ -30,22 +52,37 @@ bool SphericalRectangle::init(const Vec3f &ref, const Rectangle &r) {
     // v11 x v01 and v01 x v00 (v_ij the corners), are (0, z0, -y0) / l0, (-z0, 0, x1) / l1,
     // (0, -z0, y1) / l2 and (z0, 0, -x0) / l3: the paper's form, without cross products.
     double zz = z0_ * z0_;
-    double l0 = std::sqrt(zz + y0_ * y0_), l1 = std::sqrt(zz + x1_ * x1_), l2 = std::sqrt(zz + y1_ * y1_),
-           l3 = std::sqrt(zz + x0_ * x0_);
-    // The interior angles, acos(-n_i . n_(i+1)).
-    auto angle = [](double c) { return std::acos(std::clamp(c, -1.0, 1.0)); };
-    double g0 = angle(y0_ * x1_ / (l0 * l1)), g1 = angle(-x1_ * y1_ / (l1 * l2)), g2 = angle(x0_ * y1_ / (l2 * l3)),
-           g3 = angle(-x0_ * y0_ / (l3 * l0));
+    double l0 = std::sqrt(zz + y0_ * y0_), l2 = std::sqrt(zz + y1_ * y1_);
+    // The interior angle g at each corner, between two of those planes, as the complex
+    // number cos g + i sin g times a positive factor (l_i l_(i+1), dropped): the cosine
+    // -n_i . n_(i+1), and the sine |n_i x n_(i+1)|, which is |z0| times the corner's
+    // distance from ref. The angles then add as their product's argument, so the solid
+    // angle S = g0 + g1 + g2 + g3 - 2 pi takes one atan2, not four acos. (Scaled by
+    // about 1 / m^2, m the largest coordinate, against overflow in the product of four.)
+    double inv = inverseSquareScale(std::max({std::abs(x0_), std::abs(x1_), std::abs(y0_), std::abs(y1_), -z0_}));
+    double az = -z0_ * inv;
+    auto corner = [&](double x, double y) { return std::sqrt(x * x + y * y + zz); };
+    Complex e0{y0_ * x1_ * inv, az * corner(x1_, y0_)}, e1{-x1_ * y1_ * inv, az * corner(x1_, y1_)},
+        e2{x0_ * y1_ * inv, az * corner(x0_, y1_)}, e3{-x0_ * y0_ * inv, az * corner(x0_, y0_)};
+    Complex e23 = e2 * e3, all = e0 * e1 * e23;
+    // S is in (0, 2 pi); atan2 gives it less 2 pi where it is above pi. Near 0 (a far
+    // rectangle) rounding can make the argument slightly negative: that is no S near 2 pi,
+    // which needs ref close above the rectangle, excluded above (2 pi - S > ~1e-3 there).
+    double S = std::atan2(all.im, all.re);
+    if (S < 0) S = S < -1e-6 ? S + 2 * 3.14159265358979323846 : 0;  // (in double: kPi is a float)
     b0_ = -y0_ / l0;
     c0_ = zz / (l0 * l0);
-    invLengthX_ = 1 / r.lengthX;
-    invLengthY_ = 1 / r.lengthY;
+    invLengthX_ = r.invLengthX;
+    invLengthY_ = r.invLengthY;
     b1_ = y1_ / l2;
-    k_ = 2 * 3.14159265358979323846 - g2 - g3;  // (in double: kPi is a float)
-    double S = g0 + g1 - k_;
-    // Far away, S is a small difference of angles near 2 pi: keep it only while it is
-    // accurate (relative error of ~1e-16 * 2 pi / S).
-    if (!(S > 1e-9 && std::isfinite(S))) return false;
+    // The paper's k = 2 pi - g2 - g3, kept as cos k + i sin k: the conjugate of e2 e3's
+    // direction.
+    double n23 = e23.re * e23.re + e23.im * e23.im, rn = 1 / std::sqrt(n23);
+    cosK_ = e23.re * rn;
+    sinK_ = -e23.im * rn;
+    // Far away, S is tiny: keep it only while it is accurate (its absolute error is
+    // ~1e-15, as the angles' product rounds).
+    if (!(S > 1e-9 && std::isfinite(S) && n23 > 0)) return false;
     S_ = S;
     return true;
 }
@@ -55,8 +92,13 @@ Vec2f SphericalRectangle::sample(Vec2f u) const {
     // the rectangle's x range in that direction. With cu = sign(fu) / sqrt(fu^2 + b0^2) the
     // paper's x = -cu z0 / sqrt(1 - cu^2) is -sign(fu) z0 / sqrt(fu^2 - (1 - b0^2)), and
     // 1 - b0^2 is z0^2 / (z0^2 + y0^2) from the geometry, without the cancellation.
-    double au = u.x * S_ + k_;
-    double fu = (std::cos(au) * b0_ - b1_) / std::sin(au);
+    // The paper's angle au = u.x S + k, as cos au + i sin au = (cos k + i sin k)(cos x +
+    // i sin x) with x = u.x S. (In double: float's sine and cosine here moved a few
+    // samples in a million by up to 1e-4 of the rectangle's side, where the map from au
+    // to x is steep.)
+    double x = u.x * S_, cx = std::cos(x), sx = std::sin(x);
+    double cosAu = cosK_ * cx - sinK_ * sx, sinAu = sinK_ * cx + cosK_ * sx;
+    double fu = (cosAu * b0_ - b1_) / sinAu;
     double xu = std::clamp((fu > 0 ? -z0_ : z0_) / std::sqrt(std::max(1e-24, fu * fu - c0_)), x0_, x1_);
     // y: uniform in the sine of the elevation along that line.
     double d2 = xu * xu + z0_ * z0_;

@@ -12,7 +12,7 @@ public:
     /// edges: what does not depend on the point it is seen from, for shapes to keep.
     struct Rectangle {
         Vec3f corner, x, y, z;  // z = x cross y
-        double lengthX = 0, lengthY = 0;
+        double lengthX = 0, lengthY = 0, invLengthX = 0, invLengthY = 0;
     };
     /// False if ex and ey are not orthogonal (or one is zero).
     static bool rectangle(const Vec3f &corner, const Vec3f &ex, const Vec3f &ey, Rectangle &r);
@@ -26,7 +26,8 @@ public:
 
 private:
     double x0_, x1_, y0_, y1_, z0_;  // the rectangle in a frame at ref (z toward it, z0 < 0)
-    double b0_, b1_, k_, S_ = 0;     // Urena et al.'s constants and the solid angle
+    double b0_, b1_, S_ = 0;         // Urena et al.'s constants and the solid angle
+    double cosK_, sinK_;             // and their k, as its cosine and sine
     double c0_;                      // 1 - b0^2
     double invLengthX_, invLengthY_;
 };
