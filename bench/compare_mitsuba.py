@@ -417,7 +417,9 @@ def main():
         for label, _ in rows:
             r = runs[label]
             if r["error"]:
-                print("%-14s %-18s unavailable: %s" % (name, label, r["error"][:80]))
+                # (the last line of the error says why; the first names a generated kernel)
+                why = [l for l in r["error"].strip().splitlines() if l.strip()]
+                print("%-14s %-18s unavailable: %s" % (name, label, (why[-1] if why else "")[:160]))
                 continue
             rates, walls, rmses, peak, rays, means, probes = (r[x] for x in ("rates", "walls", "rmses", "peak", "rays",
                                                                                 "means", "probes"))
@@ -463,11 +465,16 @@ def main():
         if "musa" in results[name] and peers:
             peer = max(peers)[1]
             ratios = [a / b for a, b in zip(runs["musa"]["rates"], runs[peer]["rates"])]
-            print("%-14s %-18s %.2fx the samples/s of %s (%.2f-%.2fx over the rounds; the faster variant here; "
-                  "target 1.5x)" % (name, "  musa vs Mitsuba", statistics.median(ratios), peer, min(ratios),
-                                     max(ratios)))
+            # A variant that failed (llvm_ad_rgb without a usable libLLVM) leaves a ratio
+            # against the other only, which is not the measure: say so.
+            missing = [label for label, _ in rows if label.startswith("mitsuba") and runs[label]["error"]]
+            note = ("the faster variant here; target 1.5x" if not missing else
+                    "NOT the target's measure: %s failed" % ", ".join(m.split()[-1] for m in missing))
+            print("%-14s %-18s %.2fx the samples/s of %s (%.2f-%.2fx over the rounds; %s)" % (
+                name, "  musa vs Mitsuba", statistics.median(ratios), peer, min(ratios), max(ratios), note))
             results[name]["musa_vs_fastest_mitsuba"] = {"ratio_median": statistics.median(ratios),
-                                                        "ratio_per_round": ratios, "peer": peer}
+                                                        "ratio_per_round": ratios, "peer": peer,
+                                                        "variants_failed": missing}
     samplers = [x for x in args.samplers.split(",") if x]
     if samplers:
         compare_samplers(args, samplers, res, results)
