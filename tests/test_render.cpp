@@ -206,6 +206,10 @@ TEST(Camera, PixelZeroIsTopLeftAndFovIsVertical) {
     Vec3f pa = a.o + a.d * (-3 / a.d.z), pb = b.o + b.d * (-3 / b.d.z);
     EXPECT_NEAR(length(pa - pb), 0, 1e-4f);
     EXPECT_GT(length(a.o - b.o), 0.1f);
+    // A default camera (a scene's before its JSON sets one) looks down -z with 90 degrees.
+    Ray c = Camera().generateRay({256, 256}, {0.5f, 0.5f}), corner = Camera().generateRay({0, 0}, {0.5f, 0.5f});
+    EXPECT_LT(length(c.d - Vec3f(0, 0, -1)), 1e-6f);
+    EXPECT_LT(length(corner.d - normalize(Vec3f(-1, 1, -1))), 1e-6f);
 }
 
 // The camera's precomputed world-space film mapping gives the rays of its definition: the

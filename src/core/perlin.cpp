@@ -25,7 +25,7 @@ inline float fade(float t) { return t * t * t * (t * (t * 6 - 15) + 10); }
 // improved noise picks them from a hash's low 4 bits: u +- v with u, v two of x, y, z.
 // A table, not his branches: the hash is random, so they would be mispredicted.
 struct Gradient {
-    float x, y, z, pad;
+    float x, y, z, pad;  // (16 bytes: an entry is one aligned load away)
 };
 constexpr std::array<Gradient, 16> kGradients = [] {
     std::array<Gradient, 16> g{};

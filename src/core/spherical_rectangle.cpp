@@ -7,6 +7,8 @@
 namespace musa {
 
 namespace {
+// (Not std::complex: without -ffast-math its product tests for NaN and then calls
+// __muldc3 to recover infinities, which none of these finite values need.)
 struct Complex {
     double re, im;
     Complex operator*(const Complex &o) const { return {re * o.re - im * o.im, re * o.im + im * o.re}; }

@@ -9,7 +9,8 @@ namespace musa {
 
 class Camera {
 public:
-    Camera() = default;
+    /// Looking down -z from the origin, 90 degrees, 512x512.
+    Camera() { setResolution(width_, height_); }
     Camera(const Transform &toWorld, float vfovDeg, float fdist, float aperture, int width, int height);
 
     /// Ray through film position (x, y) in pixels (0,0 = top-left corner) with lens sample uLens.
