@@ -1,4 +1,5 @@
 // Scene loading: both darts spellings, and one clear located message per class of bad input.
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -529,12 +530,16 @@ TEST(RayProbe, PacketsAgreeWithSingleRays) {
     }
 }
 
-// Every type name a registry accepts, aliases included, is in docs/scene-format.md (as
-// `name`, with spaces or underscores), so the reference cannot fall behind the code.
-TEST(SceneFormatDocs, EveryRegisteredTypeIsDocumented) {
-    std::ifstream f(std::string(MUSA_SOURCE_DIR) + "/docs/scene-format.md");
-    ASSERT_TRUE(f) << "docs/scene-format.md not found";
-    std::string doc((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+namespace {
+std::string readFile(const std::filesystem::path &path) {
+    std::ifstream f(path);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+/// The names docs/scene-format.md quotes: each `span`, and each "string" (the JSON
+/// examples' keys), canonical (separators as underscores).
+std::set<std::string> documentedNames() {
+    std::string doc = readFile(std::string(MUSA_SOURCE_DIR) + "/docs/scene-format.md");
     std::set<std::string> quoted;
     for (size_t a = doc.find('`'); a != std::string::npos; a = doc.find('`', a + 1)) {
         size_t b = doc.find('`', a + 1);
@@ -542,6 +547,50 @@ TEST(SceneFormatDocs, EveryRegisteredTypeIsDocumented) {
         quoted.insert(canonicalName(doc.substr(a + 1, b - a - 1)));
         a = b;
     }
+    // (a "string" only of name characters, so that a stray quote in prose costs no pair)
+    const char *nameChars = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789 _-";
+    for (size_t a = doc.find('"'); a != std::string::npos; a = doc.find('"', a + 1)) {
+        size_t b = doc.find_first_not_of(nameChars, a + 1);
+        if (b == std::string::npos || doc[b] != '"' || b == a + 1) continue;
+        quoted.insert(canonicalName(doc.substr(a + 1, b - a - 1)));
+        a = b;
+    }
+    return quoted;
+}
+
+/// The string literals of each brace list of them passed to a call, {"a", "b"} after a
+/// '(' or ',' (how a getter takes a key's spellings), in C++ source text.
+std::vector<std::string> braceListStrings(const std::string &src) {
+    std::vector<std::string> out;
+    for (size_t open = src.find('{'); open != std::string::npos; open = src.find('{', open + 1)) {
+        size_t before = src.find_last_not_of(" \t\n", open - 1);
+        if (before == std::string::npos || (src[before] != '(' && src[before] != ',')) continue;
+        std::vector<std::string> list;
+        size_t at = open + 1;
+        for (;;) {
+            at = src.find_first_not_of(" \t\n", at);
+            if (at == std::string::npos || src[at] != '"') break;
+            size_t end = src.find('"', at + 1);
+            if (end == std::string::npos) break;
+            list.push_back(src.substr(at + 1, end - at - 1));
+            at = src.find_first_not_of(" \t\n", end + 1);
+            if (at != std::string::npos && src[at] == ',') {
+                ++at;
+                continue;
+            }
+            if (at != std::string::npos && src[at] == '}') out.insert(out.end(), list.begin(), list.end());
+            break;
+        }
+    }
+    return out;
+}
+}  // namespace
+
+// Every type name a registry accepts, aliases included, is in docs/scene-format.md (as
+// `name`, with spaces or underscores), so the reference cannot fall behind the code.
+TEST(SceneFormatDocs, EveryRegisteredTypeIsDocumented) {
+    std::set<std::string> quoted = documentedNames();
+    ASSERT_FALSE(quoted.empty()) << "docs/scene-format.md not found";
     auto check = [&](const char *kind, const std::vector<std::string> &names) {
         EXPECT_FALSE(names.empty()) << kind;
         for (const std::string &n : names) EXPECT_TRUE(quoted.count(n)) << kind << " type \"" << n << "\" is not in docs/scene-format.md";
@@ -549,4 +598,24 @@ TEST(SceneFormatDocs, EveryRegisteredTypeIsDocumented) {
     check("texture", textureRegistry().allNames());
     check("material", materialRegistry().allNames());
     check("integrator", integratorRegistry().allNames());
+}
+
+// Every key the loader reads, in every spelling it accepts, is in docs/scene-format.md too.
+// The keys come from the source: a getter takes a key's spellings as a brace list of string
+// literals, {"max_bounces", "max_depth"} (the other such lists name types or values, which
+// are documented as well).
+TEST(SceneFormatDocs, EveryKeyTheLoaderReadsIsDocumented) {
+    std::set<std::string> quoted = documentedNames();
+    ASSERT_FALSE(quoted.empty()) << "docs/scene-format.md not found";
+    size_t keys = 0;
+    for (const auto &e : std::filesystem::recursive_directory_iterator(std::string(MUSA_SOURCE_DIR) + "/src")) {
+        std::string ext = e.path().extension().string();
+        if (ext != ".cpp" && ext != ".h") continue;
+        for (const std::string &k : braceListStrings(readFile(e.path()))) {
+            ++keys;
+            EXPECT_TRUE(quoted.count(canonicalName(k)))
+                << "\"" << k << "\" (" << e.path().filename().string() << ") is not in docs/scene-format.md";
+        }
+    }
+    EXPECT_GT(keys, 200u);  // (the scan finds the getters' lists)
 }
