@@ -8,6 +8,7 @@
 #include "core/warp.h"
 #include "lights/environment_map.h"
 #include "lights/light.h"
+#include "lights/light_bvh.h"
 #include "lights/light_sampler.h"
 #include "scene/scene.h"
 #include "shapes/instanced_mesh.h"
@@ -421,15 +422,94 @@ TEST(LightSampler, PowerProportional) {
     ASSERT_EQ(scene.lights.size(), 2u);
     LightSampler power(scene.lights, LightSampler::Mode::Power), uniform(scene.lights, LightSampler::Mode::Uniform),
         all(scene.lights, LightSampler::Mode::All);
-    EXPECT_NEAR(power.pmf(scene.lights[0].get()), 0.75f, 1e-5f);
-    EXPECT_NEAR(uniform.pmf(scene.lights[1].get()), 0.5f, 1e-5f);
+    const Vec3f p(0.3f, 2, 0.1f);  // (where the choice is made: only "bvh" depends on it)
+    EXPECT_NEAR(power.pmf(scene.lights[0].get(), p), 0.75f, 1e-5f);
+    EXPECT_NEAR(uniform.pmf(scene.lights[1].get(), p), 0.5f, 1e-5f);
     // "all" samples each light every time: probability 1 each, in the MIS weights too.
     EXPECT_TRUE(all.all());
     EXPECT_EQ(all.lights().size(), 2u);
-    EXPECT_EQ(all.pmf(scene.lights[0].get()), 1.0f);
-    EXPECT_EQ(all.pmf(scene.lights[1].get()), 1.0f);
-    EXPECT_EQ(all.pmf(nullptr), 0.0f);
+    EXPECT_EQ(all.pmf(scene.lights[0].get(), p), 1.0f);
+    EXPECT_EQ(all.pmf(scene.lights[1].get(), p), 1.0f);
+    EXPECT_EQ(all.pmf(nullptr, p), 0.0f);
     EXPECT_EQ(scene.areaLight(a.get()), scene.lights[0].get());
+}
+
+// The BVH light sampler's draws follow the probabilities pmf() reports, which sum to 1 at
+// every point and are the ones each draw reports; the light near a point is the likely one.
+TEST(LightBVH, DrawsFollowTheirProbabilities) {
+    PCG32 rng;
+    rng.seed(7, 3);
+    std::vector<LightBVH::Item> items;
+    for (int i = 0; i < 37; ++i) {
+        Vec3f c(8 * rng.nextFloat() - 4, 8 * rng.nextFloat() - 4, 8 * rng.nextFloat() - 4);
+        Vec3f half = i % 3 == 0 ? Vec3f(0) : Vec3f(rng.nextFloat(), rng.nextFloat(), 0.3f * rng.nextFloat());
+        // (some without power: they keep the floor's share)
+        items.push_back({i % 7 == 0 ? 0.0f : 0.1f + 10 * rng.nextFloat(), c - half, c + half});
+    }
+    LightBVH bvh(items);
+    ASSERT_EQ(bvh.size(), items.size());
+    for (int k = 0; k < 6; ++k) {
+        Vec3f p(10 * rng.nextFloat() - 5, 10 * rng.nextFloat() - 5, 10 * rng.nextFloat() - 5);
+        if (k == 0) p = (items[3].lo + items[3].hi) * 0.5f;  // at a point light itself
+        double sum = 0;
+        for (int i = 0; i < int(items.size()); ++i) {
+            float q = bvh.pmf(p, i);
+            EXPECT_GT(q, 0) << "item " << i;
+            sum += q;
+        }
+        EXPECT_NEAR(sum, 1, 1e-5) << "point " << k;
+        const int n = 200000;
+        std::vector<double> observed(items.size(), 0), expected(items.size(), 0);
+        for (int s = 0; s < n; ++s) {
+            float q, v;
+            int i = bvh.sample(p, rng.nextFloat(), &q, &v);
+            ASSERT_GE(i, 0);
+            ASSERT_EQ(q, bvh.pmf(p, i));
+            ASSERT_TRUE(v >= 0 && v < 1);
+            observed[size_t(i)] += 1;
+        }
+        for (size_t i = 0; i < items.size(); ++i) expected[i] = n * double(bvh.pmf(p, int(i)));
+        test::Chi2Result r = test::chi2FromCounts(observed, expected, n, 0.01, 6);
+        EXPECT_TRUE(r.passed) << "point " << k << ": " << r.message;
+    }
+    // Two equal lights: the one a point is next to takes most of its samples.
+    LightBVH two({{1, Vec3f(0), Vec3f(0)}, {1, Vec3f(10, 0, 0), Vec3f(10, 0, 0)}});
+    EXPECT_GT(two.pmf(Vec3f(1, 0, 0), 0), 0.95f);
+    EXPECT_NEAR(two.pmf(Vec3f(5, 0, 0), 0), 0.5f, 1e-6f);
+    LightBVH one({{2, Vec3f(0), Vec3f(1)}});
+    EXPECT_EQ(one.pmf(Vec3f(3, 0, 0), 0), 1.0f);
+}
+
+// "bvh" chooses between the lights without bounds (the environment) and the group of those
+// with bounds by power, as "power" does, and within the group by the BVH: the probabilities
+// of all the lights still sum to 1, and draws report them.
+TEST(LightSampler, BvhModeSplitsByPowerThenByDistance) {
+    Scene scene;
+    auto lamp = test::makeMaterial(R"({"type": "diffuse_light", "emit": 2})");
+    std::vector<ShapePtr> shapes;
+    for (int i = 0; i < 5; ++i) {
+        auto q = std::const_pointer_cast<Shape>(makeQuad({0.5f, 0.5f}, Transform::translate({3.0f * float(i), 2, 0})));
+        q->setMaterial(lamp);
+        scene.shapes.push_back(q);
+    }
+    scene.build();
+    ASSERT_EQ(scene.lights.size(), 5u);
+    std::vector<LightPtr> lights = scene.lights;
+    lights.push_back(makeConstantInfiniteLight(Color3(0.1f)));
+    LightSampler bvh(lights, LightSampler::Mode::Bvh), power(lights, LightSampler::Mode::Power);
+    const Vec3f p(0.2f, 1.5f, 0);  // under the first quad
+    double sum = 0;
+    for (const LightPtr &l : lights) sum += bvh.pmf(l.get(), p);
+    EXPECT_NEAR(sum, 1, 1e-5);
+    EXPECT_EQ(bvh.pmf(lights.back().get(), p), power.pmf(lights.back().get(), p));
+    EXPECT_GT(bvh.pmf(lights[0].get(), p), 3 * power.pmf(lights[0].get(), p));
+    PCG32 rng;
+    for (int s = 0; s < 1000; ++s) {
+        float q;
+        const Light *l = bvh.sample(rng.nextFloat(), p, &q);
+        ASSERT_NE(l, nullptr);
+        ASSERT_EQ(q, bvh.pmf(l, p));
+    }
 }
 
 // Flat-shaded emitters keep each triangle's record and only place the point in it; the

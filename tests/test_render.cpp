@@ -592,8 +592,36 @@ TEST(Integrators, EquiangularAndAllLightsAgreeInHaze) {
          "volpath\", \"in_scatter\": \"forced",
          "volpath\", \"in_scatter\": \"forced\", \"light_sampler\": \"all",
          "path_tracer_nee\", \"in_scatter\": \"forced",
-         "volpath"});
+         "volpath",
+         "volpath\", \"in_scatter\": \"forced\", \"light_sampler\": \"bvh"});
     EXPECT_LT(var[1], 0.7 * var[0]) << "variance with equiangular " << var[1] << ", without " << var[0];  // against transmittance sampling alone
+}
+
+// Many small lights over a floor: the BVH light sampler, which spends each point's light
+// samples mostly on the lights near it, agrees with choosing by power (with MIS, with NEE
+// alone, whose emission hit by BSDF samples counts only if no light could be drawn, and
+// with the mixture) and is less noisy.
+TEST(Integrators, BvhLightSamplerAgreesAndIsLessNoisy) {
+    auto dir = test::tempDir("converge_bvh");
+    std::string lights;
+    for (int i = 0; i < 16; ++i) {
+        float x = -3 + 2.0f * float(i % 4), z = -3 + 2.0f * float(i / 4);
+        // (facing down, so that the camera above sees their dark backs: the noise compared
+        // is that of the light they cast, not of pixels that catch a light or not)
+        lights += R"(, {"type": "quad", "size": 0.15, "material": {"type": "diffuse_light", "emit": )" +
+                  std::to_string(200 + 50 * (i % 3)) + R"(}, "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [)" +
+                  std::to_string(x) + ", 0.3, " + std::to_string(z) + "]}]}";
+    }
+    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 5, 5], "at": [0, 0, 0]},
+            "vfov": 50, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 32},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 2}, "background": 0.05,
+            "surfaces": [{"type": "quad", "size": 10, "transform": {"rotate": [-90, 1, 0, 0]},
+                          "material": {"type": "lambertian", "albedo": 0.6}},
+                         {"type": "quad", "size": 0.6, "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [1, 1.5, 0]}],
+                          "material": {"type": "diffuse_light", "emit": 5}})" + lights + "]}",
+        {"path_tracer_mis", "path_tracer_mis\", \"light_sampler\": \"bvh", "path_tracer_nee\", \"light_sampler\": \"bvh",
+         "path_tracer_mixture\", \"light_sampler\": \"bvh"});
+    EXPECT_LT(var[1], 0.5 * var[0]) << "variance by BVH " << var[1] << ", by power " << var[0];
 }
 
 // "regularize" (pbrt-v4's path regularisation): a wall lit by a small bright light's glint

@@ -62,7 +62,8 @@ public:
         Vec3f c;
         for (const LightPtr &l : scene.lights)
             if (l->position(c)) positional.push_back(l);
-        positionalLights_ = LightSampler(positional, lightMode_);
+        // (technique B picks a light for a whole segment, not for a point: no BVH)
+        positionalLights_ = LightSampler(positional, lightMode_ == LightSampler::Mode::Bvh ? LightSampler::Mode::Power : lightMode_);
     }
 
     Color3 Li(const Scene &scene, Sampler &sampler, const Ray &cameraRay) const override {
@@ -138,7 +139,7 @@ public:
                 for (const Light *l : scene.infiniteLights()) {
                     float lightPdf = 0;
                     Color3 Le = l->LeAndPdf(ray.d, prevP, weighsEmission(specular) ? &lightPdf : nullptr);
-                    if (!Le.isBlack()) L += beta * Le * emissionWeight(specular, prevPdf, l, lightPdf);
+                    if (!Le.isBlack()) L += beta * Le * emissionWeight(specular, prevPdf, prevP, l, lightPdf);
                 }
                 break;
             }
@@ -161,7 +162,7 @@ public:
                 const Light *light = scene.areaLight(h.shape);
                 if (!Le.isBlack()) {
                     float lightPdf = weighsEmission(specular) && light ? light->pdf(prevP, normalize(ray.d), &h) : 0;
-                    L += beta * Le * emissionWeight(specular, prevPdf, light, lightPdf);
+                    L += beta * Le * emissionWeight(specular, prevPdf, prevP, light, lightPdf);
                 }
             }
             directFromScatterCovered = false;
@@ -244,7 +245,7 @@ private:
         // its pick of l (0 for lights B does not sample).
         auto pdfB = [&](const Light *l, float t) {
             Vec3f c;
-            float pmf = equiangular_ ? positionalLights_.pmf(l) : 0;
+            float pmf = equiangular_ ? positionalLights_.pmf(l, ray.o) : 0;
             if (!(pmf > 0) || !l->position(c)) return 0.0f;
             return pmf * Equiangular(ray.o, ray.d, c, tMax).pdf(t);
         };
@@ -260,13 +261,13 @@ private:
                 return Color3(ppdf);
             }, [&](const Vec3f &wi, float dist, const Vec3f &target) { return mediumShadowRay(p, wi, dist, target); },
             [&](const Light *l, float lightPdf, float phasePdf, bool delta) {
-                float pl = lightPdf / lights_.pmf(l);  // the light's own density (1 if delta)
+                float pl = lightPdf / lights_.pmf(l, p);  // the light's own density (1 if delta)
                 return misWeight(pdfT * lightPdf, phaseSampling && !delta ? pdfT * phasePdf : 0, pdfB(l, t) * pl);
             });
             Vec3f wi;
             float phasePdf = phaseSampling ? phase.sample(wo, sampler.next2D(), wi) : 0;  // weight 1
             if (phasePdf > 0) Ld += phaseEmission(scene, p, wi, medium, [&](const Light *l, float pl) {
-                return misWeight(pdfT * phasePdf, pdfT * lights_.pmf(l) * pl, pdfB(l, t) * pl);
+                return misWeight(pdfT * phasePdf, pdfT * lights_.pmf(l, p) * pl, pdfB(l, t) * pl);
             });
             L += medium->transmittance(t) * medium->sigmaS() * Ld / pdfT;
         }
@@ -287,7 +288,7 @@ private:
             auto shadowRay = [&](const Vec3f &wi, float dist, const Vec3f &target) { return mediumShadowRay(p, wi, dist, target); };
             auto weight = [&](const Light *l, float lightPdf, float phasePdf, bool delta) {
                 float pl = lightPdf / pmfB;  // the light's own density (1 if delta)
-                return misWeight(lightPdf * pdfE, pA * lights_.pmf(l) * pl, phaseSampling && !delta ? pA * phasePdf : 0);
+                return misWeight(lightPdf * pdfE, pA * lights_.pmf(l, p) * pl, phaseSampling && !delta ? pA * phasePdf : 0);
             };
             // The light sample comes back divided by pmfB times the light's density; the
             // point's density pdfE completes that of technique B.
@@ -306,7 +307,7 @@ private:
         Vec2f u = sampler.next2D();
         float ul = sampler.next1D();
         float pmfB;
-        const Light *light = positionalLights_.sample(pick, &pmfB);
+        const Light *light = positionalLights_.sample(pick, ray.o, &pmfB);
         return L + techniqueB(light, pmfB, ue, u, ul);
     }
 
@@ -368,13 +369,14 @@ private:
 
     /// Whether emission found by a BSDF sample is MIS-weighted, so needs the light's pdf.
     bool weighsEmission(bool specular) const { return strategy_ == Strategy::Mis && !specular; }
-    /// Weight of emission on `light` found by the BSDF sample (pdf prevPdf) whose direction
-    /// the light samples with solid-angle density lightPdf (read only if weighsEmission).
-    float emissionWeight(bool specular, float prevPdf, const Light *light, float lightPdf) const {
+    /// Weight of emission on `light` found by the BSDF sample (pdf prevPdf) from `from`,
+    /// whose direction the light samples with solid-angle density lightPdf (read only if
+    /// weighsEmission).
+    float emissionWeight(bool specular, float prevPdf, const Vec3f &from, const Light *light, float lightPdf) const {
         if (strategy_ == Strategy::Mats || strategy_ == Strategy::Mixture || specular) return 1;
         if (strategy_ == Strategy::Nee) return light ? 0 : 1;  // lights were sampled; others can't be
         if (!light) return 1;
-        return mis(prevPdf, lights_.pmf(light) * lightPdf);
+        return mis(prevPdf, lights_.pmf(light, from) * lightPdf);
     }
 
     /// Russian roulette after a scattering event in a medium (pbrt-v4's rule): only a
@@ -427,7 +429,7 @@ private:
         Vec2f u = sampler.next2D();
         float uc = sampler.next1D();
         float pmf;
-        const Light *light = lights_.sample(pick, &pmf);
+        const Light *light = lights_.sample(pick, p, &pmf);
         return sampleOneLight(scene, light, pmf, u, uc, p, medium, scatter, shadowRay, weight);
     }
     /// A sample of `light`, chosen with probability pmf.
@@ -463,8 +465,7 @@ private:
             if (l->isDelta()) deltaLights_.push_back(l.get());
             else found.push_back(l);
         }
-        lights_ = LightSampler(found, lightMode_ == LightSampler::Mode::Uniform ? LightSampler::Mode::Uniform
-                                                                               : LightSampler::Mode::Power);
+        lights_ = LightSampler(found, lightMode_ == LightSampler::Mode::All ? LightSampler::Mode::Power : lightMode_);
         std::vector<ShapePtr> emitters;
         for (const ShapePtr &s : scene.shapes)
             if (scene.areaLight(s.get())) emitters.push_back(s);
@@ -478,11 +479,11 @@ private:
     float lightDirectionPdf(const Scene &scene, const Vec3f &p, const Vec3f &wi, Ray probe) const {
         float pdf = 0;
         for (const Light *l : scene.infiniteLights())
-            if (!l->isDelta()) pdf += lights_.pmf(l) * l->pdf(p, wi, nullptr);
+            if (!l->isDelta()) pdf += lights_.pmf(l, p) * l->pdf(p, wi, nullptr);
         for (int i = 0; i < 64; ++i) {  // every emitter surface along the line
             SurfaceHit h;
             if (!emitters_->intersect(probe, h)) break;
-            if (const Light *l = scene.areaLight(h.shape)) pdf += lights_.pmf(l) * l->pdf(p, wi, &h);
+            if (const Light *l = scene.areaLight(h.shape)) pdf += lights_.pmf(l, p) * l->pdf(p, wi, &h);
             probe = Ray(offsetRayOrigin(h, probe.d), probe.d);
         }
         return pdf;
@@ -511,7 +512,7 @@ private:
         } else {
             float pmf, uc = sampler.next1D();
             Vec2f u = sampler.next2D();
-            const Light *light = lights_.sample(sampler.next1D(), &pmf);
+            const Light *light = lights_.sample(sampler.next1D(), p, &pmf);
             LightSample ls;
             if (!light || !light->sample(p, u, uc, ls) || !(ls.pdf > 0)) return false;
             wi = ls.wi;
@@ -560,11 +561,14 @@ IntegratorPtr create(Strategy s, const Props &p) {
     if (s == Strategy::Mis) power = p.getPositive({"power"}, 2);
     if (s != Strategy::Mats) {
         std::string ls = p.getString({"light_sampler"}, "power");
-        if (ls != "power" && ls != "uniform" && ls != "all")
-            p.fail("expected light_sampler \"power\", \"uniform\" or \"all\", got \"" + ls + "\"", {"light_sampler"});
-        lightMode = ls == "uniform" ? LightSampler::Mode::Uniform : ls == "all" ? LightSampler::Mode::All : LightSampler::Mode::Power;
+        if (ls != "power" && ls != "uniform" && ls != "all" && ls != "bvh")
+            p.fail("expected light_sampler \"power\", \"bvh\", \"uniform\" or \"all\", got \"" + ls + "\"", {"light_sampler"});
+        lightMode = ls == "uniform" ? LightSampler::Mode::Uniform
+                    : ls == "all"   ? LightSampler::Mode::All
+                    : ls == "bvh"   ? LightSampler::Mode::Bvh
+                                    : LightSampler::Mode::Power;
         if (s == Strategy::Mixture && lightMode == LightSampler::Mode::All)
-            p.fail("the mixture draws one direction per vertex: expected light_sampler \"power\" or \"uniform\"",
+            p.fail("the mixture draws one direction per vertex: expected light_sampler \"power\", \"bvh\" or \"uniform\"",
                    {"light_sampler"});
     }
     std::string inScatter = p.getString({"in_scatter"}, "mis");

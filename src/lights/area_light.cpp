@@ -43,6 +43,13 @@ public:
         p = (b.lo + b.hi) * 0.5f;
         return true;
     }
+    bool bounds(Vec3f &lo, Vec3f &hi) const override {
+        Bounds3 b = shape_->bounds();
+        if (!b.valid()) return false;
+        lo = b.lo;
+        hi = b.hi;
+        return true;
+    }
 
 private:
     const Shape *shape_;

@@ -36,6 +36,13 @@ public:
     /// position, the centre of an emitting shape's bounds), toward which distances in
     /// media are sampled (equiangular sampling). False for lights without one (infinite).
     virtual bool position(Vec3f & /*p*/) const { return false; }
+    /// World-space bounds of where the light emits from (lo == hi for a point), for the
+    /// BVH light sampler; false for lights without (infinite and directional ones).
+    virtual bool bounds(Vec3f &lo, Vec3f &hi) const {
+        if (!position(lo)) return false;
+        hi = lo;
+        return true;
+    }
     /// Radiance arriving along a ray that escapes the scene in direction `dir` (infinite lights).
     virtual Color3 Le(const Vec3f &) const { return Color3(0); }
     /// Le(dir) and, unless `pdfOut` is null, pdf(ref, dir) (the MIS weight of an escaped

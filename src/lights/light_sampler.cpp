@@ -5,12 +5,28 @@ namespace musa {
 
 LightSampler::LightSampler(const std::vector<LightPtr> &lights, Mode mode) : mode_(mode) {
     std::vector<float> w;
+    std::vector<LightBVH::Item> items;
     for (const auto &l : lights) {
-        float p = mode == Mode::Power ? l->power() : 1.0f;
-        if (!std::isfinite(p) || p < 0) p = 0;
-        index_[l.get()] = lights_.size();
         lights_.push_back(l.get());
+        float p = mode == Mode::Uniform ? 1.0f : l->power();
+        if (!std::isfinite(p) || p < 0) p = 0;
+        Vec3f lo, hi;
+        if (mode == Mode::Bvh && l->bounds(lo, hi)) {
+            index_[l.get()] = {0, int(items.size())};
+            items.push_back({p, lo, hi});
+            bvhLights_.push_back(l.get());
+            continue;
+        }
+        index_[l.get()] = {entries_.size(), -1};
+        entries_.push_back(l.get());
         w.push_back(p);
+    }
+    if (!items.empty()) {
+        bvh_ = LightBVH(items);
+        bvhEntry_ = entries_.size();
+        for (const Light *l : bvhLights_) index_[l].entry = bvhEntry_;
+        entries_.push_back(nullptr);
+        w.push_back(float(bvh_.power()));
     }
     // A light whose power is unknown (zero estimate) keeps a small share, so nothing
     // that emits is ever impossible to sample.
@@ -20,16 +36,27 @@ LightSampler::LightSampler(const std::vector<LightPtr> &lights, Mode mode) : mod
     if (!w.empty()) dist_ = Distribution1D(w);
 }
 
-const Light *LightSampler::sample(float u, float *pmf, float *uRemapped) const {
+const Light *LightSampler::sample(float u, const Vec3f &ref, float *pmf, float *uRemapped) const {
     if (lights_.empty()) return nullptr;
-    size_t i = dist_.sampleDiscrete(u, pmf, uRemapped);
-    return lights_[i];
+    float p, v;
+    size_t i = dist_.sampleDiscrete(u, &p, &v);
+    if (entries_[i]) {
+        if (pmf) *pmf = p;
+        if (uRemapped) *uRemapped = v;
+        return entries_[i];
+    }
+    float q;
+    int item = bvh_.sample(ref, v, &q, uRemapped);
+    if (pmf) *pmf = p * q;
+    return bvhLights_[size_t(item)];
 }
 
-float LightSampler::pmf(const Light *l) const {
+float LightSampler::pmf(const Light *l, const Vec3f &ref) const {
     auto it = index_.find(l);
     if (it == index_.end()) return 0;
-    return mode_ == Mode::All ? 1.0f : dist_.pmf(it->second);
+    if (mode_ == Mode::All) return 1.0f;
+    float p = dist_.pmf(it->second.entry);
+    return it->second.item < 0 ? p : p * bvh_.pmf(ref, it->second.item);
 }
 
 }  // namespace musa

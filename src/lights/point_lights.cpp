@@ -56,6 +56,11 @@ public:
         p = p_;
         return true;
     }
+    bool bounds(Vec3f &lo, Vec3f &hi) const override {
+        lo = p_ - Vec3f(radius_);
+        hi = p_ + Vec3f(radius_);
+        return true;
+    }
     float power() const override {
         // 4 pi for a point; a spot keeps the solid angle of its cone (the soft edge halfway).
         float c = 0.5f * (cosOuter_ + cosInner_);

@@ -92,7 +92,7 @@ case("integrator_no_type", '{' + CAM + ', "integrator": {"max_bounces": 3}}', 'm
 case("integrator_bounces_negative", '{' + CAM + ', "integrator": {"type": "path_tracer_mis", "max_bounces": -2}}',
      "max_bounces")
 case("integrator_light_sampler", '{' + CAM + ', "integrator": {"type": "path_tracer_mis", "light_sampler": "best"}}',
-     'light_sampler "power", "uniform" or "all"')
+     'light_sampler "power", "bvh", "uniform" or "all"')
 # --- surfaces
 case("surface_unknown_type", surf('{"type": "shpere"}'), 'did you mean "sphere"?')
 case("surface_not_object", surf("42"), "expected a surface object")

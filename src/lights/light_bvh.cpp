@@ -1,0 +1,126 @@
+#include "lights/light_bvh.h"
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace musa {
+
+LightBVH::LightBVH(const std::vector<Item> &in) {
+    if (in.empty()) return;
+    std::vector<Item> items = in;
+    double total = 0;
+    for (const Item &it : items)
+        if (std::isfinite(it.power) && it.power > 0) total += it.power;
+    float floor = total > 0 ? float(1e-3 * total / double(items.size())) : 1.0f;
+    power_ = 0;
+    for (Item &it : items) {
+        if (!(std::isfinite(it.power) && it.power > floor)) it.power = floor;
+        power_ += it.power;
+    }
+    trails_.assign(items.size(), 0);
+    depths_.assign(items.size(), 0);
+    nodes_.reserve(2 * items.size() - 1);
+    std::vector<int> order(items.size());
+    std::iota(order.begin(), order.end(), 0);
+    build(order, 0, order.size(), items, 0, 0);
+}
+
+int LightBVH::build(std::vector<int> &order, size_t begin, size_t end, const std::vector<Item> &items, uint64_t trail,
+                    int depth) {
+    Vec3f lo(INFINITY), hi(-INFINITY), clo(INFINITY), chi(-INFINITY);
+    float power = 0;
+    for (size_t k = begin; k < end; ++k) {
+        const Item &it = items[size_t(order[k])];
+        lo = min(lo, it.lo);
+        hi = max(hi, it.hi);
+        Vec3f c = (it.lo + it.hi) * 0.5f;
+        clo = min(clo, c);
+        chi = max(chi, c);
+        power += it.power;
+    }
+    int index = int(nodes_.size());
+    Vec3f half = (hi - lo) * 0.5f;
+    nodes_.push_back({lo + half, lengthSquared(half), power, -1, -1});
+    if (end - begin == 1) {
+        int i = order[begin];
+        nodes_[size_t(index)].item = i;
+        trails_[size_t(i)] = trail;
+        depths_[size_t(i)] = uint8_t(depth);
+        return index;
+    }
+    // Split at the median of the centres along the axis where they spread most: a balanced
+    // tree, so a path is at most log2(n) + 1 turns (its trail fits 64 bits).
+    Vec3f extent = chi - clo;
+    int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+    size_t mid = begin + (end - begin) / 2;
+    std::nth_element(order.begin() + long(begin), order.begin() + long(mid), order.begin() + long(end), [&](int a, int b) {
+        float ca = items[size_t(a)].lo[axis] + items[size_t(a)].hi[axis];
+        float cb = items[size_t(b)].lo[axis] + items[size_t(b)].hi[axis];
+        return ca < cb || (ca == cb && a < b);
+    });
+    build(order, begin, mid, items, trail, depth + 1);
+    int right = build(order, mid, end, items, trail | (uint64_t(1) << depth), depth + 1);
+    nodes_[size_t(index)].right = right;
+    return index;
+}
+
+float LightBVH::importance(const Node &n, const Vec3f &p) {
+    // (at least a tiny distance, so that a point light's own position gives a finite value)
+    float d2 = std::max({lengthSquared(p - n.centre), n.radius2, 1e-12f});
+    return n.power / d2;
+}
+
+float LightBVH::firstChildProbability(const Node &n, const Vec3f &p) const {
+    const Node &a = (&n)[1], &b = nodes_[size_t(n.right)];
+    float ia = importance(a, p), ib = importance(b, p);
+    float pa = ia / (ia + ib);
+    if (!(pa >= 0 && pa <= 1)) pa = a.power / (a.power + b.power);  // (both underflowed or overflowed)
+    // Neither child below kMinChild: a light's probability is then never 0 where its
+    // importance rounds away (with path_tracer_nee, emission found by BSDF samples counts
+    // only for lights that could not be sampled, so a light never drawn would be lost).
+    return std::clamp(pa, kMinChild, 1 - kMinChild);
+}
+
+int LightBVH::sample(const Vec3f &p, float u, float *pmf, float *uRemapped) const {
+    if (nodes_.empty()) {
+        if (pmf) *pmf = 0;
+        return -1;
+    }
+    size_t n = 0;
+    float prob = 1;
+    while (nodes_[n].right >= 0) {
+        float pa = firstChildProbability(nodes_[n], p);
+        if (u < pa) {
+            u = std::min(u / pa, 0x1.fffffep-1f);
+            prob *= pa;
+            n = n + 1;
+        } else {
+            float pb = 1 - pa;
+            u = std::min((u - pa) / pb, 0x1.fffffep-1f);
+            prob *= pb;
+            n = size_t(nodes_[n].right);
+        }
+    }
+    if (pmf) *pmf = prob;
+    if (uRemapped) *uRemapped = u;
+    return nodes_[n].item;
+}
+
+float LightBVH::pmf(const Vec3f &p, int i) const {
+    if (i < 0 || size_t(i) >= trails_.size()) return 0;
+    size_t n = 0;
+    float prob = 1;
+    for (int k = 0; k < depths_[size_t(i)]; ++k) {
+        float pa = firstChildProbability(nodes_[n], p);
+        if (trails_[size_t(i)] >> k & 1) {
+            prob *= 1 - pa;
+            n = size_t(nodes_[n].right);
+        } else {
+            prob *= pa;
+            n = n + 1;
+        }
+    }
+    return prob;
+}
+
+}  // namespace musa

@@ -1,0 +1,67 @@
+// A bounding volume hierarchy over the lights that have bounds (emissive shapes, point and
+// spot lights), for choosing one in proportion to an estimate of what it brings to a point:
+// its power over the squared distance from the point to its bounds' centre, the distance
+// clamped below by the bounds' radius (pbrt-v4's BVH light sampler, without its emission
+// and receiver cones). A scene with many lights then spends its light samples on the ones
+// near each point instead of on all of them alike. Every light with power keeps a
+// non-zero probability everywhere, so the estimate stays unbiased with any mix of lights.
+//
+// A draw descends from the root, taking each child with probability in proportion to its
+// importance at the point and reusing the uniform; the probability of a light at a point
+// is the product along its path, which pmf() retraces from the turns recorded for it, with
+// the same arithmetic, so it is exactly the probability the draw had.
+#pragma once
+#include <cstdint>
+#include <vector>
+#include "core/vector.h"
+
+namespace musa {
+
+class LightBVH {
+public:
+    /// A light's power estimate and its world-space bounds (lo == hi for a point).
+    struct Item {
+        float power;
+        Vec3f lo, hi;
+    };
+    LightBVH() = default;
+    /// Items with non-positive or non-finite power are given the smallest positive share
+    /// (1e-3 of the mean), so that nothing that emits is impossible to draw.
+    explicit LightBVH(const std::vector<Item> &items);
+
+    bool empty() const { return nodes_.empty(); }
+    size_t size() const { return trails_.size(); }
+    /// Total power of the items (after the floor above).
+    double power() const { return power_; }
+    /// The item drawn at p from u in [0, 1), its probability, and u remapped to [0, 1)
+    /// for reuse; -1 if empty.
+    int sample(const Vec3f &p, float u, float *pmf, float *uRemapped = nullptr) const;
+    /// The probability with which sample(p, ...) draws item i.
+    float pmf(const Vec3f &p, int i) const;
+
+    /// The least probability of either child at a node: (1e-3)^depth stays a normal float
+    /// to depth 12 (4096 lights), beyond which a light's probability can round to 0 where
+    /// others outweigh it by 1e3 at every level.
+    static constexpr float kMinChild = 1e-3f;
+
+private:
+    struct Node {
+        Vec3f centre;
+        float radius2;  // squared half diagonal of the bounds
+        float power;
+        int32_t right;  // interior: index of the second child (the first follows the node); leaf: -1
+        int32_t item;   // leaf: the item
+    };
+    /// The probability of taking the first child of interior node n at p.
+    float firstChildProbability(const Node &n, const Vec3f &p) const;
+    static float importance(const Node &n, const Vec3f &p);
+    int build(std::vector<int> &order, size_t begin, size_t end, const std::vector<Item> &items, uint64_t trail,
+              int depth);
+
+    std::vector<Node> nodes_;
+    std::vector<uint64_t> trails_;  // per item: bit k set where its path takes the second child at depth k
+    std::vector<uint8_t> depths_;   // per item: the depth of its leaf
+    double power_ = 0;
+};
+
+}  // namespace musa
