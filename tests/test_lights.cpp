@@ -3,6 +3,8 @@
 // pdf() agrees with the pdf reported at sampling; also under transforms.
 #include <gtest/gtest.h>
 #include <cmath>
+#include "core/direction_cone.h"
+#include "core/frame.h"
 #include "core/rng.h"
 #include "core/spherical_rectangle.h"
 #include "core/warp.h"
@@ -443,8 +445,10 @@ TEST(LightBVH, DrawsFollowTheirProbabilities) {
     for (int i = 0; i < 37; ++i) {
         Vec3f c(8 * rng.nextFloat() - 4, 8 * rng.nextFloat() - 4, 8 * rng.nextFloat() - 4);
         Vec3f half = i % 3 == 0 ? Vec3f(0) : Vec3f(rng.nextFloat(), rng.nextFloat(), 0.3f * rng.nextFloat());
-        // (some without power: they keep the floor's share)
-        items.push_back({i % 7 == 0 ? 0.0f : 0.1f + 10 * rng.nextFloat(), c - half, c + half});
+        // (some without power: they keep the floor's share; some one-sided, facing some way)
+        Vec3f axis = warp::squareToUniformSphere(rng.next2D());
+        DirectionCone cone = i % 4 == 0 ? DirectionCone::all() : DirectionCone{axis, 2 * rng.nextFloat() - 1};
+        items.push_back({i % 7 == 0 ? 0.0f : 0.1f + 10 * rng.nextFloat(), c - half, c + half, cone, i % 5 == 0});
     }
     LightBVH bvh(items);
     ASSERT_EQ(bvh.size(), items.size());
@@ -478,6 +482,46 @@ TEST(LightBVH, DrawsFollowTheirProbabilities) {
     EXPECT_NEAR(two.pmf(Vec3f(5, 0, 0), 0), 0.5f, 1e-6f);
     LightBVH one({{2, Vec3f(0), Vec3f(1)}});
     EXPECT_EQ(one.pmf(Vec3f(3, 0, 0), 0), 1.0f);
+    // Two equal one-sided panels side by side, facing up: a point below them gets most of
+    // its samples from... neither (both face away: the least share each level allows, split
+    // by power); a point above the first, from the first; with the second two-sided, a point
+    // below the second, from it.
+    DirectionCone up = DirectionCone::of({0, 1, 0});
+    LightBVH panels({{1, Vec3f(-0.5f, 0, -0.5f), Vec3f(0.5f, 0, 0.5f), up, false},
+                     {1, Vec3f(9.5f, 0, -0.5f), Vec3f(10.5f, 0, 0.5f), up, false}});
+    EXPECT_GT(panels.pmf(Vec3f(0, 1, 0), 0), 0.95f);
+    EXPECT_NEAR(panels.pmf(Vec3f(3, -1, 0), 0), 0.5f, 1e-6f);
+    LightBVH mixed({{1, Vec3f(-0.5f, 0, -0.5f), Vec3f(0.5f, 0, 0.5f), up, false},
+                    {1, Vec3f(9.5f, 0, -0.5f), Vec3f(10.5f, 0, 0.5f), up, true}});
+    EXPECT_EQ(mixed.pmf(Vec3f(10, -1, 0), 1), 1 - LightBVH::kMinChild);
+    EXPECT_GT(mixed.pmf(Vec3f(10, 1, 0), 1), 0.99f);
+}
+
+// The union of two cones holds every direction of both; it is no wider than needed when
+// one holds the other, and everything once it would pass a hemisphere's worth on each side.
+TEST(DirectionCone, UnionHoldsBoth) {
+    PCG32 rng(5, 1);
+    auto inside = [](const DirectionCone &c, const Vec3f &d) { return dot(c.w, d) >= c.cosTheta - 1e-5f; };
+    auto within = [&](const DirectionCone &c) {  // a random direction of the cone
+        float cosT = 1 - rng.nextFloat() * (1 - c.cosTheta), phi = 2 * kPi * rng.nextFloat();
+        float sinT = std::sqrt(std::max(0.0f, 1 - cosT * cosT));
+        Frame f(c.w);
+        return f.toWorld(Vec3f(sinT * std::cos(phi), sinT * std::sin(phi), cosT));
+    };
+    for (int k = 0; k < 2000; ++k) {
+        DirectionCone a{warp::squareToUniformSphere(rng.next2D()), 1 - 1.2f * rng.nextFloat()};
+        DirectionCone b{warp::squareToUniformSphere(rng.next2D()), 1 - 1.2f * rng.nextFloat()};
+        DirectionCone u = DirectionCone::unite(a, b);
+        EXPECT_NEAR(length(u.w), 1, 1e-5f);
+        for (int j = 0; j < 20; ++j) {
+            ASSERT_TRUE(inside(u, within(a))) << k;
+            ASSERT_TRUE(inside(u, within(b))) << k;
+        }
+    }
+    DirectionCone wide{{0, 0, 1}, 0.5f}, narrow{normalize(Vec3f(0.1f, 0, 1)), 0.99f};
+    EXPECT_EQ(DirectionCone::unite(wide, narrow).cosTheta, 0.5f);
+    EXPECT_TRUE(DirectionCone::unite(DirectionCone::of({0, 0, 1}), DirectionCone::of({0, 0, -1})).isAll());
+    EXPECT_TRUE(DirectionCone::unite(DirectionCone(), narrow).cosTheta == narrow.cosTheta);
 }
 
 // "bvh" chooses between the lights without bounds (the environment) and the group of those

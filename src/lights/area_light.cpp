@@ -43,11 +43,15 @@ public:
         p = (b.lo + b.hi) * 0.5f;
         return true;
     }
-    bool bounds(Vec3f &lo, Vec3f &hi) const override {
+    bool bounds(LightBounds &lb) const override {
         Bounds3 b = shape_->bounds();
         if (!b.valid()) return false;
-        lo = b.lo;
-        hi = b.hi;
+        lb.lo = b.lo;
+        lb.hi = b.hi;
+        lb.normals = shape_->normalCone();
+        lb.twoSided = false;  // (the emitting materials' sides: front only unless two-sided)
+        for (const Material *m : shape_->materials())
+            if (m && m->isEmissive() && m->twoSided()) lb.twoSided = true;
         return true;
     }
 

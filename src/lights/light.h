@@ -3,6 +3,7 @@
 // every light-sampling integrator treats them alike.
 #pragma once
 #include <memory>
+#include "core/direction_cone.h"
 #include "core/interaction.h"
 #include "core/vector.h"
 
@@ -17,6 +18,14 @@ struct LightSample {
     float dist = INFINITY;  ///< distance to the sampled point (infinite lights: INFINITY)
     Vec3f p;           ///< sampled point (area lights)
     bool delta = false;
+};
+
+/// World-space bounds of an emitter (lo == hi for a point), and the cone of its surface
+/// normals: it emits within 90 degrees of them (on both sides if twoSided).
+struct LightBounds {
+    Vec3f lo, hi;
+    DirectionCone normals = DirectionCone::all();
+    bool twoSided = false;
 };
 
 class Light {
@@ -36,11 +45,13 @@ public:
     /// position, the centre of an emitting shape's bounds), toward which distances in
     /// media are sampled (equiangular sampling). False for lights without one (infinite).
     virtual bool position(Vec3f & /*p*/) const { return false; }
-    /// World-space bounds of where the light emits from (lo == hi for a point), for the
-    /// BVH light sampler; false for lights without (infinite and directional ones).
-    virtual bool bounds(Vec3f &lo, Vec3f &hi) const {
-        if (!position(lo)) return false;
-        hi = lo;
+    /// Where the light emits from, and toward where, for the BVH light sampler; false for
+    /// lights without bounds (infinite and directional ones). By default a point at
+    /// position() that emits every way.
+    virtual bool bounds(LightBounds &b) const {
+        if (!position(b.lo)) return false;
+        b.hi = b.lo;
+        b.normals = DirectionCone::all();
         return true;
     }
     /// Radiance arriving along a ray that escapes the scene in direction `dir` (infinite lights).

@@ -29,6 +29,8 @@ int LightBVH::build(std::vector<int> &order, size_t begin, size_t end, const std
                     int depth) {
     Vec3f lo(INFINITY), hi(-INFINITY), clo(INFINITY), chi(-INFINITY);
     float power = 0;
+    DirectionCone normals;
+    bool twoSided = false;
     for (size_t k = begin; k < end; ++k) {
         const Item &it = items[size_t(order[k])];
         lo = min(lo, it.lo);
@@ -37,10 +39,15 @@ int LightBVH::build(std::vector<int> &order, size_t begin, size_t end, const std
         clo = min(clo, c);
         chi = max(chi, c);
         power += it.power;
+        normals = DirectionCone::unite(normals, it.normals);
+        twoSided = twoSided || it.twoSided;
     }
+    if (normals.empty()) normals = DirectionCone::all();
     int index = int(nodes_.size());
     Vec3f half = (hi - lo) * 0.5f;
-    nodes_.push_back({lo + half, lengthSquared(half), power, -1, -1});
+    float cosN = std::clamp(normals.cosTheta, -1.0f, 1.0f);
+    nodes_.push_back({lo + half, lengthSquared(half), power, normals.w, cosN, std::sqrt(std::max(0.0f, 1 - cosN * cosN)),
+                      twoSided, -1, -1});
     if (end - begin == 1) {
         int i = order[begin];
         nodes_[size_t(index)].item = i;
@@ -64,10 +71,36 @@ int LightBVH::build(std::vector<int> &order, size_t begin, size_t end, const std
     return index;
 }
 
+namespace {
+/// cos(max(0, a - b)) from the angles' cosines and sines.
+float cosOfDifferenceClamped(float cosA, float sinA, float cosB, float sinB) {
+    return cosA >= cosB ? 1.0f : cosA * cosB + sinA * sinB;
+}
+}  // namespace
+
 float LightBVH::importance(const Node &n, const Vec3f &p) {
+    Vec3f d = p - n.centre;
+    float len2 = lengthSquared(d);
     // (at least a tiny distance, so that a point light's own position gives a finite value)
-    float d2 = std::max({lengthSquared(p - n.centre), n.radius2, 1e-12f});
-    return n.power / d2;
+    float d2 = std::max({len2, n.radius2, 1e-12f});
+    if (n.cosNormals <= -1) return n.power / d2;
+    // The least angle between a direction from the bounds to p and a normal of the cone:
+    // the angle from the axis to p's direction, less the cone's, less the angle the bounds
+    // subtend from p (every direction from a point inside them).
+    float cosW = len2 > 0 ? dot(n.axis, d) / std::sqrt(len2) : 1.0f;
+    if (n.twoSided) cosW = std::abs(cosW);
+    float sinW = std::sqrt(std::max(0.0f, 1 - cosW * cosW));
+    float cosX = cosOfDifferenceClamped(cosW, sinW, n.cosNormals, n.sinNormals);
+    float cosB = -1, sinB = 0;
+    if (len2 > n.radius2) {
+        float sin2B = n.radius2 / len2;
+        cosB = std::sqrt(std::max(0.0f, 1 - sin2B));
+        sinB = std::sqrt(sin2B);
+    }
+    float sinX = std::sqrt(std::max(0.0f, 1 - cosX * cosX));
+    float cosP = cosOfDifferenceClamped(cosX, sinX, cosB, sinB);
+    // Emission reaches 90 degrees from a normal (a diffuse emitter).
+    return cosP > 0 ? n.power * cosP / d2 : 0.0f;
 }
 
 float LightBVH::firstChildProbability(const Node &n, const Vec3f &p) const {

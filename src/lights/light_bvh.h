@@ -1,10 +1,12 @@
 // A bounding volume hierarchy over the lights that have bounds (emissive shapes, point and
-// spot lights), for choosing one in proportion to an estimate of what it brings to a point:
-// its power over the squared distance from the point to its bounds' centre, the distance
-// clamped below by the bounds' radius (pbrt-v4's BVH light sampler, without its emission
-// and receiver cones). A scene with many lights then spends its light samples on the ones
-// near each point instead of on all of them alike. Every light with power keeps a
-// non-zero probability everywhere, so the estimate stays unbiased with any mix of lights.
+// spot lights), for choosing one in proportion to an estimate of what it brings to a point
+// (pbrt-v4's BVH light sampler, without the receiver's normal): its power, over the squared
+// distance from the point to its bounds' centre (clamped below by the bounds' radius), times
+// the cosine of the smallest angle between a direction to the point and the cone of its
+// surface normals, 0 beyond 90 degrees (a one-sided emitter facing away). A scene with many
+// lights then spends its light samples on the ones that light each point. Every light keeps
+// a probability of at least kMinChild at each level of the tree, so none that emits is
+// impossible to draw and the estimate stays unbiased with any mix of lights.
 //
 // A draw descends from the root, taking each child with probability in proportion to its
 // importance at the point and reusing the uniform; the probability of a light at a point
@@ -13,6 +15,7 @@
 #pragma once
 #include <cstdint>
 #include <vector>
+#include "core/direction_cone.h"
 #include "core/vector.h"
 
 namespace musa {
@@ -23,6 +26,8 @@ public:
     struct Item {
         float power;
         Vec3f lo, hi;
+        DirectionCone normals = DirectionCone::all();  // it emits within 90 degrees of these
+        bool twoSided = false;                          // and of their opposites
     };
     LightBVH() = default;
     /// Items with non-positive or non-finite power are given the smallest positive share
@@ -49,6 +54,9 @@ private:
         Vec3f centre;
         float radius2;  // squared half diagonal of the bounds
         float power;
+        Vec3f axis;     // the cone of the normals below
+        float cosNormals, sinNormals;
+        bool twoSided;
         int32_t right;  // interior: index of the second child (the first follows the node); leaf: -1
         int32_t item;   // leaf: the item
     };

@@ -10,10 +10,10 @@ LightSampler::LightSampler(const std::vector<LightPtr> &lights, Mode mode) : mod
         lights_.push_back(l.get());
         float p = mode == Mode::Uniform ? 1.0f : l->power();
         if (!std::isfinite(p) || p < 0) p = 0;
-        Vec3f lo, hi;
-        if (mode == Mode::Bvh && l->bounds(lo, hi)) {
+        LightBounds b;
+        if (mode == Mode::Bvh && l->bounds(b)) {
             index_[l.get()] = {0, int(items.size())};
-            items.push_back({p, lo, hi});
+            items.push_back({p, b.lo, b.hi, b.normals, b.twoSided});
             bvhLights_.push_back(l.get());
             continue;
         }

@@ -56,9 +56,10 @@ public:
         p = p_;
         return true;
     }
-    bool bounds(Vec3f &lo, Vec3f &hi) const override {
-        lo = p_ - Vec3f(radius_);
-        hi = p_ + Vec3f(radius_);
+    bool bounds(LightBounds &b) const override {  // (a spot's cone is not used: every way)
+        b.lo = p_ - Vec3f(radius_);
+        b.hi = p_ + Vec3f(radius_);
+        b.normals = DirectionCone::all();
         return true;
     }
     float power() const override {

@@ -18,6 +18,8 @@ public:
         isRectangle_ = SphericalRectangle::rectangle(toWorld_.point(Vec3f(-half_.x, -half_.y, 0)), dpdu_, dpdv_, rect_);
     }
 
+    DirectionCone normalCone() const override { return DirectionCone::of(ng_); }
+
     double intersectLocal(const Vec3f &o, const Vec3f &d, double tmin, double tmax) const override {
         if (d.z == 0) return -1;
         double t = -double(o.z) / d.z;

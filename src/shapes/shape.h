@@ -4,6 +4,7 @@
 #include <embree3/rtcore.h>
 #include <memory>
 #include <vector>
+#include "core/direction_cone.h"
 #include "core/interaction.h"
 #include "core/transform.h"
 #include "materials/material.h"
@@ -27,6 +28,9 @@ public:
     /// dpdu) for a hit found by Embree.
     virtual void fillHit(const Ray &ray, unsigned primId, float u, float v, float t, SurfaceHit &h) const = 0;
     virtual Bounds3 bounds() const = 0;
+    /// A cone holding the shading normals of the whole surface (the sides it emits from, for
+    /// the BVH light sampler); every direction unless a shape knows better.
+    virtual DirectionCone normalCone() const { return DirectionCone::all(); }
     virtual size_t primitiveCount() const { return 1; }
     /// Surface area of one primitive (world space).
     virtual float area(unsigned primId) const = 0;

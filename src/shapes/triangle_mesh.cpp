@@ -321,6 +321,28 @@ Bounds3 TriangleMesh::bounds() const {
     return b;
 }
 
+DirectionCone TriangleMesh::normalCone() const {
+    // (An interpolated vertex normal lies within the cone of the three it blends while that
+    // cone is narrower than a hemisphere; wider cones soon become every direction anyway.)
+    DirectionCone c;
+    if (!d_.normals.empty()) {
+        for (const Vec3f &n : d_.normals) {
+            float l = length(n);
+            if (l > 0) c = DirectionCone::unite(c, DirectionCone::of(n / l));
+            if (c.isAll()) break;
+        }
+    } else {
+        for (size_t t = 0; t + 2 < d_.indices.size(); t += 3) {
+            const uint32_t *i = &d_.indices[t];
+            Vec3f n = cross(d_.positions[i[1]] - d_.positions[i[0]], d_.positions[i[2]] - d_.positions[i[0]]);
+            float l = length(n);
+            if (l > 0) c = DirectionCone::unite(c, DirectionCone::of(n / l));
+            if (c.isAll()) break;
+        }
+    }
+    return c.empty() ? DirectionCone::all() : c;
+}
+
 float TriangleMesh::area(unsigned prim) const {
     const uint32_t *i = &d_.indices[3 * size_t(prim)];
     return 0.5f * length(cross(d_.positions[i[1]] - d_.positions[i[0]], d_.positions[i[2]] - d_.positions[i[0]]));

@@ -156,6 +156,8 @@ public:
     /// How many quads Embree intersects (0 when it intersects triangles).
     size_t quadCount() const { return quads_.size(); }
     Bounds3 bounds() const override;
+    /// The cone of the face normals (flat-shaded) or of the vertex normals.
+    DirectionCone normalCone() const override;
     size_t primitiveCount() const override { return d_.indices.size() / 3; }
     float area(unsigned primId) const override;
     const MeshData &data() const { return d_; }
