@@ -524,10 +524,10 @@ TEST(DirectionCone, UnionHoldsBoth) {
     EXPECT_TRUE(DirectionCone::unite(DirectionCone(), narrow).cosTheta == narrow.cosTheta);
 }
 
-// "bvh" chooses between the lights without bounds (the environment) and the group of those
-// with bounds by power, as "power" does, and within the group by the BVH: the probabilities
-// of all the lights still sum to 1, and draws report them.
-TEST(LightSampler, BvhModeSplitsByPowerThenByDistance) {
+// "bvh" gives the lights without bounds (the environment) and the group of those with
+// bounds equal shares, as pbrt-v4 does, and within the group chooses by the BVH: the
+// probabilities of all the lights still sum to 1, and draws report them.
+TEST(LightSampler, BvhModeSplitsEquallyThenByDistance) {
     Scene scene;
     auto lamp = test::makeMaterial(R"({"type": "diffuse_light", "emit": 2})");
     std::vector<ShapePtr> shapes;
@@ -545,7 +545,7 @@ TEST(LightSampler, BvhModeSplitsByPowerThenByDistance) {
     double sum = 0;
     for (const LightPtr &l : lights) sum += bvh.pmf(l.get(), p);
     EXPECT_NEAR(sum, 1, 1e-5);
-    EXPECT_EQ(bvh.pmf(lights.back().get(), p), power.pmf(lights.back().get(), p));
+    EXPECT_EQ(bvh.pmf(lights.back().get(), p), 0.5f);
     EXPECT_GT(bvh.pmf(lights[0].get(), p), 3 * power.pmf(lights[0].get(), p));
     PCG32 rng;
     for (int s = 0; s < 1000; ++s) {

@@ -613,7 +613,7 @@ TEST(Integrators, BvhLightSamplerAgreesAndIsLessNoisy) {
                   std::to_string(x) + ", 0.3, " + std::to_string(z) + "]}]}";
     }
     auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 5, 5], "at": [0, 0, 0]},
-            "vfov": 50, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 32},
+            "vfov": 50, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 128},
             "integrator": {"type": "INTEGRATOR", "max_bounces": 2}, "background": 0.05,
             "surfaces": [{"type": "quad", "size": 10, "transform": {"rotate": [-90, 1, 0, 0]},
                           "material": {"type": "lambertian", "albedo": 0.6}},

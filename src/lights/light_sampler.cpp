@@ -19,14 +19,16 @@ LightSampler::LightSampler(const std::vector<LightPtr> &lights, Mode mode) : mod
         }
         index_[l.get()] = {entries_.size(), -1};
         entries_.push_back(l.get());
-        w.push_back(p);
+        w.push_back(mode == Mode::Bvh ? 1.0f : p);
     }
     if (!items.empty()) {
+        // (pbrt-v4's split: each light without bounds and the tree get equal shares, so a
+        // sun whose power dwarfs a lamp's does not starve the lamp where it matters)
         bvh_ = LightBVH(items);
         bvhEntry_ = entries_.size();
         for (const Light *l : bvhLights_) index_[l].entry = bvhEntry_;
         entries_.push_back(nullptr);
-        w.push_back(float(bvh_.power()));
+        w.push_back(1.0f);
     }
     // A light whose power is unknown (zero estimate) keeps a small share, so nothing
     // that emits is ever impossible to sample.

@@ -1,7 +1,8 @@
 // Chooses the lights for next-event estimation: one light in proportion to estimated power
 // (default) or uniformly, or in proportion to what it brings to the point ("bvh": lights
-// with bounds in a LightBVH, chosen by power over squared distance; as a group they and
-// each light without bounds are chosen by power), or every light at once ("all": one
+// with bounds in a LightBVH, chosen by power over squared distance and orientation; the
+// tree as a whole and each light without bounds get equal shares, as in pbrt-v4), or
+// every light at once ("all": one
 // sample of each, pbrt-v3's "all" strategy, for scenes with a few lights of which
 // different ones matter in different places). Its probabilities also enter the MIS weights
 // of emission found by BSDF sampling; with "all" every light's probability is 1.
