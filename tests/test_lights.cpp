@@ -495,6 +495,12 @@ TEST(LightBVH, DrawsFollowTheirProbabilities) {
                     {1, Vec3f(9.5f, 0, -0.5f), Vec3f(10.5f, 0, 0.5f), up, true}});
     EXPECT_EQ(mixed.pmf(Vec3f(10, -1, 0), 1), 1 - LightBVH::kMinChild);
     EXPECT_GT(mixed.pmf(Vec3f(10, 1, 0), 1), 0.99f);
+    // A spot light lights only its cone: below it, it is the likely one; beside it, the
+    // point light twice as far away is.
+    LightBVH spotAndPoint({{1, Vec3f(0, 2, 0), Vec3f(0, 2, 0), {Vec3f(0, -1, 0), std::cos(0.5f)}, false, 1},
+                           {1, Vec3f(6, 0, 0), Vec3f(6, 0, 0)}});
+    EXPECT_GT(spotAndPoint.pmf(Vec3f(0, 0, 0), 0), 0.85f);
+    EXPECT_EQ(spotAndPoint.pmf(Vec3f(3, 2, 0), 1), 1 - LightBVH::kMinChild);
 }
 
 // The union of two cones holds every direction of both; it is no wider than needed when

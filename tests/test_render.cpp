@@ -597,8 +597,8 @@ TEST(Integrators, EquiangularAndAllLightsAgreeInHaze) {
     EXPECT_LT(var[1], 0.7 * var[0]) << "variance with equiangular " << var[1] << ", without " << var[0];  // against transmittance sampling alone
 }
 
-// Many small lights over a floor: the BVH light sampler, which spends each point's light
-// samples mostly on the lights near it, agrees with choosing by power (with MIS, with NEE
+// Many small lights over a floor (and a spot and a point light): the BVH light sampler,
+// which spends each point's light samples mostly on the lights near it, agrees with choosing by power (with MIS, with NEE
 // alone, whose emission hit by BSDF samples counts only if no light could be drawn, and
 // with the mixture) and is less noisy.
 TEST(Integrators, BvhLightSamplerAgreesAndIsLessNoisy) {
@@ -618,7 +618,10 @@ TEST(Integrators, BvhLightSamplerAgreesAndIsLessNoisy) {
             "surfaces": [{"type": "quad", "size": 10, "transform": {"rotate": [-90, 1, 0, 0]},
                           "material": {"type": "lambertian", "albedo": 0.6}},
                          {"type": "quad", "size": 0.6, "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [1, 1.5, 0]}],
-                          "material": {"type": "diffuse_light", "emit": 5}})" + lights + "]}",
+                          "material": {"type": "diffuse_light", "emit": 5}},
+                         {"type": "spot light", "position": [-1, 2, 1], "direction": [0.3, -1, 0], "intensity": 6,
+                          "cutoff_angle": 25, "cutoff_blur": 0.3},
+                         {"type": "point light", "position": [2, 0.5, -2], "intensity": 0.6})" + lights + "]}",
         {"path_tracer_mis", "path_tracer_mis\", \"light_sampler\": \"bvh", "path_tracer_nee\", \"light_sampler\": \"bvh",
          "path_tracer_mixture\", \"light_sampler\": \"bvh"});
     EXPECT_LT(var[1], 0.5 * var[0]) << "variance by BVH " << var[1] << ", by power " << var[0];

@@ -21,11 +21,13 @@ struct LightSample {
 };
 
 /// World-space bounds of an emitter (lo == hi for a point), and the cone of its surface
-/// normals: it emits within 90 degrees of them (on both sides if twoSided).
+/// normals: it emits within 90 degrees of them (on both sides if twoSided), or, with
+/// cosEmission 1, only within the cone itself (a spot light's).
 struct LightBounds {
     Vec3f lo, hi;
     DirectionCone normals = DirectionCone::all();
     bool twoSided = false;
+    float cosEmission = 0;  // cosine of the spread of emission about each normal
 };
 
 class Light {

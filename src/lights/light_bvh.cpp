@@ -31,6 +31,7 @@ int LightBVH::build(std::vector<int> &order, size_t begin, size_t end, const std
     float power = 0;
     DirectionCone normals;
     bool twoSided = false;
+    float cosEmission = 1;
     for (size_t k = begin; k < end; ++k) {
         const Item &it = items[size_t(order[k])];
         lo = min(lo, it.lo);
@@ -41,13 +42,14 @@ int LightBVH::build(std::vector<int> &order, size_t begin, size_t end, const std
         power += it.power;
         normals = DirectionCone::unite(normals, it.normals);
         twoSided = twoSided || it.twoSided;
+        cosEmission = std::min(cosEmission, it.cosEmission);
     }
     if (normals.empty()) normals = DirectionCone::all();
     int index = int(nodes_.size());
     Vec3f half = (hi - lo) * 0.5f;
     float cosN = std::clamp(normals.cosTheta, -1.0f, 1.0f);
     nodes_.push_back({lo + half, lengthSquared(half), power, normals.w, cosN, std::sqrt(std::max(0.0f, 1 - cosN * cosN)),
-                      twoSided, -1, -1});
+                      cosEmission, twoSided, -1, -1});
     if (end - begin == 1) {
         int i = order[begin];
         nodes_[size_t(index)].item = i;
@@ -99,8 +101,9 @@ float LightBVH::importance(const Node &n, const Vec3f &p) {
     }
     float sinX = std::sqrt(std::max(0.0f, 1 - cosX * cosX));
     float cosP = cosOfDifferenceClamped(cosX, sinX, cosB, sinB);
-    // Emission reaches 90 degrees from a normal (a diffuse emitter).
-    return cosP > 0 ? n.power * cosP / d2 : 0.0f;
+    // Emission reaches 90 degrees from a normal (a diffuse emitter; weighted by the cosine),
+    // or none beyond the cone (a spot: cosEmission 1).
+    return cosP > 0 && cosP >= n.cosEmission ? n.power * cosP / d2 : 0.0f;
 }
 
 float LightBVH::firstChildProbability(const Node &n, const Vec3f &p) const {

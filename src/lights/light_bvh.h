@@ -3,7 +3,8 @@
 // (pbrt-v4's BVH light sampler, without the receiver's normal): its power, over the squared
 // distance from the point to its bounds' centre (clamped below by the bounds' radius), times
 // the cosine of the smallest angle between a direction to the point and the cone of its
-// surface normals, 0 beyond 90 degrees (a one-sided emitter facing away). A scene with many
+// surface normals, 0 beyond 90 degrees (a one-sided emitter facing away), or 0 outside the
+// cone for a spot light. A scene with many
 // lights then spends its light samples on the ones that light each point. Every light keeps
 // a probability of at least kMinChild at each level of the tree, so none that emits is
 // impossible to draw and the estimate stays unbiased with any mix of lights.
@@ -28,6 +29,7 @@ public:
         Vec3f lo, hi;
         DirectionCone normals = DirectionCone::all();  // it emits within 90 degrees of these
         bool twoSided = false;                          // and of their opposites
+        float cosEmission = 0;                          // (1: only within the cone, a spot)
     };
     LightBVH() = default;
     /// Items with non-positive or non-finite power are given the smallest positive share
@@ -56,6 +58,7 @@ private:
         float power;
         Vec3f axis;     // the cone of the normals below
         float cosNormals, sinNormals;
+        float cosEmission;  // the widest spread of emission about a normal below
         bool twoSided;
         int32_t right;  // interior: index of the second child (the first follows the node); leaf: -1
         int32_t item;   // leaf: the item

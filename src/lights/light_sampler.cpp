@@ -13,7 +13,7 @@ LightSampler::LightSampler(const std::vector<LightPtr> &lights, Mode mode) : mod
         LightBounds b;
         if (mode == Mode::Bvh && l->bounds(b)) {
             index_[l.get()] = {0, int(items.size())};
-            items.push_back({p, b.lo, b.hi, b.normals, b.twoSided});
+            items.push_back({p, b.lo, b.hi, b.normals, b.twoSided, b.cosEmission});
             bvhLights_.push_back(l.get());
             continue;
         }

@@ -56,10 +56,12 @@ public:
         p = p_;
         return true;
     }
-    bool bounds(LightBounds &b) const override {  // (a spot's cone is not used: every way)
+    bool bounds(LightBounds &b) const override {
         b.lo = p_ - Vec3f(radius_);
         b.hi = p_ + Vec3f(radius_);
-        b.normals = DirectionCone::all();
+        // A spot emits within its outer cone (measured from its centre, the ball's too).
+        b.normals = cosOuter_ <= -1 ? DirectionCone::all() : DirectionCone{axis_, cosOuter_};
+        b.cosEmission = 1;
         return true;
     }
     float power() const override {
