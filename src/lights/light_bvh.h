@@ -32,8 +32,8 @@ public:
         float cosEmission = 0;                          // (1: only within the cone, a spot)
     };
     LightBVH() = default;
-    /// Items with non-positive or non-finite power are given the smallest positive share
-    /// (1e-3 of the mean), so that nothing that emits is impossible to draw.
+    /// Items whose power is below 1e-3 of the mean, or not finite, count with that much,
+    /// so that nothing that emits is impossible to draw.
     explicit LightBVH(const std::vector<Item> &items);
 
     bool empty() const { return nodes_.empty(); }
