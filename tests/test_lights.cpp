@@ -448,13 +448,13 @@ TEST(LightBVH, DrawsFollowTheirProbabilities) {
         // (some without power: they keep the floor's share; some one-sided, facing some way)
         Vec3f axis = warp::squareToUniformSphere(rng.next2D());
         DirectionCone cone = i % 4 == 0 ? DirectionCone::all() : DirectionCone{axis, 2 * rng.nextFloat() - 1};
-        items.push_back({i % 7 == 0 ? 0.0f : 0.1f + 10 * rng.nextFloat(), c - half, c + half, cone, i % 5 == 0});
+        items.push_back({i % 7 == 0 ? 0.0f : 0.1f + 10 * rng.nextFloat(), {c - half, c + half}, cone, i % 5 == 0});
     }
     LightBVH bvh(items);
     ASSERT_EQ(bvh.size(), items.size());
     for (int k = 0; k < 6; ++k) {
         Vec3f p(10 * rng.nextFloat() - 5, 10 * rng.nextFloat() - 5, 10 * rng.nextFloat() - 5);
-        if (k == 0) p = (items[3].lo + items[3].hi) * 0.5f;  // at a point light itself
+        if (k == 0) p = items[3].box.centre();  // at a point light itself
         double sum = 0;
         for (int i = 0; i < int(items.size()); ++i) {
             float q = bvh.pmf(p, i);
@@ -477,28 +477,28 @@ TEST(LightBVH, DrawsFollowTheirProbabilities) {
         EXPECT_TRUE(r.passed) << "point " << k << ": " << r.message;
     }
     // Two equal lights: the one a point is next to takes most of its samples.
-    LightBVH two({{1, Vec3f(0), Vec3f(0)}, {1, Vec3f(10, 0, 0), Vec3f(10, 0, 0)}});
+    LightBVH two({{1, {Vec3f(0), Vec3f(0)}}, {1, {Vec3f(10, 0, 0), Vec3f(10, 0, 0)}}});
     EXPECT_GT(two.pmf(Vec3f(1, 0, 0), 0), 0.95f);
     EXPECT_NEAR(two.pmf(Vec3f(5, 0, 0), 0), 0.5f, 1e-6f);
-    LightBVH one({{2, Vec3f(0), Vec3f(1)}});
+    LightBVH one({{2, {Vec3f(0), Vec3f(1)}}});
     EXPECT_EQ(one.pmf(Vec3f(3, 0, 0), 0), 1.0f);
-    // Two equal one-sided panels side by side, facing up: a point below them gets most of
-    // its samples from... neither (both face away: the least share each level allows, split
-    // by power); a point above the first, from the first; with the second two-sided, a point
-    // below the second, from it.
+    // Two equal one-sided panels side by side, facing up. A point above the first takes most
+    // of its samples from it; a point below both sees only their backs, so neither has
+    // importance and the split falls back on power. With the second two-sided, a point
+    // below it takes all but the least share from it.
     DirectionCone up = DirectionCone::of({0, 1, 0});
-    LightBVH panels({{1, Vec3f(-0.5f, 0, -0.5f), Vec3f(0.5f, 0, 0.5f), up, false},
-                     {1, Vec3f(9.5f, 0, -0.5f), Vec3f(10.5f, 0, 0.5f), up, false}});
+    LightBVH panels({{1, {Vec3f(-0.5f, 0, -0.5f), Vec3f(0.5f, 0, 0.5f)}, up, false},
+                     {1, {Vec3f(9.5f, 0, -0.5f), Vec3f(10.5f, 0, 0.5f)}, up, false}});
     EXPECT_GT(panels.pmf(Vec3f(0, 1, 0), 0), 0.95f);
     EXPECT_NEAR(panels.pmf(Vec3f(3, -1, 0), 0), 0.5f, 1e-6f);
-    LightBVH mixed({{1, Vec3f(-0.5f, 0, -0.5f), Vec3f(0.5f, 0, 0.5f), up, false},
-                    {1, Vec3f(9.5f, 0, -0.5f), Vec3f(10.5f, 0, 0.5f), up, true}});
+    LightBVH mixed({{1, {Vec3f(-0.5f, 0, -0.5f), Vec3f(0.5f, 0, 0.5f)}, up, false},
+                    {1, {Vec3f(9.5f, 0, -0.5f), Vec3f(10.5f, 0, 0.5f)}, up, true}});
     EXPECT_EQ(mixed.pmf(Vec3f(10, -1, 0), 1), 1 - LightBVH::kMinChild);
     EXPECT_GT(mixed.pmf(Vec3f(10, 1, 0), 1), 0.99f);
     // A spot light lights only its cone: below it, it is the likely one; beside it, the
     // point light twice as far away is.
-    LightBVH spotAndPoint({{1, Vec3f(0, 2, 0), Vec3f(0, 2, 0), {Vec3f(0, -1, 0), std::cos(0.5f)}, false, 1},
-                           {1, Vec3f(6, 0, 0), Vec3f(6, 0, 0)}});
+    LightBVH spotAndPoint({{1, {Vec3f(0, 2, 0), Vec3f(0, 2, 0)}, {Vec3f(0, -1, 0), std::cos(0.5f)}, false, 1},
+                           {1, {Vec3f(6, 0, 0), Vec3f(6, 0, 0)}}});
     EXPECT_GT(spotAndPoint.pmf(Vec3f(0, 0, 0), 0), 0.85f);
     EXPECT_EQ(spotAndPoint.pmf(Vec3f(3, 2, 0), 1), 1 - LightBVH::kMinChild);
 }

@@ -1,5 +1,6 @@
 #include "core/direction_cone.h"
 #include <algorithm>
+#include "core/transform.h"
 
 namespace musa {
 
@@ -17,11 +18,8 @@ DirectionCone DirectionCone::unite(const DirectionCone &a, const DirectionCone &
     if (to >= pi) return all();
     double tr = to - ta;
     Vec3f axis = cross(a.w, b.w);
-    float l = length(axis);
-    if (!(l > 0)) return all();  // opposite axes (equal ones were handled above)
-    axis = axis / l;
-    // Rodrigues' rotation of a.w by tr about the axis (a.w is perpendicular to it).
-    Vec3f w = a.w * float(std::cos(tr)) + cross(axis, a.w) * float(std::sin(tr));
+    if (!(length(axis) > 0)) return all();  // opposite axes (equal ones were handled above)
+    Vec3f w = Transform::rotate(degrees(float(tr)), axis).vector(a.w);
     // (rounded outward a little, so that both cones' edges stay inside)
     return {normalize(w), float(std::cos(std::min(pi, to + 1e-5)))};
 }

@@ -44,10 +44,8 @@ public:
         return true;
     }
     bool bounds(LightBounds &lb) const override {
-        Bounds3 b = shape_->bounds();
-        if (!b.valid()) return false;
-        lb.lo = b.lo;
-        lb.hi = b.hi;
+        lb.box = shape_->bounds();
+        if (!lb.box.valid()) return false;
         lb.normals = shape_->normalCone();
         lb.twoSided = false;  // (the emitting materials' sides: front only unless two-sided)
         for (const Material *m : shape_->materials())

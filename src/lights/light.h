@@ -3,6 +3,7 @@
 // every light-sampling integrator treats them alike.
 #pragma once
 #include <memory>
+#include "core/bounds.h"
 #include "core/direction_cone.h"
 #include "core/interaction.h"
 #include "core/vector.h"
@@ -20,11 +21,11 @@ struct LightSample {
     bool delta = false;
 };
 
-/// World-space bounds of an emitter (lo == hi for a point), and the cone of its surface
-/// normals: it emits within 90 degrees of them (on both sides if twoSided), or, with
-/// cosEmission 1, only within the cone itself (a spot light's).
+/// World-space bounds of an emitter (a single point for a point light), and the cone of
+/// its surface normals: it emits within 90 degrees of them (on both sides if twoSided), or,
+/// with cosEmission 1, only within the cone itself (a spot light's).
 struct LightBounds {
-    Vec3f lo, hi;
+    Bounds3 box;
     DirectionCone normals = DirectionCone::all();
     bool twoSided = false;
     float cosEmission = 0;  // cosine of the spread of emission about each normal
@@ -51,8 +52,10 @@ public:
     /// lights without bounds (infinite and directional ones). By default a point at
     /// position() that emits every way.
     virtual bool bounds(LightBounds &b) const {
-        if (!position(b.lo)) return false;
-        b.hi = b.lo;
+        Vec3f p;
+        if (!position(p)) return false;
+        b.box = Bounds3();
+        b.box.expand(p);
         b.normals = DirectionCone::all();
         return true;
     }

@@ -27,18 +27,15 @@ LightBVH::LightBVH(const std::vector<Item> &in) {
 
 int LightBVH::build(std::vector<int> &order, size_t begin, size_t end, const std::vector<Item> &items, uint64_t trail,
                     int depth) {
-    Vec3f lo(INFINITY), hi(-INFINITY), clo(INFINITY), chi(-INFINITY);
+    Bounds3 box, centres;
     float power = 0;
     DirectionCone normals;
     bool twoSided = false;
     float cosEmission = 1;
     for (size_t k = begin; k < end; ++k) {
         const Item &it = items[size_t(order[k])];
-        lo = min(lo, it.lo);
-        hi = max(hi, it.hi);
-        Vec3f c = (it.lo + it.hi) * 0.5f;
-        clo = min(clo, c);
-        chi = max(chi, c);
+        box.expand(it.box);
+        centres.expand(it.box.centre());
         power += it.power;
         normals = DirectionCone::unite(normals, it.normals);
         twoSided = twoSided || it.twoSided;
@@ -46,9 +43,9 @@ int LightBVH::build(std::vector<int> &order, size_t begin, size_t end, const std
     }
     if (normals.empty()) normals = DirectionCone::all();
     int index = int(nodes_.size());
-    Vec3f half = (hi - lo) * 0.5f;
+    Vec3f half = (box.hi - box.lo) * 0.5f;
     float cosN = std::clamp(normals.cosTheta, -1.0f, 1.0f);
-    nodes_.push_back({lo + half, lengthSquared(half), power, normals.w, cosN, std::sqrt(std::max(0.0f, 1 - cosN * cosN)),
+    nodes_.push_back({box.centre(), lengthSquared(half), power, normals.w, cosN, std::sqrt(std::max(0.0f, 1 - cosN * cosN)),
                       cosEmission, twoSided, -1, -1});
     if (end - begin == 1) {
         int i = order[begin];
@@ -59,12 +56,11 @@ int LightBVH::build(std::vector<int> &order, size_t begin, size_t end, const std
     }
     // Split at the median of the centres along the axis where they spread most: a balanced
     // tree, so a path is at most log2(n) + 1 turns (its trail fits 64 bits).
-    Vec3f extent = chi - clo;
+    Vec3f extent = centres.hi - centres.lo;
     int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
     size_t mid = begin + (end - begin) / 2;
     std::nth_element(order.begin() + long(begin), order.begin() + long(mid), order.begin() + long(end), [&](int a, int b) {
-        float ca = items[size_t(a)].lo[axis] + items[size_t(a)].hi[axis];
-        float cb = items[size_t(b)].lo[axis] + items[size_t(b)].hi[axis];
+        float ca = items[size_t(a)].box.centre()[axis], cb = items[size_t(b)].box.centre()[axis];
         return ca < cb || (ca == cb && a < b);
     });
     build(order, begin, mid, items, trail, depth + 1);

@@ -16,6 +16,7 @@
 #pragma once
 #include <cstdint>
 #include <vector>
+#include "core/bounds.h"
 #include "core/direction_cone.h"
 #include "core/vector.h"
 
@@ -23,10 +24,10 @@ namespace musa {
 
 class LightBVH {
 public:
-    /// A light's power estimate and its world-space bounds (lo == hi for a point).
+    /// A light's power estimate and its world-space bounds (a single point for a point light).
     struct Item {
         float power;
-        Vec3f lo, hi;
+        Bounds3 box;
         DirectionCone normals = DirectionCone::all();  // it emits within 90 degrees of these
         bool twoSided = false;                          // and of their opposites
         float cosEmission = 0;                          // (1: only within the cone, a spot)

@@ -12,8 +12,7 @@ LightSampler::LightSampler(const std::vector<LightPtr> &lights, Mode mode) : mod
         if (!std::isfinite(p) || p < 0) p = 0;
         LightBounds b;
         if (mode == Mode::Bvh && l->bounds(b)) {
-            index_[l.get()] = {0, int(items.size())};
-            items.push_back({p, b.lo, b.hi, b.normals, b.twoSided, b.cosEmission});
+            items.push_back({p, b.box, b.normals, b.twoSided, b.cosEmission});
             bvhLights_.push_back(l.get());
             continue;
         }
@@ -25,8 +24,7 @@ LightSampler::LightSampler(const std::vector<LightPtr> &lights, Mode mode) : mod
         // (pbrt-v4's split: each light without bounds and the tree get equal shares, so a
         // sun whose power dwarfs a lamp's does not starve the lamp where it matters)
         bvh_ = LightBVH(items);
-        bvhEntry_ = entries_.size();
-        for (const Light *l : bvhLights_) index_[l].entry = bvhEntry_;
+        for (size_t i = 0; i < bvhLights_.size(); ++i) index_[bvhLights_[i]] = {entries_.size(), int(i)};
         entries_.push_back(nullptr);
         w.push_back(1.0f);
     }

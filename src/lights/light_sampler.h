@@ -39,7 +39,6 @@ private:
     std::vector<const Light *> entries_;  // per entry of dist_: its light (nullptr: the BVH)
     LightBVH bvh_;
     std::vector<const Light *> bvhLights_;  // the BVH's items
-    size_t bvhEntry_ = 0;
     struct Place {
         size_t entry;  // in dist_
         int item;      // in the BVH, or -1

@@ -57,8 +57,9 @@ public:
         return true;
     }
     bool bounds(LightBounds &b) const override {
-        b.lo = p_ - Vec3f(radius_);
-        b.hi = p_ + Vec3f(radius_);
+        b.box = Bounds3();
+        b.box.expand(p_ - Vec3f(radius_));
+        b.box.expand(p_ + Vec3f(radius_));
         // A spot emits within its outer cone (measured from its centre, the ball's too).
         b.normals = cosOuter_ <= -1 ? DirectionCone::all() : DirectionCone{axis_, cosOuter_};
         b.cosEmission = 1;

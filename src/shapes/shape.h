@@ -4,6 +4,7 @@
 #include <embree3/rtcore.h>
 #include <memory>
 #include <vector>
+#include "core/bounds.h"
 #include "core/direction_cone.h"
 #include "core/interaction.h"
 #include "core/transform.h"
@@ -11,13 +12,6 @@
 #include "media/medium.h"
 
 namespace musa {
-
-struct Bounds3 {
-    Vec3f lo{INFINITY}, hi{-INFINITY};
-    void expand(const Vec3f &p) { lo = min(lo, p); hi = max(hi, p); }
-    void expand(const Bounds3 &b) { lo = min(lo, b.lo); hi = max(hi, b.hi); }
-    bool valid() const { return lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z; }
-};
 
 class Shape {
 public:
