@@ -437,7 +437,9 @@ TEST(LightSampler, PowerProportional) {
 }
 
 // The BVH light sampler's draws follow the probabilities pmf() reports, which sum to 1 at
-// every point and are the ones each draw reports; the light near a point is the likely one.
+// every point (in a medium, or on a surface with its normal) and are the ones each draw
+// reports; the light near a point is the likely one, and a light at a surface's horizon the
+// unlikely one.
 TEST(LightBVH, DrawsFollowTheirProbabilities) {
     PCG32 rng;
     rng.seed(7, 3);
@@ -452,9 +454,11 @@ TEST(LightBVH, DrawsFollowTheirProbabilities) {
     }
     LightBVH bvh(items);
     ASSERT_EQ(bvh.size(), items.size());
-    for (int k = 0; k < 6; ++k) {
-        Vec3f p(10 * rng.nextFloat() - 5, 10 * rng.nextFloat() - 5, 10 * rng.nextFloat() - 5);
-        if (k == 0) p = items[3].box.centre();  // at a point light itself
+    for (int k = 0; k < 8; ++k) {
+        Vec3f x(10 * rng.nextFloat() - 5, 10 * rng.nextFloat() - 5, 10 * rng.nextFloat() - 5);
+        if (k == 0 || k == 6) x = items[3].box.centre();  // at a point light itself
+        // (from k = 4 on, a surface point, with a normal)
+        LightContext p = k < 4 ? LightContext(x) : LightContext(x, warp::squareToUniformSphere(rng.next2D()));
         double sum = 0;
         for (int i = 0; i < int(items.size()); ++i) {
             float q = bvh.pmf(p, i);
@@ -501,6 +505,18 @@ TEST(LightBVH, DrawsFollowTheirProbabilities) {
                            {1, {Vec3f(6, 0, 0), Vec3f(6, 0, 0)}}});
     EXPECT_GT(spotAndPoint.pmf(Vec3f(0, 0, 0), 0), 0.85f);
     EXPECT_EQ(spotAndPoint.pmf(Vec3f(3, 2, 0), 1), 1 - LightBVH::kMinChild);
+    // Seen from a floor, of two equal lights at equal distances, the one overhead is the
+    // likely one and the one on the horizon gets the least share; either side of the floor
+    // alike (pbrt-v4's receiver term), and both alike from a point in a medium.
+    LightBVH overheadAndHorizon({{1, {Vec3f(0, 3, 0), Vec3f(0, 3, 0)}}, {1, {Vec3f(3, 0, 0), Vec3f(3, 0, 0)}}});
+    EXPECT_EQ(overheadAndHorizon.pmf({Vec3f(0), Vec3f(0, 1, 0)}, 0), 1 - LightBVH::kMinChild);
+    EXPECT_EQ(overheadAndHorizon.pmf({Vec3f(0), Vec3f(0, -1, 0)}, 0), 1 - LightBVH::kMinChild);
+    EXPECT_NEAR(overheadAndHorizon.pmf(Vec3f(0), 0), 0.5f, 1e-6f);
+    // A light of some size is seen above the horizon in part: less likely, but not the least.
+    LightBVH overheadAndLow({{1, {Vec3f(0, 3, 0), Vec3f(0, 3, 0)}}, {1, {Vec3f(3, -1, -1), Vec3f(3, 1, 1)}}});
+    float low = overheadAndLow.pmf({Vec3f(0), Vec3f(0, 1, 0)}, 1);
+    EXPECT_GT(low, 0.05f);
+    EXPECT_LT(low, 0.4f);
 }
 
 // The union of two cones holds every direction of both; it is no wider than needed when

@@ -71,7 +71,7 @@ public:
         Ray ray = cameraRay;
         bool specular = true;  // the camera ray counts as specular: nothing sampled it
         float prevPdf = 0;
-        Vec3f prevP = ray.o;
+        LightContext prev(ray.o);  // the last vertex, which the lights were chosen for
         const Medium *medium = scene.cameraMedium;
         int depth = 0;        // surface bounces so far
         int mediumDepth = 0;  // scattering events in media so far
@@ -126,7 +126,7 @@ public:
                     directFromScatterCovered = forcedSegment;
                     specular = false;
                     nonSpecularBefore = true;
-                    prevP = p;
+                    prev = LightContext(p);
                     ++mediumDepth;
                     if (!mediumRoulette(mediumDepth, beta, sampler)) break;
                     ray = Ray(p, wi);
@@ -138,8 +138,8 @@ public:
                 if (directFromScatterCovered) break;
                 for (const Light *l : scene.infiniteLights()) {
                     float lightPdf = 0;
-                    Color3 Le = l->LeAndPdf(ray.d, prevP, weighsEmission(specular) ? &lightPdf : nullptr);
-                    if (!Le.isBlack()) L += beta * Le * emissionWeight(specular, prevPdf, prevP, l, lightPdf);
+                    Color3 Le = l->LeAndPdf(ray.d, prev.p, weighsEmission(specular) ? &lightPdf : nullptr);
+                    if (!Le.isBlack()) L += beta * Le * emissionWeight(specular, prevPdf, prev, l, lightPdf);
                 }
                 break;
             }
@@ -161,8 +161,8 @@ public:
                 Color3 Le = m.emitted(h, wo);
                 const Light *light = scene.areaLight(h.shape);
                 if (!Le.isBlack()) {
-                    float lightPdf = weighsEmission(specular) && light ? light->pdf(prevP, normalize(ray.d), &h) : 0;
-                    L += beta * Le * emissionWeight(specular, prevPdf, prevP, light, lightPdf);
+                    float lightPdf = weighsEmission(specular) && light ? light->pdf(prev.p, normalize(ray.d), &h) : 0;
+                    L += beta * Le * emissionWeight(specular, prevPdf, prev, light, lightPdf);
                 }
             }
             directFromScatterCovered = false;
@@ -196,7 +196,7 @@ public:
                     d = bs.delta;
                     return geometricallyConsistent(h, m, w);
                 };
-                if (!sampleMixture(scene, sampler, h.p, bsdfValue, bsdfSample, [&](const Vec3f &w) { return spawnRay(h, w); },
+                if (!sampleMixture(scene, sampler, {h.p, h.ng}, bsdfValue, bsdfSample, [&](const Vec3f &w) { return spawnRay(h, w); },
                                    wiWorld, beta, delta, m.isDeltaOnly()))
                     break;
                 specular = delta;
@@ -204,7 +204,7 @@ public:
                 prevPdf = 0;
             } else {
                 if (strategy_ != Strategy::Mats && !m.isDeltaOnly())
-                    L += beta * sampleLight(scene, sampler, h.p, lightMedium, bsdfValue, shadowRay);
+                    L += beta * sampleLight(scene, sampler, {h.p, h.ng}, lightMedium, bsdfValue, shadowRay);
                 BSDFSample bs;
                 Vec2f u = sampler.next2D();
                 float uc = sampler.next1D();
@@ -217,7 +217,7 @@ public:
                 prevPdf = bs.pdf;
             }
             if (beta.isBlack()) break;
-            prevP = h.p;
+            prev = LightContext(h.p, h.ng);
             medium = scene.mediumAfter(h, wiWorld, medium);
             ++depth;
             if (!russianRoulette(depth, beta, sampler)) break;
@@ -372,7 +372,7 @@ private:
     /// Weight of emission on `light` found by the BSDF sample (pdf prevPdf) from `from`,
     /// whose direction the light samples with solid-angle density lightPdf (read only if
     /// weighsEmission).
-    float emissionWeight(bool specular, float prevPdf, const Vec3f &from, const Light *light, float lightPdf) const {
+    float emissionWeight(bool specular, float prevPdf, const LightContext &from, const Light *light, float lightPdf) const {
         if (strategy_ == Strategy::Mats || strategy_ == Strategy::Mixture || specular) return 1;
         if (strategy_ == Strategy::Nee) return light ? 0 : 1;  // lights were sampled; others can't be
         if (!light) return 1;
@@ -400,13 +400,13 @@ private:
         return true;
     }
 
-    /// One light sample from point p in `medium`: f * L * Tr / pdf, MIS-weighted for
+    /// One light sample from point at.p in `medium`: f * L * Tr / pdf, MIS-weighted for
     /// "mis". `scatter(wi, pdf)` returns the BSDF or phase value (cosine included) and its
     /// sampling density; `shadowRay(wi, dist, target)` builds the visibility ray.
     template <class Scatter, class ShadowRay>
-    Color3 sampleLight(const Scene &scene, Sampler &sampler, const Vec3f &p, const Medium *medium, Scatter scatter,
+    Color3 sampleLight(const Scene &scene, Sampler &sampler, const LightContext &at, const Medium *medium, Scatter scatter,
                        ShadowRay shadowRay) const {
-        return sampleLight(scene, sampler, p, medium, scatter, shadowRay,
+        return sampleLight(scene, sampler, at, medium, scatter, shadowRay,
                            [&](const Light *, float lightPdf, float scatterPdf, bool delta) {
                                return strategy_ == Strategy::Mis && !delta ? mis(lightPdf, scatterPdf) : 1.0f;
                            });
@@ -415,13 +415,13 @@ private:
     /// lightPdf including the light's pick.
     /// With the "all" light sampler, one sample of every light, summed.
     template <class Scatter, class ShadowRay, class Weight>
-    Color3 sampleLight(const Scene &scene, Sampler &sampler, const Vec3f &p, const Medium *medium, Scatter scatter,
+    Color3 sampleLight(const Scene &scene, Sampler &sampler, const LightContext &at, const Medium *medium, Scatter scatter,
                        ShadowRay shadowRay, Weight weight) const {
         if (lights_.all()) {
             Color3 sum(0);
             for (const Light *l : lights_.lights()) {
                 Vec2f u = sampler.next2D();
-                sum += sampleOneLight(scene, l, 1, u, sampler.next1D(), p, medium, scatter, shadowRay, weight);
+                sum += sampleOneLight(scene, l, 1, u, sampler.next1D(), at.p, medium, scatter, shadowRay, weight);
             }
             return sum;
         }
@@ -429,8 +429,8 @@ private:
         Vec2f u = sampler.next2D();
         float uc = sampler.next1D();
         float pmf;
-        const Light *light = lights_.sample(pick, p, &pmf);
-        return sampleOneLight(scene, light, pmf, u, uc, p, medium, scatter, shadowRay, weight);
+        const Light *light = lights_.sample(pick, at, &pmf);
+        return sampleOneLight(scene, light, pmf, u, uc, at.p, medium, scatter, shadowRay, weight);
     }
     /// A sample of `light`, chosen with probability pmf.
     template <class Scatter, class ShadowRay, class Weight>
@@ -474,27 +474,27 @@ private:
     }
 
     /// The density (solid angle) with which the mixture's light half draws direction wi
-    /// from p: every light that could have drawn it, whatever lies between. `probe` is the
-    /// ray from p along wi (offset off the surface p lies on).
-    float lightDirectionPdf(const Scene &scene, const Vec3f &p, const Vec3f &wi, Ray probe) const {
+    /// from at.p: every light that could have drawn it, whatever lies between. `probe` is the
+    /// ray from at.p along wi (offset off the surface at.p lies on).
+    float lightDirectionPdf(const Scene &scene, const LightContext &at, const Vec3f &wi, Ray probe) const {
         float pdf = 0;
         for (const Light *l : scene.infiniteLights())
-            if (!l->isDelta()) pdf += lights_.pmf(l, p) * l->pdf(p, wi, nullptr);
+            if (!l->isDelta()) pdf += lights_.pmf(l, at) * l->pdf(at.p, wi, nullptr);
         for (int i = 0; i < 64; ++i) {  // every emitter surface along the line
             SurfaceHit h;
             if (!emitters_->intersect(probe, h)) break;
-            if (const Light *l = scene.areaLight(h.shape)) pdf += lights_.pmf(l, p) * l->pdf(p, wi, &h);
+            if (const Light *l = scene.areaLight(h.shape)) pdf += lights_.pmf(l, at) * l->pdf(at.p, wi, &h);
             probe = Ray(offsetRayOrigin(h, probe.d), probe.d);
         }
         return pdf;
     }
 
-    /// The mixture strategy's next direction from p: with probability 1/2 (1 for a purely
+    /// The mixture strategy's next direction from at.p: with probability 1/2 (1 for a purely
     /// specular material, or with no lights a direction can find) the scattering
     /// function's own sample, else a light sample; weighted by value / mixture density.
     /// Multiplies beta by that weight; false if no direction was drawn.
     template <class Value, class Sample, class Probe>
-    bool sampleMixture(const Scene &scene, Sampler &sampler, const Vec3f &p, Value &&value, Sample &&sampleScatter,
+    bool sampleMixture(const Scene &scene, Sampler &sampler, const LightContext &at, Value &&value, Sample &&sampleScatter,
                        Probe probe, Vec3f &wi, Color3 &beta, bool &delta, bool scatterOnly = false) const {
         float pScatter = scatterOnly || lights_.empty() ? 1.0f : 0.5f;
         float pick = sampler.next1D();
@@ -512,15 +512,15 @@ private:
         } else {
             float pmf, uc = sampler.next1D();
             Vec2f u = sampler.next2D();
-            const Light *light = lights_.sample(sampler.next1D(), p, &pmf);
+            const Light *light = lights_.sample(sampler.next1D(), at, &pmf);
             LightSample ls;
-            if (!light || !light->sample(p, u, uc, ls) || !(ls.pdf > 0)) return false;
+            if (!light || !light->sample(at.p, u, uc, ls) || !(ls.pdf > 0)) return false;
             wi = ls.wi;
             f = value(wi, scatterPdf);
         }
         if (f.isBlack()) return false;
         float pdf = pScatter * scatterPdf;
-        if (pScatter < 1) pdf += (1 - pScatter) * lightDirectionPdf(scene, p, wi, probe(wi));
+        if (pScatter < 1) pdf += (1 - pScatter) * lightDirectionPdf(scene, at, wi, probe(wi));
         if (!(pdf > 0)) return false;
         beta *= f / pdf;
         return true;

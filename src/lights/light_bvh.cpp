@@ -76,35 +76,45 @@ float cosOfDifferenceClamped(float cosA, float sinA, float cosB, float sinB) {
 }
 }  // namespace
 
-float LightBVH::importance(const Node &n, const Vec3f &p) {
-    Vec3f d = p - n.centre;
+float LightBVH::importance(const Node &n, const LightContext &at) {
+    Vec3f d = at.p - n.centre;
     float len2 = lengthSquared(d);
     // (at least a tiny distance, so that a point light's own position gives a finite value)
     float d2 = std::max({len2, n.radius2, 1e-12f});
-    if (n.cosNormals <= -1) return n.power / d2;
-    // The least angle between a direction from the bounds to p and a normal of the cone:
-    // the angle from the axis to p's direction, less the cone's, less the angle the bounds
-    // subtend from p (every direction from a point inside them).
-    float cosW = len2 > 0 ? dot(n.axis, d) / std::sqrt(len2) : 1.0f;
-    if (n.twoSided) cosW = std::abs(cosW);
-    float sinW = std::sqrt(std::max(0.0f, 1 - cosW * cosW));
-    float cosX = cosOfDifferenceClamped(cosW, sinW, n.cosNormals, n.sinNormals);
+    float invLen = len2 > 0 ? 1 / std::sqrt(len2) : 0.0f;
+    // The angle the bounds subtend from p (every direction from a point inside them).
     float cosB = -1, sinB = 0;
     if (len2 > n.radius2) {
         float sin2B = n.radius2 / len2;
         cosB = std::sqrt(std::max(0.0f, 1 - sin2B));
         sinB = std::sqrt(sin2B);
     }
+    // The receiver: the least angle between its normal (or the opposite) and a direction
+    // to the bounds. (pbrt-v4's factor: either side, so that transmission counts.)
+    float receiver = 1;
+    if (at.n.x != 0 || at.n.y != 0 || at.n.z != 0) {
+        float cosI = len2 > 0 ? std::abs(dot(at.n, d)) * invLen : 1.0f;
+        float sinI = std::sqrt(std::max(0.0f, 1 - cosI * cosI));
+        receiver = cosOfDifferenceClamped(cosI, sinI, cosB, sinB);
+    }
+    if (n.cosNormals <= -1) return n.power * receiver / d2;
+    // The least angle between a direction from the bounds to p and a normal of the cone:
+    // the angle from the axis to p's direction, less the cone's, less the angle the bounds
+    // subtend.
+    float cosW = len2 > 0 ? dot(n.axis, d) * invLen : 1.0f;
+    if (n.twoSided) cosW = std::abs(cosW);
+    float sinW = std::sqrt(std::max(0.0f, 1 - cosW * cosW));
+    float cosX = cosOfDifferenceClamped(cosW, sinW, n.cosNormals, n.sinNormals);
     float sinX = std::sqrt(std::max(0.0f, 1 - cosX * cosX));
     float cosP = cosOfDifferenceClamped(cosX, sinX, cosB, sinB);
     // Emission reaches 90 degrees from a normal (a diffuse emitter; weighted by the cosine),
     // or none beyond the cone (a spot: cosEmission 1).
-    return cosP > 0 && cosP >= n.cosEmission ? n.power * cosP / d2 : 0.0f;
+    return cosP > 0 && cosP >= n.cosEmission ? n.power * cosP * receiver / d2 : 0.0f;
 }
 
-float LightBVH::firstChildProbability(const Node &n, const Vec3f &p) const {
+float LightBVH::firstChildProbability(const Node &n, const LightContext &at) const {
     const Node &a = (&n)[1], &b = nodes_[size_t(n.right)];
-    float ia = importance(a, p), ib = importance(b, p);
+    float ia = importance(a, at), ib = importance(b, at);
     float pa = ia / (ia + ib);
     if (!(pa >= 0 && pa <= 1)) pa = a.power / (a.power + b.power);  // (both underflowed or overflowed)
     // Neither child below kMinChild: a light's probability is then never 0 where its
@@ -113,7 +123,7 @@ float LightBVH::firstChildProbability(const Node &n, const Vec3f &p) const {
     return std::clamp(pa, kMinChild, 1 - kMinChild);
 }
 
-int LightBVH::sample(const Vec3f &p, float u, float *pmf, float *uRemapped) const {
+int LightBVH::sample(const LightContext &at, float u, float *pmf, float *uRemapped) const {
     if (nodes_.empty()) {
         if (pmf) *pmf = 0;
         return -1;
@@ -121,7 +131,7 @@ int LightBVH::sample(const Vec3f &p, float u, float *pmf, float *uRemapped) cons
     size_t n = 0;
     float prob = 1;
     while (nodes_[n].right >= 0) {
-        float pa = firstChildProbability(nodes_[n], p);
+        float pa = firstChildProbability(nodes_[n], at);
         if (u < pa) {
             u = std::min(u / pa, 0x1.fffffep-1f);
             prob *= pa;
@@ -138,12 +148,12 @@ int LightBVH::sample(const Vec3f &p, float u, float *pmf, float *uRemapped) cons
     return nodes_[n].item;
 }
 
-float LightBVH::pmf(const Vec3f &p, int i) const {
+float LightBVH::pmf(const LightContext &at, int i) const {
     if (i < 0 || size_t(i) >= trails_.size()) return 0;
     size_t n = 0;
     float prob = 1;
     for (int k = 0; k < depths_[size_t(i)]; ++k) {
-        float pa = firstChildProbability(nodes_[n], p);
+        float pa = firstChildProbability(nodes_[n], at);
         if (trails_[size_t(i)] >> k & 1) {
             prob *= 1 - pa;
             n = size_t(nodes_[n].right);

@@ -1,10 +1,11 @@
 // A bounding volume hierarchy over the lights that have bounds (emissive shapes, point and
 // spot lights), for choosing one in proportion to an estimate of what it brings to a point
-// (pbrt-v4's BVH light sampler, without the receiver's normal): its power, over the squared
-// distance from the point to its bounds' centre (clamped below by the bounds' radius), times
-// the cosine of the smallest angle between a direction to the point and the cone of its
-// surface normals, 0 beyond 90 degrees (a one-sided emitter facing away), or 0 outside the
-// cone for a spot light. A scene with many
+// (pbrt-v4's BVH light sampler): its power, over the squared distance from the point to its
+// bounds' centre (clamped below by the bounds' radius), times the cosine of the smallest
+// angle between a direction to the point and the cone of its surface normals, 0 beyond 90
+// degrees (a one-sided emitter facing away), or 0 outside the cone for a spot light; and,
+// for a point on a surface, times the cosine of the smallest angle between the surface's
+// normal (either side) and a direction to the bounds. A scene with many
 // lights then spends its light samples on the ones that light each point. Every light keeps
 // a probability of at least kMinChild at each level of the tree, so none that emits is
 // impossible to draw and the estimate stays unbiased with any mix of lights.
@@ -19,6 +20,7 @@
 #include "core/bounds.h"
 #include "core/direction_cone.h"
 #include "core/vector.h"
+#include "lights/light_context.h"
 
 namespace musa {
 
@@ -41,11 +43,11 @@ public:
     size_t size() const { return trails_.size(); }
     /// Total power of the items (after the floor above).
     double power() const { return power_; }
-    /// The item drawn at p from u in [0, 1), its probability, and u remapped to [0, 1)
+    /// The item drawn for `at` from u in [0, 1), its probability, and u remapped to [0, 1)
     /// for reuse; -1 if empty.
-    int sample(const Vec3f &p, float u, float *pmf, float *uRemapped = nullptr) const;
-    /// The probability with which sample(p, ...) draws item i.
-    float pmf(const Vec3f &p, int i) const;
+    int sample(const LightContext &at, float u, float *pmf, float *uRemapped = nullptr) const;
+    /// The probability with which sample(at, ...) draws item i.
+    float pmf(const LightContext &at, int i) const;
 
     /// The least probability of either child at a node: (1e-3)^depth stays a normal float
     /// to depth 12 (4096 lights), beyond which a light's probability can round to 0 where
@@ -64,9 +66,9 @@ private:
         int32_t right;  // interior: index of the second child (the first follows the node); leaf: -1
         int32_t item;   // leaf: the item
     };
-    /// The probability of taking the first child of interior node n at p.
-    float firstChildProbability(const Node &n, const Vec3f &p) const;
-    static float importance(const Node &n, const Vec3f &p);
+    /// The probability of taking the first child of interior node n for `at`.
+    float firstChildProbability(const Node &n, const LightContext &at) const;
+    static float importance(const Node &n, const LightContext &at);
     int build(std::vector<int> &order, size_t begin, size_t end, const std::vector<Item> &items, uint64_t trail,
               int depth);
 

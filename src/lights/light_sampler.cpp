@@ -36,7 +36,7 @@ LightSampler::LightSampler(const std::vector<LightPtr> &lights, Mode mode) : mod
     if (!w.empty()) dist_ = Distribution1D(w);
 }
 
-const Light *LightSampler::sample(float u, const Vec3f &ref, float *pmf, float *uRemapped) const {
+const Light *LightSampler::sample(float u, const LightContext &at, float *pmf, float *uRemapped) const {
     if (lights_.empty()) return nullptr;
     float p, v;
     size_t i = dist_.sampleDiscrete(u, &p, &v);
@@ -46,17 +46,17 @@ const Light *LightSampler::sample(float u, const Vec3f &ref, float *pmf, float *
         return entries_[i];
     }
     float q;
-    int item = bvh_.sample(ref, v, &q, uRemapped);
+    int item = bvh_.sample(at, v, &q, uRemapped);
     if (pmf) *pmf = p * q;
     return bvhLights_[size_t(item)];
 }
 
-float LightSampler::pmf(const Light *l, const Vec3f &ref) const {
+float LightSampler::pmf(const Light *l, const LightContext &at) const {
     auto it = index_.find(l);
     if (it == index_.end()) return 0;
     if (mode_ == Mode::All) return 1.0f;
     float p = dist_.pmf(it->second.entry);
-    return it->second.item < 0 ? p : p * bvh_.pmf(ref, it->second.item);
+    return it->second.item < 0 ? p : p * bvh_.pmf(at, it->second.item);
 }
 
 }  // namespace musa

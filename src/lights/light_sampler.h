@@ -20,12 +20,12 @@ public:
     enum class Mode { Power, Uniform, All, Bvh };
     LightSampler() = default;
     LightSampler(const std::vector<LightPtr> &lights, Mode mode);
-    /// A light chosen for the point `ref` and its probability; nullptr if there are no
-    /// lights. (Not for Mode::All, whose callers take every light in lights().) Only
-    /// Mode::Bvh's choice depends on ref.
-    const Light *sample(float u, const Vec3f &ref, float *pmf, float *uRemapped = nullptr) const;
-    /// The probability with which sample(..., ref, ...) chooses l.
-    float pmf(const Light *l, const Vec3f &ref) const;
+    /// A light chosen for `at` and its probability; nullptr if there are no lights. (Not
+    /// for Mode::All, whose callers take every light in lights().) Only Mode::Bvh's choice
+    /// depends on `at`.
+    const Light *sample(float u, const LightContext &at, float *pmf, float *uRemapped = nullptr) const;
+    /// The probability with which sample(..., at, ...) chooses l.
+    float pmf(const Light *l, const LightContext &at) const;
     bool empty() const { return lights_.empty(); }
     bool all() const { return mode_ == Mode::All; }
     const std::vector<const Light *> &lights() const { return lights_; }
