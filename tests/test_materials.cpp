@@ -382,6 +382,28 @@ TEST(RoughConductor, QuarterTurnSwapsTheAnisotropy) {
     EXPECT_THROW(test::makeMaterial(R"({"type": "rough conductor", "anisotropy": 1.5})"), SceneError);
 }
 
+// Every microfacet material reads `alpha` (Mitsuba's, pbrt's) as roughness squared, the same
+// lobe as `roughness` (Blender's, darts'), and a different one from `roughness` of that value.
+TEST(Microfacet, AlphaIsRoughnessSquared) {
+    for (const char *type : {"rough_plastic", "rough_conductor", "rough_dielectric"}) {
+        std::string base = std::string(R"({"type": ")") + type + R"(", )";
+        MaterialPtr alpha = test::makeMaterial(base + R"("alpha": 0.09})");
+        MaterialPtr rough = test::makeMaterial(base + R"("roughness": 0.3})");
+        MaterialPtr other = test::makeMaterial(base + R"("roughness": 0.09})");
+        SurfaceHit h;
+        PCG32 rng(4, 2);
+        float differs = 0;
+        for (int i = 0; i < 100; ++i) {
+            Vec3f wo = warp::squareToCosineHemisphere(rng.next2D()), wi = warp::squareToCosineHemisphere(rng.next2D());
+            Color3 a = alpha->eval(h, wo, wi), r = rough->eval(h, wo, wi);
+            EXPECT_NEAR(a.g, r.g, 1e-4f * (1 + r.g)) << type;
+            EXPECT_NEAR(alpha->pdf(h, wo, wi), rough->pdf(h, wo, wi), 1e-4f * (1 + rough->pdf(h, wo, wi))) << type;
+            differs = std::max(differs, std::abs(other->eval(h, wo, wi).g - r.g));
+        }
+        EXPECT_GT(differs, 0.05f) << type;
+    }
+}
+
 // The exporter's glass: reflection tinted by `reflectance`, refraction by `transmittance`.
 TEST(Dielectric, ReflectanceAndTransmittanceTintTheirOwnLobes) {
     for (const char *type : {"dielectric", "thin dielectric"}) {

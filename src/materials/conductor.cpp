@@ -44,8 +44,8 @@ struct ConductorFresnel {
 
 class RoughConductor final : public Material {
 public:
-    RoughConductor(ConductorFresnel fresnel, TexturePtr roughness, bool alphaDirect, float anisotropy, float rotation)
-        : fresnel_(std::move(fresnel)), rough_(roughness), alphaDirect_(alphaDirect), aniso_(anisotropy),
+    RoughConductor(ConductorFresnel fresnel, Roughness roughness, float anisotropy, float rotation)
+        : fresnel_(std::move(fresnel)), rough_(std::move(roughness)), aniso_(anisotropy),
           rotCos_(std::cos(2 * kPi * rotation)), rotSin_(std::sin(2 * kPi * rotation)) {}
 
     bool sample(const SurfaceHit &h, const Vec3f &woShading, Vec2f u, float, BSDFSample &s) const override {
@@ -78,9 +78,7 @@ public:
 
 private:
     GGX dist(const SurfaceHit &h) const {
-        float r = clamp(rough_->evalScalar(h), 0, 1);
-        float a = alphaDirect_ ? r : r * r;
-        a = std::max(a, 1e-3f);
+        float a = rough_.alpha(h);
         float k = std::sqrt(1 - 0.9f * std::abs(aniso_));  // pbrt/Disney-style anisotropy
         if (aniso_ < 0) k = 1 / k;                          // (Blender's sign: along the bitangent)
         return GGX(a / k, a * k).at(h.regularize);
@@ -89,8 +87,7 @@ private:
     Vec3f toLobe(const Vec3f &v) const { return {rotCos_ * v.x + rotSin_ * v.y, -rotSin_ * v.x + rotCos_ * v.y, v.z}; }
     Vec3f fromLobe(const Vec3f &v) const { return {rotCos_ * v.x - rotSin_ * v.y, rotSin_ * v.x + rotCos_ * v.y, v.z}; }
     ConductorFresnel fresnel_;
-    TexturePtr rough_;
-    bool alphaDirect_;
+    Roughness rough_;
     float aniso_;
     float rotCos_, rotSin_;
 };
@@ -137,15 +134,14 @@ ConductorFresnel readFresnel(const Props &p, LoadContext &ctx) {
 }  // namespace
 
 MaterialPtr createRoughConductor(const Props &p, LoadContext &ctx) {
-    bool alphaDirect = p.has({"alpha"});
-    TexturePtr rough = ctx.texture(p, {"alpha", "roughness"}, Color3(0.3f));
+    Roughness rough = readRoughness(p, ctx);
     float aniso = p.getFloat({"anisotropy"}, 0);
     if (!(aniso >= -1 && aniso <= 1)) p.fail("expected anisotropy in [-1, 1]", {"anisotropy"});
     float rotation = p.getFloat({"rotation"}, 0);  // of the lobe about the normal, in turns (Blender's)
     if (!std::isfinite(rotation)) p.fail("expected a finite rotation (in turns)", {"rotation"});
     std::string dist = p.getString({"distribution"}, "ggx");
     if (dist != "ggx") p.warn("only the ggx distribution is implemented; using ggx", {"distribution"});
-    return std::make_shared<RoughConductor>(readFresnel(p, ctx), rough, alphaDirect, aniso, rotation - std::floor(rotation));
+    return std::make_shared<RoughConductor>(readFresnel(p, ctx), std::move(rough), aniso, rotation - std::floor(rotation));
 }
 
 MaterialPtr createConductor(const Props &p, LoadContext &ctx) { return std::make_shared<SmoothConductor>(readFresnel(p, ctx)); }

@@ -42,6 +42,17 @@ struct DielectricTints {
 };
 DielectricTints readDielectricTints(const Props &p, LoadContext &ctx);
 
+/// A microfacet material's roughness: a texture read as `roughness` r, whose GGX alpha is
+/// r^2 (Blender's and darts' parameter), or as `alpha` itself (Mitsuba's and pbrt's).
+struct Roughness {
+    std::shared_ptr<const Texture> texture;
+    bool isAlpha = false;
+    /// The GGX alpha at a hit (the texture's value clamped to [0, 1]), at least 1e-3.
+    float alpha(const SurfaceHit &h) const;
+};
+/// `alpha` or `roughness` (default roughness 0.3).
+Roughness readRoughness(const Props &p, LoadContext &ctx);
+
 /// Wraps `nested` with a normal map read from `normalsKey` (+ "strength", "flip_green").
 MaterialPtr makeNormalMapped(MaterialPtr nested, const Props &p, LoadContext &ctx, Keys normalsKey);
 /// Wraps `nested` with a bump map read from `heightKey` (+ "bump_scale", "distance", "invert").

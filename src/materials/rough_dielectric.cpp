@@ -12,8 +12,8 @@ namespace musa {
 namespace {
 class RoughDielectric final : public Material {
 public:
-    RoughDielectric(float ior, TexturePtr roughness, DielectricTints tints)
-        : ior_(ior), rough_(roughness), tints_(std::move(tints)) {}
+    RoughDielectric(float ior, Roughness roughness, DielectricTints tints)
+        : ior_(ior), rough_(std::move(roughness)), tints_(std::move(tints)) {}
 
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
         if (wo.z == 0) return false;
@@ -83,18 +83,17 @@ private:
         }
     }
     GGX dist(const SurfaceHit &h) const {
-        float r = clamp(rough_->evalScalar(h), 0, 1);
-        float a = std::max(r * r, 1e-3f);
+        float a = rough_.alpha(h);
         return GGX(a, a).at(h.regularize);
     }
     float ior_;
-    TexturePtr rough_;
+    Roughness rough_;
     DielectricTints tints_;
 };
 }  // namespace
 
 MaterialPtr createRoughDielectric(const Props &p, LoadContext &ctx) {
-    return std::make_shared<RoughDielectric>(p.getPositive({"ior"}, 1.5f), ctx.texture(p, {"roughness"}, Color3(0.3f)),
+    return std::make_shared<RoughDielectric>(p.getPositive({"ior"}, 1.5f), readRoughness(p, ctx),
                                              readDielectricTints(p, ctx));
 }
 

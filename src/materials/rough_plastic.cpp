@@ -14,8 +14,8 @@ namespace musa {
 namespace {
 class RoughPlastic final : public Material {
 public:
-    RoughPlastic(TexturePtr albedo, TexturePtr roughness, float ior, TexturePtr specular)
-        : albedo_(albedo), rough_(roughness), ior_(ior), spec_(specular) {}
+    RoughPlastic(TexturePtr albedo, Roughness roughness, float ior, TexturePtr specular)
+        : albedo_(albedo), rough_(std::move(roughness)), ior_(ior), spec_(specular) {}
 
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
         if (wo.z <= 0) return false;
@@ -61,11 +61,11 @@ private:
         return clamp(F / std::max(1e-6f, F + D), 0.1f, 0.9f);
     }
     GGX dist(const SurfaceHit &h) const {
-        float r = clamp(rough_->evalScalar(h), 0, 1);
-        float a = std::max(r * r, 1e-3f);
+        float a = rough_.alpha(h);
         return GGX(a, a).at(h.regularize);
     }
-    TexturePtr albedo_, rough_;
+    TexturePtr albedo_;
+    Roughness rough_;
     float ior_;
     TexturePtr spec_;
 };
@@ -73,7 +73,7 @@ private:
 
 MaterialPtr createRoughPlastic(const Props &p, LoadContext &ctx) {
     return std::make_shared<RoughPlastic>(ctx.texture(p, {"albedo", "diffuse_reflectance"}, Color3(0.5f)),
-                                          ctx.texture(p, {"roughness"}, Color3(0.3f)), p.getPositive({"ior"}, 1.5f),
+                                          readRoughness(p, ctx), p.getPositive({"ior"}, 1.5f),
                                           ctx.texture(p, {"specular_reflectance"}, Color3(1)));
 }
 
