@@ -388,6 +388,24 @@ TEST(SceneErrors, AbsurdValues) {
               std::string::npos);
 }
 
+// The path tracers read the same keys, so a scene switches between them by its integrator's
+// type alone; a bad value is an error for each.
+TEST(SceneFormat, PathTracersReadTheSameKeys) {
+    for (const char *type : {"path_tracer_mats", "path_tracer_nee", "path_tracer_mis", "path_tracer_mixture"}) {
+        std::string keys = std::string(R"("type": ")") + type +
+                           R"(", "max_bounces": 3, "light_sampler": "uniform", "in_scatter": "forced",
+                               "equiangular": false, "regularize": true, "max_medium_bounces": 2)";
+        std::string sphere = R"("surfaces": [{"type": "sphere", "material": {"type": "lambertian"}}])";
+        EXPECT_TRUE(loadWarnings(std::string("{") + kCamera + ", " + sphere + R"(, "integrator": {)" + keys + "}}").empty())
+            << type;
+        EXPECT_NE(loadError(std::string("{") + kCamera + R"(, "integrator": {"type": ")" + type +
+                            R"(", "light_sampler": "nearest"}})")
+                      .find("integrator.light_sampler: expected light_sampler"),
+                  std::string::npos)
+            << type;
+    }
+}
+
 TEST(SceneFormat, BothDartsSpellingsAndComments) {
     // 2021: underscores and axis/angle; 2022: spaces and rotate [deg, x, y, z]. Same scene.
     std::string a = R"({ // comment

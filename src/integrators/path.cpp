@@ -559,7 +559,8 @@ IntegratorPtr create(Strategy s, const Props &p) {
     float power = 2;
     LightSampler::Mode lightMode = LightSampler::Mode::Power;
     if (s == Strategy::Mis) power = p.getPositive({"power"}, 2);
-    if (s != Strategy::Mats) {
+    {  // (BSDF-only paths read it too: forced in-scattering takes light samples, and a scene
+       // can switch integrators without editing its keys)
         std::string ls = p.getString({"light_sampler"}, "power");
         if (ls != "power" && ls != "uniform" && ls != "all" && ls != "bvh")
             p.fail("expected light_sampler \"power\", \"bvh\", \"uniform\" or \"all\", got \"" + ls + "\"", {"light_sampler"});
