@@ -10,7 +10,8 @@ namespace musa {
 struct LightContext {
     Vec3f p;
     Vec3f n;
-    LightContext(const Vec3f &point, const Vec3f &normal = Vec3f(0)) : p(point), n(normal) {}  // NOLINT: a medium point
+    /// (Implicit from a point alone: a point in a medium.)
+    LightContext(const Vec3f &point, const Vec3f &normal = Vec3f(0)) : p(point), n(normal) {}
 };
 
 }  // namespace musa
