@@ -342,11 +342,11 @@ TEST(Sampler, EverySamplerIsUniform) {
 
 TEST(Sampler, SameInputsSameNumbers) {
     // A sampler's numbers depend on (pixel, index, seed, spp) alone: nothing from the pixels,
-    // indices, seeds or spp it saw before leaks in (zsobol keeps per-pixel state).
+    // indices, seeds or spp it saw before leaks in (sobol and zsobol keep per-pixel state).
     auto draw = [](Sampler &s, int x, int y, int index) {
         s.startPixelSample(x, y, index);
         std::vector<float> v;
-        for (int d = 0; d < 40; ++d) {  // past zsobol's 64 cached dimensions
+        for (int d = 0; d < 40; ++d) {  // past the 64 dimensions sobol and zsobol keep
             Vec2f p = s.next2D();
             v.insert(v.end(), {p.x, p.y, s.next1D()});
         }

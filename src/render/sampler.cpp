@@ -98,8 +98,12 @@ uint64_t hashDimension(uint64_t a, uint32_t dim) {
 }  // namespace
 
 void SobolSampler::startPixelSample(int x, int y, int index) {
-    uint64_t pixel = (uint64_t(uint32_t(y)) << 32) | uint32_t(x);
-    pixelHash_ = hashCombine(seed_ ^ 0x50b01u, pixel);
+    if (x != stampX_ || y != stampY_ || seed_ != stampSeed_) {
+        ++stamp_;
+        stampX_ = x, stampY_ = y, stampSeed_ = seed_;
+        uint64_t pixel = (uint64_t(uint32_t(y)) << 32) | uint32_t(x);
+        pixelHash_ = hashCombine(seed_ ^ 0x50b01u, pixel);
+    }
     index_ = uint32_t(index);
     reversedIndex_ = sobol::dim0(index_);
     dim_ = 0;
@@ -107,15 +111,29 @@ void SobolSampler::startPixelSample(int x, int y, int index) {
 
 // The three 32-bit scramble seeds of a dimension (index shuffle, x, y) come from one
 // 64-bit hash of (pixel, dimension) and one more mix of it.
+void SobolSampler::seeds(uint32_t dim, uint64_t &d, uint32_t &e) {
+    if (dim < kCachedDims && cachedStamp_[dim] == stamp_) {
+        d = cached_[dim].d;
+        e = cached_[dim].e;
+        return;
+    }
+    d = hashDimension(pixelHash_, dim);
+    e = uint32_t(mixBits(d));
+    if (dim < kCachedDims) cached_[dim] = {d, e}, cachedStamp_[dim] = stamp_;
+}
+
 Vec2f SobolSampler::next2D() {
-    uint64_t d = hashDimension(pixelHash_, dim_++), e = mixBits(d);
+    uint64_t d;
+    uint32_t e;
+    seeds(dim_++, d, e);
     uint32_t i = sobol::scrambleReversed(reversedIndex_, uint32_t(d));
-    return {toUnit(sobol::scrambledDim0(i, uint32_t(d >> 32))),
-            toUnit(sobol::scrambledDim1(i, uint32_t(e)))};
+    return {toUnit(sobol::scrambledDim0(i, uint32_t(d >> 32))), toUnit(sobol::scrambledDim1(i, e))};
 }
 
 float SobolSampler::next1D() {
-    uint64_t d = hashDimension(pixelHash_, dim_++);
+    uint64_t d;
+    uint32_t e;
+    seeds(dim_++, d, e);
     uint32_t i = sobol::scrambleReversed(reversedIndex_, uint32_t(d));
     return toUnit(sobol::scrambledDim0(i, uint32_t(d >> 32)));
 }

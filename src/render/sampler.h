@@ -85,8 +85,24 @@ public:
     Vec2f next2D() override;
 
 private:
+    /// The scramble seeds of dimension `dim` for the current pixel: the hash of (pixel,
+    /// dimension) and one more mix of it.
+    void seeds(uint32_t dim, uint64_t &d, uint32_t &e);
     uint32_t index_ = 0, reversedIndex_ = 0, dim_ = 0;
     uint64_t pixelHash_ = 0;
+    // The seeds are the same for every sample of a pixel, so they are kept per dimension
+    // while the renderer stays on one pixel (two of the four 64-bit multiplies at the head
+    // of each number's chain). An entry is valid when its stamp is the current one; the
+    // stamp changes with the pixel or the seed.
+    static constexpr uint32_t kCachedDims = 64;
+    struct Seeds {
+        uint64_t d;
+        uint32_t e;
+    };
+    Seeds cached_[kCachedDims] = {};
+    uint64_t cachedStamp_[kCachedDims] = {};
+    uint64_t stamp_ = 1, stampSeed_ = 0;
+    int stampX_ = -1, stampY_ = -1;
 };
 
 /// pbrt-v4's ZSobolSampler (after Ahmed and Wonka 2020, "Screen-space blue-noise diffusion
