@@ -394,7 +394,7 @@ TEST(SceneFormat, PathTracersReadTheSameKeys) {
     for (const char *type : {"path_tracer_mats", "path_tracer_nee", "path_tracer_mis", "path_tracer_mixture"}) {
         std::string keys = std::string(R"("type": ")") + type +
                            R"(", "max_bounces": 3, "light_sampler": "uniform", "in_scatter": "forced",
-                               "equiangular": false, "regularize": true, "max_medium_bounces": 2)";
+                               "equiangular": false, "regularize": true, "max_medium_bounces": 2, "power": 1)";
         std::string sphere = R"("surfaces": [{"type": "sphere", "material": {"type": "lambertian"}}])";
         EXPECT_TRUE(loadWarnings(std::string("{") + kCamera + ", " + sphere + R"(, "integrator": {)" + keys + "}}").empty())
             << type;

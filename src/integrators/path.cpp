@@ -556,11 +556,12 @@ private:
 
 IntegratorPtr create(Strategy s, const Props &p) {
     PathSettings settings = readPathSettings(p);
-    float power = 2;
+    // Every strategy reads every key, so a scene switches integrators by its type alone;
+    // and forced in-scattering, in any of them, takes light samples and weighs its
+    // techniques by the power heuristic.
+    float power = p.getPositive({"power"}, 2);
     LightSampler::Mode lightMode = LightSampler::Mode::Power;
-    if (s == Strategy::Mis) power = p.getPositive({"power"}, 2);
-    {  // (BSDF-only paths read it too: forced in-scattering takes light samples, and a scene
-       // can switch integrators without editing its keys)
+    {
         std::string ls = p.getString({"light_sampler"}, "power");
         if (ls != "power" && ls != "uniform" && ls != "all" && ls != "bvh")
             p.fail("expected light_sampler \"power\", \"bvh\", \"uniform\" or \"all\", got \"" + ls + "\"", {"light_sampler"});
