@@ -98,9 +98,7 @@ uint64_t hashDimension(uint64_t a, uint32_t dim) {
 }  // namespace
 
 void SobolSampler::startPixelSample(int x, int y, int index) {
-    if (x != stampX_ || y != stampY_ || seed_ != stampSeed_) {
-        ++stamp_;
-        stampX_ = x, stampY_ = y, stampSeed_ = seed_;
+    if (seeds_.enter(x, y, spp_, seed_)) {
         uint64_t pixel = (uint64_t(uint32_t(y)) << 32) | uint32_t(x);
         pixelHash_ = hashCombine(seed_ ^ 0x50b01u, pixel);
     }
@@ -112,14 +110,14 @@ void SobolSampler::startPixelSample(int x, int y, int index) {
 // The three 32-bit scramble seeds of a dimension (index shuffle, x, y) come from one
 // 64-bit hash of (pixel, dimension) and one more mix of it.
 void SobolSampler::seeds(uint32_t dim, uint64_t &d, uint32_t &e) {
-    if (dim < kCachedDims && cachedStamp_[dim] == stamp_) {
-        d = cached_[dim].d;
-        e = cached_[dim].e;
+    if (const Seeds *kept = seeds_.find(dim)) {
+        d = kept->d;
+        e = kept->e;
         return;
     }
     d = hashDimension(pixelHash_, dim);
     e = uint32_t(mixBits(d));
-    if (dim < kCachedDims) cached_[dim] = {d, e}, cachedStamp_[dim] = stamp_;
+    seeds_.put(dim, {d, e});
 }
 
 Vec2f SobolSampler::next2D() {
@@ -156,10 +154,7 @@ constexpr uint8_t kDigitPermutations[24][4] = {
 }  // namespace
 
 void ZSobolSampler::startPixelSample(int x, int y, int index) {
-    if (x != stampX_ || y != stampY_ || spp_ != stampSpp_ || seed_ != stampSeed_) {
-        ++stamp_;
-        stampX_ = x, stampY_ = y, stampSpp_ = spp_, stampSeed_ = seed_;
-    }
+    prefixes_.enter(x, y, spp_, seed_);
     log2Spp_ = log2Ceil(spp_);
     const int k = std::min(8, (32 - log2Spp_) / 2);  // block side 2^k pixels
     const uint32_t mask = (1u << k) - 1, ux = uint32_t(x), uy = uint32_t(y);
@@ -189,11 +184,11 @@ uint32_t ZSobolSampler::permutedIndex(uint32_t dim) {
     const int odd = log2Spp_ & 1, top = (bits_ + 1) / 2 - 1, pixel = (log2Spp_ + odd) / 2;
     const uint64_t salt = blockHash_ ^ (0x55555555ull * dim);
     uint32_t r;
-    if (dim < kCachedDims && cachedStamp_[dim] == stamp_) {
-        r = cachedPrefix_[dim];
+    if (const uint32_t *kept = prefixes_.find(dim)) {
+        r = *kept;
     } else {
         r = permuteDigits(salt, pixel, top);
-        if (dim < kCachedDims) cachedPrefix_[dim] = r, cachedStamp_[dim] = stamp_;
+        prefixes_.put(dim, r);
     }
     r |= permuteDigits(salt, odd, pixel - 1);
     if (odd) r |= (index_ & 1u) ^ uint32_t(mixBits((uint64_t(index_) >> 1) ^ salt) & 1u);

@@ -66,6 +66,32 @@ private:
     uint64_t pixelHash_ = 0;
 };
 
+/// Values a sampler computes per dimension that are the same for every sample of a pixel,
+/// kept for the first N dimensions while the renderer stays on one pixel. An entry is valid
+/// when its stamp is the current one; the stamp changes with the pixel, spp or seed.
+template <class T, uint32_t N = 64>
+class PerPixelCache {
+public:
+    /// Begins a sample of pixel (x, y); true if that starts a new pixel (or spp or seed).
+    bool enter(int x, int y, int spp, uint64_t seed) {
+        if (x == x_ && y == y_ && spp == spp_ && seed == seed_) return false;
+        ++stamp_;
+        x_ = x, y_ = y, spp_ = spp, seed_ = seed;
+        return true;
+    }
+    /// The value kept for `dim` in this pixel, or nullptr.
+    const T *find(uint32_t dim) const { return dim < N && stamps_[dim] == stamp_ ? &values_[dim] : nullptr; }
+    void put(uint32_t dim, const T &v) {
+        if (dim < N) values_[dim] = v, stamps_[dim] = stamp_;
+    }
+
+private:
+    T values_[N] = {};
+    uint64_t stamps_[N] = {};
+    uint64_t stamp_ = 1, seed_ = 0;
+    int x_ = -1, y_ = -1, spp_ = 0;
+};
+
 /// Owen-scrambled Sobol' points (Burley 2020, "Practical Hash-based Owen Scrambling"):
 /// every 2D dimension of a pixel's samples is the (0,2)-sequence formed by Sobol'
 /// dimensions 0 and 1, with its own hash-based nested uniform (Owen) scramble of each
@@ -90,19 +116,13 @@ private:
     void seeds(uint32_t dim, uint64_t &d, uint32_t &e);
     uint32_t index_ = 0, reversedIndex_ = 0, dim_ = 0;
     uint64_t pixelHash_ = 0;
-    // The seeds are the same for every sample of a pixel, so they are kept per dimension
-    // while the renderer stays on one pixel (two of the four 64-bit multiplies at the head
-    // of each number's chain). An entry is valid when its stamp is the current one; the
-    // stamp changes with the pixel or the seed.
-    static constexpr uint32_t kCachedDims = 64;
+    // The seeds are the same for every sample of a pixel (two of the four 64-bit multiplies
+    // at the head of each number's chain).
     struct Seeds {
         uint64_t d;
         uint32_t e;
     };
-    Seeds cached_[kCachedDims] = {};
-    uint64_t cachedStamp_[kCachedDims] = {};
-    uint64_t stamp_ = 1, stampSeed_ = 0;
-    int stampX_ = -1, stampY_ = -1;
+    PerPixelCache<Seeds> seeds_;
 };
 
 /// pbrt-v4's ZSobolSampler (after Ahmed and Wonka 2020, "Screen-space blue-noise diffusion
@@ -135,15 +155,9 @@ private:
     uint32_t index_ = 0, dim_ = 0;  // index_ = Morton code in block << log2Spp_ | sample
     int log2Spp_ = 0, bits_ = 0;
     uint64_t blockHash_ = 0;
-    // The permuted digits of the Morton code are the same for every sample of a pixel, so
-    // they are kept per dimension while the renderer stays on one pixel: of the ~11 digits
-    // hashed per dimension at 64 spp, 8 are the pixel's. An entry is valid when its stamp
-    // is the current one; the stamp changes with the pixel, spp or seed.
-    static constexpr uint32_t kCachedDims = 64;
-    uint32_t cachedPrefix_[kCachedDims] = {};
-    uint64_t cachedStamp_[kCachedDims] = {};
-    uint64_t stamp_ = 1, stampSeed_ = 0;
-    int stampX_ = -1, stampY_ = -1, stampSpp_ = 0;
+    // The permuted digits of the Morton code are the same for every sample of a pixel: of
+    // the ~11 digits hashed per dimension at 64 spp, 8 are the pixel's.
+    PerPixelCache<uint32_t> prefixes_;
 };
 
 namespace sobol {
