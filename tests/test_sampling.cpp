@@ -584,3 +584,58 @@ TEST(Distribution, OneDimensionalSkipsZeroWeights) {
     EXPECT_EQ(d.sampleDiscrete(0.0f), 1u);
     EXPECT_EQ(d.sampleDiscrete(0x1.fffffep-1f), 4u);
 }
+
+// PiecewiseLinear1D against the exact integral of its linear interpolation over each
+// segment's quarters; its density integrates to 1 and agrees with the draws' densities.
+TEST(Distribution, PiecewiseLinear1DFollowsItsInterpolatedValues) {
+    for (int n : {2, 3, 9, 257}) {
+        SCOPED_TRACE(n);
+        std::vector<float> f(static_cast<size_t>(n));
+        PCG32 rng(5, uint64_t(n));
+        for (float &v : f) v = rng.nextFloat() < 0.25f ? 0 : rng.nextFloat();
+        f[0] = 0;
+        if (n > 3) f[size_t(n / 2)] = 20;  // a peak on one point
+        if (n == 2) f[1] = 1;              // a ramp
+        PiecewiseLinear1D d(f);
+        const size_t segs = size_t(n) - 1, bins = segs * 4;
+        std::vector<double> observed(bins, 0), expected(bins, 0);
+        double total = 0;
+        for (size_t i = 0; i < segs; ++i)
+            for (int q = 0; q < 4; ++q) {
+                double t0 = q * 0.25, t1 = t0 + 0.25, a = f[i], b = f[i + 1];
+                double m = (a * (t1 - t0) + (b - a) * (t1 * t1 - t0 * t0) / 2) / double(segs);
+                expected[i * 4 + size_t(q)] = m;
+                total += m;
+            }
+        EXPECT_NEAR(d.integral(), total, 1e-6 * total);
+        const int samples = 200000;
+        int failed = 0;
+        for (int s = 0; s < samples; ++s) {
+            float x, pdf;
+            if (!d.sample(rng.nextFloat(), x, pdf)) {
+                ++failed;
+                continue;
+            }
+            ASSERT_TRUE(x >= 0 && x < 1) << x;
+            ASSERT_NEAR(pdf, d.pdf(x), 1e-5f * pdf);
+            observed[std::min(size_t(x * float(bins)), bins - 1)] += 1;
+        }
+        EXPECT_LT(failed, samples / 10000) << "draws that found density 0";
+        for (double &e : expected) e *= double(samples - failed) / total;
+        test::Chi2Result r = test::chi2FromCounts(observed, expected, samples - failed, 0.01, 4);
+        EXPECT_TRUE(r.passed) << r.message;
+        double integral = 0;  // midpoint rule on a grid finer than the segments
+        for (int k = 0; k < 100000; ++k) integral += d.pdf((float(k) + 0.5f) / 100000) / 100000;
+        EXPECT_NEAR(integral, 1, 1e-4);
+        // Monotonic in u, so stratified uniforms stay stratified.
+        float prev = -1;
+        for (int k = 0; k < 1000; ++k) {
+            float x, pdf;
+            if (!d.sample((float(k) + 0.5f) / 1000, x, pdf)) continue;
+            EXPECT_GE(x, prev);
+            prev = x;
+        }
+    }
+    float x, pdf;
+    EXPECT_FALSE(PiecewiseLinear1D(std::vector<float>(4, 0)).sample(0.5f, x, pdf));
+}

@@ -93,6 +93,49 @@ inline float pointIn(float lo, float hi, float t) {
 }
 }  // namespace
 
+PiecewiseLinear1D::PiecewiseLinear1D(std::vector<float> values) : values_(std::move(values)) {
+    const size_t n = values_.size();
+    for (float &v : values_) v = std::isfinite(v) ? std::max(0.0f, v) : 0;
+    if (n < 2) {
+        values_.assign(2, 0.0f);
+        cdf_.assign(2, 0.0);
+        return;
+    }
+    cdf_.assign(n, 0.0);
+    for (size_t i = 0; i + 1 < n; ++i) cdf_[i + 1] = cdf_[i] + 0.5 * (double(values_[i]) + double(values_[i + 1]));
+    double total = cdf_[n - 1];
+    integral_ = total / double(n - 1);
+    if (!(total > 0)) return;
+    for (double &c : cdf_) c /= total;
+    cdf_[n - 1] = 1;
+    invIntegral_ = float(1 / integral_);
+}
+
+bool PiecewiseLinear1D::sample(float u, float &x, float &pdfOut) const {
+    x = 0;
+    pdfOut = 0;
+    if (!(integral_ > 0)) return false;
+    const size_t segments = values_.size() - 1;
+    // The segment with cdf(i) <= u < cdf(i + 1): one of mass 0 is never drawn.
+    size_t i = std::min(lastNotAbove(cdf_.data(), segments + 1, double(u)), segments - 1);
+    double lo = cdf_[i], width = cdf_[i + 1] - lo;
+    float t = invertLinear(values_[i], values_[i + 1],
+                           width > 0 ? std::min(float((double(u) - lo) / width), 0x1.fffffep-1f) : 0);
+    float step = 1.0f / float(segments);
+    x = pointIn(float(i) * step, i + 1 == segments ? 1.0f : float(i + 1) * step, t);
+    pdfOut = pdf(x);  // at the point as rounded
+    return pdfOut > 0;
+}
+
+float PiecewiseLinear1D::pdf(float x) const {
+    if (!(x >= 0 && x <= 1) || !(integral_ > 0)) return 0;
+    const size_t segments = values_.size() - 1;
+    float s = x * float(segments);
+    size_t i = std::min(size_t(s), segments - 1);
+    float t = clamp(s - float(i), 0, 1);
+    return ((1 - t) * values_[i] + t * values_[i + 1]) * invIntegral_;
+}
+
 BilinearDistribution2D::BilinearDistribution2D(std::vector<float> values, int nx, std::vector<float> rowY,
                                                bool keepValues)
     : nx_(size_t(nx)), values_(std::move(values)), rowY_(std::move(rowY)) {

@@ -1,4 +1,5 @@
-// Distributions sampled by inverting their CDFs: piecewise constant in 1D, bilinear in 2D.
+// Distributions sampled by inverting their CDFs: piecewise constant and piecewise linear in
+// 1D, bilinear in 2D.
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -34,6 +35,30 @@ private:
     std::vector<uint32_t> guide_;  // G + 1 entries: guide_[k] is the draw for u = k / G
     double guideScale_ = 0;        // G, a power of two
     double integral_ = 0;
+};
+
+/// A continuous distribution on [0,1] whose density is the linear interpolation of
+/// non-negative values at n >= 2 evenly spaced points (the first at 0, the last at 1).
+/// Sampling picks a segment by its cdf, then the point in it from the segment's own linear
+/// density, so the drawn points follow the interpolated values exactly. The mapping from
+/// u to the point is monotonic, so stratified uniforms stay stratified.
+class PiecewiseLinear1D {
+public:
+    PiecewiseLinear1D() = default;
+    /// Values must be finite (negative ones are read as 0); all zero gives a distribution
+    /// that never samples (integral() == 0).
+    explicit PiecewiseLinear1D(std::vector<float> values);
+    /// A point in [0, 1) and its density; false where the density is 0.
+    bool sample(float u, float &x, float &pdf) const;
+    float pdf(float x) const;
+    /// Integral of the interpolated values over [0, 1].
+    double integral() const { return integral_; }
+
+private:
+    std::vector<float> values_;
+    std::vector<double> cdf_;  // values_.size() entries, 0 to 1: the mass below each point
+    double integral_ = 0;
+    float invIntegral_ = 0;
 };
 
 /// A continuous distribution on [0,1]^2 whose density is the bilinear interpolation of
