@@ -4,7 +4,7 @@
 Each scene is described once (below) and turned into a musa JSON file and a Mitsuba dict,
 so the two cannot drift. Conventions that must match:
   - camera: look-at from/at/up; vertical field of view (Mitsuba fov_axis "y");
-  - pixel filter: box (musa's only filter), one sample = one camera ray;
+  - pixel filter: box (musa's default; Mitsuba's is a gaussian), one sample = one camera ray;
   - depth: Mitsuba's max_depth counts path vertices, musa's max_bounces counts bounces:
     max_depth = max_bounces + 1; Russian roulette from depth 5 in both; musa's max_bounces
     does not count scattering in media, so the medium scene uses a depth neither reaches;

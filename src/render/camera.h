@@ -4,6 +4,7 @@
 #pragma once
 #include "core/transform.h"
 #include "core/vector.h"
+#include "render/pixel_filter.h"
 
 namespace musa {
 
@@ -22,11 +23,15 @@ public:
     void setResolution(int width, int height);
     const Transform &toWorld() const { return toWorld_; }
     float vfov() const { return vfov_; }
+    /// The pixel reconstruction filter, which places each pixel's samples on the film.
+    const PixelFilter &filter() const { return filter_; }
+    void setFilter(const PixelFilter &f) { filter_ = f; }
 
 private:
     Transform toWorld_;
     float vfov_ = 90, fdist_ = 1, aperture_ = 0;
     int width_ = 512, height_ = 512;
+    PixelFilter filter_;
     float planeW_ = 2, planeH_ = 2;
     // The film mapping in world space (setResolution): the direction through film (x, y)
     // from the lens centre is base_ + x dirX_ + y dirY_; a lens offset (a, b) moves the

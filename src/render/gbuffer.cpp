@@ -108,7 +108,7 @@ GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height,
                     Color3 aSum(0), aSq(0), nSum(0), nSq(0);
                     for (int s = 0; s < spp; ++s) {
                         sampler.startPixelSample(x, y, s);
-                        Vec2f filmPos = Vec2f(float(x), float(y)) + sampler.next2D();
+                        Vec2f filmPos = scene.camera.filter().filmPosition(x, y, sampler.next2D());
                         Vec2f lens = sampler.next2D();
                         Feature f = firstSurface(scene, sampler, scene.camera.generateRay(filmPos, lens));
                         Color3 nc(f.normal.x, f.normal.y, f.normal.z);

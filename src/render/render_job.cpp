@@ -148,10 +148,14 @@ int runRenderJob(const RenderJob &job) {
         std::string sceneText = readSceneFile(job.scenePath);
         auto scene = loadSceneFromString(sceneText, job.scenePath, lo);
         double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loadStart).count();
-        if (!job.quiet)
-            std::fprintf(stderr, "loaded %s in %s (%zu shapes, %zu primitives, %zu lights%s)\n", job.scenePath.c_str(),
+        if (!job.quiet) {
+            const PixelFilter &f = scene->camera.filter();
+            bool pixelBox = f.type() == PixelFilter::Type::Box && f.radius() == 0.5f;  // the default
+            std::fprintf(stderr, "loaded %s in %s (%zu shapes, %zu primitives, %zu lights%s%s)\n", job.scenePath.c_str(),
                          formatDuration(loadSeconds).c_str(), scene->shapes.size(), scene->accelerator().primitives(),
-                         scene->lights.size(), scene->accelerator().compact() ? ", compact BVH" : "");
+                         scene->lights.size(), scene->accelerator().compact() ? ", compact BVH" : "",
+                         pixelBox ? "" : (", " + f.describe() + " pixel filter").c_str());
+        }
         if (job.spp > 0) scene->sampler->setSamplesPerPixel(job.spp);
         if (!job.resolution.empty()) {
             std::vector<long> r;

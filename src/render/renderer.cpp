@@ -49,7 +49,7 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
                 uint32_t s = film.count(i);
                 for (; s < passEnd; ++s) {
                     sampler.startPixelSample(x, y, int(s));
-                    Vec2f filmPos = Vec2f(float(x), float(y)) + sampler.next2D();
+                    Vec2f filmPos = cam.filter().filmPosition(x, y, sampler.next2D());
                     Vec2f lens = sampler.next2D();
                     Ray ray = cam.generateRay(filmPos, lens);
                     Color3 L = scene.integrator->Li(scene, sampler, ray);

@@ -73,6 +73,18 @@ case("camera_aperture_negative", '{"camera": {"aperture": -1}}', "non-negative")
 case("camera_lookat_degenerate", '{"camera": {"transform": {"from": [1, 1, 1], "at": [1, 1, 1]}}}', "coincide")
 case("camera_up_parallel", '{"camera": {"transform": {"from": [0, 5, 0], "at": [0, 0, 0], "up": [0, 1, 0]}}}',
      "parallel")
+case("camera_filter_unknown", '{"camera": {"filter": "gausian"}}',
+     'camera.filter: unknown pixel filter type "gausian" (did you mean "gaussian"?)')
+case("camera_filter_negative_lobes", '{"camera": {"filter": {"type": "mitchell"}}}',
+     'camera.filter.type: pixel filter "mitchell" has negative lobes')
+case("camera_filter_radius_huge", '{"camera": {"filter": {"type": "gaussian", "radius": 100}}}',
+     "camera.filter.radius: expected a filter radius of at most 32 pixels, got 100")
+case("camera_filter_radius_zero", '{"camera": {"filter": {"type": "box", "radius": 0}}}',
+     "camera.filter.radius: expected a positive number")
+case("camera_filter_key_misspelt", '{"camera": {"filter": {"type": "gaussian", "sigam": 0.5}}}',
+     'camera.filter.sigam: unknown key "sigam" (did you mean "sigma"?)')
+case("camera_filter_number", '{"camera": {"filter": 2}}',
+     "camera.filter: expected a pixel filter (a type name or an object with a \"type\"), got 2")
 # --- sampler and integrator
 case("sampler_negative", '{' + CAM + ', "sampler": {"type": "independent", "samples": -1}}', "samples between 1")
 case("sampler_fraction", '{' + CAM + ', "sampler": {"type": "independent", "samples": 2.5}}', "expected an integer")
