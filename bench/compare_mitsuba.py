@@ -28,7 +28,10 @@ a fast probe. Both renderers are timed over the render alone: Mitsuba around mi.
 (after load_dict), musa by its own summary line (after loading, before writing the image).
 For musa the rates by wall time, with start-up, loading and output, are printed beside
 them. Each scene ends with musa's samples/s over the faster Mitsuba variant's (the target is
-1.5x: the median of the rounds' ratios, and their range), and the report opens with the CPU, its vector units and the versions measured (also
+1.5x: the median of the rounds' ratios, and their range), then how much sooner musa reaches
+the same RMSE (the samples/s ratio times the squared RMSE ratio, as an unbiased render's
+squared error falls as 1/spp; flagged where a musa render at a quarter of the spp shows that
+it does not), and the report opens with the CPU, its vector units and the versions measured (also
 in the JSON, under "machine"), which those ratios depend on. Last, it compares musa's
 samplers (`--samplers`) by RMSE at 16 spp and at --spp on every scene.
 
@@ -475,6 +478,30 @@ def main():
             results[name]["musa_vs_fastest_mitsuba"] = {"ratio_median": statistics.median(ratios),
                                                         "ratio_per_round": ratios, "peer": peer,
                                                         "variants_failed": missing}
+            # How fast each reaches a clean image: an unbiased render's squared error falls
+            # as 1/spp, so the time to a given RMSE goes as RMSE^2 / (samples/s) at equal
+            # spp, and musa's speed-up to equal error is the samples/s ratio times the
+            # squared RMSE ratio (per round, then the median). That holds only where the
+            # error does fall so: a musa render at a quarter of the spp checks it (its RMSE
+            # should be twice as large). Heavy-tailed noise, as the glass sphere's caustics,
+            # falls more slowly at these spp, and there the figure means nothing.
+            speedups = [a / b * (eb / ea) ** 2 for a, b, ea, eb in
+                        zip(runs["musa"]["rates"], runs[peer]["rates"], runs["musa"]["rmses"], runs[peer]["rmses"])]
+            quarter = max(1, args.spp // 4)
+            img_q = run_musa(args.musa, musa_scene(d, res, quarter), quarter, os.path.join(CACHE, name + "_musa_q"))[0]
+            falls = float(np.sqrt(np.mean((img_q - ref) ** 2))) / statistics.median(runs["musa"]["rmses"])
+            expected = (args.spp / quarter) ** 0.5
+            holds = abs(falls / expected - 1) < 0.25
+            print("%-14s %-18s %.2fx faster than %s to equal RMSE (%.2f-%.2fx over the rounds: samples/s ratio "
+                  "times squared RMSE ratio)%s" % (
+                      name, "", statistics.median(speedups), peer, min(speedups), max(speedups),
+                      "" if holds else "; NOT meaningful here: musa's RMSE falls %.2fx from %d to %d spp, not %.2fx "
+                      "(heavy-tailed noise)" % (falls, quarter, args.spp, expected)))
+            results[name]["musa_vs_fastest_mitsuba"].update({"time_to_equal_rmse_speedup_median":
+                                                             statistics.median(speedups),
+                                                             "time_to_equal_rmse_speedup_per_round": speedups,
+                                                             "rmse_falls_from_quarter_spp": falls,
+                                                             "rmse_falls_as_expected": holds})
     samplers = [x for x in args.samplers.split(",") if x]
     if samplers:
         compare_samplers(args, samplers, res, results)
