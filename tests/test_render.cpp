@@ -241,6 +241,105 @@ TEST(Camera, RaysFollowTheirDefinitionUnderTheCameraTransform) {
     }
 }
 
+// Orthographic: parallel rays along the camera's -z from the plane z = 0, the image
+// `height` units high; with a lens, every lens position sees the point in focus (at fdist
+// along the ray) in the same place.
+TEST(Camera, OrthographicRaysAreParallelAndFocus) {
+    Transform toWorld = Transform::translate({1, -2, 3}) * Transform::rotate(37, {0.2f, 1, -0.4f});
+    const int w = 96, h = 64;
+    Camera cam = Camera::orthographic(toWorld, 3, 2.5f, 0, w, h);
+    EXPECT_EQ(cam.projection(), Camera::Projection::Orthographic);
+    PCG32 rng(5, 1);
+    Vec3f forward = normalize(toWorld.vector({0, 0, -1}));
+    for (int k = 0; k < 100; ++k) {
+        Vec2f film(rng.nextFloat() * w, rng.nextFloat() * h);
+        Ray r = cam.generateRay(film, rng.next2D());
+        Vec3f o = toWorld.point({(film.x / w - 0.5f) * 3 * w / h, (0.5f - film.y / h) * 3, 0});
+        EXPECT_LT(length(r.o - o), 1e-5f);
+        EXPECT_LT(length(r.d - forward), 1e-6f);
+    }
+    cam.setResolution(48, 64);  // keeps the height: the width follows the aspect
+    EXPECT_NEAR(length(cam.generateRay({48, 32}, {}).o - cam.generateRay({0, 32}, {}).o), 3 * 48.0f / 64, 1e-5f);
+    Camera lens = Camera::orthographic(toWorld, 3, 2.5f, 0.4f, w, h);
+    Ray a = lens.generateRay({10, 20}, {0.1f, 0.9f}), b = lens.generateRay({10, 20}, {0.8f, 0.3f});
+    Vec3f focus = Camera::orthographic(toWorld, 3, 2.5f, 0, w, h).generateRay({10, 20}, {}).o + forward * 2.5f;
+    auto at = [&](const Ray &r) { return r.o + r.d * (dot(focus - r.o, forward) / dot(r.d, forward)); };
+    EXPECT_LT(length(at(a) - focus), 1e-4f);
+    EXPECT_LT(length(at(b) - focus), 1e-4f);
+    EXPECT_GT(length(a.o - b.o), 0.1f);
+}
+
+// Spherical: the environment map's lat-long turned to face -z. Seen through it from the
+// map's own frame turned 180 degrees about y, a bare environment map comes back texel for
+// texel (away from its blocks' edges, where the bilinear lookup blends neighbours).
+TEST(Camera, SphericalCameraGivesBackTheEnvironmentMap) {
+    auto maxDiff = [](Color3 a, Color3 b) {
+        return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
+    };
+    auto dir = test::tempDir("spherical_camera");
+    const int w = 64, h = 32, block = 8;
+    Image map(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            int bx = x / block, by = y / block;
+            map.at(x, y) = Color3(0.1f + 0.1f * float(bx), 0.2f + 0.2f * float(by), (bx + by) % 2 ? 1.0f : 0.3f);
+        }
+    map.write((dir / "blocks.exr").string());
+    auto scene = loadSceneFromString(R"({"camera": {"type": "spherical", "resolution": [64, 32],
+        "transform": {"rotate": [180, 0, 1, 0]}},
+        "sampler": {"type": "independent", "samples": 8},
+        "integrator": {"type": "path_tracer_mis", "max_bounces": 0},
+        "background": {"type": "envmap", "filename": ")" + (dir / "blocks.exr").string() + R"("}})",
+                                     "test.json", {false});
+    EXPECT_EQ(scene->camera.projection(), Camera::Projection::Spherical);
+    RenderOptions o;
+    o.quiet = true;
+    RenderStats st;
+    Image img = render(*scene, o, st);
+    int checked = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            int ix = x % block, iy = y % block;
+            bool inside = ix > 0 && ix < block - 1 && (iy > 0 || y == 0) && (iy < block - 1 || y == h - 1);
+            if (!inside) continue;
+            ASSERT_LT(maxDiff(img.at(x, y), map.at(x, y)), 1e-5f) << "pixel " << x << "," << y;
+            ++checked;
+        }
+    EXPECT_GT(checked, w * h / 3);
+    // Without the turn the map comes back shifted by half its width.
+    auto shifted = loadSceneFromString(R"({"camera": {"type": "spherical", "resolution": [64, 32]},
+        "sampler": {"type": "independent", "samples": 8},
+        "integrator": {"type": "path_tracer_mis", "max_bounces": 0},
+        "background": {"type": "envmap", "filename": ")" + (dir / "blocks.exr").string() + R"("}})",
+                                       "test.json", {false});
+    Image half = render(*shifted, o, st);
+    EXPECT_LT(maxDiff(half.at(20, 12), map.at(52, 12)), 1e-5f);
+}
+
+// An orthographic camera sees a square its own size at any distance: a unit emitter fills
+// exactly the middle half of a 2-unit-high image (its edges on pixel boundaries), 5 or 50
+// units away; a perspective camera's would shrink tenfold.
+TEST(Camera, OrthographicImageDoesNotShrinkWithDistance) {
+    for (float distance : {5.0f, 50.0f}) {
+        auto scene = loadSceneFromString(R"({"camera": {"type": "orthographic", "height": 2, "resolution": [16, 16]},
+            "sampler": {"type": "independent", "samples": 4},
+            "integrator": {"type": "path_tracer_mats", "max_bounces": 0},
+            "surfaces": [{"type": "quad", "size": 1, "transform": {"translate": [0, 0, )" +
+                                             std::to_string(-distance) + R"(]},
+                          "material": {"type": "diffuse_light", "emit": 1}}]})",
+                                         "test.json", {false});
+        RenderOptions o;
+        o.quiet = true;
+        RenderStats st;
+        Image img = render(*scene, o, st);
+        for (int y = 0; y < 16; ++y)
+            for (int x = 0; x < 16; ++x) {
+                bool lit = x >= 4 && x < 12 && y >= 4 && y < 12;
+                ASSERT_EQ(img.at(x, y).g, lit ? 1.0f : 0.0f) << "pixel " << x << "," << y << " at " << distance;
+            }
+    }
+}
+
 namespace {
 
 // An environment map with a smooth sky and a soft sun, written to a temp folder.

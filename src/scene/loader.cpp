@@ -147,11 +147,36 @@ void loadCamera(const Props &root, Scene &scene) {
     if (!root.has({"camera"})) root.fail("missing required \"camera\"");
     Props c = root.child({"camera"});
     Transform xf = c.getTransform({"transform"});
-    float vfov = c.getPositive({"vfov", "vertical_fov", "fov"}, 90);
+    std::string type = c.type("perspective");
+    if (type == "thinlens" || type == "thin_lens" || type == "pinhole") type = "perspective";
+    if (type == "ortho") type = "orthographic";
+    if (type == "environment" || type == "equirectangular") type = "spherical";
+    if (type != "perspective" && type != "orthographic" && type != "spherical")
+        c.failAt(c.pathOf("type"), "unknown camera type \"" + c.raw()["type"].get<std::string>() + "\"" +
+                                       didYouMean(type, {"perspective", "orthographic", "spherical"}));
+    // Keys that have no meaning for a projection are refused by name.
+    auto refuse = [&](Keys keys, const std::string &why) {
+        if (c.has(keys)) c.fail("\"" + c.keyOf(keys) + "\" has no meaning for " + why, keys);
+    };
+    if (type == "orthographic")
+        refuse({"vfov", "vertical_fov", "fov"}, "an orthographic camera (its image is \"height\" units high)");
+    if (type == "spherical") refuse({"vfov", "vertical_fov", "fov"}, "a spherical camera (it sees every direction)");
+    if (type == "spherical") {
+        refuse({"fdist", "focus_distance"}, "a spherical camera (it has no lens)");
+        refuse({"aperture"}, "a spherical camera (it has no lens)");
+        refuse({"aperture_diameter"}, "a spherical camera (it has no lens)");
+        std::string mapping = canonicalName(c.getString({"mapping"}, "equirectangular"));
+        if (mapping != "equirectangular")
+            c.fail("a spherical camera's mapping must be \"equirectangular\" (the environment map's lat-long), got \"" +
+                       mapping + "\"",
+                   {"mapping"});
+    }
+    float vfov = type == "perspective" ? c.getPositive({"vfov", "vertical_fov", "fov"}, 90) : 90;
     if (vfov >= 180) c.fail("expected a vertical field of view below 180 degrees", {"vfov", "vertical_fov", "fov"});
-    float fdist = c.getPositive({"fdist", "focus_distance"}, 1);
-    float aperture = c.getPositive({"aperture"}, 0, true);
-    if (c.has({"aperture_diameter"})) aperture = c.getPositive({"aperture_diameter"}, 0, true) / 2;
+    float imageHeight = type == "orthographic" ? c.getPositive({"height"}, 2) : 2;
+    float fdist = type == "spherical" ? 1 : c.getPositive({"fdist", "focus_distance"}, 1);
+    float aperture = type == "spherical" ? 0 : c.getPositive({"aperture"}, 0, true);
+    if (type != "spherical" && c.has({"aperture_diameter"})) aperture = c.getPositive({"aperture_diameter"}, 0, true) / 2;
     int w = 512, h = 512;
     if (const json *r = c.find({"resolution"})) {
         JsonPath at = c.pathOf(c.keyOf({"resolution"}));
@@ -164,7 +189,9 @@ void loadCamera(const Props &root, Scene &scene) {
         h = int(res.y);
     }
     c.ignore({"medium"});  // read once media exist (buildScene)
-    scene.camera = Camera(xf, vfov, fdist, aperture, w, h);
+    if (type == "orthographic") scene.camera = Camera::orthographic(xf, imageHeight, fdist, aperture, w, h);
+    else if (type == "spherical") scene.camera = Camera::spherical(xf, w, h);
+    else scene.camera = Camera(xf, vfov, fdist, aperture, w, h);
     scene.camera.setFilter(loadPixelFilter(c));
     c.checkUnused();
 }

@@ -85,6 +85,20 @@ case("camera_filter_key_misspelt", '{"camera": {"filter": {"type": "gaussian", "
      'camera.filter.sigam: unknown key "sigam" (did you mean "sigma"?)')
 case("camera_filter_number", '{"camera": {"filter": 2}}',
      "camera.filter: expected a pixel filter (a type name or an object with a \"type\"), got 2")
+case("camera_type_unknown", '{"camera": {"type": "orthografic"}}',
+     'camera.type: unknown camera type "orthografic" (did you mean "orthographic"?)')
+case("camera_spherical_vfov", '{"camera": {"type": "spherical", "vfov": 60}}',
+     'camera.vfov: "vfov" has no meaning for a spherical camera (it sees every direction)')
+case("camera_orthographic_fov", '{"camera": {"type": "orthographic", "fov": 60}}',
+     'camera.fov: "fov" has no meaning for an orthographic camera')
+case("camera_spherical_aperture", '{"camera": {"type": "spherical", "aperture": 0.1}}',
+     'camera.aperture: "aperture" has no meaning for a spherical camera')
+case("camera_spherical_mapping", '{"camera": {"type": "spherical", "mapping": "equalarea"}}',
+     "camera.mapping: a spherical camera's mapping must be \"equirectangular\"")
+case("camera_orthographic_height_zero", '{"camera": {"type": "orthographic", "height": 0}}',
+     "camera.height: expected a positive number")
+case("camera_perspective_height", '{"camera": {"height": 2}}',
+     'camera.height: unknown key "height"')
 # --- sampler and integrator
 case("sampler_negative", '{' + CAM + ', "sampler": {"type": "independent", "samples": -1}}', "samples between 1")
 case("sampler_fraction", '{' + CAM + ', "sampler": {"type": "independent", "samples": 2.5}}', "expected an integer")
