@@ -44,6 +44,10 @@ const Case kCases[] = {
                 "b": {"type": "rough conductor", "color": 1, "roughness": 0.4}})"},
     {"rough_conductor_rotated", R"({"type": "rough conductor", "color": 1, "roughness": 0.5,
                                     "anisotropy": -0.7, "rotation": 0.2})"},
+    {"diffuse_transmission", R"({"type": "diffuse_transmission", "reflectance": 0.3, "transmittance": 0.7})"},
+    {"diffuse_transmission_tinted", R"({"type": "diffusetransmission", "reflectance": [0.6, 0.2, 0.1],
+                                        "transmittance": [0.1, 0.5, 0.3], "scale": 1.2})"},
+    {"translucent", R"({"type": "translucent", "color": 1})"},
     {"normal_mapped", R"({"type": "normal map", "normals": [0.6, 0.45, 0.9],
                           "nested": {"type": "rough_plastic", "albedo": 1, "roughness": 0.5}})"},
 };
@@ -499,4 +503,61 @@ TEST(RoughDielectric, TransmitsAndReflects) {
         if (m->sample(h, Vec3f(0, 0, 1), u, rng.nextFloat(), s) && s.wi.z < 0) ++down;
     }
     EXPECT_NEAR(double(down) / n, 0.96, 0.01);  // about 4 % is reflected at normal incidence
+}
+
+// Diffuse transmission: the cosine-weighted integral of f over the viewer's hemisphere is
+// the reflectance, over the other the transmittance (Monte Carlo over the sphere); Blender's
+// translucent reflects nothing.
+TEST(DiffuseTransmission, ReflectsAndTransmitsItsColours) {
+    MaterialPtr m = test::makeMaterial(R"({"type": "diffuse_transmission", "reflectance": [0.2, 0.3, 0.4],
+                                           "transmittance": [0.6, 0.5, 0.1]})");
+    MaterialPtr t = test::makeMaterial(R"({"type": "translucent", "color": 0.7})");
+    SurfaceHit h;
+    PCG32 rng(9, 4);
+    const int n = 200000;
+    Color3 up(0), down(0), tUp(0), tDown(0);
+    Vec3f wo = dirAt(30);
+    for (int i = 0; i < n; ++i) {
+        Vec3f wi = warp::squareToUniformSphere(rng.next2D());
+        float w = 4 * kPi / n;
+        (wi.z > 0 ? up : down) += m->eval(h, wo, wi) * w;
+        (wi.z > 0 ? tUp : tDown) += t->eval(h, wo, wi) * w;
+    }
+    EXPECT_NEAR(up.r, 0.2f, 0.005f);
+    EXPECT_NEAR(up.b, 0.4f, 0.005f);
+    EXPECT_NEAR(down.r, 0.6f, 0.005f);
+    EXPECT_NEAR(down.b, 0.1f, 0.005f);
+    EXPECT_EQ(tUp.g, 0.0f);
+    EXPECT_NEAR(tDown.g, 0.7f, 0.005f);
+}
+
+// A sheet under a uniform sky of radiance 1 sends the viewer R + T: every path tracer
+// agrees, and BSDF sampling, whose side is chosen by the colours' share, has no noise.
+TEST(DiffuseTransmission, SheetUnderAUniformSkyShowsReflectanceAndTransmittance) {
+    for (const char *integrator : {"path_tracer_mats", "path_tracer_nee", "path_tracer_mis"}) {
+        auto scene = loadSceneFromString(std::string(R"({"camera": {"resolution": [8, 8], "vfov": 30},
+            "sampler": {"type": "independent", "samples": 64},
+            "integrator": {"type": ")") + integrator + R"(", "max_bounces": 1},
+            "background": 1,
+            "surfaces": [{"type": "quad", "size": 10, "transform": {"translate": [0, 0, -3]},
+                          "material": {"type": "diffuse_transmission", "reflectance": 0.3, "transmittance": 0.6}}]})",
+                                         "test.json", {false});
+        RenderOptions o;
+        o.quiet = true;
+        RenderStats st;
+        Image img = render(*scene, o, st);
+        double mean = 0, sq = 0;
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 8; ++x) {
+                mean += img.at(x, y).g / 64.0;
+                sq += double(img.at(x, y).g) * img.at(x, y).g / 64.0;
+            }
+        if (std::string(integrator) == "path_tracer_mats") {
+            for (int y = 0; y < 8; ++y)
+                for (int x = 0; x < 8; ++x) EXPECT_NEAR(img.at(x, y).g, 0.9f, 1e-5f) << x << "," << y;
+        }
+        // The pixels are independent estimates: the mean's standard error from their spread.
+        double stderrOfMean = std::sqrt(std::max(0.0, sq - mean * mean) / 63);
+        EXPECT_NEAR(mean, 0.9, 5 * stderrOfMean + 1e-5) << integrator << ", standard error " << stderrOfMean;
+    }
 }

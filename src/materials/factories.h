@@ -33,6 +33,8 @@ MaterialPtr createRoughPlastic(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughDielectric(const Props &p, LoadContext &ctx);
 MaterialPtr createAdd(const Props &p, LoadContext &ctx);
 MaterialPtr createTransparent(const Props &p, LoadContext &ctx);
+MaterialPtr createDiffuseTransmission(const Props &p, LoadContext &ctx);
+MaterialPtr createTranslucent(const Props &p, LoadContext &ctx);
 
 /// What a dielectric multiplies its reflected and its transmitted light by: `albedo` (or
 /// `tint`) for both, or `reflectance` and `transmittance` (Mitsuba's `specular_...`, darts'

@@ -38,6 +38,8 @@ Registry<const Material> &registry() {
         reg.add({"two_sided", "twosided"}, createTwoSided);
         reg.add({"rough_plastic", "roughplastic"}, detailed(createRoughPlastic));
         reg.add({"rough_dielectric", "roughdielectric"}, detailed(createRoughDielectric));
+        reg.add({"diffuse_transmission", "diffusetransmission"}, detailed(createDiffuseTransmission));
+        reg.add({"translucent"}, detailed(createTranslucent));
         return reg;
     }();
     return r;
