@@ -106,6 +106,35 @@ TEST(Checker, FollowsTheSineProduct) {
     EXPECT_EQ(t->eval(at({}, {2.0f, 0.5f, 0.5f})).r, 0);    // x/scale = 4 > pi
 }
 
+// The checkerboard over (u, v), in Mitsuba 3's spelling (checks half a unit wide, color0
+// where both coordinates' fractions are on the same side of 1/2) and pbrt-v4's (checks
+// 1/uscale by 1/vscale, tex1 where floor(s) + floor(t) is even).
+TEST(Checkerboard, FollowsEachRenderersConvention) {
+    auto mi = test::makeTexture(R"({"type": "checkerboard", "color0": 1, "color1": 0})");
+    EXPECT_EQ(mi->eval(at({0.25f, 0.25f})).r, 1);
+    EXPECT_EQ(mi->eval(at({0.75f, 0.25f})).r, 0);
+    EXPECT_EQ(mi->eval(at({0.75f, 0.75f})).r, 1);
+    EXPECT_EQ(mi->eval(at({1.25f, 0.25f})).r, 1);  // repeats every unit
+    EXPECT_EQ(mi->eval(at({-0.25f, 0.25f})).r, 0);
+    auto def = test::makeTexture(R"({"type": "checkerboard"})");  // Mitsuba 3's defaults
+    EXPECT_NEAR(def->eval(at({0.25f, 0.25f})).g, 0.4f, 1e-6f);
+    EXPECT_NEAR(def->eval(at({0.75f, 0.25f})).g, 0.2f, 1e-6f);
+    auto pb = test::makeTexture(R"({"type": "checkerboard", "tex1": 1, "tex2": 0, "uscale": 4, "vscale": 2})");
+    EXPECT_EQ(pb->eval(at({0.1f, 0.1f})).r, 1);
+    EXPECT_EQ(pb->eval(at({0.3f, 0.1f})).r, 0);   // s = 1.2
+    EXPECT_EQ(pb->eval(at({0.3f, 0.6f})).r, 1);   // s = 1.2, t = 1.2
+    EXPECT_EQ(pb->eval(at({-0.1f, 0.1f})).r, 0);  // s = -0.4: floor -1
+    auto shifted = test::makeTexture(R"({"type": "checkerboard", "udelta": 0.5})");  // pbrt-v4's defaults: 1 and 0
+    EXPECT_EQ(shifted->eval(at({0.25f, 0.25f})).r, 1);
+    EXPECT_EQ(shifted->eval(at({0.75f, 0.25f})).r, 0);
+    // The placement scales the pattern, as for image textures.
+    auto placed = test::makeTexture(R"({"type": "checkerboard", "color0": 1, "color1": 0, "transform": {"scale": 2}})");
+    EXPECT_EQ(placed->eval(at({0.75f, 0.25f})).r, 1);
+    EXPECT_EQ(placed->eval(at({1.25f, 0.25f})).r, 0);
+    EXPECT_NEAR(mi->average().r, 0.5f, 1e-6f);
+    EXPECT_THROW(test::makeTexture(R"({"type": "checkerboard", "color0": 1, "tex2": 0})"), SceneError);
+}
+
 TEST(Texture, PlacementTransformScalesThePattern) {
     auto t = test::makeTexture(R"({"type": "checker", "even": 1, "odd": 0, "scale": 0.5,
                                    "transform": {"scale": 2}})");

@@ -33,6 +33,7 @@ private:
 
 TexturePtr createConstantTexture(const Props &p, LoadContext &ctx);
 TexturePtr createCheckerTexture(const Props &p, LoadContext &ctx);
+TexturePtr createCheckerboardTexture(const Props &p, LoadContext &ctx);
 TexturePtr createMarbleTexture(const Props &p, LoadContext &ctx);
 TexturePtr createImageTexture(const Props &p, LoadContext &ctx);
 TexturePtr createFresnelTexture(const Props &p, LoadContext &ctx);

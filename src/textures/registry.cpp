@@ -35,6 +35,7 @@ const Registry<const Texture> &textureRegistry() {
         Registry<const Texture> reg("texture");
         reg.add({"constant"}, placed(createConstantTexture));
         reg.add({"checker"}, placed(createCheckerTexture));
+        reg.add({"checkerboard"}, placed(createCheckerboardTexture));
         reg.add({"marble"}, placed(createMarbleTexture));
         reg.add({"image"}, placed(createImageTexture));
         reg.add({"fresnel"}, placed(createFresnelTexture));
