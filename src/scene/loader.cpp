@@ -160,8 +160,8 @@ void loadCamera(const Props &root, Scene &scene) {
     };
     if (type == "orthographic")
         refuse({"vfov", "vertical_fov", "fov"}, "an orthographic camera (its image is \"height\" units high)");
-    if (type == "spherical") refuse({"vfov", "vertical_fov", "fov"}, "a spherical camera (it sees every direction)");
     if (type == "spherical") {
+        refuse({"vfov", "vertical_fov", "fov"}, "a spherical camera (it sees every direction)");
         refuse({"fdist", "focus_distance"}, "a spherical camera (it has no lens)");
         refuse({"aperture"}, "a spherical camera (it has no lens)");
         refuse({"aperture_diameter"}, "a spherical camera (it has no lens)");
