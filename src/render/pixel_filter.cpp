@@ -80,7 +80,7 @@ float PixelFilter::pdf(Vec2f o) const {
 }
 
 std::string PixelFilter::describe() const {
-    char buf[96];
+    char buf[96] = "";
     switch (type_) {
         case Type::Box: std::snprintf(buf, sizeof buf, "box (radius %g)", double(radius_)); break;
         case Type::Tent: std::snprintf(buf, sizeof buf, "tent (radius %g)", double(radius_)); break;
