@@ -41,6 +41,8 @@ void Camera::setResolution(int width, int height) {
     lensY_ = toWorld_.vector(Vec3f(0, 1, 0));
     forward_ = normalize(toWorld_.vector(Vec3f(0, 0, -1)));
     toFocus_ = toWorld_.vector(Vec3f(0, 0, -fdist_));
+    invWidth_ = 1 / float(width_);
+    halfInvHeight_ = 0.5f / float(height_);
 }
 
 Ray Camera::orthographicLensRay(const Vec3f &origin, Vec2f uLens) const {
@@ -65,8 +67,8 @@ Ray Camera::generateRay(Vec2f film, Vec2f uLens) const {
     // Spherical: phi = 2 pi u, theta = pi v, the environment map's direction for (u, v)
     // turned 180 degrees about y.
     float sp, cp, st, ct;
-    sinCos2Pi(film.x / float(width_), sp, cp);
-    sinCos2Pi(0.5f * film.y / float(height_), st, ct);
+    sinCos2Pi(film.x * invWidth_, sp, cp);
+    sinCos2Pi(film.y * halfInvHeight_, st, ct);
     return Ray(origin_, normalize(toWorld_.vector(Vec3f(-st * sp, ct, st * cp))));
 }
 

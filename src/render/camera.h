@@ -56,8 +56,11 @@ private:
     // from the lens centre is base_ + x dirX_ + y dirY_ (perspective; orthographic: the
     // ray's origin, its direction forward_); a lens offset (a, b) moves the origin by
     // a lensX_ + b lensY_, and an orthographic lens's rays meet again toFocus_ from their
-    // lens centre. Each camera ray then costs no division or matrix.
+    // lens centre; a spherical camera's film (x, y) is the turn x invWidth_ and the half
+    // turn y halfInvHeight_. Each camera ray then costs no division or matrix (but the
+    // spherical camera's, rotated by the transform).
     Vec3f origin_, base_, dirX_, dirY_, lensX_, lensY_, forward_, toFocus_;
+    float invWidth_ = 0, halfInvHeight_ = 0;
 };
 
 }  // namespace musa
