@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include "core/latlong.h"
 #include "core/trig.h"
 
 namespace musa {
@@ -58,12 +59,7 @@ Vec2f EnvironmentMap::directionToUV(const Vec3f &d) {
     return {u, v};
 }
 
-Vec3f EnvironmentMap::uvToDirection(Vec2f uv) {
-    float sp, cp, st, ct;  // phi = 2 pi u, theta = pi v
-    sinCos2Pi(uv.x, sp, cp);
-    sinCos2Pi(0.5f * uv.y, st, ct);
-    return {st * sp, ct, -st * cp};
-}
+Vec3f EnvironmentMap::uvToDirection(Vec2f uv) { return latLongToDirection(uv); }
 
 EnvironmentMap::Footprint EnvironmentMap::footprint(Vec2f uv, const Footprint *known) const {
     int w = width_, h = height_;

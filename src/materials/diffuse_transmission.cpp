@@ -26,9 +26,9 @@ public:
         if (!(pr >= 0)) return false;  // black: absorbed
         s.wi = warp::squareToCosineHemisphere(u);
         bool reflect = uc < pr;
-        if (!reflect) s.wi.z = -s.wi.z;
         float side = reflect ? pr : 1 - pr;
-        s.pdf = side * warp::squareToCosineHemispherePdf(Vec3f(s.wi.x, s.wi.y, std::abs(s.wi.z)));
+        s.pdf = side * warp::squareToCosineHemispherePdf(s.wi);
+        if (!reflect) s.wi.z = -s.wi.z;
         if (!(s.pdf > 0)) return false;
         s.weight = (reflect ? R : T) / side;  // (colour / pi) |cos| / (side |cos| / pi)
         s.delta = false;

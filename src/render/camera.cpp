@@ -1,5 +1,5 @@
 #include "render/camera.h"
-#include "core/trig.h"
+#include "core/latlong.h"
 #include "core/warp.h"
 
 namespace musa {
@@ -42,13 +42,17 @@ void Camera::setResolution(int width, int height) {
     forward_ = normalize(toWorld_.vector(Vec3f(0, 0, -1)));
     toFocus_ = toWorld_.vector(Vec3f(0, 0, -fdist_));
     invWidth_ = 1 / float(width_);
-    halfInvHeight_ = 0.5f / float(height_);
+    invHeight_ = 1 / float(height_);
+}
+
+Vec3f Camera::lensOffset(Vec2f uLens) const {
+    Vec2f d = warp::squareToUniformDisk(uLens) * aperture_;
+    return lensX_ * d.x + lensY_ * d.y;
 }
 
 Ray Camera::orthographicLensRay(const Vec3f &origin, Vec2f uLens) const {
     // The lens is centred on the ray's origin; its rays meet again at fdist along it.
-    Vec2f d = warp::squareToUniformDisk(uLens) * aperture_;
-    Vec3f offset = lensX_ * d.x + lensY_ * d.y;
+    Vec3f offset = lensOffset(uLens);
     return Ray(origin + offset, normalize(toFocus_ - offset));
 }
 
@@ -56,20 +60,16 @@ Ray Camera::generateRay(Vec2f film, Vec2f uLens) const {
     if (projection_ == Projection::Perspective) {
         Vec3f dir = base_ + dirX_ * film.x + dirY_ * film.y;
         if (!(aperture_ > 0)) return Ray(origin_, normalize(dir));
-        Vec2f d = warp::squareToUniformDisk(uLens) * aperture_;
-        Vec3f offset = lensX_ * d.x + lensY_ * d.y;  // from the lens centre, toward the point in focus
+        Vec3f offset = lensOffset(uLens);
         return Ray(origin_ + offset, normalize(dir - offset));
     }
     if (projection_ == Projection::Orthographic) {
         Vec3f o = origin_ + base_ + dirX_ * film.x + dirY_ * film.y;
         return aperture_ > 0 ? orthographicLensRay(o, uLens) : Ray(o, forward_);
     }
-    // Spherical: phi = 2 pi u, theta = pi v, the environment map's direction for (u, v)
-    // turned 180 degrees about y.
-    float sp, cp, st, ct;
-    sinCos2Pi(film.x * invWidth_, sp, cp);
-    sinCos2Pi(film.y * halfInvHeight_, st, ct);
-    return Ray(origin_, normalize(toWorld_.vector(Vec3f(-st * sp, ct, st * cp))));
+    // Spherical: the environment map's direction for (u, v), turned 180 degrees about y.
+    Vec3f d = latLongToDirection(Vec2f(film.x * invWidth_, film.y * invHeight_));
+    return Ray(origin_, normalize(toWorld_.vector(Vec3f(-d.x, d.y, -d.z))));
 }
 
 }  // namespace musa

@@ -45,6 +45,8 @@ public:
     void setFilter(const PixelFilter &f) { filter_ = f; }
 
 private:
+    /// A point on the lens (radius aperture) from the lens centre, in world space.
+    Vec3f lensOffset(Vec2f uLens) const;
     Ray orthographicLensRay(const Vec3f &origin, Vec2f uLens) const;
     Projection projection_ = Projection::Perspective;
     Transform toWorld_;
@@ -56,11 +58,11 @@ private:
     // from the lens centre is base_ + x dirX_ + y dirY_ (perspective; orthographic: the
     // ray's origin, its direction forward_); a lens offset (a, b) moves the origin by
     // a lensX_ + b lensY_, and an orthographic lens's rays meet again toFocus_ from their
-    // lens centre; a spherical camera's film (x, y) is the turn x invWidth_ and the half
-    // turn y halfInvHeight_. Each camera ray then costs no division or matrix (but the
-    // spherical camera's, rotated by the transform).
+    // lens centre; a spherical camera's film (x, y) is the lat-long (x invWidth_, y
+    // invHeight_). Each camera ray then costs no division or matrix (but the spherical
+    // camera's, rotated by the transform).
     Vec3f origin_, base_, dirX_, dirY_, lensX_, lensY_, forward_, toFocus_;
-    float invWidth_ = 0, halfInvHeight_ = 0;
+    float invWidth_ = 0, invHeight_ = 0;
 };
 
 }  // namespace musa

@@ -19,8 +19,6 @@ std::shared_ptr<const PiecewiseLinear1D> tabulate(float radius, int n, F f) {
 PixelFilter PixelFilter::box(float radius) {
     PixelFilter f;
     f.radius_ = radius;
-    f.boxStart_ = 0.5f - radius;
-    f.boxWidth_ = 2 * radius;
     return f;
 }
 

@@ -34,8 +34,10 @@ public:
     /// The film position (pixels, (0, 0) the top-left corner) of a sample of pixel (x, y)
     /// drawn with the uniforms u.
     Vec2f filmPosition(int x, int y, Vec2f u) const {
-        if (type_ == Type::Box)  // (x + 0.5 - r) + 2 r u: for r = 0.5 exactly x + u
-            return Vec2f(float(x) + boxStart_ + boxWidth_ * u.x, float(y) + boxStart_ + boxWidth_ * u.y);
+        if (type_ == Type::Box) {  // (x + 0.5 - r) + 2 r u: for r = 0.5 exactly x + u
+            float start = 0.5f - radius_, width = 2 * radius_;
+            return Vec2f(float(x) + start + width * u.x, float(y) + start + width * u.y);
+        }
         Vec2f o = sampleOffset(u);
         return Vec2f(float(x) + 0.5f + o.x, float(y) + 0.5f + o.y);
     }
@@ -56,7 +58,6 @@ private:
     float profile(float x) const;
     Type type_ = Type::Box;
     float radius_ = 0.5f, sigma_ = 0.5f;
-    float boxStart_ = 0, boxWidth_ = 1;                 // 0.5 - radius, 2 radius
     std::shared_ptr<const PiecewiseLinear1D> profile_;  // over [-radius, radius] mapped to [0, 1]
 };
 

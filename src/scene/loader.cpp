@@ -94,51 +94,55 @@ json parseJson(const std::string &text, const std::string &filename) {
     }
 }
 
-// The camera's "filter": a type name, or an object with a "type" and the filter's keys.
-// Default radii follow the spelling a user brings: pbrt-v4's "triangle" is 2 pixels wide
-// each side, Mitsuba 3's "tent" 1; a gaussian's radius is 3 sigma (pbrt-v4: "sigma"), or
-// 4 standard deviations when given as Mitsuba 3's "stddev".
+constexpr float kMaxFilterRadius = 32;  // pixels
+
+/// A filter's `radius` (def when the filter is given by name alone, p null).
+float filterRadius(const Props *p, float def) {
+    if (!p) return def;
+    float r = p->getPositive({"radius"}, def);
+    if (r > kMaxFilterRadius)
+        p->fail("expected a filter radius of at most " + std::to_string(int(kMaxFilterRadius)) + " pixels, got " +
+                    describeJson(*p->find({"radius"})),
+                {"radius"});
+    return r;
+}
+
+/// The pixel filter of (canonical) type `type`, with its keys from p (null: the defaults);
+/// errors are reported on the camera c at typeAt. Default radii follow the spelling a user
+/// brings: pbrt-v4's "triangle" is 2 pixels wide each side, Mitsuba 3's "tent" 1; a
+/// gaussian's radius is 3 sigma (pbrt-v4: "sigma"), or 4 standard deviations when given as
+/// Mitsuba 3's "stddev".
+PixelFilter makePixelFilter(const std::string &type, const Props *p, const Props &c, const JsonPath &typeAt) {
+    if (type == "box") return PixelFilter::box(filterRadius(p, 0.5f));
+    if (type == "tent") return PixelFilter::tent(filterRadius(p, 1));
+    if (type == "triangle") return PixelFilter::tent(filterRadius(p, 2));
+    if (type == "gaussian") {
+        if (!p) return PixelFilter::gaussian(0.5f, 1.5f);
+        bool stddev = p->has({"stddev"});
+        float sigma = p->getPositive({"sigma", "stddev"}, 0.5f);
+        if (sigma > kMaxFilterRadius) p->fail("expected a sigma of at most 32 pixels", {"sigma", "stddev"});
+        PixelFilter f = PixelFilter::gaussian(sigma, filterRadius(p, std::min(kMaxFilterRadius, (stddev ? 4 : 3) * sigma)));
+        if (!(f.pdf(Vec2f(0, 0)) > 0)) p->fail("the gaussian's radius is too small for its sigma", {"radius"});
+        return f;
+    }
+    static const std::vector<std::string> negative = {"mitchell", "lanczos", "sinc", "catmullrom", "lanczos_sinc"};
+    if (std::find(negative.begin(), negative.end(), type) != negative.end())
+        c.failAt(typeAt, "pixel filter \"" + type +
+                             "\" has negative lobes, which musa does not offer (each sample counts for its own "
+                             "pixel with weight 1); use \"gaussian\", \"tent\" or \"box\"");
+    c.failAt(typeAt, "unknown pixel filter type \"" + type + "\"" + didYouMean(type, {"box", "tent", "triangle", "gaussian"}));
+}
+
+/// The camera's "filter": a type name, or an object with a "type" and the filter's keys.
 PixelFilter loadPixelFilter(const Props &c) {
     const std::string key = c.keyOf({"filter", "rfilter"});
     if (key.empty()) return PixelFilter();
     const json &v = *c.find({"filter", "rfilter"});
-    static const std::vector<std::string> kTypes = {"box", "tent", "triangle", "gaussian"};
-    auto make = [&](const std::string &type, const Props *p, const JsonPath &typeAt) {
-        constexpr float kMaxRadius = 32;
-        auto radius = [&](float def) {
-            if (!p) return def;
-            float r = p->getPositive({"radius"}, def);
-            if (r > kMaxRadius)
-                p->fail("expected a filter radius of at most " + std::to_string(int(kMaxRadius)) + " pixels, got " +
-                            describeJson(*p->find({"radius"})),
-                        {"radius"});
-            return r;
-        };
-        if (type == "box") return PixelFilter::box(radius(0.5f));
-        if (type == "tent") return PixelFilter::tent(radius(1));
-        if (type == "triangle") return PixelFilter::tent(radius(2));
-        if (type == "gaussian") {
-            bool stddev = p && p->has({"stddev"});
-            float sigma = p ? p->getPositive({"sigma", "stddev"}, 0.5f) : 0.5f;
-            if (sigma > kMaxRadius) p->fail("expected a sigma of at most 32 pixels", {"sigma", "stddev"});
-            float r = radius(std::min(kMaxRadius, (stddev ? 4 : 3) * sigma));
-            PixelFilter f = PixelFilter::gaussian(sigma, r);
-            if (!(f.pdf(Vec2f(0, 0)) > 0) && p) p->fail("the gaussian's radius is too small for its sigma", {"radius"});
-            return f;
-        }
-        static const std::vector<std::string> negative = {"mitchell", "lanczos", "sinc", "catmullrom",
-                                                          "lanczos_sinc"};
-        if (std::find(negative.begin(), negative.end(), type) != negative.end())
-            c.failAt(typeAt, "pixel filter \"" + type +
-                                 "\" has negative lobes, which musa does not offer (each sample counts for its own "
-                                 "pixel with weight 1); use \"gaussian\", \"tent\" or \"box\"");
-        c.failAt(typeAt, "unknown pixel filter type \"" + type + "\"" + didYouMean(type, kTypes));
-    };
-    if (v.is_string()) return make(canonicalName(v.get<std::string>()), nullptr, c.pathOf(key));
+    if (v.is_string()) return makePixelFilter(canonicalName(v.get<std::string>()), nullptr, c, c.pathOf(key));
     if (!v.is_object())
         c.failAt(c.pathOf(key), "expected a pixel filter (a type name or an object with a \"type\"), got " + describeJson(v));
     Props f = c.childAt(key);
-    PixelFilter filter = make(f.type(), &f, f.pathOf("type"));
+    PixelFilter filter = makePixelFilter(f.type(), &f, c, f.pathOf("type"));
     f.checkUnused();
     return filter;
 }
