@@ -16,6 +16,7 @@ namespace {
 struct Case {
     const char *name;
     const char *json;
+    bool someDelta = false;  ///< also has a Dirac lobe, whose samples the pdf does not cover
 };
 
 const Case kCases[] = {
@@ -34,6 +35,11 @@ const Case kCases[] = {
     {"rough_conductor_gold", R"({"type": "rough_conductor", "material": "gold", "roughness": 0.4})"},
     {"rough_plastic", R"({"type": "rough_plastic", "albedo": 1, "roughness": 0.4, "ior": 1.5})"},
     {"rough_plastic_smooth", R"({"type": "rough_plastic", "albedo": 0.5, "roughness": 0.25, "ior": 1.8})"},
+    {"rough_plastic_nonlinear", R"({"type": "roughplastic", "diffuse_reflectance": [0.9, 0.5, 0.1], "alpha": 0.3,
+                                    "int_ior": "bk7", "nonlinear": true})"},
+    {"plastic", R"({"type": "plastic", "albedo": 1})", true},
+    {"plastic_tinted", R"({"type": "plastic", "diffuse_reflectance": [0.2, 0.6, 0.9], "int_ior": 1.7,
+                           "nonlinear": true})", true},
     {"rough_dielectric", R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.4})"},
     {"rough_dielectric_water", R"({"type": "rough_dielectric", "ior": 1.33, "roughness": 0.35})"},
     {"oren_nayar_05", R"({"type": "diffuse", "color": 1, "roughness": 0.5})"},
@@ -62,13 +68,14 @@ test::Chi2Result chi2Bsdf(const Material &m, const Vec3f &wo, int testCount) {
         [&](PCG32 &rng) -> std::optional<Vec3f> {
             BSDFSample s;
             Vec2f u = rng.next2D();
-            if (!m.sample(h, wo, u, rng.nextFloat(), s)) return std::nullopt;
+            if (!m.sample(h, wo, u, rng.nextFloat(), s) || s.delta) return std::nullopt;
             return s.wi;
         },
         [&](const Vec3f &wi) { return double(m.pdf(h, wo, wi)); }, 400000, 20, 40, 0.01, testCount);
 }
 
-/// The pdf integrates to the probability that sample() returns a direction.
+/// The pdf integrates to the probability that sample() returns a direction from a lobe
+/// that is not a Dirac delta.
 void expectIntegralIsAcceptance(const test::Chi2Result &r, const std::string &what) {
     double sigma = std::sqrt(r.accepted * (1 - r.accepted) / 400000);
     EXPECT_NEAR(r.integral, r.accepted, 5 * sigma + 3e-3) << what;
@@ -98,7 +105,10 @@ TEST_P(MaterialTest, WeightIsEvalOverPdf) {
             BSDFSample s;
             Vec2f u = rng.next2D();
             if (!m->sample(h, wo, u, rng.nextFloat(), s)) continue;
-            ASSERT_FALSE(s.delta);
+            if (s.delta) {
+                ASSERT_TRUE(GetParam().someDelta);
+                continue;
+            }
             float pdf = m->pdf(h, wo, s.wi);
             Color3 f = m->eval(h, wo, s.wi);
             ASSERT_GT(pdf, 0);

@@ -43,7 +43,7 @@ DielectricTints readDielectricTints(const Props &p, LoadContext &ctx) {
 }
 
 MaterialPtr createDielectric(const Props &p, LoadContext &ctx) {
-    return std::make_shared<Dielectric>(p.getPositive({"ior"}, 1.5f), readDielectricTints(p, ctx));
+    return std::make_shared<Dielectric>(readIor(p, 1.5f), readDielectricTints(p, ctx));
 }
 
 }  // namespace musa

@@ -30,6 +30,7 @@ MaterialPtr createConductor(const Props &p, LoadContext &ctx);
 MaterialPtr createThinDielectric(const Props &p, LoadContext &ctx);
 MaterialPtr createTwoSided(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughPlastic(const Props &p, LoadContext &ctx);
+MaterialPtr createPlastic(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughDielectric(const Props &p, LoadContext &ctx);
 MaterialPtr createAdd(const Props &p, LoadContext &ctx);
 MaterialPtr createTransparent(const Props &p, LoadContext &ctx);
@@ -43,6 +44,11 @@ struct DielectricTints {
     std::shared_ptr<const Texture> reflect, transmit;
 };
 DielectricTints readDielectricTints(const Props &p, LoadContext &ctx);
+
+/// The relative index of refraction (inside over outside) of a dielectric: `ior`, or
+/// Mitsuba 3's `int_ior` / `ext_ior` (outside: air, 1.000277), each a positive number or a
+/// material's name ("bk7", "water", "polypropylene", ...); `def` when none is given.
+float readIor(const Props &p, float def);
 
 /// A microfacet material's roughness: a texture read as `roughness` r, whose GGX alpha is
 /// r^2 (Blender's and darts' parameter), or as `alpha` itself (Mitsuba's and pbrt's).

@@ -37,6 +37,7 @@ Registry<const Material> &registry() {
         reg.add({"thin_dielectric", "thindielectric"}, detailed(createThinDielectric));
         reg.add({"two_sided", "twosided"}, createTwoSided);
         reg.add({"rough_plastic", "roughplastic"}, detailed(createRoughPlastic));
+        reg.add({"plastic"}, detailed(createPlastic));
         reg.add({"rough_dielectric", "roughdielectric"}, detailed(createRoughDielectric));
         reg.add({"diffuse_transmission", "diffusetransmission"}, detailed(createDiffuseTransmission));
         reg.add({"translucent"}, detailed(createTranslucent));

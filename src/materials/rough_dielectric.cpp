@@ -93,7 +93,7 @@ private:
 }  // namespace
 
 MaterialPtr createRoughDielectric(const Props &p, LoadContext &ctx) {
-    return std::make_shared<RoughDielectric>(p.getPositive({"ior"}, 1.5f), readRoughness(p, ctx),
+    return std::make_shared<RoughDielectric>(readIor(p, 1.5f), readRoughness(p, ctx),
                                              readDielectricTints(p, ctx));
 }
 

@@ -42,7 +42,7 @@ private:
 }  // namespace
 
 MaterialPtr createThinDielectric(const Props &p, LoadContext &ctx) {
-    return std::make_shared<ThinDielectric>(p.getPositive({"ior"}, 1.5f), readDielectricTints(p, ctx));
+    return std::make_shared<ThinDielectric>(readIor(p, 1.5f), readDielectricTints(p, ctx));
 }
 
 }  // namespace musa
