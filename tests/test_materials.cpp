@@ -263,6 +263,19 @@ TEST(Conductor, MirrorWeightedByFresnel) {
     const float eta[3] = {0.143f, 0.374f, 1.442f}, k[3] = {3.983f, 2.386f, 1.603f};
     for (int c = 0; c < 3; ++c)
         EXPECT_NEAR(s.weight[c], (sqr(eta[c] - 1) + sqr(k[c])) / (sqr(eta[c] + 1) + sqr(k[c])), 1e-4f) << c;
+    // Mitsuba 3's names: chemical symbols, and "none", a perfect mirror (times the tint).
+    MaterialPtr au = test::makeMaterial(R"({"type": "conductor", "material": "Au"})");
+    BSDFSample sa;
+    ASSERT_TRUE(au->sample(h, dirAt(50), {0.3f, 0.6f}, 0.5f, sa));
+    ASSERT_TRUE(gold->sample(h, dirAt(50), {0.3f, 0.6f}, 0.5f, s));
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(sa.weight[c], s.weight[c]);
+    MaterialPtr none = test::makeMaterial(R"({"type": "roughconductor", "material": "none", "alpha": 0.0001,
+                                              "specular_reflectance": [1, 0.5, 0.25]})");
+    ASSERT_TRUE(none->sample(h, dirAt(70), {0.3f, 0.6f}, 0.5f, sa));
+    EXPECT_NEAR(sa.weight.r, 1, 1e-3f);
+    EXPECT_NEAR(sa.weight.g, 0.5f, 1e-3f);
+    EXPECT_NEAR(sa.weight.b, 0.25f, 1e-3f);
+    EXPECT_THROW(test::makeMaterial(R"({"type": "conductor", "material": "Ay"})"), SceneError);
     MaterialPtr schlick = test::makeMaterial(R"({"type": "conductor", "albedo": [0.2, 0.5, 0.8]})");
     Vec3f wo = dirAt(60);
     ASSERT_TRUE(schlick->sample(h, wo, {0.3f, 0.6f}, 0.5f, s));

@@ -60,7 +60,16 @@ TEST(ImageTexture, WrapModesAndClosestTexel) {
         "interpolation": "closest", "projection": "flat", "projection blend": 0, "output": "color"})", dir);
     EXPECT_EQ(closest->eval(at({0.45f, 0.5f})).r, 0);
     EXPECT_EQ(closest->eval(at({0.55f, 0.5f})).r, 1);
-    EXPECT_THROW(test::makeTexture(R"({"type": "image", "filename": "w.png", "wrap mode": "mirror"})", dir), SceneError);
+    EXPECT_THROW(test::makeTexture(R"({"type": "image", "filename": "w.png", "wrap mode": "mirrored"})", dir), SceneError);
+    // Mitsuba 3's spelling, `bitmap` with `wrap_mode` "mirror": every other copy flipped.
+    auto mirror = test::makeTexture(R"({"type": "bitmap", "filename": "w.png", "raw": true, "wrap_mode": "mirror"})", dir);
+    EXPECT_NEAR(mirror->eval(at({0.95f, 0.5f})).r, 1, 1e-6f);   // the next copy starts white
+    EXPECT_NEAR(mirror->eval(at({1.25f, 0.5f})).r, 1, 1e-6f);
+    EXPECT_NEAR(mirror->eval(at({1.75f, 0.5f})).r, 0, 1e-6f);
+    EXPECT_NEAR(mirror->eval(at({2.25f, 0.5f})).r, 0, 1e-6f);   // and the one after is as the first
+    EXPECT_NEAR(mirror->eval(at({-0.25f, 0.5f})).r, 0, 1e-6f);
+    EXPECT_NEAR(mirror->eval(at({-0.75f, 0.5f})).r, 1, 1e-6f);
+    EXPECT_NEAR(mirror->eval(at({0.5f, 0.5f})).r, 0.5f, 1e-5f);  // inside, as any other mode
     EXPECT_THROW(test::makeTexture(R"({"type": "image", "filename": "w.png", "projection": "box"})", dir), SceneError);
     EXPECT_THROW(test::makeTexture(R"({"type": "image", "filename": "w.png", "output": "alpha"})", dir), SceneError);
 }

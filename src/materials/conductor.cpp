@@ -5,6 +5,7 @@
 // ("conductor", darts' exporter and Mitsuba 3): a mirror weighted by the Fresnel reflectance. Fresnel, for both: complex (eta, k) from `material`
 // presets or given directly, else Schlick with `albedo` (or `color`, the exporter's) as
 // the reflectance at normal incidence.
+#include <cctype>
 #include <map>
 #include "materials/factories.h"
 #include "materials/microfacet.h"
@@ -26,13 +27,17 @@ const std::map<std::string, Conductor> kPresets = {
     {"aluminium", {{1.657f, 0.880f, 0.521f}, {9.224f, 6.270f, 4.837f}}},
     {"aluminum", {{1.657f, 0.880f, 0.521f}, {9.224f, 6.270f, 4.837f}}},
 };
+// Mitsuba 3's names (chemical symbols) for the same metals.
+const std::map<std::string, std::string> kSymbols = {{"au", "gold"}, {"ag", "silver"}, {"cu", "copper"}, {"al", "aluminium"}};
 
-/// A conductor's Fresnel reflectance, as read from the scene.
+/// A conductor's Fresnel reflectance, as read from the scene: complex (eta, k), Schlick, or 1.
 struct ConductorFresnel {
     TexturePtr albedo;  // complex: a tint; else Schlick's reflectance at normal incidence
     bool complex = false;
+    bool perfect = false;  // F = 1 ("none")
     Conductor c{};
     Color3 eval(const SurfaceHit &h, float cosI) const {
+        if (perfect) return albedo->eval(h);
         if (complex)
             return Color3(fresnelConductor(cosI, c.eta.x, c.k.x), fresnelConductor(cosI, c.eta.y, c.k.y),
                           fresnelConductor(cosI, c.eta.z, c.k.z)) * albedo->eval(h);
@@ -112,11 +117,19 @@ ConductorFresnel readFresnel(const Props &p, LoadContext &ctx) {
     ConductorFresnel f;
     if (p.has({"material"})) {
         std::string name = p.getString({"material"});
+        for (char &c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
+        if (name == "none") {  // Mitsuba 3's default: a perfect mirror, F = 1 (times the tint)
+            f.albedo = ctx.texture(p, {"specular_reflectance", "tint", "color"}, Color3(1));
+            f.perfect = true;
+            return f;
+        }
+        if (auto symbol = kSymbols.find(name); symbol != kSymbols.end()) name = symbol->second;
         auto it = kPresets.find(name);
         if (it == kPresets.end()) {
-            std::vector<std::string> names;
+            std::vector<std::string> names = {"none"};
             for (auto &[n, v] : kPresets) names.push_back(n);
-            p.fail("unknown conductor \"" + name + "\"" + didYouMean(name, names), {"material"});
+            for (auto &[n, v] : kSymbols) names.push_back(n);
+            p.fail("unknown conductor \"" + p.getString({"material"}) + "\"" + didYouMean(name, names), {"material"});
         }
         f.c = it->second;
         f.complex = true;

@@ -10,7 +10,7 @@ class LoadContext;
 
 /// How an image is read between and beyond its texels. Beyond [0, 1]: the image repeats,
 /// its edge texels extend, or it is black.
-enum class ImageWrap { Repeat, Clamp, Black };
+enum class ImageWrap { Repeat, Mirror, Clamp, Black };
 struct ImageSampling {
     ImageWrap x = ImageWrap::Repeat, y = ImageWrap::Repeat;
     bool nearest = false;  ///< the closest texel, not bilinear

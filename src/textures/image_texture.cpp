@@ -25,6 +25,11 @@ int wrapIndex(long long i, int n, ImageWrap mode) {
         long long r = i % n;
         return int(r < 0 ? r + n : r);
     }
+    case ImageWrap::Mirror: {  // every other copy flipped: ... 1 0 | 0 1 ... n-1 | n-1 ... 0 | 0 ...
+        long long r = i % (2LL * n);
+        if (r < 0) r += 2LL * n;
+        return int(r < n ? r : 2LL * n - 1 - r);
+    }
     case ImageWrap::Clamp: return int(std::clamp<long long>(i, 0, n - 1));
     case ImageWrap::Black: break;
     }
@@ -67,9 +72,10 @@ ImageWrap readWrap(const Props &p, Keys keys, ImageWrap fallback) {
     if (!p.has(keys)) return fallback;
     std::string mode = option(p, keys, "");
     if (mode == "repeat") return ImageWrap::Repeat;
+    if (mode == "mirror" || mode == "mirrored_repeat") return ImageWrap::Mirror;
     if (mode == "clamp" || mode == "extend") return ImageWrap::Clamp;
     if (mode == "black" || mode == "clip" || mode == "zero") return ImageWrap::Black;
-    p.fail("unknown wrap mode \"" + p.getString(keys) + "\" (expected repeat, clamp or black)", keys);
+    p.fail("unknown wrap mode \"" + p.getString(keys) + "\" (expected repeat, mirror, clamp or black)", keys);
 }
 }  // namespace
 

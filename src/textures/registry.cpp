@@ -37,7 +37,7 @@ const Registry<const Texture> &textureRegistry() {
         reg.add({"checker"}, placed(createCheckerTexture));
         reg.add({"checkerboard"}, placed(createCheckerboardTexture));
         reg.add({"marble"}, placed(createMarbleTexture));
-        reg.add({"image"}, placed(createImageTexture));
+        reg.add({"image", "bitmap"}, placed(createImageTexture));
         reg.add({"fresnel"}, placed(createFresnelTexture));
         reg.add({"noise", "perlin"}, placed(createNoiseTexture));
         reg.add({"fbm"}, placed(createFbmTexture));
