@@ -40,6 +40,11 @@ const Case kCases[] = {
     {"plastic", R"({"type": "plastic", "albedo": 1})", true},
     {"plastic_tinted", R"({"type": "plastic", "diffuse_reflectance": [0.2, 0.6, 0.9], "int_ior": 1.7,
                            "nonlinear": true})", true},
+    {"rough_conductor_beckmann", R"({"type": "roughconductor", "albedo": 1, "alpha": 0.2, "distribution": "beckmann"})"},
+    {"rough_conductor_beckmann_aniso", R"({"type": "rough_conductor", "albedo": 1, "roughness": 0.6, "anisotropy": -0.7,
+                                           "distribution": "Beckmann"})"},
+    {"rough_plastic_beckmann", R"({"type": "roughplastic", "albedo": 0.8, "alpha": 0.15, "distribution": "beckmann"})"},
+    {"rough_dielectric_beckmann", R"({"type": "roughdielectric", "alpha": 0.3, "int_ior": "bk7", "distribution": "beckmann"})"},
     {"rough_dielectric", R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.4})"},
     {"rough_dielectric_water", R"({"type": "rough_dielectric", "ior": 1.33, "roughness": 0.35})"},
     {"oren_nayar_05", R"({"type": "diffuse", "color": 1, "roughness": 0.5})"},
@@ -146,12 +151,12 @@ INSTANTIATE_TEST_SUITE_P(All, MaterialTest, ::testing::ValuesIn(kCases),
 // Path regularisation widens near-specular microfacet lobes (pbrt-v4's rule) and the
 // widened materials still sample exactly what their pdf says.
 TEST(Regularize, WidensNearSpecularLobesAndStillMatchesItsPdf) {
-    EXPECT_FLOAT_EQ(GGX(0.02f, 0.02f).regularized().alphaX(), 0.1f);
-    EXPECT_FLOAT_EQ(GGX(0.09f, 0.09f).regularized().alphaX(), 0.18f);
-    EXPECT_FLOAT_EQ(GGX(0.2f, 0.1f).regularized().alphaX(), 0.3f);
-    EXPECT_FLOAT_EQ(GGX(0.2f, 0.1f).regularized().alphaY(), 0.2f);
-    EXPECT_FLOAT_EQ(GGX(0.5f, 0.5f).regularized().alphaX(), 0.5f);  // rough lobes stay
-    EXPECT_FLOAT_EQ(GGX(0.09f, 0.09f).at(false).alphaX(), 0.09f);
+    EXPECT_FLOAT_EQ(Microfacet(0.02f, 0.02f).regularized().alphaX(), 0.1f);
+    EXPECT_FLOAT_EQ(Microfacet(0.09f, 0.09f).regularized().alphaX(), 0.18f);
+    EXPECT_FLOAT_EQ(Microfacet(0.2f, 0.1f).regularized().alphaX(), 0.3f);
+    EXPECT_FLOAT_EQ(Microfacet(0.2f, 0.1f).regularized().alphaY(), 0.2f);
+    EXPECT_FLOAT_EQ(Microfacet(0.5f, 0.5f).regularized().alphaX(), 0.5f);  // rough lobes stay
+    EXPECT_FLOAT_EQ(Microfacet(0.09f, 0.09f).at(false).alphaX(), 0.09f);
     const char *cases[] = {R"({"type": "rough_plastic", "albedo": 0.5, "roughness": 0.25, "ior": 1.8})",
                            R"({"type": "rough_conductor", "albedo": 1, "roughness": 0.3})",
                            R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.3})"};
@@ -407,6 +412,38 @@ TEST(RoughConductor, QuarterTurnSwapsTheAnisotropy) {
     }
     EXPECT_GT(differs, 0.05f);  // the two stretches do differ
     EXPECT_THROW(test::makeMaterial(R"({"type": "rough conductor", "anisotropy": 1.5})"), SceneError);
+}
+
+// Both microfacet distributions: D is normalised (the projected area of the microfacets is
+// the macro surface's, from any direction: Smith's Lambda matches D), and the inverse error
+// function that Beckmann sampling uses inverts std::erf.
+TEST(Microfacet, DistributionsAreNormalisedAndLambdaMatchesThem) {
+    for (float x : {-0.999999f, -0.9f, -0.3f, 0.0f, 0.01f, 0.5f, 0.97f, 0.99999f})
+        EXPECT_NEAR(std::erf(erfInv(x)), x, 2e-6f) << x;
+    for (MicrofacetKind kind : {MicrofacetKind::GGX, MicrofacetKind::Beckmann})
+        for (auto [ax, ay] : {std::pair{0.3f, 0.3f}, std::pair{0.6f, 0.15f}}) {
+            Microfacet d(ax, ay, kind);
+            // Midpoints over (cos theta, phi), finer near the normal where D peaks.
+            const int n = 1200;
+            auto integrate = [&](auto f) {
+                double sum = 0;
+                for (int a = 0; a < n; ++a)
+                    for (int b = 0; b < n; ++b) {
+                        double t = (a + 0.5) / n, z = 1 - t * t, phi = 2 * kPi * (b + 0.5) / n;  // dz = 2t dt
+                        double r = std::sqrt(std::max(0.0, 1 - z * z));
+                        Vec3f m(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z));
+                        sum += f(m) * 2 * t;
+                    }
+                return sum * 2 * kPi / (double(n) * n);
+            };
+            std::string what = std::string(kind == MicrofacetKind::GGX ? "ggx" : "beckmann") + " " +
+                               std::to_string(ax) + "x" + std::to_string(ay);
+            EXPECT_NEAR(integrate([&](const Vec3f &m) { return d.D(m) * m.z; }), 1, 2e-3) << what;
+            for (Vec3f wo : {Vec3f(0, 0, 1), normalize(Vec3f(0.8f, 0.1f, 0.6f)), normalize(Vec3f(-0.3f, 0.9f, 0.2f))}) {
+                double projected = integrate([&](const Vec3f &m) { return std::max(0.0f, dot(wo, m)) * d.D(m); });
+                EXPECT_NEAR(projected, wo.z * (1 + d.Lambda(wo)), 3e-3) << what << " wo.z " << wo.z;
+            }
+        }
 }
 
 // Every microfacet material reads `alpha` (Mitsuba's, pbrt's) as roughness squared, the same

@@ -50,7 +50,7 @@ double reflected(const Material &m, const Vec3f &wo, bool withMirror, int n = 25
 /// grid over (cos theta, phi) of the hemisphere: not the visible-normal sampling the coating
 /// tabulates with.
 double lobeReflectance(float alpha, float eta, float mu) {
-    GGX d(alpha, alpha);
+    Microfacet d(alpha, alpha);
     Vec3f wo(std::sqrt(1 - mu * mu), 0, mu);
     const int n = 600;
     double sum = 0;

@@ -22,7 +22,7 @@ struct SurfaceHit {
     const Material *material = nullptr;
     uint32_t primId = 0;
     /// Set by the path tracers with "regularize" after a non-specular bounce: microfacet
-    /// materials then widen near-specular lobes (GGX::regularized).
+    /// materials then widen near-specular lobes (Microfacet::regularized).
     bool regularize = false;
 };
 

@@ -9,13 +9,13 @@
 namespace musa {
 
 namespace {
-/// What a GGX dielectric interface of relative index eta seen from wo (at cosine mu)
+/// What a microfacet dielectric interface of relative index eta seen from wo (at cosine mu)
 /// reflects, or refracts through: the mean of its visible-normal sampling weight, F G / G1
 /// (or (1 - F) G / G1 with the refracted direction), over an n x n grid of cell centres.
 /// Total internal reflection makes the weight jump along a curve of the grid, so the grid
 /// is fine: with n = 96 the mean is within 1e-3 of the integral (24 would be 1e-2).
-float lobeAlbedo(float alpha, float eta, float mu, bool refracted) {
-    GGX d(alpha, alpha);
+float lobeAlbedo(MicrofacetKind kind, float alpha, float eta, float mu, bool refracted) {
+    Microfacet d(alpha, alpha, kind);
     Vec3f wo(safeSqrt(1 - mu * mu), 0, mu);
     constexpr int n = 96;
     double sum = 0;
@@ -35,16 +35,16 @@ float lobeAlbedo(float alpha, float eta, float mu, bool refracted) {
 }
 }  // namespace
 
-std::shared_ptr<const DielectricCoating> DielectricCoating::get(float eta) {
+std::shared_ptr<const DielectricCoating> DielectricCoating::get(float eta, MicrofacetKind kind) {
     static std::mutex mutex;
-    static std::map<float, std::shared_ptr<const DielectricCoating>> cache;
+    static std::map<std::pair<float, MicrofacetKind>, std::shared_ptr<const DielectricCoating>> cache;
     std::lock_guard lock(mutex);
-    auto &c = cache[eta];
-    if (!c) c = std::make_shared<DielectricCoating>(eta);
+    auto &c = cache[{eta, kind}];
+    if (!c) c = std::make_shared<DielectricCoating>(eta, kind);
     return c;
 }
 
-DielectricCoating::DielectricCoating(float eta) : eta_(eta) {}
+DielectricCoating::DielectricCoating(float eta, MicrofacetKind kind) : eta_(eta), kind_(kind) {}
 
 const DielectricCoating::Row &DielectricCoating::row(int k) const {
     std::call_once(built_[k], [&] { build(k); });
@@ -78,13 +78,13 @@ void DielectricCoating::build(int k) const {
     tbb::this_task_arena::isolate([&] {
         tbb::parallel_for(0, kCosines + 2 * kHalf, [&](int j) {
             if (j < kCosines) {
-                r.T[j] = lobeAlbedo(alpha, eta_, std::max(1e-4f, j / float(kCosines - 1)), true);
+                r.T[j] = lobeAlbedo(kind_, alpha, eta_, std::max(1e-4f, j / float(kCosines - 1)), true);
                 return;
             }
             int i = j - kCosines;
             float lo = i < kHalf ? 0 : critical, hi = i < kHalf ? critical : 1;
             float mu = lo + (hi - lo) * ((i % kHalf) + 0.5f) / kHalf;
-            inside[i] = lobeAlbedo(alpha, 1 / eta_, mu, false) * mu * (hi - lo) / kHalf;
+            inside[i] = lobeAlbedo(kind_, alpha, 1 / eta_, mu, false) * mu * (hi - lo) / kHalf;
         });
     });
     double sum = 0;

@@ -2,7 +2,7 @@
 // materials share (the model of Mitsuba 3's plastic and roughplastic).
 //
 // Light from outside enters the coating with the fraction T(mu) that the coating refracts
-// (1 - F(mu) when smooth; when rough, the directional transmittance of a GGX interface,
+// (1 - F(mu) when smooth; when rough, the directional transmittance of a microfacet interface,
 // which also loses what its microfacets shadow), reaches the base, and bounces between the
 // base and the coating's underside, which reflects the fraction Fdr of diffuse light back
 // down (the interface's reflectance from inside, averaged over the cosine). Summed
@@ -17,18 +17,19 @@
 #include <memory>
 #include <mutex>
 #include "core/vector.h"
+#include "materials/microfacet.h"
 
 namespace musa {
 
 class DielectricCoating {
 public:
     /// The coating of relative index eta (inside over outside); one per eta is kept.
-    static std::shared_ptr<const DielectricCoating> get(float eta);
-    explicit DielectricCoating(float eta);
+    static std::shared_ptr<const DielectricCoating> get(float eta, MicrofacetKind kind = MicrofacetKind::GGX);
+    DielectricCoating(float eta, MicrofacetKind kind);
 
     float eta() const { return eta_; }
-    /// T(mu): the fraction of light arriving from outside at cosine mu that a coating of GGX
-    /// roughness alpha refracts into it (0: smooth, exact Fresnel; else tabulated).
+    /// T(mu): the fraction of light arriving from outside at cosine mu that a coating of
+    /// roughness alpha (of the coating's distribution) refracts into it (0: smooth, exact Fresnel; else tabulated).
     float transmittance(float alpha, float mu) const;
     /// Fdr: the fraction of cosine-distributed light from below that the coating reflects
     /// back down (total internal reflection included).
@@ -48,6 +49,7 @@ private:
     void build(int k) const;
 
     float eta_;
+    MicrofacetKind kind_;
     mutable std::array<Row, kAlphas> rows_;
     mutable std::array<std::once_flag, kAlphas> built_;
 };

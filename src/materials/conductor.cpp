@@ -1,4 +1,4 @@
-// Metals. Rough: a GGX microfacet conductor, f = F(wo.m) D(m) G(wo, wi) / (4 cos_o cos_i),
+// Metals. Rough: a microfacet (GGX or Beckmann) conductor, f = F(wo.m) D(m) G(wo, wi) / (4 cos_o cos_i),
 // sampled by visible normals; `roughness` r gives alpha = r^2 (`alpha` sets it directly);
 // `anisotropy` in [-1, 1] stretches it along the tangent (> 0) or the bitangent (< 0), and
 // `rotation` (in turns, Blender's) turns that stretch about the normal. Smooth
@@ -56,7 +56,7 @@ public:
     bool sample(const SurfaceHit &h, const Vec3f &woShading, Vec2f u, float, BSDFSample &s) const override {
         if (woShading.z <= 0) return false;
         Vec3f wo = toLobe(woShading);
-        GGX d = dist(h);
+        Microfacet d = dist(h);
         Vec3f m = d.sampleVisible(wo, u);
         Vec3f wi = reflect(wo, m);
         if (wi.z <= 0) return false;
@@ -71,7 +71,7 @@ public:
         if (woShading.z <= 0 || wiShading.z <= 0) return Color3(0);
         Vec3f wo = toLobe(woShading), wi = toLobe(wiShading);
         Vec3f m = normalize(wo + wi);
-        GGX d = dist(h);
+        Microfacet d = dist(h);
         return fresnel_.eval(h, dot(wo, m)) * (d.D(m) * d.G(wo, wi) / (4 * wo.z));
     }
     float pdf(const SurfaceHit &h, const Vec3f &woShading, const Vec3f &wiShading) const override {
@@ -82,11 +82,11 @@ public:
     }
 
 private:
-    GGX dist(const SurfaceHit &h) const {
+    Microfacet dist(const SurfaceHit &h) const {
         float a = rough_.alpha(h);
         float k = std::sqrt(1 - 0.9f * std::abs(aniso_));  // pbrt/Disney-style anisotropy
         if (aniso_ < 0) k = 1 / k;                          // (Blender's sign: along the bitangent)
-        return GGX(a / k, a * k).at(h.regularize);
+        return Microfacet(a / k, a * k, rough_.kind).at(h.regularize);
     }
     /// The lobe's frame is the shading frame turned about the normal by the rotation.
     Vec3f toLobe(const Vec3f &v) const { return {rotCos_ * v.x + rotSin_ * v.y, -rotSin_ * v.x + rotCos_ * v.y, v.z}; }
@@ -152,8 +152,6 @@ MaterialPtr createRoughConductor(const Props &p, LoadContext &ctx) {
     if (!(aniso >= -1 && aniso <= 1)) p.fail("expected anisotropy in [-1, 1]", {"anisotropy"});
     float rotation = p.getFloat({"rotation"}, 0);  // of the lobe about the normal, in turns (Blender's)
     if (!std::isfinite(rotation)) p.fail("expected a finite rotation (in turns)", {"rotation"});
-    std::string dist = p.getString({"distribution"}, "ggx");
-    if (dist != "ggx") p.warn("only the ggx distribution is implemented; using ggx", {"distribution"});
     return std::make_shared<RoughConductor>(readFresnel(p, ctx), std::move(rough), aniso, rotation - std::floor(rotation));
 }
 

@@ -1,6 +1,7 @@
 // Factories of the built-in materials (listed in materials/registry.cpp).
 #pragma once
 #include "materials/material.h"
+#include "materials/microfacet.h"
 #include "scene/props.h"
 
 namespace musa {
@@ -50,15 +51,19 @@ DielectricTints readDielectricTints(const Props &p, LoadContext &ctx);
 /// material's name ("bk7", "water", "polypropylene", ...); `def` when none is given.
 float readIor(const Props &p, float def);
 
-/// A microfacet material's roughness: a texture read as `roughness` r, whose GGX alpha is
-/// r^2 (Blender's and darts' parameter), or as `alpha` itself (Mitsuba's and pbrt's).
+/// A microfacet material's roughness: a texture read as `roughness` r, whose alpha is r^2
+/// (Blender's and darts' parameter), or as `alpha` itself (Mitsuba's and pbrt's); and its
+/// distribution.
 struct Roughness {
     std::shared_ptr<const Texture> texture;
     bool isAlpha = false;
-    /// The GGX alpha at a hit (the texture's value clamped to [0, 1]), at least 1e-3.
+    MicrofacetKind kind = MicrofacetKind::GGX;
+    /// The alpha at a hit (the texture's value clamped to [0, 1]), at least 1e-3.
     float alpha(const SurfaceHit &h) const;
 };
-/// `alpha` or `roughness` (default roughness 0.3).
+/// `alpha` or `roughness` (default roughness 0.3), and `distribution`: `ggx` (the default;
+/// also `trowbridge_reitz`) or `beckmann`; Blender's `multi_ggx` and others are read as ggx
+/// with a warning.
 Roughness readRoughness(const Props &p, LoadContext &ctx);
 
 /// Wraps `nested` with a normal map read from `normalsKey` (+ "strength", "flip_green").

@@ -1,6 +1,6 @@
 // Plastic: a dielectric coating (ior) over a diffuse base (albedo), the model of Mitsuba 3's
 // plastic and roughplastic (materials/coating.h). Smooth (`plastic`): a mirror lobe of
-// weight F(cos_o) plus the base seen through the coating. Rough (`rough_plastic`): a GGX
+// weight F(cos_o) plus the base seen through the coating. Rough (`rough_plastic`): a microfacet
 // coating, f = F(wo.m) D G / (4 cos_o cos_i) plus the base, through the rough coating's
 // tabulated transmittance. Sampling picks the coating with probability proportional to
 // what it reflects, (1 - T(mu_o)) times the specular tint, against T(mu_o) times the albedo
@@ -36,11 +36,11 @@ struct Coated {
     }
 };
 
-Coated readCoated(const Props &p, LoadContext &ctx, float defaultIor) {
+Coated readCoated(const Props &p, LoadContext &ctx, float defaultIor, MicrofacetKind kind) {
     Coated c;
     c.albedo = ctx.texture(p, {"albedo", "diffuse_reflectance"}, Color3(0.5f));
     c.spec = ctx.texture(p, {"specular_reflectance"}, Color3(1));
-    c.coating = DielectricCoating::get(readIor(p, defaultIor));
+    c.coating = DielectricCoating::get(readIor(p, defaultIor), kind);
     c.nonlinear = p.getBool({"nonlinear"}, false);
     return c;
 }
@@ -86,7 +86,7 @@ public:
 
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
         if (wo.z <= 0) return false;
-        GGX d = dist(h);
+        Microfacet d = dist(h);
         float ps = c_.specularProbability(h, d.alphaX(), wo);
         s.wi = uc < ps ? reflect(wo, d.sampleVisible(wo, u)) : warp::squareToCosineHemisphere(u);
         if (s.wi.z <= 0) return false;
@@ -102,25 +102,25 @@ public:
     }
     float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
         if (wo.z <= 0 || wi.z <= 0) return 0;
-        GGX d = dist(h);
+        Microfacet d = dist(h);
         return pdfWith(d, c_.specularProbability(h, d.alphaX(), wo), wo, wi);
     }
 
 private:
-    Color3 evalWith(const SurfaceHit &h, const GGX &d, const Vec3f &wo, const Vec3f &wi) const {
+    Color3 evalWith(const SurfaceHit &h, const Microfacet &d, const Vec3f &wo, const Vec3f &wi) const {
         Vec3f m = normalize(wo + wi);
         float F = fresnelDielectric(dot(wo, m), c_.coating->eta());
         Color3 spec = c_.spec->eval(h) * (F * d.D(m) * d.G(wo, wi) / (4 * wo.z));
         return spec + c_.base(h, d.alphaX(), wo, wi);
     }
-    float pdfWith(const GGX &d, float ps, const Vec3f &wo, const Vec3f &wi) const {
+    float pdfWith(const Microfacet &d, float ps, const Vec3f &wo, const Vec3f &wi) const {
         Vec3f m = normalize(wo + wi);
         float pSpec = d.pdfVisible(wo, m) / (4 * dot(wo, m));
         return ps * pSpec + (1 - ps) * warp::squareToCosineHemispherePdf(wi);
     }
-    GGX dist(const SurfaceHit &h) const {
+    Microfacet dist(const SurfaceHit &h) const {
         float a = rough_.alpha(h);
-        return GGX(a, a).at(h.regularize);
+        return Microfacet(a, a, rough_.kind).at(h.regularize);
     }
     Coated c_;
     Roughness rough_;
@@ -128,12 +128,13 @@ private:
 }  // namespace
 
 MaterialPtr createPlastic(const Props &p, LoadContext &ctx) {
-    return std::make_shared<Plastic>(readCoated(p, ctx, 1.5f));
+    return std::make_shared<Plastic>(readCoated(p, ctx, 1.5f, MicrofacetKind::GGX));
 }
 
 MaterialPtr createRoughPlastic(const Props &p, LoadContext &ctx) {
-    Coated c = readCoated(p, ctx, 1.5f);
-    return std::make_shared<RoughPlastic>(std::move(c), readRoughness(p, ctx));
+    Roughness rough = readRoughness(p, ctx);
+    Coated c = readCoated(p, ctx, 1.5f, rough.kind);
+    return std::make_shared<RoughPlastic>(std::move(c), std::move(rough));
 }
 
 }  // namespace musa

@@ -1,4 +1,4 @@
-// Rough glass: GGX microfacet reflection and refraction (Walter et al. 2007), sampled
+// Rough glass: microfacet (GGX or Beckmann) reflection and refraction (Walter et al. 2007), sampled
 // by visible normals. Light may arrive from either side (eta flips inside). Radiance
 // carried through the interface is scaled by 1/eta^2, as for smooth `dielectric`.
 #include "materials/factories.h"
@@ -19,7 +19,7 @@ public:
         if (wo.z == 0) return false;
         float side = wo.z > 0 ? 1.0f : -1.0f, eta = wo.z > 0 ? ior_ : 1 / ior_;
         Vec3f o = wo * side;  // work above the surface
-        GGX d = dist(h);
+        Microfacet d = dist(h);
         Vec3f m = d.sampleVisible(o, u);
         float cosOM = dot(o, m);
         if (!(cosOM > 0)) return false;
@@ -58,7 +58,7 @@ private:
         if (wo.z == 0 || wi.z == 0) return;
         float side = wo.z > 0 ? 1.0f : -1.0f, eta = wo.z > 0 ? ior_ : 1 / ior_;
         Vec3f o = wo * side, i = wi * side;
-        GGX d = dist(h);
+        Microfacet d = dist(h);
         bool reflection = i.z > 0;
         Vec3f m = reflection ? o + i : o + i * eta;  // (generalised) half vector
         float l = length(m);
@@ -82,9 +82,9 @@ private:
             if (density) *density = (1 - F) * d.pdfVisible(o, m) * eta * eta * std::abs(cosIM) / denom;
         }
     }
-    GGX dist(const SurfaceHit &h) const {
+    Microfacet dist(const SurfaceHit &h) const {
         float a = rough_.alpha(h);
-        return GGX(a, a).at(h.regularize);
+        return Microfacet(a, a, rough_.kind).at(h.regularize);
     }
     float ior_;
     Roughness rough_;

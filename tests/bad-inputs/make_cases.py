@@ -285,8 +285,8 @@ case("image_unknown_format", tex('{"type": "image", "filename": "data/unknown_fo
 
 # Keys of darts' Blender exporter, and a file nested too deep for the loader's recursion.
 case("texture_wrap_mode_unknown", '{' + CAM + ', "materials": [{"name": "m", "type": "diffuse", "color": {"type": "image", '
-     '"filename": "../../scenes/textures/Bricks075B_1K-PNG_NormalGL.png", "wrap mode x": "mirror"}}]}',
-     'unknown wrap mode "mirror" (expected repeat, clamp or black)')
+     '"filename": "../../scenes/textures/Bricks075B_1K-PNG_NormalGL.png", "wrap mode x": "mirrored"}}]}',
+     'unknown wrap mode "mirrored" (expected repeat, mirror, clamp or black)')
 case("medium_real_fraction", '{' + CAM + ', "media": [{"type": "homogeneous", "name": "fog", "total": 1, "real fraction": 0.5}]}',
      "medium_real_fraction.json:1:114: media[0].real fraction: only a real fraction of 1 is supported")
 case("background_wrapper_no_color", '{' + CAM + ', "background": {"type": "background"}}',
