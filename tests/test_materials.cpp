@@ -40,6 +40,7 @@ const Case kCases[] = {
     {"plastic", R"({"type": "plastic", "albedo": 1})", true},
     {"plastic_tinted", R"({"type": "plastic", "diffuse_reflectance": [0.2, 0.6, 0.9], "int_ior": 1.7,
                            "nonlinear": true})", true},
+    {"rough_conductor_alpha_uv", R"({"type": "roughconductor", "material": "Cu", "alpha_u": 0.05, "alpha_v": 0.4})"},
     {"rough_conductor_beckmann", R"({"type": "roughconductor", "albedo": 1, "alpha": 0.2, "distribution": "beckmann"})"},
     {"rough_conductor_beckmann_aniso", R"({"type": "rough_conductor", "albedo": 1, "roughness": 0.6, "anisotropy": -0.7,
                                            "distribution": "Beckmann"})"},
@@ -412,6 +413,34 @@ TEST(RoughConductor, QuarterTurnSwapsTheAnisotropy) {
     }
     EXPECT_GT(differs, 0.05f);  // the two stretches do differ
     EXPECT_THROW(test::makeMaterial(R"({"type": "rough conductor", "anisotropy": 1.5})"), SceneError);
+}
+
+// Mitsuba 3's anisotropic alphas: alpha_u along the tangent dp/du, alpha_v along the bitangent,
+// the same lobe as musa's anisotropy that stretches it as far.
+TEST(RoughConductor, MitsubasAlphaUAndVAreTheLobesTwoAlphas) {
+    // anisotropy 0.5: alpha / k along u and alpha k along v with k = sqrt(1 - 0.45).
+    float a = 0.2f, k = std::sqrt(0.55f);
+    MaterialPtr uv = test::makeMaterial(R"({"type": "roughconductor", "albedo": 1, "alpha_u": )" + std::to_string(a / k) +
+                                        R"(, "alpha_v": )" + std::to_string(a * k) + "}");
+    MaterialPtr aniso = test::makeMaterial(R"({"type": "roughconductor", "albedo": 1, "alpha": 0.2, "anisotropy": 0.5})");
+    MaterialPtr swapped = test::makeMaterial(R"({"type": "roughconductor", "albedo": 1, "alpha_v": )" + std::to_string(a / k) +
+                                             R"(, "alpha_u": )" + std::to_string(a * k) + "}");
+    SurfaceHit h;
+    PCG32 rng(7, 7);
+    float differs = 0;
+    for (int i = 0; i < 200; ++i) {
+        Vec3f wo = warp::squareToCosineHemisphere(rng.next2D()), wi = warp::squareToCosineHemisphere(rng.next2D());
+        float x = uv->eval(h, wo, wi).g, y = aniso->eval(h, wo, wi).g;
+        EXPECT_NEAR(x, y, 1e-4f * (1 + y));
+        EXPECT_NEAR(uv->pdf(h, wo, wi), aniso->pdf(h, wo, wi), 1e-4f * (1 + aniso->pdf(h, wo, wi)));
+        differs = std::max(differs, std::abs(swapped->eval(h, wo, wi).g - y));
+    }
+    EXPECT_GT(differs, 0.05f);
+    EXPECT_THROW(test::makeMaterial(R"({"type": "roughconductor", "alpha_u": 0.1, "anisotropy": 0.3})"), SceneError);
+    EXPECT_THROW(test::makeMaterial(R"({"type": "roughconductor", "alpha_v": 0.1, "alpha": 0.3})"), SceneError);
+    // Mitsuba's and pbrt's diffuse `reflectance` is the lambertian's albedo.
+    MaterialPtr d = test::makeMaterial(R"({"type": "diffuse", "reflectance": [0.1, 0.2, 0.3]})");
+    EXPECT_NEAR(d->eval(h, Vec3f(0, 0, 1), Vec3f(0, 0, 1)).b, 0.3f / kPi, 1e-6f);
 }
 
 // Both microfacet distributions: D is normalised (the projected area of the microfacets is

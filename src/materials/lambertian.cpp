@@ -52,7 +52,7 @@ private:
 MaterialPtr makeLambertian(TexturePtr albedo) { return std::make_shared<Lambertian>(albedo, nullptr); }
 
 MaterialPtr createLambertian(const Props &p, LoadContext &ctx) {
-    TexturePtr albedo = ctx.texture(p, {"albedo", "color"}, Color3(0.8f));
+    TexturePtr albedo = ctx.texture(p, {"albedo", "color", "reflectance"}, Color3(0.8f));
     TexturePtr rough;
     if (p.has({"roughness"})) {
         rough = ctx.texture(p, {"roughness"}, Color3(0));
