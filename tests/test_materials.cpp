@@ -87,6 +87,23 @@ void expectIntegralIsAcceptance(const test::Chi2Result &r, const std::string &wh
     EXPECT_NEAR(r.integral, r.accepted, 5 * sigma + 3e-3) << what;
 }
 
+/// Two materials meant to be one lobe agree in eval and pdf at random pairs of directions,
+/// and a third meant to differ does differ somewhere (by more than 0.05).
+void expectSameLobe(const Material &a, const Material &b, const Material &other, const std::string &what) {
+    SurfaceHit h;
+    PCG32 rng(4, 2);
+    float differs = 0;
+    for (int i = 0; i < 200; ++i) {
+        Vec3f wo = warp::squareToCosineHemisphere(rng.next2D()), wi = warp::squareToCosineHemisphere(rng.next2D());
+        float x = a.eval(h, wo, wi).g, y = b.eval(h, wo, wi).g;
+        EXPECT_NEAR(x, y, 1e-4f * (1 + y)) << what;
+        float pa = a.pdf(h, wo, wi), pb = b.pdf(h, wo, wi);
+        EXPECT_NEAR(pa, pb, 1e-4f * (1 + pb)) << what;
+        differs = std::max(differs, std::abs(other.eval(h, wo, wi).g - y));
+    }
+    EXPECT_GT(differs, 0.05f) << what;
+}
+
 class MaterialTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(MaterialTest, SampleMatchesPdf) {
@@ -401,17 +418,7 @@ TEST(RoughConductor, QuarterTurnSwapsTheAnisotropy) {
                                                   "anisotropy": -0.6})");
     MaterialPtr plain = test::makeMaterial(R"({"type": "rough conductor", "color": 0.9, "roughness": 0.5,
                                                "anisotropy": 0.6})");
-    SurfaceHit h;
-    PCG32 rng(9, 1);
-    float differs = 0;
-    for (int i = 0; i < 100; ++i) {
-        Vec3f wo = warp::squareToCosineHemisphere(rng.next2D()), wi = warp::squareToCosineHemisphere(rng.next2D());
-        float a = turned->eval(h, wo, wi).g, b = negative->eval(h, wo, wi).g;
-        EXPECT_NEAR(a, b, 1e-4f * (1 + b));
-        EXPECT_NEAR(turned->pdf(h, wo, wi), negative->pdf(h, wo, wi), 1e-4f * (1 + b));
-        differs = std::max(differs, std::abs(plain->eval(h, wo, wi).g - b));
-    }
-    EXPECT_GT(differs, 0.05f);  // the two stretches do differ
+    expectSameLobe(*turned, *negative, *plain, "a quarter turn");  // and the two stretches do differ
     EXPECT_THROW(test::makeMaterial(R"({"type": "rough conductor", "anisotropy": 1.5})"), SceneError);
 }
 
@@ -425,22 +432,12 @@ TEST(RoughConductor, MitsubasAlphaUAndVAreTheLobesTwoAlphas) {
     MaterialPtr aniso = test::makeMaterial(R"({"type": "roughconductor", "albedo": 1, "alpha": 0.2, "anisotropy": 0.5})");
     MaterialPtr swapped = test::makeMaterial(R"({"type": "roughconductor", "albedo": 1, "alpha_v": )" + std::to_string(a / k) +
                                              R"(, "alpha_u": )" + std::to_string(a * k) + "}");
-    SurfaceHit h;
-    PCG32 rng(7, 7);
-    float differs = 0;
-    for (int i = 0; i < 200; ++i) {
-        Vec3f wo = warp::squareToCosineHemisphere(rng.next2D()), wi = warp::squareToCosineHemisphere(rng.next2D());
-        float x = uv->eval(h, wo, wi).g, y = aniso->eval(h, wo, wi).g;
-        EXPECT_NEAR(x, y, 1e-4f * (1 + y));
-        EXPECT_NEAR(uv->pdf(h, wo, wi), aniso->pdf(h, wo, wi), 1e-4f * (1 + aniso->pdf(h, wo, wi)));
-        differs = std::max(differs, std::abs(swapped->eval(h, wo, wi).g - y));
-    }
-    EXPECT_GT(differs, 0.05f);
+    expectSameLobe(*uv, *aniso, *swapped, "alpha_u, alpha_v");
     EXPECT_THROW(test::makeMaterial(R"({"type": "roughconductor", "alpha_u": 0.1, "anisotropy": 0.3})"), SceneError);
     EXPECT_THROW(test::makeMaterial(R"({"type": "roughconductor", "alpha_v": 0.1, "alpha": 0.3})"), SceneError);
     // Mitsuba's and pbrt's diffuse `reflectance` is the lambertian's albedo.
     MaterialPtr d = test::makeMaterial(R"({"type": "diffuse", "reflectance": [0.1, 0.2, 0.3]})");
-    EXPECT_NEAR(d->eval(h, Vec3f(0, 0, 1), Vec3f(0, 0, 1)).b, 0.3f / kPi, 1e-6f);
+    EXPECT_NEAR(d->eval(SurfaceHit(), Vec3f(0, 0, 1), Vec3f(0, 0, 1)).b, 0.3f / kPi, 1e-6f);
 }
 
 // Both microfacet distributions: D is normalised (the projected area of the microfacets is
@@ -483,17 +480,7 @@ TEST(Microfacet, AlphaIsRoughnessSquared) {
         MaterialPtr alpha = test::makeMaterial(base + R"("alpha": 0.09})");
         MaterialPtr rough = test::makeMaterial(base + R"("roughness": 0.3})");
         MaterialPtr other = test::makeMaterial(base + R"("roughness": 0.09})");
-        SurfaceHit h;
-        PCG32 rng(4, 2);
-        float differs = 0;
-        for (int i = 0; i < 100; ++i) {
-            Vec3f wo = warp::squareToCosineHemisphere(rng.next2D()), wi = warp::squareToCosineHemisphere(rng.next2D());
-            Color3 a = alpha->eval(h, wo, wi), r = rough->eval(h, wo, wi);
-            EXPECT_NEAR(a.g, r.g, 1e-4f * (1 + r.g)) << type;
-            EXPECT_NEAR(alpha->pdf(h, wo, wi), rough->pdf(h, wo, wi), 1e-4f * (1 + rough->pdf(h, wo, wi))) << type;
-            differs = std::max(differs, std::abs(other->eval(h, wo, wi).g - r.g));
-        }
-        EXPECT_GT(differs, 0.05f) << type;
+        expectSameLobe(*alpha, *rough, *other, type);
     }
 }
 

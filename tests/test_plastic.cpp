@@ -46,40 +46,38 @@ double reflected(const Material &m, const Vec3f &wo, bool withMirror, int n = 25
     return total + sum / (n * n);
 }
 
-/// The directional reflectance of a GGX lobe of index eta, F D G / (4 cos_o), by a midpoint
-/// grid over (cos theta, phi) of the hemisphere: not the visible-normal sampling the coating
-/// tabulates with.
-double lobeReflectance(float alpha, float eta, float mu) {
-    Microfacet d(alpha, alpha);
-    Vec3f wo(std::sqrt(1 - mu * mu), 0, mu);
+/// The integral of f over the upper hemisphere, by a 600 x 600 midpoint grid over (cos theta, phi).
+template <class F> double overHemisphere(F f) {
     const int n = 600;
     double sum = 0;
     for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b) {
             float z = (a + 0.5f) / n, phi = 2 * kPi * (b + 0.5f) / n, r = std::sqrt(1 - z * z);
-            Vec3f wi(r * std::cos(phi), r * std::sin(phi), z);
-            Vec3f m = normalize(wo + wi);
-            sum += fresnelDielectric(dot(wo, m), eta) * d.D(m) * d.G(wo, wi) / (4 * wo.z);
+            sum += f(Vec3f(r * std::cos(phi), r * std::sin(phi), z));
         }
     return sum * 2 * kPi / (double(n) * n);
 }
 
+/// The directional reflectance of a GGX lobe of index eta, F D G / (4 cos_o), over the
+/// hemisphere: not the visible-normal sampling the coating tabulates with.
+double lobeReflectance(float alpha, float eta, float mu) {
+    Microfacet d(alpha, alpha);
+    Vec3f wo(std::sqrt(1 - mu * mu), 0, mu);
+    return overHemisphere([&](const Vec3f &wi) {
+        Vec3f m = normalize(wo + wi);
+        return fresnelDielectric(dot(wo, m), eta) * d.D(m) * d.G(wo, wi) / (4 * wo.z);
+    });
+}
+
 /// What a GGX interface (musa's rough_dielectric, of index eta and the given alpha) seen from
 /// wo at cosine mu refracts in all: eval, without the radiance's 1/eta^2, over the lower
-/// hemisphere by a midpoint grid over (cos theta, phi).
+/// hemisphere.
 double lobeTransmittance(float alpha, float eta, float mu) {
     MaterialPtr glass = test::makeMaterial(R"({"type": "rough_dielectric", "alpha": )" + std::to_string(alpha) +
                                            R"(, "ior": )" + std::to_string(eta) + "}");
     SurfaceHit h;
     Vec3f wo(std::sqrt(1 - mu * mu), 0, mu);
-    const int n = 600;
-    double sum = 0;
-    for (int a = 0; a < n; ++a)
-        for (int b = 0; b < n; ++b) {
-            float z = (a + 0.5f) / n, phi = 2 * kPi * (b + 0.5f) / n, r = std::sqrt(1 - z * z);
-            sum += glass->eval(h, wo, Vec3f(r * std::cos(phi), r * std::sin(phi), -z)).g;
-        }
-    return sum * 2 * kPi / (double(n) * n) * eta * eta;
+    return eta * eta * overHemisphere([&](const Vec3f &w) { return glass->eval(h, wo, Vec3f(w.x, w.y, -w.z)).g; });
 }
 
 }  // namespace
