@@ -5,7 +5,6 @@
 // ("conductor", darts' exporter and Mitsuba 3): a mirror weighted by the Fresnel reflectance. Fresnel, for both: complex (eta, k) from `material`
 // presets or given directly, else Schlick with `albedo` (or `color`, the exporter's) as
 // the reflectance at normal incidence.
-#include <cctype>
 #include <map>
 #include <optional>
 #include "materials/factories.h"
@@ -122,8 +121,7 @@ private:
 ConductorFresnel readFresnel(const Props &p, LoadContext &ctx) {
     ConductorFresnel f;
     if (p.has({"material"})) {
-        std::string name = p.getString({"material"});
-        for (char &c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
+        std::string name = canonicalLowerName(p.getString({"material"}));
         if (name == "none") {  // Mitsuba 3's default: a perfect mirror, F = 1 (times the tint)
             f.albedo = ctx.texture(p, {"specular_reflectance", "tint", "color"}, Color3(1));
             f.perfect = true;

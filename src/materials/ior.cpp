@@ -1,6 +1,5 @@
 // Indices of refraction as a scene gives them: musa's and darts' `ior`, or Mitsuba 3's
 // `int_ior` and `ext_ior` (their ratio), each a number or the name of a material.
-#include <cctype>
 #include <map>
 #include "materials/factories.h"
 #include "scene/names.h"
@@ -39,8 +38,7 @@ float readOne(const Props &p, Keys keys, float def) {
     const json *v = p.find(keys);
     if (!v) return def;
     if (v->is_string()) {
-        std::string name = canonicalName(v->get<std::string>());
-        for (char &c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
+        std::string name = canonicalLowerName(v->get<std::string>());
         auto it = kNamedIors.find(name);
         if (it != kNamedIors.end()) return it->second;
         std::vector<std::string> names;

@@ -1,7 +1,6 @@
 // The roughness of the microfacet materials (rough_conductor, rough_plastic,
 // rough_dielectric), read one way for all three.
 #include <algorithm>
-#include <cctype>
 #include "materials/factories.h"
 #include "scene/load_context.h"
 #include "scene/names.h"
@@ -16,8 +15,7 @@ float Roughness::alpha(const SurfaceHit &h) const {
 
 Roughness readRoughness(const Props &p, LoadContext &ctx) {
     Roughness r{ctx.texture(p, {"alpha", "roughness"}, Color3(0.3f)), p.has({"alpha"})};
-    std::string dist = canonicalName(p.getString({"distribution"}, "ggx"));
-    for (char &c : dist) c = char(std::tolower(static_cast<unsigned char>(c)));
+    std::string dist = canonicalLowerName(p.getString({"distribution"}, "ggx"));
     if (dist == "beckmann") r.kind = MicrofacetKind::Beckmann;
     else if (dist != "ggx" && dist != "trowbridge_reitz")
         p.warn("the \"" + p.getString({"distribution"}) + "\" distribution is read as ggx (musa has ggx and beckmann)",

@@ -1,5 +1,6 @@
 #include "scene/names.h"
 #include <algorithm>
+#include <cctype>
 
 namespace musa {
 
@@ -7,6 +8,12 @@ std::string canonicalName(std::string_view name) {
     std::string r(name);
     for (char &c : r)
         if (c == ' ' || c == '-') c = '_';
+    return r;
+}
+
+std::string canonicalLowerName(std::string_view name) {
+    std::string r = canonicalName(name);
+    for (char &c : r) c = char(std::tolower(static_cast<unsigned char>(c)));
     return r;
 }
 

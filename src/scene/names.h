@@ -11,6 +11,8 @@ namespace musa {
 /// normalise to underscores, so "path tracer nee", "path-tracer-nee" and
 /// "path_tracer_nee" are one name.
 std::string canonicalName(std::string_view name);
+/// canonicalName in lower case, for names whose case does not matter ("Beckmann", "BK7", "CLAMP").
+std::string canonicalLowerName(std::string_view name);
 
 /// Edit distance in which swapping two neighbouring letters is one edit, like an
 /// insertion, deletion or substitution (optimal string alignment): "fvo" is 1 from "fov".

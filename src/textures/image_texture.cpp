@@ -63,9 +63,7 @@ namespace {
 /// A key's name in lower case with spaces and dashes as underscores (the exporter writes
 /// Blender's "CLAMP").
 std::string option(const Props &p, Keys keys, const char *fallback) {
-    std::string s = canonicalName(p.getString(keys, fallback));
-    for (char &c : s) c = char(std::tolower((unsigned char)c));
-    return s;
+    return canonicalLowerName(p.getString(keys, fallback));
 }
 
 ImageWrap readWrap(const Props &p, Keys keys, ImageWrap fallback) {
