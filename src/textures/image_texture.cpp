@@ -2,7 +2,6 @@
 // texel), repeating (or clamped to the edge, or black outside). UV (0,0) is the image's
 // bottom-left corner.
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include "scene/names.h"
 #include "scene/load_context.h"
