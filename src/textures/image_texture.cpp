@@ -1,5 +1,5 @@
 // Image texture looked up at the hit's UV: bilinear on texel centres (or the closest
-// texel), repeating (or clamped to the edge, or black outside). UV (0,0) is the image's
+// texel), repeating (or mirrored, clamped to the edge, or black outside). UV (0,0) is the image's
 // bottom-left corner.
 #include <algorithm>
 #include <cmath>
