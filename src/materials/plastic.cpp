@@ -23,16 +23,22 @@ struct Coated {
     std::shared_ptr<const DielectricCoating> coating;
     bool nonlinear = false;
 
-    /// The probability of sampling the coating's lobe at a hit seen from wo, at roughness alpha.
-    float specularProbability(const SurfaceHit &h, float alpha, const Vec3f &wo) const {
+    /// The two colours at a hit, each texture evaluated once per query.
+    struct Colors {
+        Color3 albedo, spec;
+    };
+    Colors at(const SurfaceHit &h) const { return {albedo->eval(h), spec->eval(h)}; }
+
+    /// The probability of sampling the coating's lobe seen from wo, at roughness alpha.
+    float specularProbability(const Colors &c, float alpha, const Vec3f &wo) const {
         float t = coating->transmittance(alpha, wo.z);
-        float s = (1 - t) * spec->eval(h).average(), d = t * albedo->eval(h).average();
+        float s = (1 - t) * c.spec.average(), d = t * c.albedo.average();
         if (!(s > 0)) return 0;
         if (!(d > 0)) return 1;
         return clamp(s / (s + d), 0.05f, 0.95f);
     }
-    Color3 base(const SurfaceHit &h, float alpha, const Vec3f &wo, const Vec3f &wi) const {
-        return coating->base(albedo->eval(h), nonlinear, alpha, wo.z, wi.z);
+    Color3 base(const Color3 &albedoHere, float alpha, const Vec3f &wo, const Vec3f &wi) const {
+        return coating->base(albedoHere, nonlinear, alpha, wo.z, wi.z);
     }
 };
 
@@ -51,12 +57,13 @@ public:
 
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
         if (wo.z <= 0) return false;
-        float ps = c_.specularProbability(h, 0, wo);
+        Coated::Colors c = c_.at(h);
+        float ps = c_.specularProbability(c, 0, wo);
         if (uc < ps) {
             s.wi = Vec3f(-wo.x, -wo.y, wo.z);
             s.delta = true;
             s.pdf = ps;
-            s.weight = c_.spec->eval(h) * ((1 - c_.coating->transmittance(0, wo.z)) / ps);
+            s.weight = c.spec * ((1 - c_.coating->transmittance(0, wo.z)) / ps);
             return true;
         }
         s.wi = warp::squareToCosineHemisphere(u);
@@ -64,16 +71,16 @@ public:
         s.delta = false;
         s.pdf = (1 - ps) * warp::squareToCosineHemispherePdf(s.wi);
         if (!(s.pdf > 0)) return false;
-        s.weight = c_.base(h, 0, wo, s.wi) / s.pdf;
+        s.weight = c_.base(c.albedo, 0, wo, s.wi) / s.pdf;
         return true;
     }
     Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
         if (wo.z <= 0 || wi.z <= 0) return Color3(0);
-        return c_.base(h, 0, wo, wi);
+        return c_.base(c_.albedo->eval(h), 0, wo, wi);
     }
     float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
         if (wo.z <= 0 || wi.z <= 0) return 0;
-        return (1 - c_.specularProbability(h, 0, wo)) * warp::squareToCosineHemispherePdf(wi);
+        return (1 - c_.specularProbability(c_.at(h), 0, wo)) * warp::squareToCosineHemispherePdf(wi);
     }
 
 private:
@@ -87,31 +94,31 @@ public:
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
         if (wo.z <= 0) return false;
         Microfacet d = dist(h);
-        float ps = c_.specularProbability(h, d.alphaX(), wo);
+        Coated::Colors c = c_.at(h);
+        float ps = c_.specularProbability(c, d.alphaX(), wo);
         s.wi = uc < ps ? reflect(wo, d.sampleVisible(wo, u)) : warp::squareToCosineHemisphere(u);
         if (s.wi.z <= 0) return false;
         s.pdf = pdfWith(d, ps, wo, s.wi);
         if (!(s.pdf > 0)) return false;
-        s.weight = evalWith(h, d, wo, s.wi) / s.pdf;
+        s.weight = evalWith(c, d, wo, s.wi) / s.pdf;
         s.delta = false;
         return true;
     }
     Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
         if (wo.z <= 0 || wi.z <= 0) return Color3(0);
-        return evalWith(h, dist(h), wo, wi);
+        return evalWith(c_.at(h), dist(h), wo, wi);
     }
     float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
         if (wo.z <= 0 || wi.z <= 0) return 0;
         Microfacet d = dist(h);
-        return pdfWith(d, c_.specularProbability(h, d.alphaX(), wo), wo, wi);
+        return pdfWith(d, c_.specularProbability(c_.at(h), d.alphaX(), wo), wo, wi);
     }
 
 private:
-    Color3 evalWith(const SurfaceHit &h, const Microfacet &d, const Vec3f &wo, const Vec3f &wi) const {
+    Color3 evalWith(const Coated::Colors &c, const Microfacet &d, const Vec3f &wo, const Vec3f &wi) const {
         Vec3f m = normalize(wo + wi);
         float F = fresnelDielectric(dot(wo, m), c_.coating->eta());
-        Color3 spec = c_.spec->eval(h) * (F * d.D(m) * d.G(wo, wi) / (4 * wo.z));
-        return spec + c_.base(h, d.alphaX(), wo, wi);
+        return c.spec * (F * d.D(m) * d.G(wo, wi) / (4 * wo.z)) + c_.base(c.albedo, d.alphaX(), wo, wi);
     }
     float pdfWith(const Microfacet &d, float ps, const Vec3f &wo, const Vec3f &wi) const {
         Vec3f m = normalize(wo + wi);
