@@ -7,6 +7,7 @@
 #include "core/frame.h"
 #include "core/rng.h"
 #include "core/spherical_rectangle.h"
+#include "core/spherical_triangle.h"
 #include "core/warp.h"
 #include "lights/environment_map.h"
 #include "lights/light.h"
@@ -197,6 +198,61 @@ TEST(AreaLight, RectangleSolidAngleIsAccurateNearAndFar) {
     EXPECT_LT(declined, 2000);
 }
 
+// Random triangles seen from near and far: where init accepts one, its solid angle equals
+// the angle sum less pi in long double (relative error below 1e-6), and every sample lies
+// inside it (on the triangle's side of each of its three great circles, to rounding).
+TEST(AreaLight, SphericalTriangleIsAccurateNearAndFar) {
+    auto angleAt = [](const long double a[3], const long double b[3], const long double c[3]) {
+        auto crossL = [](const long double *x, const long double *y, long double *r) {
+            r[0] = x[1] * y[2] - x[2] * y[1];
+            r[1] = x[2] * y[0] - x[0] * y[2];
+            r[2] = x[0] * y[1] - x[1] * y[0];
+        };
+        long double n1[3], n2[3];
+        crossL(a, b, n1);
+        crossL(a, c, n2);
+        long double d = n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2];
+        long double l = sqrtl((n1[0] * n1[0] + n1[1] * n1[1] + n1[2] * n1[2]) * (n2[0] * n2[0] + n2[1] * n2[1] + n2[2] * n2[2]));
+        return acosl(std::clamp(d / l, -1.0L, 1.0L));
+    };
+    PCG32 rng(6, 2);
+    int accepted = 0, large = 0, small = 0;
+    for (int c = 0; c < 20000; ++c) {
+        float scale = std::pow(10.0f, rng.nextFloat() * 6 - 3);
+        Vec3f p[3];
+        for (Vec3f &q : p) q = Vec3f(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f) * scale;
+        Vec3f ref = Vec3f(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f) * scale *
+                    (c % 4 == 0 ? 0.05f : 2.0f);  // (a quarter close to the triangle's middle)
+        if (c % 4 == 0) ref += (p[0] + p[1] + p[2]) * (1.0f / 3);
+        SphericalTriangle st;
+        if (!st.init(ref, p[0], p[1], p[2])) continue;
+        ++accepted;
+        long double u[3][3];
+        for (int k = 0; k < 3; ++k) {
+            long double d[3] = {(long double)p[k].x - ref.x, (long double)p[k].y - ref.y, (long double)p[k].z - ref.z};
+            long double l = sqrtl(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            for (int i = 0; i < 3; ++i) u[k][i] = d[i] / l;
+        }
+        long double S = angleAt(u[0], u[1], u[2]) + angleAt(u[1], u[2], u[0]) + angleAt(u[2], u[0], u[1]) - M_PIl;
+        ASSERT_NEAR(st.solidAngle() / double(S), 1, 1e-6) << "case " << c;
+        large += S > 3;
+        small += S < 1e-2;
+        Vec3f a = normalize(p[0] - ref), b = normalize(p[1] - ref), cc = normalize(p[2] - ref);
+        const Vec3f edge[3][3] = {{a, b, cc}, {b, cc, a}, {cc, a, b}};  // great circle, and the vertex off it
+        for (int k = 0; k < 8; ++k) {
+            Vec3f w = st.sample(rng.next2D());
+            ASSERT_NEAR(length(w), 1, 1e-5f);
+            for (const auto &e : edge) {
+                Vec3f n = normalize(cross(e[0], e[1]));
+                ASSERT_GE(dot(w, n) * (dot(e[2], n) > 0 ? 1 : -1), -2e-6f) << "case " << c;
+            }
+        }
+    }
+    EXPECT_GT(accepted, 4000);
+    EXPECT_GT(large, 500);
+    EXPECT_GT(small, 50);
+}
+
 TEST(AreaLight, DiskUnderRotationAndNonUniformScale) {
     // Area sampling converted to solid angle; a non-uniform scale makes an ellipse, whose
     // area (and so density) the sampling must follow. From in front, close up, and behind.
@@ -217,6 +273,75 @@ TEST(AreaLight, TriangleMesh) {
     d.indices = {0, 1, 2, 1, 3, 2};
     LightScene m(std::make_shared<TriangleMesh>(d, Transform::rotate(10, {0, 1, 0})));
     checkLight(m.light(), m.scene, {0.5f, 0, 0}, "mesh");
+    // Close up, both triangles by their solid angles; and from behind.
+    checkLight(m.light(), m.scene, {-1.5f, 0.1f, 0.2f}, "mesh close up");
+    checkLight(m.light(), m.scene, {-2.6f, 0.2f, -0.1f}, "mesh from behind");
+}
+
+// A triangle seen from a point: the corners of the unit square map to its vertices, every
+// sample has the density (the triangle's probability) / (its solid angle), the solid angle
+// is that integral of cos / d^2 over the triangle, and samples land on the triangle.
+TEST(AreaLight, TriangleSamplingIsUniformInSolidAngle) {
+    const Vec3f v[3] = {{-1, -0.5f, -0.6f}, {1.2f, -0.4f, -0.3f}, {0.1f, 0.9f, -0.5f}};
+    Vec3f ref(0.2f, 0.1f, 0.1f);
+    SphericalTriangle st;
+    ASSERT_TRUE(st.init(ref, v[0], v[1], v[2]));
+    const Vec2f corners[3] = {{0, 1}, {0, 0}, {1, 1}};
+    for (int c = 0; c < 3; ++c) {
+        Vec3f w = st.sample(corners[c]);
+        EXPECT_GT(dot(w, normalize(v[c] - ref)), 1 - 1e-6f) << "vertex " << c;
+    }
+    Vec3f n = normalize(cross(v[1] - v[0], v[2] - v[0]));
+    double S = 0, area = 0;  // midpoint rule over a fine triangular grid
+    const int k = 600;
+    for (int i = 0; i < k; ++i)
+        for (int j = 0; i + j < k; ++j)
+            for (int up = 0; up < (i + j + 1 < k ? 2 : 1); ++up) {
+                double b1 = (i + (up ? 2 : 1) / 3.0) / k, b2 = (j + (up ? 2 : 1) / 3.0) / k;
+                Vec3f p = v[0] + (v[1] - v[0]) * float(b1) + (v[2] - v[0]) * float(b2);
+                Vec3f d = p - ref;
+                double dA = 0.5 * length(cross(v[1] - v[0], v[2] - v[0])) / (double(k) * k);
+                S += dA * std::abs(double(dot(n, d))) / std::pow(double(length(d)), 3);
+                area += dA;
+            }
+    EXPECT_NEAR(st.solidAngle() / S, 1, 1e-4);
+    MeshData d;
+    d.positions = {v[0], v[1], v[2], v[0] + Vec3f(0, 0, -2), v[1] + Vec3f(0, 0, -2), v[2] + Vec3f(0, 0, -2)};
+    d.indices = {0, 1, 2, 3, 4, 5};  // and a larger copy behind (by area, 1/2 each)
+    LightScene m(std::make_shared<TriangleMesh>(d, Transform()));
+    PCG32 rng(8, 3);
+    int front = 0;
+    for (int i = 0; i < 2000; ++i) {
+        LightSample s;
+        ASSERT_TRUE(m.light().sample(ref, rng.next2D(), rng.nextFloat(), s));
+        if (s.p.z < -1) continue;
+        ++front;
+        EXPECT_NEAR(s.pdf, float(0.5 / st.solidAngle()), 1e-5f * s.pdf);
+        Vec3f b = cross(v[1] - v[0], s.p - v[0]);  // on the triangle's plane, inside its edges
+        EXPECT_NEAR(dot(n, s.p - v[0]), 0, 1e-5f);
+        EXPECT_GE(dot(b, n), -1e-6f);
+        EXPECT_GE(dot(cross(v[2] - v[1], s.p - v[1]), n), -1e-6f);
+        EXPECT_GE(dot(cross(v[0] - v[2], s.p - v[2]), n), -1e-6f);
+    }
+    EXPECT_NEAR(front, 1000, 120);
+    // Out of range (from a point on the triangle's plane, and from far off): declined, and
+    // the light samples such a triangle by area, its pdf() agreeing.
+    EXPECT_FALSE(st.init(v[0] + (v[1] - v[0]) * 2.0f, v[0], v[1], v[2]));
+    Vec3f far = ref + Vec3f(0, 0, 300);
+    EXPECT_FALSE(st.init(far, v[0], v[1], v[2]));
+    EXPECT_TRUE(st.init(ref + Vec3f(0, 0, 1), v[0], v[1], v[2]));
+    EXPECT_FALSE(st.init(ref + Vec3f(0, 0, 3), v[0], v[1], v[2]));  // beyond twice its radius
+    for (int i = 0; i < 200; ++i) {
+        LightSample s;
+        ASSERT_TRUE(m.light().sample(far, rng.next2D(), rng.nextFloat(), s));
+        Vec3f dd = s.p - far;
+        float byArea = lengthSquared(dd) / (2 * float(area) * std::abs(dot(n, normalize(dd))));
+        EXPECT_NEAR(s.pdf, byArea, 1e-3f * byArea);
+        if (s.p.z < -1) continue;  // (the back copy, behind the front one from here)
+        SurfaceHit h;
+        ASSERT_TRUE(m.scene.intersect(Ray(far, s.wi), h));
+        EXPECT_NEAR(m.light().pdf(far, s.wi, &h), s.pdf, 1e-3f * s.pdf);
+    }
 }
 
 // A copy of a mesh placed by an instance transform (rotated, sheared by a non-uniform

@@ -472,6 +472,24 @@ TEST(Integrators, MatsNeeAndMisConverge) {
     EXPECT_LT(var[2], var[0]);
 }
 
+// A large emissive mesh close over a floor, seen from points near it (where its triangles
+// are sampled by their solid angles) and far (by area), and a triangle light on its own:
+// the estimators agree.
+TEST(Integrators, EstimatorsAgreeUnderLargeTriangleLights) {
+    auto dir = test::tempDir("converge_triangles");
+    test::writeFile(dir / "panel.obj", "v -1 0.5 -1\nv 1 0.5 -1\nv 1 0.5 1\nv -1 0.5 1\nf 1 2 3 4\n");
+    expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 3.5, 3.5], "at": [0.3, 0.2, 0]},
+            "vfov": 45, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 3},
+            "materials": [{"name": "white", "type": "lambertian", "albedo": 0.7},
+                          {"name": "lamp", "type": "diffuse_light", "emit": 3}],
+            "surfaces": [{"type": "quad", "size": 8, "material": "white", "transform": {"rotate": [-90, 1, 0, 0]}},
+                         {"type": "sphere", "radius": 0.25, "material": "white", "transform": {"translate": [0.7, 0.25, 1.2]}},
+                         {"type": "mesh", "filename": "panel.obj", "material": "lamp"},
+                         {"type": "triangle", "positions": [[1.6, 0, -0.5], [2.4, 0, -0.5], [1.6, 1.5, -0.5]],
+                          "material": "lamp"}]})");
+}
+
 // What darts' exporter writes: a tinted `transparent` pane (its shadow tinted: shadow rays
 // cross it), a cut-out leaf (a mix with `transparent`), a `transparent` boundary around smoke, Oren-Nayar `diffuse`, `add`, `mix`, a
 // `two sided` `emission` lamp and a glass ball with its own reflectance and transmittance.

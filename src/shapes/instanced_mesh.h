@@ -39,6 +39,9 @@ public:
     void fillTriangle(unsigned tri, float b1, float b2, SurfaceHit &h) const {
         prototype_->mesh().fillTrianglePlaced(toWorld_, tri, b1, b2, h);
     }
+    void trianglePositions(unsigned tri, Vec3f p[3]) const {
+        prototype_->mesh().trianglePositionsPlaced(toWorld_, tri, p);
+    }
     Bounds3 bounds() const override { return bounds_; }
     size_t primitiveCount() const override { return prototype_->mesh().primitiveCount(); }
     float area(unsigned primId) const override { return prototype_->mesh().areaPlaced(toWorld_, primId); }
@@ -46,6 +49,10 @@ public:
 
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
     float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(pt); }
+    float sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const override {
+        return sampler_.sampleToward(*this, ref, u, uc, pt);
+    }
+    float pdfToward(const Vec3f &ref, const SurfaceHit &pt) const override { return sampler_.pdfToward(*this, ref, pt); }
     void setSamplingWeights(const std::vector<float> &emissive) override { sampler_.setWeights(*this, emissive); }
     float sampledArea() const override { return sampler_.total(); }
     const MeshPrototype &prototype() const { return *prototype_; }

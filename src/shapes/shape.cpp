@@ -2,10 +2,8 @@
 
 namespace musa {
 
-namespace {
-/// An area density at pt converted to solid angle seen from ref: pdfA d^2 / cos, with
-/// cos = |ng . d| / dist, by one square root and one division (the grazing test does not
-/// wait for a division). 0 where pt is ref or seen edge-on.
+// (cos = |ng . d| / dist: one square root and one division, and the grazing test does not
+// wait for the division.)
 float areaToSolidAngle(float pdfA, const Vec3f &ref, const SurfaceHit &pt) {
     Vec3f d = pt.p - ref;
     float d2 = lengthSquared(d);
@@ -14,7 +12,6 @@ float areaToSolidAngle(float pdfA, const Vec3f &ref, const SurfaceHit &pt) {
     if (!(nd > 1e-7f * dist)) return 0;
     return pdfA * d2 * dist / nd;
 }
-}  // namespace
 
 float Shape::sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const {
     float pdfA = sampleArea(u, uc, pt);

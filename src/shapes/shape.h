@@ -78,6 +78,10 @@ private:
 
 using ShapePtr = std::shared_ptr<const Shape>;
 
+/// An area density at pt converted to solid angle seen from ref: pdfA d^2 / cos. 0 where
+/// pt is ref or seen edge-on.
+float areaToSolidAngle(float pdfA, const Vec3f &ref, const SurfaceHit &pt);
+
 /// Sphere of `radius` at the local origin, placed by an arbitrary affine transform
 /// (non-uniform scale gives an ellipsoid). UV: u = (atan2(-z, x) + pi) / (2 pi),
 /// v = acos(-y / r) / pi (v = 0 at the bottom pole).

@@ -69,6 +69,20 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
 
 Vec2f TriangleAreaSampler::squareToTriangle(Vec2f u) { return warp::squareToUniformTriangle(u); }
 
+Vec2f TriangleAreaSampler::barycentricsAlong(const Vec3f &ref, const Vec3f &w, const Vec3f p[3]) {
+    // Moller and Trumbore's solution for the barycentrics, without the distance.
+    Vec3f e1 = p[1] - p[0], e2 = p[2] - p[0], pv = cross(w, e2), tv = ref - p[0], qv = cross(tv, e1);
+    float det = dot(e1, pv);
+    if (!(std::abs(det) > 0)) return {1.0f / 3, 1.0f / 3};
+    float b1 = std::max(0.0f, dot(tv, pv) / det), b2 = std::max(0.0f, dot(w, qv) / det);
+    float sum = b1 + b2;
+    if (sum > 1) {
+        b1 /= sum;
+        b2 /= sum;
+    }
+    return {b1, b2};
+}
+
 namespace {
 constexpr uint32_t kUnpaired = ~0u;
 /// The edge of triangle a (a[r] -> a[r + 1]) that triangle b holds the other way round
@@ -307,6 +321,16 @@ void TriangleMesh::fillTriangle(unsigned tri, float b1, float b2, SurfaceHit &h)
 
 void TriangleMesh::fillTrianglePlaced(const Transform &toWorld, unsigned tri, float b1, float b2, SurfaceHit &h) const {
     fillHitIn(Placed{toWorld}, &d_.indices[3 * size_t(tri)], b1, b2, h);
+}
+
+void TriangleMesh::trianglePositions(unsigned tri, Vec3f p[3]) const {
+    const uint32_t *i = &d_.indices[3 * size_t(tri)];
+    for (int c = 0; c < 3; ++c) p[c] = d_.positions[i[c]];
+}
+
+void TriangleMesh::trianglePositionsPlaced(const Transform &toWorld, unsigned tri, Vec3f p[3]) const {
+    const uint32_t *i = &d_.indices[3 * size_t(tri)];
+    for (int c = 0; c < 3; ++c) p[c] = toWorld.point(d_.positions[i[c]]);
 }
 
 float TriangleMesh::areaPlaced(const Transform &toWorld, unsigned prim) const {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <string>
 #include "core/distribution.h"
+#include "core/spherical_triangle.h"
 #include "shapes/shape.h"
 
 namespace musa {
@@ -28,6 +29,13 @@ struct MeshData {
 /// sampling nor pdf() needs the triangle's area. The distribution holds the kept triangles
 /// only (12 bytes each, plus their 4-byte index), so a big mesh with a few emitting faces
 /// pays for those alone.
+///
+/// Seen from a point (sampleToward, for light sampling), the triangle is drawn the same way
+/// and the point in it by the solid angle it subtends (pbrt-v4's choice), which is uniform
+/// over what the point sees of it instead of crowding the directions toward its far parts:
+/// the density is then the triangle's probability over its solid angle. Triangles that
+/// look small from the point, where the two nearly agree and area sampling costs less, and
+/// those that subtend too little or too much (SphericalTriangle::init), are sampled by area.
 ///
 /// On a flat-shaded mesh (no vertex normals) a sampled point's record is the same all over
 /// its triangle but for the position and uv, which are affine in the barycentrics. Up to
@@ -74,22 +82,40 @@ public:
     float sample(const Mesh &mesh, Vec2f u, float uc, SurfaceHit &pt) const {
         if (!(total_ > 0)) return 0;
         size_t k = triangles_.sampleDiscrete(uc);
-        Vec2f b = squareToTriangle(u);
-        if (cache_.empty()) {
-            pt = recordAt(mesh, prims_[k], b);
-        } else {
-            // fillHit's own expressions for the two that vary, so the record is its own.
-            const FlatTriangle &f = cache_[k];
-            float b0 = 1 - b.x - b.y;
-            pt = f.at;
-            pt.p = f.p[0] * b0 + f.p[1] * b.x + f.p[2] * b.y;
-            pt.uv = f.uv[0] * b0 + f.uv[1] * b.x + f.uv[2] * b.y;
-        }
+        placeAt(mesh, k, squareToTriangle(u), pt);
         return invTotal_;
     }
+    /// A point as seen from ref, and its solid-angle density: the triangle drawn as
+    /// sample() draws it, then the point in it by the solid angle it subtends
+    /// (SphericalTriangle), or by area where that is out of its range.
+    template <class Mesh>
+    float sampleToward(const Mesh &mesh, const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const {
+        if (!(total_ > 0)) return 0;
+        size_t k = triangles_.sampleDiscrete(uc);
+        Vec3f p[3];
+        positions(mesh, k, p);
+        SphericalTriangle st;
+        if (!st.init(ref, p[0], p[1], p[2])) {
+            placeAt(mesh, k, squareToTriangle(u), pt);
+            return areaToSolidAngle(invTotal_, ref, pt);
+        }
+        placeAt(mesh, k, barycentricsAlong(ref, st.sample(u), p), pt);
+        return float(double(triangles_.pmf(k)) / st.solidAngle());
+    }
+    /// The solid-angle density with which sampleToward(ref) yields pt.
+    template <class Mesh>
+    float pdfToward(const Mesh &mesh, const Vec3f &ref, const SurfaceHit &pt) const {
+        size_t k;
+        if (!(total_ > 0) || !kept(pt.primId, k)) return 0;
+        Vec3f p[3];
+        positions(mesh, k, p);
+        SphericalTriangle st;
+        if (!st.init(ref, p[0], p[1], p[2])) return areaToSolidAngle(invTotal_, ref, pt);
+        return float(double(triangles_.pmf(k)) / st.solidAngle());
+    }
     float pdf(const SurfaceHit &pt) const {
-        bool kept = allKept_ ? pt.primId < prims_.size() : std::binary_search(prims_.begin(), prims_.end(), pt.primId);
-        return kept ? invTotal_ : 0;
+        size_t k;
+        return kept(pt.primId, k) ? invTotal_ : 0;
     }
     float total() const { return total_; }
     /// Whether sampled points come from cached records (for tests).
@@ -112,6 +138,42 @@ private:
         Vec2f uv[3];
     };
     static Vec2f squareToTriangle(Vec2f u);  // warp::squareToUniformTriangle
+    /// Whether triangle prim is kept, and its place k in prims_.
+    bool kept(unsigned prim, size_t &k) const {
+        if (allKept_) {
+            k = prim;
+            return prim < prims_.size();
+        }
+        auto it = std::lower_bound(prims_.begin(), prims_.end(), prim);
+        k = size_t(it - prims_.begin());
+        return it != prims_.end() && *it == prim;
+    }
+    /// The vertices of kept triangle k, as its records place them.
+    template <class Mesh>
+    void positions(const Mesh &mesh, size_t k, Vec3f p[3]) const {
+        if (cache_.empty()) {
+            mesh.trianglePositions(prims_[k], p);
+        } else {
+            for (int c = 0; c < 3; ++c) p[c] = cache_[k].p[c];
+        }
+    }
+    /// The record of kept triangle k at barycentrics b (of its second and third vertices).
+    template <class Mesh>
+    void placeAt(const Mesh &mesh, size_t k, Vec2f b, SurfaceHit &pt) const {
+        if (cache_.empty()) {
+            pt = recordAt(mesh, prims_[k], b);
+        } else {
+            // fillHit's own expressions for the two that vary, so the record is its own.
+            const FlatTriangle &f = cache_[k];
+            float b0 = 1 - b.x - b.y;
+            pt = f.at;
+            pt.p = f.p[0] * b0 + f.p[1] * b.x + f.p[2] * b.y;
+            pt.uv = f.uv[0] * b0 + f.uv[1] * b.x + f.uv[2] * b.y;
+        }
+    }
+    /// The barycentrics (of p[1] and p[2]) where the ray from ref along w meets the
+    /// triangle's plane, clamped to the triangle (w points into it but for rounding).
+    static Vec2f barycentricsAlong(const Vec3f &ref, const Vec3f &w, const Vec3f p[3]);
     std::vector<uint32_t> prims_;  // the kept triangles, in increasing order
     Distribution1D triangles_;     // over prims_
     std::vector<FlatTriangle> cache_;  // per kept triangle, or empty
@@ -153,6 +215,8 @@ public:
     /// The record at barycentrics (b1, b2) of triangle `tri` (its second and third
     /// vertices' weights), as fillHit gives it there; h.primId is not set.
     void fillTriangle(unsigned tri, float b1, float b2, SurfaceHit &h) const;
+    /// The vertices of triangle `tri`.
+    void trianglePositions(unsigned tri, Vec3f p[3]) const;
     /// How many quads Embree intersects (0 when it intersects triangles).
     size_t quadCount() const { return quads_.size(); }
     Bounds3 bounds() const override;
@@ -172,9 +236,14 @@ public:
     void fillHitPlaced(const Transform &toWorld, unsigned prim, float u, float v, SurfaceHit &h) const;
     void fillTrianglePlaced(const Transform &toWorld, unsigned tri, float b1, float b2, SurfaceHit &h) const;
     float areaPlaced(const Transform &toWorld, unsigned primId) const;
+    void trianglePositionsPlaced(const Transform &toWorld, unsigned tri, Vec3f p[3]) const;
 
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
     float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(pt); }
+    float sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const override {
+        return sampler_.sampleToward(*this, ref, u, uc, pt);
+    }
+    float pdfToward(const Vec3f &ref, const SurfaceHit &pt) const override { return sampler_.pdfToward(*this, ref, pt); }
     void setSamplingWeights(const std::vector<float> &emissive) override { sampler_.setWeights(*this, emissive); }
     float sampledArea() const override { return sampler_.total(); }
     const TriangleAreaSampler &areaSampler() const { return sampler_; }

@@ -1,0 +1,83 @@
+#include "core/spherical_triangle.h"
+#include <algorithm>
+#include <cmath>
+
+namespace musa {
+
+namespace {
+struct V {
+    double x, y, z;
+};
+V operator-(V a, V b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V operator+(V a, V b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+V operator*(double s, V a) { return {s * a.x, s * a.y, s * a.z}; }
+double dot(V a, V b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+V cross(V a, V b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+double norm(V a) { return std::sqrt(dot(a, a)); }
+/// a / |a|; false where a is 0 (or not finite).
+bool unit(V a, V &out) {
+    double l = norm(a);
+    if (!(l > 0 && std::isfinite(l))) return false;
+    out = (1 / l) * a;
+    return true;
+}
+/// The angle between unit vectors, accurate near 0 and pi (where acos of the dot is not).
+double angleBetween(V a, V b) {
+    return dot(a, b) < 0 ? M_PI - 2 * std::asin(std::min(1.0, norm(a + b) / 2))
+                         : 2 * std::asin(std::min(1.0, norm(a - b) / 2));
+}
+}  // namespace
+
+bool SphericalTriangle::init(const Vec3f &ref, const Vec3f &p0, const Vec3f &p1, const Vec3f &p2) {
+    Vec3f centroid = (p0 + p1 + p2) * (1.0f / 3);
+    float r2 = std::max({lengthSquared(p0 - centroid), lengthSquared(p1 - centroid), lengthSquared(p2 - centroid)});
+    Vec3f v = centroid - ref;
+    float d2 = lengthSquared(v);
+    if (!(r2 > kMinRadiusRatio * kMinRadiusRatio * d2)) return false;
+    // Nor one seen so nearly edge-on that its solid angle, as the area's projection at the
+    // centroid (|N . v| / 2 over |v|^3, N the doubled area's normal), is below the least.
+    float nv = dot(cross(p1 - p0, p2 - p0), v);
+    if (!(double(nv) * nv > 4 * kMinSolidAngle * kMinSolidAngle * double(d2) * d2 * d2)) return false;
+    V o{ref.x, ref.y, ref.z}, a, b, c;
+    if (!unit(V{p0.x, p0.y, p0.z} - o, a) || !unit(V{p1.x, p1.y, p1.z} - o, b) || !unit(V{p2.x, p2.y, p2.z} - o, c))
+        return false;
+    // The solid angle by Van Oosterom and Strackee's formula, accurate for small triangles
+    // (where the sum of the angles less pi cancels).
+    double triple = std::abs(dot(a, cross(b, c)));
+    area_ = 2 * std::atan2(triple, 1 + dot(a, b) + dot(b, c) + dot(c, a));
+    if (!(area_ >= kMinSolidAngle && area_ <= kMaxSolidAngle)) return false;
+    // The angle at a between the arcs toward b and toward c: that between the planes
+    // that hold them, through their normals.
+    V nab, nac, cPerp;
+    if (!unit(cross(a, b), nab) || !unit(cross(a, c), nac) || !unit(c - dot(c, a) * a, cPerp)) return false;
+    alpha_ = angleBetween(nab, nac);
+    cosC_ = dot(a, b);
+    a_ = {a.x, a.y, a.z};
+    b_ = {b.x, b.y, b.z};
+    cPerp_ = {cPerp.x, cPerp.y, cPerp.z};
+    return alpha_ > 0;
+}
+
+Vec3f SphericalTriangle::sample(Vec2f u) const {
+    V a{a_.x, a_.y, a_.z}, b{b_.x, b_.y, b_.z}, cPerp{cPerp_.x, cPerp_.y, cPerp_.z};
+    // The sub-triangle a b c' of area u.x times the whole, c' on the arc from a to c: the
+    // cosine q of the arc from a to c' follows from the area, by Arvo's relation between a
+    // spherical triangle's area, its angle at a and its side a b.
+    double s = std::sin(u.x * area_ - alpha_), t = std::cos(u.x * area_ - alpha_);
+    double cosA = std::cos(alpha_), sinA = std::sin(alpha_);
+    double uu = t - cosA, vv = s + sinA * cosC_;
+    double q = ((vv * t - uu * s) * cosA - vv) / ((vv * s + uu * t) * sinA);
+    q = std::isfinite(q) ? std::clamp(q, -1.0, 1.0) : 1.0;
+    V cp = q * a + std::sqrt(std::max(0.0, 1 - q * q)) * cPerp;
+    // The direction on the arc from b to c', with the cosine of its arc from b uniform
+    // between 1 and that of b c': uniform in area over the sub-triangle's cross-sections.
+    double z = 1 - double(u.y) * (1 - dot(cp, b));
+    V w, perp;
+    if (unit(cp - dot(cp, b) * b, perp))
+        w = z * b + std::sqrt(std::max(0.0, 1 - z * z)) * perp;
+    else
+        w = b;
+    return Vec3f(float(w.x), float(w.y), float(w.z));
+}
+
+}  // namespace musa
