@@ -21,11 +21,6 @@ bool unit(V a, V &out) {
     out = (1 / l) * a;
     return true;
 }
-/// The angle between unit vectors, accurate near 0 and pi (where acos of the dot is not).
-double angleBetween(V a, V b) {
-    return dot(a, b) < 0 ? M_PI - 2 * std::asin(std::min(1.0, norm(a + b) / 2))
-                         : 2 * std::asin(std::min(1.0, norm(a - b) / 2));
-}
 }  // namespace
 
 bool SphericalTriangle::init(const Vec3f &ref, const Vec3f &p0, const Vec3f &p1, const Vec3f &p2) {
@@ -43,19 +38,23 @@ bool SphericalTriangle::init(const Vec3f &ref, const Vec3f &p0, const Vec3f &p1,
         return false;
     // The solid angle by Van Oosterom and Strackee's formula, accurate for small triangles
     // (where the sum of the angles less pi cancels).
-    double triple = std::abs(dot(a, cross(b, c)));
-    area_ = 2 * std::atan2(triple, 1 + dot(a, b) + dot(b, c) + dot(c, a));
+    double triple = std::abs(dot(a, cross(b, c))), ab = dot(a, b), bc = dot(b, c), ca = dot(c, a);
+    area_ = 2 * std::atan2(triple, 1 + ab + bc + ca);
     if (!(area_ >= kMinSolidAngle && area_ <= kMaxSolidAngle)) return false;
-    // The angle at a between the arcs toward b and toward c: that between the planes
-    // that hold them, through their normals.
-    V nab, nac, cPerp;
-    if (!unit(cross(a, b), nab) || !unit(cross(a, c), nac) || !unit(c - dot(c, a) * a, cPerp)) return false;
-    alpha_ = angleBetween(nab, nac);
-    cosC_ = dot(a, b);
+    // The angle at a between the arcs toward b and toward c is that between the normals
+    // a x b and a x c of their planes, whose cross product is (a . (b x c)) a and whose dot
+    // product is b . c - (a . b)(c . a): no normalisation needed.
+    double y = bc - ab * ca, h = std::sqrt(triple * triple + y * y);
+    V cPerp;
+    if (!(h > 0) || !unit(c - ca * a, cPerp)) return false;
+    cosAlpha_ = y / h;
+    sinAlpha_ = triple / h;
+    alpha_ = std::atan2(triple, y);
+    cosC_ = ab;
     a_ = {a.x, a.y, a.z};
     b_ = {b.x, b.y, b.z};
     cPerp_ = {cPerp.x, cPerp.y, cPerp.z};
-    return alpha_ > 0;
+    return sinAlpha_ > 0;
 }
 
 Vec3f SphericalTriangle::sample(Vec2f u) const {
@@ -64,7 +63,7 @@ Vec3f SphericalTriangle::sample(Vec2f u) const {
     // cosine q of the arc from a to c' follows from the area, by Arvo's relation between a
     // spherical triangle's area, its angle at a and its side a b.
     double s = std::sin(u.x * area_ - alpha_), t = std::cos(u.x * area_ - alpha_);
-    double cosA = std::cos(alpha_), sinA = std::sin(alpha_);
+    double cosA = cosAlpha_, sinA = sinAlpha_;
     double uu = t - cosA, vv = s + sinA * cosC_;
     double q = ((vv * t - uu * s) * cosA - vv) / ((vv * s + uu * t) * sinA);
     q = std::isfinite(q) ? std::clamp(q, -1.0, 1.0) : 1.0;

@@ -37,6 +37,7 @@ private:
     D3 a_{}, b_{};                 // unit directions toward the first two vertices
     D3 cPerp_{};                   // unit, orthogonal to a, in the plane of a and the third
     double alpha_ = 0, area_ = 0;  // the angle at a, and the area (solid angle)
+    double cosAlpha_ = 1, sinAlpha_ = 0;
     double cosC_ = 0;              // cosine of the arc from a to b
 };
 
