@@ -473,11 +473,23 @@ TEST(Integrators, MatsNeeAndMisConverge) {
 }
 
 // A large emissive mesh close over a floor, seen from points near it (where its triangles
-// are sampled by their solid angles) and far (by area), and a triangle light on its own:
-// the estimators agree.
+// are sampled by their solid angles) and far (by area), a cone of many emitting triangles
+// (chosen by importance), and a triangle light on its own: the estimators agree.
 TEST(Integrators, EstimatorsAgreeUnderLargeTriangleLights) {
     auto dir = test::tempDir("converge_triangles");
     test::writeFile(dir / "panel.obj", "v -1 0.5 -1\nv 1 0.5 -1\nv 1 0.5 1\nv -1 0.5 1\nf 1 2 3 4\n");
+    // A cone of 24 triangles (a mesh that chooses its triangles by a LightBVH), wound to
+    // emit outward.
+    std::string cone = "v -1.3 0.9 0.6\n";
+    const int n = 24;
+    for (int i = 0; i < n; ++i)
+        cone += "v " + std::to_string(-1.3 + 0.35 * std::cos(2 * kPi * i / n)) + " 0 " +
+                std::to_string(0.6 + 0.35 * std::sin(2 * kPi * i / n)) + "\n";
+    for (int i = 0; i < n; ++i) {
+        int b = 2 + i, c = 2 + (i + 1) % n;  // (counter-clockwise seen from outside)
+        cone += "f 1 " + std::to_string(c) + " " + std::to_string(b) + "\n";
+    }
+    test::writeFile(dir / "cone.obj", cone);
     expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 3.5, 3.5], "at": [0.3, 0.2, 0]},
             "vfov": 45, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 64},
             "integrator": {"type": "INTEGRATOR", "max_bounces": 3},
@@ -486,6 +498,7 @@ TEST(Integrators, EstimatorsAgreeUnderLargeTriangleLights) {
             "surfaces": [{"type": "quad", "size": 8, "material": "white", "transform": {"rotate": [-90, 1, 0, 0]}},
                          {"type": "sphere", "radius": 0.25, "material": "white", "transform": {"translate": [0.7, 0.25, 1.2]}},
                          {"type": "mesh", "filename": "panel.obj", "material": "lamp"},
+                         {"type": "mesh", "filename": "cone.obj", "material": "lamp"},
                          {"type": "triangle", "positions": [[1.6, 0, -0.5], [2.4, 0, -0.5], [1.6, 1.5, -0.5]],
                           "material": "lamp"}]})");
 }
