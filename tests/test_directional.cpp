@@ -130,7 +130,7 @@ TEST(PointLight, RadiusMakesABallWithThePointsIrradiance) {
     bool spread = false;
     for (int i = 0; i < 2000; ++i) {
         LightSample ls;
-        ASSERT_TRUE(ball.sample({0, 0, 0}, rng.next2D(), rng.nextFloat(), ls));
+        ASSERT_TRUE(ball.sample(Vec3f(0), rng.next2D(), rng.nextFloat(), ls));
         EXPECT_GE(ls.wi.y, cosMax - 1e-5f);
         EXPECT_NEAR(length(ls.p - Vec3f(0, 2, 0)), 0.5f, 1e-4f);
         EXPECT_NEAR(length(ls.p), ls.dist, 1e-4f);
@@ -138,7 +138,7 @@ TEST(PointLight, RadiusMakesABallWithThePointsIrradiance) {
     }
     EXPECT_TRUE(spread);  // soft shadows: directions across the cone, not only the centre
     LightSample ls;
-    EXPECT_FALSE(ball.sample({0, 1.8f, 0.1f}, {0.5f, 0.5f}, 0.5f, ls));
+    EXPECT_FALSE(ball.sample(Vec3f(0, 1.8f, 0.1f), {0.5f, 0.5f}, 0.5f, ls));
     EXPECT_TRUE(ball.isDelta());  // still only light sampling can see it
     auto spot = sceneWith(R"({"type": "spot light", "position": [0, 2, 0], "direction": [0, -1, 0], "intensity": 2,
                               "cutoff angle": 30, "radius": 0.2})");

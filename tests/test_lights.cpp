@@ -39,19 +39,21 @@ std::vector<SurfaceHit> allHits(const Scene &scene, const Vec3f &ref, const Vec3
 // Tests a light as seen from `ref`. Lights are placed near the grid's equator (along
 // x), where its cells are even; at the poles they are thin wedges. The density of a direction is the sum over the
 // light's points along it (area sampling also picks points hidden behind the front).
-void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const char *what, int sub = 24,
-                int samples = 400000, int refine = 1) {
+// (`at` may carry a surface normal, which lights may use to aim their samples.)
+void checkLightAt(const Light &light, const Scene &scene, const LightContext &at, const char *what, int sub = 24,
+                  int samples = 400000, int refine = 1) {
+    const Vec3f ref = at.p;
     auto r = test::chi2Directions(
         [&](PCG32 &rng) -> std::optional<Vec3f> {
             LightSample s;
             Vec2f u = rng.next2D();
-            if (!light.sample(ref, u, rng.nextFloat(), s)) return std::nullopt;
+            if (!light.sample(at, u, rng.nextFloat(), s)) return std::nullopt;
             return s.wi;
         },
         [&](const Vec3f &wi) -> double {
-            if (light.isInfinite()) return light.pdf(ref, wi, nullptr);
+            if (light.isInfinite()) return light.pdf(at, wi, nullptr);
             double sum = 0;
-            for (const SurfaceHit &h : allHits(scene, ref, wi)) sum += light.pdf(ref, wi, &h);
+            for (const SurfaceHit &h : allHits(scene, ref, wi)) sum += light.pdf(at, wi, &h);
             return sum;
         },
         samples, 40, 80, 0.01, 1, 1, sub, refine);
@@ -62,10 +64,10 @@ void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const 
     for (int i = 0; i < 500; ++i) {
         LightSample s;
         Vec2f u = rng.next2D();
-        if (!light.sample(ref, u, rng.nextFloat(), s)) continue;
+        if (!light.sample(at, u, rng.nextFloat(), s)) continue;
         float p;
         if (light.isInfinite()) {
-            p = light.pdf(ref, s.wi, nullptr);
+            p = light.pdf(at, s.wi, nullptr);
         } else {
             // The sampled point is one of the hits along the ray.
             p = -1;
@@ -73,12 +75,16 @@ void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const 
             for (const SurfaceHit &h : allHits(scene, ref, s.wi))
                 if (std::abs(h.t - s.dist) < best) {
                     best = std::abs(h.t - s.dist);
-                    p = light.pdf(ref, s.wi, &h);
+                    p = light.pdf(at, s.wi, &h);
                 }
             ASSERT_GE(p, 0) << what << ": the sampled point is not on the light";
         }
         EXPECT_NEAR(p, s.pdf, 2e-3f * s.pdf + 1e-6f) << what;
     }
+}
+void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const char *what, int sub = 24,
+                int samples = 400000, int refine = 1) {
+    checkLightAt(light, scene, LightContext(ref), what, sub, samples, refine);
 }
 
 struct LightScene {
@@ -157,7 +163,7 @@ TEST(AreaLight, RectangleSamplingIsUniformInSolidAngle) {
     double farS = 0.05 * 0.05 / (40.0 * 40.0);
     for (int k = 0; k < 100; ++k) {
         LightSample s;
-        ASSERT_TRUE(far.light().sample({0, 0, 0}, rng.next2D(), rng.nextFloat(), s));
+        ASSERT_TRUE(far.light().sample(Vec3f(0), rng.next2D(), rng.nextFloat(), s));
         EXPECT_NEAR(1 / s.pdf, farS, 1e-3 * farS);
         EXPECT_NEAR(s.p.z, -40, 1e-4f);
         EXPECT_LE(std::abs(s.p.x), 0.025f + 1e-6f);
@@ -382,7 +388,7 @@ TEST(EnvironmentMap, RealHdriSamplesFollowThePdf) {
     int near = 0, n = 20000;
     for (int i = 0; i < n; ++i) {
         LightSample s;
-        if (env.sample({}, rng.next2D(), 0, s) && dot(s.wi, sun) > std::cos(radians(2))) ++near;
+        if (env.sample(Vec3f(0), rng.next2D(), 0, s) && dot(s.wi, sun) > std::cos(radians(2))) ++near;
     }
     EXPECT_GT(near, n / 3);  // the sun holds about two thirds of this map's energy
 }
@@ -437,8 +443,8 @@ TEST(EnvironmentMap, PortalSamplingFollowsThePdf) {
         Vec2f u = rng.next2D();
         float uc = rng.nextFloat();
         LightSample s;
-        if (env.sample({}, u, uc, s) && crosses(s.wi)) ++through;
-        if (plain.sample({}, u, uc, s) && crosses(s.wi)) ++plainThrough;
+        if (env.sample(Vec3f(0), u, uc, s) && crosses(s.wi)) ++through;
+        if (plain.sample(Vec3f(0), u, uc, s) && crosses(s.wi)) ++plainThrough;
     }
     EXPECT_GT(through, n * 78 / 100);
     EXPECT_LT(plainThrough, n / 20);
@@ -458,15 +464,15 @@ TEST(EnvironmentMap, PortalSamplingFollowsThePdf) {
         Vec2f u = rng.next2D();
         float uc = rng.nextFloat();
         LightSample s;
-        if (facing.sample({}, u, uc, s) && dot(s.wi, sun) > std::cos(radians(2))) ++sunSamples;
-        if (plain.sample({}, u, uc, s) && dot(s.wi, sun) > std::cos(radians(2))) ++plainSun;
+        if (facing.sample(Vec3f(0), u, uc, s) && dot(s.wi, sun) > std::cos(radians(2))) ++sunSamples;
+        if (plain.sample(Vec3f(0), u, uc, s) && dot(s.wi, sun) > std::cos(radians(2))) ++plainSun;
     }
     EXPECT_GT(sunSamples, n * 85 / 100);
     EXPECT_LT(plainSun, n * 75 / 100);
     // Radiance is the map's: a portal changes sampling, never the light.
     for (int i = 0; i < 100; ++i) {
         LightSample s;
-        if (!env.sample({0.2f, 0, 0}, rng.next2D(), rng.nextFloat(), s)) continue;
+        if (!env.sample(Vec3f(0.2f, 0, 0), rng.next2D(), rng.nextFloat(), s)) continue;
         Color3 L = plain.Le(s.wi);
         EXPECT_NEAR(s.L.g, L.g, 1e-2f * L.g + 1e-7f);  // (the sun is steep: rounding of the direction)
     }
@@ -789,6 +795,9 @@ TEST(AreaLight, ManyTriangleMeshChoosesTrianglesByImportance) {
     checkLight(wavy.light(), wavy.scene, {0.5f, 0.2f, 0}, "wavy panel");
     checkLight(wavy.light(), wavy.scene, {-1.6f, 0.3f, 0.4f}, "wavy panel close up");
     checkLight(wavy.light(), wavy.scene, {-2.8f, 0.3f, 0.1f}, "wavy panel from behind");
+    // From a surface point whose normal puts part of the panel below its horizon.
+    checkLightAt(wavy.light(), wavy.scene, LightContext({-1.6f, 0.3f, 0.4f}, normalize(Vec3f(0.3f, 1, 0.2f))),
+                 "wavy panel close up, from a surface");
     auto mesh = std::make_shared<TriangleMesh>(sphereMesh({-2, 0.1f, 0}, 0.6f, 8, 12), Transform());
     LightScene m(mesh);
     Vec3f x(-0.5f, -0.3f, 0.2f), n = normalize(Vec3f(-2, 0.1f, 0) - x);
@@ -820,6 +829,26 @@ TEST(AreaLight, ManyTriangleMeshChoosesTrianglesByImportance) {
     }
     EXPECT_NEAR(mean[0], mean[1], 4 * std::sqrt((var[0] + var[1]) / N));
     EXPECT_LT(var[0], 0.5 * var[1]) << "by importance " << var[0] << ", by area " << var[1];
+    // On a surface whose horizon cuts the sphere, the light told the normal spends fewer
+    // samples below it.
+    Vec3f tilted = normalize(Frame(n).toWorld(Vec3f(std::sin(1.2f), 0, std::cos(1.2f))));
+    double s1[2] = {0, 0}, s2[2] = {0, 0};
+    for (int i = 0; i < N; ++i)
+        for (int k = 0; k < 2; ++k) {
+            LightSample ls;
+            double e = 0;
+            LightContext at = k == 0 ? LightContext(x, tilted) : LightContext(x);
+            if (m.light().sample(at, rng.next2D(), rng.nextFloat(), ls) && ls.pdf > 0)
+                e = ls.L.average() * std::max(0.0f, dot(tilted, ls.wi)) / ls.pdf;
+            s1[k] += e;
+            s2[k] += e * e;
+        }
+    for (int k = 0; k < 2; ++k) {
+        mean[k] = s1[k] / N;
+        var[k] = s2[k] / N - mean[k] * mean[k];
+    }
+    EXPECT_NEAR(mean[0], mean[1], 4 * std::sqrt((var[0] + var[1]) / N));
+    EXPECT_LT(var[0], 0.9 * var[1]) << "with the normal " << var[0] << ", without " << var[1];
 }
 
 TEST(AreaLight, SmoothMeshEmittingFromSomeFaces) {

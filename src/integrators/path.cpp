@@ -161,7 +161,7 @@ public:
                 Color3 Le = m.emitted(h, wo);
                 const Light *light = scene.areaLight(h.shape);
                 if (!Le.isBlack()) {
-                    float lightPdf = weighsEmission(specular) && light ? light->pdf(prev.p, normalize(ray.d), &h) : 0;
+                    float lightPdf = weighsEmission(specular) && light ? light->pdf(prev, normalize(ray.d), &h) : 0;
                     L += beta * Le * emissionWeight(specular, prevPdf, prev, light, lightPdf);
                 }
             }
@@ -421,7 +421,7 @@ private:
             Color3 sum(0);
             for (const Light *l : lights_.lights()) {
                 Vec2f u = sampler.next2D();
-                sum += sampleOneLight(scene, l, 1, u, sampler.next1D(), at.p, medium, scatter, shadowRay, weight);
+                sum += sampleOneLight(scene, l, 1, u, sampler.next1D(), at, medium, scatter, shadowRay, weight);
             }
             return sum;
         }
@@ -430,15 +430,15 @@ private:
         float uc = sampler.next1D();
         float pmf;
         const Light *light = lights_.sample(pick, at, &pmf);
-        return sampleOneLight(scene, light, pmf, u, uc, at.p, medium, scatter, shadowRay, weight);
+        return sampleOneLight(scene, light, pmf, u, uc, at, medium, scatter, shadowRay, weight);
     }
     /// A sample of `light`, chosen with probability pmf.
     template <class Scatter, class ShadowRay, class Weight>
-    Color3 sampleOneLight(const Scene &scene, const Light *light, float pmf, Vec2f u, float uc, const Vec3f &p,
+    Color3 sampleOneLight(const Scene &scene, const Light *light, float pmf, Vec2f u, float uc, const LightContext &at,
                           const Medium *medium, Scatter &scatter, ShadowRay &shadowRay, Weight &weight) const {
         if (!light || !(pmf > 0)) return Color3(0);
         LightSample ls;
-        if (!light->sample(p, u, uc, ls) || !(ls.pdf > 0) || ls.L.isBlack()) return Color3(0);
+        if (!light->sample(at, u, uc, ls) || !(ls.pdf > 0) || ls.L.isBlack()) return Color3(0);
         float scatterPdf;
         Color3 f = scatter(ls.wi, scatterPdf);
         if (f.isBlack()) return Color3(0);
@@ -479,11 +479,11 @@ private:
     float lightDirectionPdf(const Scene &scene, const LightContext &at, const Vec3f &wi, Ray probe) const {
         float pdf = 0;
         for (const Light *l : scene.infiniteLights())
-            if (!l->isDelta()) pdf += lights_.pmf(l, at) * l->pdf(at.p, wi, nullptr);
+            if (!l->isDelta()) pdf += lights_.pmf(l, at) * l->pdf(at, wi, nullptr);
         for (int i = 0; i < 64; ++i) {  // every emitter surface along the line
             SurfaceHit h;
             if (!emitters_->intersect(probe, h)) break;
-            if (const Light *l = scene.areaLight(h.shape)) pdf += lights_.pmf(l, at) * l->pdf(at.p, wi, &h);
+            if (const Light *l = scene.areaLight(h.shape)) pdf += lights_.pmf(l, at) * l->pdf(at, wi, &h);
             probe = Ray(offsetRayOrigin(h, probe.d), probe.d);
         }
         return pdf;
@@ -514,7 +514,7 @@ private:
             Vec2f u = sampler.next2D();
             const Light *light = lights_.sample(sampler.next1D(), at, &pmf);
             LightSample ls;
-            if (!light || !light->sample(at.p, u, uc, ls) || !(ls.pdf > 0)) return false;
+            if (!light || !light->sample(at, u, uc, ls) || !(ls.pdf > 0)) return false;
             wi = ls.wi;
             f = value(wi, scatterPdf);
         }

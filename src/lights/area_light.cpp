@@ -14,11 +14,11 @@ public:
         power_ = L * s->sampledArea() * kPi;
     }
 
-    bool sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s) const override {
+    bool sample(const LightContext &at, Vec2f u, float uc, LightSample &s) const override {
         SurfaceHit pt;
-        float pdf = shape_->sampleToward(ref, u, uc, pt);
+        float pdf = shape_->sampleToward(at, u, uc, pt);
         if (!(pdf > 0)) return false;
-        Vec3f d = pt.p - ref;
+        Vec3f d = pt.p - at.p;
         float dist = length(d);
         if (!(dist > 0)) return false;
         s.wi = d / dist;
@@ -32,8 +32,8 @@ public:
         return true;
     }
 
-    float pdf(const Vec3f &ref, const Vec3f &, const SurfaceHit *onLight) const override {
-        return onLight ? shape_->pdfToward(ref, *onLight) : 0;
+    float pdf(const LightContext &at, const Vec3f &, const SurfaceHit *onLight) const override {
+        return onLight ? shape_->pdfToward(at, *onLight) : 0;
     }
 
     float power() const override { return power_; }

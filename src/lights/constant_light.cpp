@@ -8,7 +8,7 @@ namespace {
 class ConstantInfiniteLight final : public Light {
 public:
     explicit ConstantInfiniteLight(Color3 L) : L_(L) {}
-    bool sample(const Vec3f &, Vec2f u, float, LightSample &s) const override {
+    bool sample(const LightContext &, Vec2f u, float, LightSample &s) const override {
         s.wi = warp::squareToUniformSphere(u);
         s.pdf = warp::squareToUniformSpherePdf(s.wi);
         s.L = L_;
@@ -16,7 +16,7 @@ public:
         s.delta = false;
         return true;
     }
-    float pdf(const Vec3f &, const Vec3f &wi, const SurfaceHit *) const override {
+    float pdf(const LightContext &, const Vec3f &wi, const SurfaceHit *) const override {
         return warp::squareToUniformSpherePdf(wi);
     }
     // Power through a disk of the scene's radius, from all of the sphere.

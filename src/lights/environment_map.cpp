@@ -208,7 +208,8 @@ float EnvironmentMap::mixturePdf(const Vec3f &wi, float mapPdf, const PortalDist
     return float(kMapFraction * mapPdf + (1 - kMapFraction) * portal);
 }
 
-bool EnvironmentMap::sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s) const {
+bool EnvironmentMap::sample(const LightContext &at, Vec2f u, float uc, LightSample &s) const {
+    const Vec3f &ref = at.p;
     if (portalSides_.empty()) return sampleMap(u, s);
     PortalDistribution::Window w[2 * kMaxPortals];
     double total = portalWindows(ref, w);
@@ -237,8 +238,8 @@ float EnvironmentMap::withPortals(const Vec3f &ref, const Vec3f &wi, float mapPd
     return total > 0 ? mixturePdf(wi, mapPdf, w, total) : mapPdf;
 }
 
-float EnvironmentMap::pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *) const {
-    return withPortals(ref, wi, pdfMap(wi));
+float EnvironmentMap::pdf(const LightContext &at, const Vec3f &wi, const SurfaceHit *) const {
+    return withPortals(at.p, wi, pdfMap(wi));
 }
 
 float EnvironmentMap::power() const {

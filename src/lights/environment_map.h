@@ -42,8 +42,8 @@ public:
     EnvironmentMap(std::shared_ptr<const Image> image, float scale, const Transform &toWorld,
                    std::vector<Portal> portals = {});
 
-    bool sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s) const override;
-    float pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *onLight) const override;
+    bool sample(const LightContext &at, Vec2f u, float uc, LightSample &s) const override;
+    float pdf(const LightContext &at, const Vec3f &wi, const SurfaceHit *onLight) const override;
     float power() const override;
     bool isInfinite() const override { return true; }
     Color3 Le(const Vec3f &dir) const override;

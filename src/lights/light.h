@@ -7,6 +7,7 @@
 #include "core/direction_cone.h"
 #include "core/interaction.h"
 #include "core/vector.h"
+#include "lights/light_context.h"
 
 namespace musa {
 
@@ -34,11 +35,13 @@ struct LightBounds {
 class Light {
 public:
     virtual ~Light() = default;
-    /// Samples a direction toward the light from `ref`. False if nothing can be sampled.
-    virtual bool sample(const Vec3f &ref, Vec2f u, float uc, LightSample &s) const = 0;
-    /// Solid-angle density with which sample(ref) picks the light point `onLight`
-    /// (area lights) or direction `wi` (infinite lights).
-    virtual float pdf(const Vec3f &ref, const Vec3f &wi, const SurfaceHit *onLight) const = 0;
+    /// Samples a direction toward the light from the point `at` (a LightContext: the point,
+    /// and on a surface its normal, which lights may use to aim their samples; a bare point
+    /// converts to one). False if nothing can be sampled.
+    virtual bool sample(const LightContext &at, Vec2f u, float uc, LightSample &s) const = 0;
+    /// Solid-angle density with which sample(at) picks the light point `onLight` (area
+    /// lights) or direction `wi` (infinite lights).
+    virtual float pdf(const LightContext &at, const Vec3f &wi, const SurfaceHit *onLight) const = 0;
     /// Estimated emitted power (luminance), for choosing among lights.
     virtual float power() const = 0;
     virtual bool isInfinite() const { return false; }

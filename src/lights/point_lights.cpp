@@ -19,7 +19,8 @@ public:
     PointLight(Vec3f p, Color3 intensity, Vec3f axis, float cosOuter, float cosInner, float radius)
         : p_(p), I_(intensity), axis_(axis), cosOuter_(cosOuter), cosInner_(cosInner), radius_(radius) {}
 
-    bool sample(const Vec3f &ref, Vec2f u, float, LightSample &s) const override {
+    bool sample(const LightContext &at, Vec2f u, float, LightSample &s) const override {
+        const Vec3f &ref = at.p;
         Vec3f d = p_ - ref;
         float d2 = lengthSquared(d);
         if (!(d2 > 0)) return false;
@@ -50,7 +51,7 @@ public:
         s.L = I_ * (falloff(-s.wi) / d2);
         return !s.L.isBlack();
     }
-    float pdf(const Vec3f &, const Vec3f &, const SurfaceHit *) const override { return 0; }
+    float pdf(const LightContext &, const Vec3f &, const SurfaceHit *) const override { return 0; }
     bool isDelta() const override { return true; }
     bool position(Vec3f &p) const override {
         p = p_;

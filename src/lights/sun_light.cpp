@@ -18,7 +18,7 @@ public:
         L_ = delta_ ? E : E / (kPi * s * s);  // E = L pi sin^2(alpha) for a uniform disk
     }
 
-    bool sample(const Vec3f &, Vec2f u, float, LightSample &s) const override {
+    bool sample(const LightContext &, Vec2f u, float, LightSample &s) const override {
         s.dist = INFINITY;
         if (delta_) {
             s.wi = frame_.n;
@@ -33,7 +33,7 @@ public:
         s.L = L_;
         return true;
     }
-    float pdf(const Vec3f &, const Vec3f &wi, const SurfaceHit *) const override {
+    float pdf(const LightContext &, const Vec3f &wi, const SurfaceHit *) const override {
         if (delta_) return 0;
         return warp::squareToUniformConePdf(frame_.toLocal(wi), cosMax_);
     }

@@ -49,10 +49,10 @@ public:
 
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
     float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(pt); }
-    float sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const override {
-        return sampler_.sampleToward(*this, ref, u, uc, pt);
+    float sampleToward(const LightContext &at, Vec2f u, float uc, SurfaceHit &pt) const override {
+        return sampler_.sampleToward(*this, at, u, uc, pt);
     }
-    float pdfToward(const Vec3f &ref, const SurfaceHit &pt) const override { return sampler_.pdfToward(*this, ref, pt); }
+    float pdfToward(const LightContext &at, const SurfaceHit &pt) const override { return sampler_.pdfToward(*this, at, pt); }
     void setSamplingWeights(const std::vector<float> &emissive) override { sampler_.setWeights(*this, emissive); }
     float sampledArea() const override { return sampler_.total(); }
     const MeshPrototype &prototype() const { return *prototype_; }

@@ -54,17 +54,17 @@ public:
     // Uniform sampling of the solid angle the rectangle subtends (core/spherical_rectangle).
     // Quads that a shear made parallelograms, and rectangles seen nearly edge-on or from so
     // far that the solid angle loses precision, are area sampled instead.
-    float sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const override {
+    float sampleToward(const LightContext &at, Vec2f u, float uc, SurfaceHit &pt) const override {
         SphericalRectangle r;
-        if (!sphericalRect(ref, r)) return Shape::sampleToward(ref, u, uc, pt);
+        if (!sphericalRect(at.p, r)) return Shape::sampleToward(at, u, uc, pt);
         Vec2f st = r.sample(u);
         fillLocal(Vec3f((st.x - 0.5f) * size_.x, (st.y - 0.5f) * size_.y, 0), pt);
         return float(1 / r.solidAngle());
     }
 
-    float pdfToward(const Vec3f &ref, const SurfaceHit &pt) const override {
+    float pdfToward(const LightContext &at, const SurfaceHit &pt) const override {
         SphericalRectangle r;
-        if (!sphericalRect(ref, r)) return Shape::pdfToward(ref, pt);
+        if (!sphericalRect(at.p, r)) return Shape::pdfToward(at, pt);
         return float(1 / r.solidAngle());
     }
 

@@ -13,13 +13,13 @@ float areaToSolidAngle(float pdfA, const Vec3f &ref, const SurfaceHit &pt) {
     return pdfA * d2 * dist / nd;
 }
 
-float Shape::sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const {
+float Shape::sampleToward(const LightContext &at, Vec2f u, float uc, SurfaceHit &pt) const {
     float pdfA = sampleArea(u, uc, pt);
-    return pdfA > 0 ? areaToSolidAngle(pdfA, ref, pt) : 0;
+    return pdfA > 0 ? areaToSolidAngle(pdfA, at.p, pt) : 0;
 }
 
-float Shape::pdfToward(const Vec3f &ref, const SurfaceHit &pt) const {
-    return areaToSolidAngle(pdfArea(pt), ref, pt);
+float Shape::pdfToward(const LightContext &at, const SurfaceHit &pt) const {
+    return areaToSolidAngle(pdfArea(pt), at.p, pt);
 }
 
 }  // namespace musa

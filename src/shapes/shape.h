@@ -8,6 +8,7 @@
 #include "core/direction_cone.h"
 #include "core/interaction.h"
 #include "core/transform.h"
+#include "lights/light_context.h"
 #include "materials/material.h"
 #include "media/medium.h"
 
@@ -37,11 +38,12 @@ public:
     virtual float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const = 0;
     /// Area density of sampleArea() at a point of primitive pt.primId.
     virtual float pdfArea(const SurfaceHit &pt) const = 0;
-    /// A point as seen from `ref`; returns the solid-angle density at ref (0 on failure).
-    /// Default: area sampling converted by distance^2 / |cos|; shapes may do better.
-    virtual float sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const;
-    /// Solid-angle density with which sampleToward(ref) yields pt.
-    virtual float pdfToward(const Vec3f &ref, const SurfaceHit &pt) const;
+    /// A point as seen from `at` (its point, and on a surface its normal); returns the
+    /// solid-angle density at at.p (0 on failure). Default: area sampling converted by
+    /// distance^2 / |cos|; shapes may do better.
+    virtual float sampleToward(const LightContext &at, Vec2f u, float uc, SurfaceHit &pt) const;
+    /// Solid-angle density with which sampleToward(at) yields pt.
+    virtual float pdfToward(const LightContext &at, const SurfaceHit &pt) const;
     /// Restricts and weights area sampling per primitive (meshes: only emissive
     /// triangles; an empty list means all); default weights are the areas.
     virtual void setSamplingWeights(const std::vector<float> &) {}

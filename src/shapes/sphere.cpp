@@ -82,10 +82,11 @@ public:
         return pdfAreaLocal(normalize(toLocal_.point(pt.p)));
     }
 
-    float sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const override {
+    float sampleToward(const LightContext &at, Vec2f u, float uc, SurfaceHit &pt) const override {
+        const Vec3f &ref = at.p;
         Vec3f c = toWorld_.point(Vec3f(0));
         float dc2 = lengthSquared(ref - c);
-        if (!similarity_ || dc2 <= worldR_ * worldR_ * 1.0001f) return Shape::sampleToward(ref, u, uc, pt);
+        if (!similarity_ || dc2 <= worldR_ * worldR_ * 1.0001f) return Shape::sampleToward(at, u, uc, pt);
         // Sample the cone of directions the sphere subtends (pbrt-v4's formulation:
         // choose the angle from the cone axis, then the point on the sphere).
         float sin2Max = worldR_ * worldR_ / dc2, sinMax = std::sqrt(sin2Max), cosMax = safeSqrt(1 - sin2Max);
@@ -106,10 +107,11 @@ public:
         return 1 / (2 * kPi * oneMinusCosMax);
     }
 
-    float pdfToward(const Vec3f &ref, const SurfaceHit &pt) const override {
+    float pdfToward(const LightContext &at, const SurfaceHit &pt) const override {
+        const Vec3f &ref = at.p;
         Vec3f c = toWorld_.point(Vec3f(0));
         float dc2 = lengthSquared(ref - c);
-        if (!similarity_ || dc2 <= worldR_ * worldR_ * 1.0001f) return Shape::pdfToward(ref, pt);
+        if (!similarity_ || dc2 <= worldR_ * worldR_ * 1.0001f) return Shape::pdfToward(at, pt);
         // Only the cap visible from ref is sampled: there dot(p - c, ref - c) > R^2.
         if (dot(pt.p - c, ref - c) < worldR_ * worldR_ * (1 - 1e-4f)) return 0;
         float sin2Max = worldR_ * worldR_ / dc2, cosMax = safeSqrt(1 - sin2Max);

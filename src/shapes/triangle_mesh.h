@@ -50,7 +50,8 @@ public:
     static constexpr size_t kMaxCached = 16384;  // about 3.3 MB of records at most
     /// Meshes with more emitting triangles than kImportanceAbove, and up to kImportanceUpTo,
     /// choose one for light sampling by a LightBVH over them (what each brings to the
-    /// point: its power over the squared distance, little from those facing away), as
+    /// point: its power over the squared distance, little from those facing away or below
+    /// the point's horizon when it is on a surface), as
     /// pbrt-v4's BVH light sampler does with every triangle, instead of by area. (About 140
     /// bytes per triangle, so at most 9 MB a mesh. Measured on a sphere of 992 emitting
     /// triangles over a floor, MIS at 64 spp: 1.7 times less variance than by area, for 1.4
@@ -119,14 +120,15 @@ public:
     /// sample() draws it, then the point in it by the solid angle it subtends
     /// (SphericalTriangle), or by area where that is out of its range.
     template <class Mesh>
-    float sampleToward(const Mesh &mesh, const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const {
+    float sampleToward(const Mesh &mesh, const LightContext &at, Vec2f u, float uc, SurfaceHit &pt) const {
+        const Vec3f &ref = at.p;
         if (!(total_ > 0)) return 0;
         float pk;
         size_t k;
         if (importance_.empty()) {
             k = triangles_.sampleDiscrete(uc, &pk);
         } else {
-            int i = importance_.sample(LightContext(ref), uc, &pk);
+            int i = importance_.sample(at, uc, &pk);
             if (i < 0 || !(pk > 0)) return 0;
             k = size_t(i);
         }
@@ -142,10 +144,11 @@ public:
     }
     /// The solid-angle density with which sampleToward(ref) yields pt.
     template <class Mesh>
-    float pdfToward(const Mesh &mesh, const Vec3f &ref, const SurfaceHit &pt) const {
+    float pdfToward(const Mesh &mesh, const LightContext &at, const SurfaceHit &pt) const {
+        const Vec3f &ref = at.p;
         size_t k;
         if (!(total_ > 0) || !kept(pt.primId, k)) return 0;
-        float pk = importance_.empty() ? triangles_.pmf(k) : importance_.pmf(LightContext(ref), int(k));
+        float pk = importance_.empty() ? triangles_.pmf(k) : importance_.pmf(at, int(k));
         if (!(pk > 0)) return 0;
         Vec3f p[3];
         positions(mesh, k, p);
@@ -287,10 +290,10 @@ public:
 
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
     float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(pt); }
-    float sampleToward(const Vec3f &ref, Vec2f u, float uc, SurfaceHit &pt) const override {
-        return sampler_.sampleToward(*this, ref, u, uc, pt);
+    float sampleToward(const LightContext &at, Vec2f u, float uc, SurfaceHit &pt) const override {
+        return sampler_.sampleToward(*this, at, u, uc, pt);
     }
-    float pdfToward(const Vec3f &ref, const SurfaceHit &pt) const override { return sampler_.pdfToward(*this, ref, pt); }
+    float pdfToward(const LightContext &at, const SurfaceHit &pt) const override { return sampler_.pdfToward(*this, at, pt); }
     void setSamplingWeights(const std::vector<float> &emissive) override { sampler_.setWeights(*this, emissive); }
     float sampledArea() const override { return sampler_.total(); }
     const TriangleAreaSampler &areaSampler() const { return sampler_; }
