@@ -127,6 +127,10 @@ TEST(AreaLight, QuadUnderRotationAndScale) {
     checkLight(q.light(), q.scene, {0, 0, 0}, "quad");
     checkLight(q.light(), q.scene, {-1.35f, 0.2f, 0.15f}, "quad close up");
     checkLight(q.light(), q.scene, {-1.9f, 0.2f, -0.1f}, "quad from behind");
+    // From surface points: the samples follow the receiver's cosine (a bilinear warp).
+    checkLightAt(q.light(), q.scene, LightContext({-1.35f, 0.2f, 0.15f}, normalize(Vec3f(0.3f, 1, 0.2f))),
+                 "quad close up, from a surface");
+    checkLightAt(q.light(), q.scene, LightContext({0, 0, 0}, Vec3f(0, 0, 1)), "quad, from a surface");
     // Sheared into a parallelogram: area sampling converted to solid angle.
     Mat4 shear = Mat4::identity();
     shear.m[0][1] = 0.6f;
@@ -171,6 +175,43 @@ TEST(AreaLight, RectangleSamplingIsUniformInSolidAngle) {
     }
 }
 
+// From a point on a surface, the cosine warp (the receiver's cosine at the light's corners,
+// bilinear over the sampling's square) lowers the variance of the irradiance estimate, for
+// a rectangle and for a triangle, with the same mean; a warp with the corners mixed up
+// would raise it.
+TEST(AreaLight, ReceiverCosineWarpLowersVariance) {
+    MeshData d;
+    d.positions = {{-1, 0.5f, -1}, {1, 0.5f, -1}, {1, 0.5f, 1}};
+    d.indices = {0, 1, 2};
+    LightScene quad(makeQuad({2, 2}, Transform::translate({0, 0.5f, 0}) * Transform::rotate(90, {1, 0, 0})));
+    LightScene tri(std::make_shared<TriangleMesh>(d, Transform()));
+    // A point on the floor beside the light, whose normal sees it from high to grazing.
+    Vec3f x(1.3f, 0, 0.2f), n(0, 1, 0);
+    for (const LightScene *ls : {&quad, &tri}) {
+        double s1[2] = {0, 0}, s2[2] = {0, 0};
+        PCG32 rng(5, 1);
+        const int N = 200000;
+        for (int i = 0; i < N; ++i)
+            for (int k = 0; k < 2; ++k) {
+                LightSample s;
+                double e = 0;
+                LightContext at = k == 0 ? LightContext(x, n) : LightContext(x);
+                if (ls->light().sample(at, rng.next2D(), rng.nextFloat(), s) && s.pdf > 0)
+                    e = s.L.average() * std::max(0.0f, dot(n, s.wi)) / s.pdf;
+                s1[k] += e;
+                s2[k] += e * e;
+            }
+        double mean[2], var[2];
+        for (int k = 0; k < 2; ++k) {
+            mean[k] = s1[k] / N;
+            var[k] = s2[k] / N - mean[k] * mean[k];
+        }
+        const char *what = ls == &quad ? "quad" : "triangle";
+        EXPECT_NEAR(mean[0], mean[1], 4 * std::sqrt((var[0] + var[1]) / N)) << what;
+        EXPECT_LT(var[0], 0.7 * var[1]) << what << ": warped " << var[0] << ", not " << var[1];
+    }
+}
+
 // The solid angle of rectangles seen from near and far (1e-9 sr to nearly 2 pi), against
 // the closed form sum over the corners of atan(x y / (z r)) in long double: relative
 // error below 1e-5 everywhere (the sum of four acos it replaced was off by 1e-3 at
@@ -196,6 +237,11 @@ TEST(AreaLight, RectangleSolidAngleIsAccurateNearAndFar) {
             continue;
         }
         ASSERT_NEAR(sr.solidAngle() / double(S), 1, 1e-5) << "S = " << double(S) << ", case " << c;
+        for (int k = 0; k < 4; ++k) {  // invert() undoes sample()
+            Vec2f u = rng.next2D(), back = sr.invert(sr.sample(u));
+            ASSERT_NEAR(back.x, u.x, 2e-3f) << "case " << c;
+            ASSERT_NEAR(back.y, u.y, 2e-3f) << "case " << c;
+        }
         far += S < 1e-6;
         near += S > 3;
     }
@@ -246,8 +292,14 @@ TEST(AreaLight, SphericalTriangleIsAccurateNearAndFar) {
         Vec3f a = normalize(p[0] - ref), b = normalize(p[1] - ref), cc = normalize(p[2] - ref);
         const Vec3f edge[3][3] = {{a, b, cc}, {b, cc, a}, {cc, a, b}};  // great circle, and the vertex off it
         for (int k = 0; k < 8; ++k) {
-            Vec3f w = st.sample(rng.next2D());
+            Vec2f u = rng.next2D();
+            Vec3f w = st.sample(u);
             ASSERT_NEAR(length(w), 1, 1e-5f);
+            Vec2f back = st.invert(w);  // (u.x is lost where u.y is near 0: all of it is b)
+            ASSERT_NEAR(back.y, u.y, 2e-3f) << "case " << c;
+            if (u.y > 0.05f) {
+                ASSERT_NEAR(back.x, u.x, 2e-3f) << "case " << c;
+            }
             for (const auto &e : edge) {
                 Vec3f n = normalize(cross(e[0], e[1]));
                 ASSERT_GE(dot(w, n) * (dot(e[2], n) > 0 ? 1 : -1), -2e-6f) << "case " << c;
@@ -282,6 +334,10 @@ TEST(AreaLight, TriangleMesh) {
     // Close up, both triangles by their solid angles; and from behind.
     checkLight(m.light(), m.scene, {-1.5f, 0.1f, 0.2f}, "mesh close up");
     checkLight(m.light(), m.scene, {-2.6f, 0.2f, -0.1f}, "mesh from behind");
+    // From surface points: the samples follow the receiver's cosine (a bilinear warp).
+    checkLightAt(m.light(), m.scene, LightContext({-1.5f, 0.1f, 0.2f}, normalize(Vec3f(0.2f, 1, -0.3f))),
+                 "mesh close up, from a surface");
+    checkLightAt(m.light(), m.scene, LightContext({-1.7f, -0.4f, 0.2f}, Vec3f(0, 0, 1)), "mesh at grazing, from a surface");
 }
 
 // A triangle seen from a point: the corners of the unit square map to its vertices, every

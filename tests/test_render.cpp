@@ -441,14 +441,41 @@ std::vector<double> expectEstimatorsAgree(const std::filesystem::path &dir, cons
             total[k] += var[k][b];
         }
     }
+    // A block where an estimator found no light in any seed (dim blocks that only rare
+    // paths reach, for BSDF sampling alone) has no estimate of its variance, so its 5-sigma
+    // bound would be the other's alone: such a block is left out while the other's mean
+    // there is under 1% of its brightest block's, and at most an eighth of the blocks may be.
+    // (Measured: in EstimatorsAgreeWithDirectionalLights one block is lit only by paths
+    // that BSDF sampling finds about 6 times in 4 M samples.)
+    std::vector<std::vector<bool>> found(n);
+    std::vector<double> brightest(n, 0);
+    for (size_t k = 0; k < n; ++k) {
+        found[k].assign(mean[k].size(), false);
+        for (size_t i = 0; i < mean[k].size(); ++i) {
+            found[k][i] = var[k][i] > 0 || mean[k][i] != 0;
+            brightest[k] = std::max(brightest[k], std::abs(mean[k][i]));
+        }
+    }
     for (size_t a = 0; a < n; ++a)
-        for (size_t b = a + 1; b < n; ++b)
+        for (size_t b = a + 1; b < n; ++b) {
+            size_t unfound = 0;
             for (size_t i = 0; i < mean[a].size(); ++i) {
+                if (!found[a][i] && !found[b][i]) continue;  // (black in both: the background)
+                if (!found[a][i] && std::abs(mean[b][i]) < 0.01 * brightest[b]) {
+                    ++unfound;
+                    continue;
+                }
+                if (!found[b][i] && std::abs(mean[a][i]) < 0.01 * brightest[a]) {
+                    ++unfound;
+                    continue;
+                }
                 double se = std::sqrt(var[a][i] + var[b][i]);
                 // Many comparisons with 4-seed variance estimates: 5 sigma keeps false alarms rare.
                 EXPECT_LE(std::abs(mean[a][i] - mean[b][i]), 5 * se + 2e-3 * mean[a][i])
                     << names[a] << " vs " << names[b] << " block " << i << ": " << mean[a][i] << " vs " << mean[b][i];
             }
+            EXPECT_LE(unfound, mean[a].size() / 8) << names[a] << " vs " << names[b] << ": blocks where one found nothing";
+        }
     return total;
 }
 

@@ -96,6 +96,43 @@ TEST(Warp, TriangleIsUniform) {
     EXPECT_NEAR(double(lower) / n, 0.5, 5 * std::sqrt(0.25 / n));
 }
 
+// The bilinear warp: its points follow its pdf (chi-square on a 16 x 16 grid, the cells'
+// expected counts the pdf's exact integrals), the pdf integrates to 1, the map is
+// monotonic in each uniform, and equal weights leave the square uniform.
+TEST(Warp, BilinearFollowsItsPdf) {
+    const float cases[3][4] = {{0.2f, 1, 0.05f, 0.6f}, {1, 1, 0.01f, 0.01f}, {0.01f, 0.3f, 0.9f, 0.01f}};
+    for (const auto &w : cases) {
+        const int g = 16, n = 200000;
+        std::vector<double> observed(g * g, 0), expected(g * g, 0);
+        PCG32 rng(3, 5);
+        for (int i = 0; i < n; ++i) {
+            Vec2f p = warp::squareToBilinear(rng.next2D(), w);
+            ASSERT_TRUE(p.x >= 0 && p.x <= 1 && p.y >= 0 && p.y <= 1);
+            observed[size_t(std::min(int(p.y * g), g - 1) * g + std::min(int(p.x * g), g - 1))] += 1;
+        }
+        double integral = 0;
+        for (int y = 0; y < g; ++y)
+            for (int x = 0; x < g; ++x) {
+                // (a bilinear function's mean over a cell is its value at the centre)
+                double c = warp::squareToBilinearPdf({(x + 0.5f) / g, (y + 0.5f) / g}, w) / (g * g);
+                expected[size_t(y * g + x)] = c * n;
+                integral += c;
+            }
+        EXPECT_NEAR(integral, 1, 1e-5);
+        test::Chi2Result r = test::chi2FromCounts(observed, expected, n, 0.01, 5);
+        EXPECT_TRUE(r.passed) << r.message;
+        for (float t = 0.05f; t < 1; t += 0.1f) {
+            EXPECT_LE(warp::squareToBilinear({t, 0.5f}, w).x, warp::squareToBilinear({t + 0.05f, 0.5f}, w).x);
+            EXPECT_LE(warp::squareToBilinear({0.5f, t}, w).y, warp::squareToBilinear({0.5f, t + 0.05f}, w).y);
+        }
+    }
+    const float flat[4] = {0.4f, 0.4f, 0.4f, 0.4f};
+    Vec2f p = warp::squareToBilinear({0.3f, 0.8f}, flat);
+    EXPECT_NEAR(p.x, 0.3f, 1e-6f);
+    EXPECT_NEAR(p.y, 0.8f, 1e-6f);
+    EXPECT_NEAR(warp::squareToBilinearPdf(p, flat), 1, 1e-6f);
+}
+
 // Samplers: every 2D dimension is uniform, and CMJ is stratified in 2D and 1D.
 TEST(Sampler, CMJIsStratified) {
     CMJSampler s(64, 7);

@@ -1,6 +1,7 @@
 #include "core/distribution.h"
 #include <algorithm>
 #include <cmath>
+#include "core/warp.h"
 
 namespace musa {
 
@@ -76,14 +77,6 @@ float Distribution1D::pmf(size_t i) const { return i < size() ? float(cdf_[i + 1
 namespace {
 size_t roundUp(size_t n, size_t m) { return (n + m - 1) / m * m; }
 
-/// t in [0, 1] where the integral of the linear density from a (at 0) to b (at 1)
-/// reaches the fraction u of its total: the root of (b - a) t^2 / 2 + a t = u (a + b) / 2,
-/// in the form without cancellation (a = b gives t = u).
-inline float invertLinear(float a, float b, float u) {
-    float d = a + safeSqrt(a * a + u * (b * b - a * a));
-    return d > 0 ? std::min(u * (a + b) / d, 1.0f) : 0;
-}
-
 /// lo + t (hi - lo) in float, kept in [lo, hi) (and below 1) so that it maps back to the
 /// same interval.
 inline float pointIn(float lo, float hi, float t) {
@@ -119,7 +112,7 @@ bool PiecewiseLinear1D::sample(float u, float &x, float &pdfOut) const {
     // The segment with cdf(i) <= u < cdf(i + 1): one of mass 0 is never drawn.
     size_t i = std::min(lastNotAbove(cdf_.data(), segments + 1, double(u)), segments - 1);
     double lo = cdf_[i], width = cdf_[i + 1] - lo;
-    float t = invertLinear(values_[i], values_[i + 1],
+    float t = warp::invertLinear(values_[i], values_[i + 1],
                            width > 0 ? std::min(float((double(u) - lo) / width), 0x1.fffffep-1f) : 0);
     float step = 1.0f / float(segments);
     x = pointIn(float(i) * step, i + 1 == segments ? 1.0f : float(i + 1) * step, t);
@@ -187,9 +180,9 @@ float BilinearDistribution2D::densityAt(size_t j, size_t i, const float v[4], Ve
 bool BilinearDistribution2D::place(const Cell &c, const float v[4], Vec2f &p, float &pdfOut) const {
     // The patch's marginal in y is linear between its two edges' sums; at the drawn y,
     // the conditional in x is linear between the blended vertex values.
-    float ty = invertLinear(v[0] + v[1], v[2] + v[3], c.uy);
+    float ty = warp::invertLinear(v[0] + v[1], v[2] + v[3], c.uy);
     float a = (1 - ty) * v[0] + ty * v[2], b = (1 - ty) * v[1] + ty * v[3];
-    float tx = invertLinear(a, b, c.ux);
+    float tx = warp::invertLinear(a, b, c.ux);
     float step = 1.0f / float(nx_ - 1);
     p = Vec2f(pointIn(float(c.i) * step, c.i + 2 == nx_ ? 1.0f : float(c.i + 1) * step, tx),
               pointIn(rowY_[c.j], rowY_[c.j + 1], ty));

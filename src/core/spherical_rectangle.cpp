@@ -40,6 +40,35 @@ bool SphericalRectangle::rectangle(const Vec3f &corner, const Vec3f &ex, const V
     return true;
 }
 
+double SphericalRectangle::subtended(double x0, double x1, double y0, double y1, double z0, double *e23Out) {
+    // The unit normals of the planes through ref and each edge, v00 x v10, v10 x v11,
+    // v11 x v01 and v01 x v00 (v_ij the corners), are (0, z0, -y0) / l0, (-z0, 0, x1) / l1,
+    // (0, -z0, y1) / l2 and (z0, 0, -x0) / l3: the paper's form, without cross products.
+    // The interior angle g at each corner, between two of those planes, as the complex
+    // number cos g + i sin g times a positive factor (l_i l_(i+1), dropped): the cosine
+    // -n_i . n_(i+1), and the sine |n_i x n_(i+1)|, which is |z0| times the corner's
+    // distance from ref. The angles then add as their product's argument, so the solid
+    // angle S = g0 + g1 + g2 + g3 - 2 pi takes one atan2, not four acos. (Scaled by
+    // about 1 / m^2, m the largest coordinate, against overflow in the product of four.)
+    double zz = z0 * z0;
+    double inv = inverseSquareScale(std::max({std::abs(x0), std::abs(x1), std::abs(y0), std::abs(y1), -z0}));
+    double az = -z0 * inv;
+    auto corner = [&](double x, double y) { return std::sqrt(x * x + y * y + zz); };
+    Complex e0{y0 * x1 * inv, az * corner(x1, y0)}, e1{-x1 * y1 * inv, az * corner(x1, y1)},
+        e2{x0 * y1 * inv, az * corner(x0, y1)}, e3{-x0 * y0 * inv, az * corner(x0, y0)};
+    Complex e23 = e2 * e3, all = e0 * e1 * e23;
+    if (e23Out) {
+        e23Out[0] = e23.re;
+        e23Out[1] = e23.im;
+    }
+    // S is in (0, 2 pi); atan2 gives it less 2 pi where it is above pi. Near 0 (a far
+    // rectangle) rounding can make the argument slightly negative: that is no S near 2 pi,
+    // which needs ref close above the rectangle, excluded by init (2 pi - S > ~1e-3 there).
+    double S = std::atan2(all.im, all.re);
+    if (S < 0) S = S < -1e-6 ? S + 2 * 3.14159265358979323846 : 0;  // (in double: kPi is a float)
+    return S;
+}
+
 bool SphericalRectangle::init(const Vec3f &ref, const Rectangle &r) {
     S_ = 0;
     Vec3f d = r.corner - ref;
@@ -50,28 +79,10 @@ bool SphericalRectangle::init(const Vec3f &ref, const Rectangle &r) {
     x1_ = x0_ + r.lengthX;
     y1_ = y0_ + r.lengthY;
     if (std::abs(z0_) < 1e-3 * std::max(r.lengthX, r.lengthY)) return false;  // (nearly) in its plane
-    // The unit normals of the planes through ref and each edge, v00 x v10, v10 x v11,
-    // v11 x v01 and v01 x v00 (v_ij the corners), are (0, z0, -y0) / l0, (-z0, 0, x1) / l1,
-    // (0, -z0, y1) / l2 and (z0, 0, -x0) / l3: the paper's form, without cross products.
     double zz = z0_ * z0_;
     double l0 = std::sqrt(zz + y0_ * y0_), l2 = std::sqrt(zz + y1_ * y1_);
-    // The interior angle g at each corner, between two of those planes, as the complex
-    // number cos g + i sin g times a positive factor (l_i l_(i+1), dropped): the cosine
-    // -n_i . n_(i+1), and the sine |n_i x n_(i+1)|, which is |z0| times the corner's
-    // distance from ref. The angles then add as their product's argument, so the solid
-    // angle S = g0 + g1 + g2 + g3 - 2 pi takes one atan2, not four acos. (Scaled by
-    // about 1 / m^2, m the largest coordinate, against overflow in the product of four.)
-    double inv = inverseSquareScale(std::max({std::abs(x0_), std::abs(x1_), std::abs(y0_), std::abs(y1_), -z0_}));
-    double az = -z0_ * inv;
-    auto corner = [&](double x, double y) { return std::sqrt(x * x + y * y + zz); };
-    Complex e0{y0_ * x1_ * inv, az * corner(x1_, y0_)}, e1{-x1_ * y1_ * inv, az * corner(x1_, y1_)},
-        e2{x0_ * y1_ * inv, az * corner(x0_, y1_)}, e3{-x0_ * y0_ * inv, az * corner(x0_, y0_)};
-    Complex e23 = e2 * e3, all = e0 * e1 * e23;
-    // S is in (0, 2 pi); atan2 gives it less 2 pi where it is above pi. Near 0 (a far
-    // rectangle) rounding can make the argument slightly negative: that is no S near 2 pi,
-    // which needs ref close above the rectangle, excluded above (2 pi - S > ~1e-3 there).
-    double S = std::atan2(all.im, all.re);
-    if (S < 0) S = S < -1e-6 ? S + 2 * 3.14159265358979323846 : 0;  // (in double: kPi is a float)
+    double e23[2];
+    double S = subtended(x0_, x1_, y0_, y1_, z0_, e23);
     b0_ = -y0_ / l0;
     c0_ = zz / (l0 * l0);
     invLengthX_ = r.invLengthX;
@@ -79,9 +90,9 @@ bool SphericalRectangle::init(const Vec3f &ref, const Rectangle &r) {
     b1_ = y1_ / l2;
     // The paper's k = 2 pi - g2 - g3, kept as cos k + i sin k: the conjugate of e2 e3's
     // direction.
-    double n23 = e23.re * e23.re + e23.im * e23.im, rn = 1 / std::sqrt(n23);
-    cosK_ = e23.re * rn;
-    sinK_ = -e23.im * rn;
+    double n23 = e23[0] * e23[0] + e23[1] * e23[1], rn = 1 / std::sqrt(n23);
+    cosK_ = e23[0] * rn;
+    sinK_ = -e23[1] * rn;
     // Far away, S is tiny: keep it only while it is accurate (its absolute error is
     // ~1e-15, as the angles' product rounds).
     if (!(S > 1e-9 && std::isfinite(S) && n23 > 0)) return false;
@@ -108,6 +119,17 @@ Vec2f SphericalRectangle::sample(Vec2f u) const {
     double hv = h0 + u.y * (h1 - h0), hv2 = hv * hv;
     double yv = hv2 < 1 - 1e-12 ? std::clamp(hv * std::sqrt(d2 / (1 - hv2)), y0_, y1_) : y1_;
     return Vec2f(float((xu - x0_) * invLengthX_), float((yv - y0_) * invLengthY_));
+}
+
+Vec2f SphericalRectangle::invert(Vec2f st) const {
+    // u.x: the share of the solid angle left of the point's x; u.y: where the sine of its
+    // elevation lies between the ends of its vertical line.
+    double x = x0_ + double(st.x) / invLengthX_, y = y0_ + double(st.y) / invLengthY_;
+    double ux = S_ > 0 ? subtended(x0_, x, y0_, y1_, z0_) / S_ : 0;
+    double d2 = x * x + z0_ * z0_;
+    double h0 = y0_ / std::sqrt(d2 + y0_ * y0_), h1 = y1_ / std::sqrt(d2 + y1_ * y1_), h = y / std::sqrt(d2 + y * y);
+    double uy = h1 > h0 ? (h - h0) / (h1 - h0) : 0;
+    return Vec2f(float(std::clamp(ux, 0.0, 1.0)), float(std::clamp(uy, 0.0, 1.0)));
 }
 
 }  // namespace musa

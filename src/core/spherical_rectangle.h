@@ -22,9 +22,16 @@ public:
     /// Solid angle (sr); valid after a successful init.
     double solidAngle() const { return S_; }
     /// The point of a uniformly distributed direction, as rectangle coordinates (s, t).
+    /// The corners of the square map to the same corners of the rectangle.
     Vec2f sample(Vec2f u) const;
+    /// The u that sample() maps to the rectangle coordinates st.
+    Vec2f invert(Vec2f st) const;
 
 private:
+    /// The solid angle of [x0, x1] x [y0, y1] at height z0 < 0, and (through e23, if not
+    /// null) the paper's angles at the corners (x0, y1) and (x0, y0) together, as a complex
+    /// number {re, im} of that argument.
+    static double subtended(double x0, double x1, double y0, double y1, double z0, double *e23 = nullptr);
     double x0_, x1_, y0_, y1_, z0_;  // the rectangle in a frame at ref (z toward it, z0 < 0)
     double b0_, b1_, S_ = 0;         // Urena et al.'s constants and the solid angle
     double cosK_, sinK_;             // and their k, as its cosine and sine

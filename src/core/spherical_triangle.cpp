@@ -79,4 +79,19 @@ Vec3f SphericalTriangle::sample(Vec2f u) const {
     return Vec3f(float(w.x), float(w.y), float(w.z));
 }
 
+Vec2f SphericalTriangle::invert(const Vec3f &wf) const {
+    V a{a_.x, a_.y, a_.z}, b{b_.x, b_.y, b_.z}, cPerp{cPerp_.x, cPerp_.y, cPerp_.z}, w{wf.x, wf.y, wf.z};
+    // c' is where the great circle through b and w meets the arc from a to c (the side
+    // of it with a positive component along cPerp).
+    V cp;
+    if (!unit(cross(cross(b, w), cross(a, cPerp)), cp)) return {0, 0};  // (w is b)
+    if (dot(cp, cPerp) < 0) cp = -1.0 * cp;
+    double sub = 2 * std::atan2(std::abs(dot(a, cross(b, cp))), 1 + dot(a, b) + dot(b, cp) + dot(cp, a));
+    // (1 - cos of an arc as half the squared chord, without the cancellation)
+    V wb = w - b, cb = cp - b;
+    double ux = area_ > 0 ? sub / area_ : 0, den = dot(cb, cb);
+    double uy = den > 0 ? dot(wb, wb) / den : 0;
+    return Vec2f(float(std::clamp(ux, 0.0, 1.0)), float(std::clamp(uy, 0.0, 1.0)));
+}
+
 }  // namespace musa

@@ -28,7 +28,11 @@ public:
     /// Solid angle (sr); valid after a successful init.
     double solidAngle() const { return area_; }
     /// A unit direction from ref, uniformly distributed over the triangle's solid angle.
+    /// The corners of the square map to the vertices: (0, 1) to p0, (0, 0) and (1, 0) to
+    /// p1, (1, 1) to p2.
     Vec3f sample(Vec2f u) const;
+    /// The u that sample() maps to the unit direction w (one inside the triangle).
+    Vec2f invert(const Vec3f &w) const;
 
 private:
     struct D3 {

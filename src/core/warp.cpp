@@ -94,4 +94,18 @@ Vec2f squareToUniformTriangle(Vec2f u) {
     return {b0, b1};
 }
 
+Vec2f squareToBilinear(Vec2f u, const float w[4]) {
+    float y = invertLinear(w[0] + w[1], w[2] + w[3], u.y);
+    float x = invertLinear((1 - y) * w[0] + y * w[2], (1 - y) * w[1] + y * w[3], u.x);
+    return {x, y};
+}
+
+float squareToBilinearPdf(Vec2f p, const float w[4]) {
+    if (!(p.x >= 0 && p.x <= 1 && p.y >= 0 && p.y <= 1)) return 0;
+    float sum = w[0] + w[1] + w[2] + w[3];
+    if (!(sum > 0)) return 0;
+    float v = (1 - p.y) * ((1 - p.x) * w[0] + p.x * w[1]) + p.y * ((1 - p.x) * w[2] + p.x * w[3]);
+    return 4 * v / sum;
+}
+
 }  // namespace musa::warp

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include "core/spherical_rectangle.h"
+#include "core/warp.h"
 #include "shapes/user_geometry.h"
 
 namespace musa {
@@ -54,18 +55,26 @@ public:
     // Uniform sampling of the solid angle the rectangle subtends (core/spherical_rectangle).
     // Quads that a shear made parallelograms, and rectangles seen nearly edge-on or from so
     // far that the solid angle loses precision, are area sampled instead.
+    // From a point on a surface, the uniforms are first warped to follow its cosine.
     float sampleToward(const LightContext &at, Vec2f u, float uc, SurfaceHit &pt) const override {
         SphericalRectangle r;
         if (!sphericalRect(at.p, r)) return Shape::sampleToward(at, u, uc, pt);
+        float w[4], warpPdf = 1;
+        if (cosineWeights(at, w)) {
+            u = warp::squareToBilinear(u, w);
+            warpPdf = warp::squareToBilinearPdf(u, w);
+        }
         Vec2f st = r.sample(u);
         fillLocal(Vec3f((st.x - 0.5f) * size_.x, (st.y - 0.5f) * size_.y, 0), pt);
-        return float(1 / r.solidAngle());
+        return float(warpPdf / r.solidAngle());
     }
 
     float pdfToward(const LightContext &at, const SurfaceHit &pt) const override {
         SphericalRectangle r;
         if (!sphericalRect(at.p, r)) return Shape::pdfToward(at, pt);
-        return float(1 / r.solidAngle());
+        float w[4], warpPdf = 1;
+        if (cosineWeights(at, w)) warpPdf = warp::squareToBilinearPdf(r.invert(pt.uv), w);  // (uv: the (s, t))
+        return float(warpPdf / r.solidAngle());
     }
 
     Bounds3 localBounds() const override { return {Vec3f(-half_.x, -half_.y, 0), Vec3f(half_.x, half_.y, 0)}; }
@@ -74,6 +83,17 @@ public:
 
 private:
     bool sphericalRect(const Vec3f &ref, SphericalRectangle &r) const { return isRectangle_ && r.init(ref, rect_); }
+    /// receiverCosine at the rectangle's corners (s, t) = (0, 0), (1, 0), (0, 1), (1, 1),
+    /// which SphericalRectangle::sample's square maps to; false in a medium.
+    bool cosineWeights(const LightContext &at, float w[4]) const {
+        if (!onSurface(at)) return false;
+        Vec3f ex = rect_.x * float(rect_.lengthX), ey = rect_.y * float(rect_.lengthY);
+        w[0] = receiverCosine(at, rect_.corner);
+        w[1] = receiverCosine(at, rect_.corner + ex);
+        w[2] = receiverCosine(at, rect_.corner + ey);
+        w[3] = receiverCosine(at, rect_.corner + ex + ey);
+        return true;
+    }
 
     Vec2f half_, size_;
     Vec3f ng_, dpdu_, dpdv_;  // world space

@@ -2,6 +2,7 @@
 // geometry of a hit.
 #pragma once
 #include <embree3/rtcore.h>
+#include <algorithm>
 #include <memory>
 #include <vector>
 #include "core/bounds.h"
@@ -83,6 +84,16 @@ using ShapePtr = std::shared_ptr<const Shape>;
 /// An area density at pt converted to solid angle seen from ref: pdfA d^2 / cos. 0 where
 /// pt is ref or seen edge-on.
 float areaToSolidAngle(float pdfA, const Vec3f &ref, const SurfaceHit &pt);
+
+/// For sampling a light's solid angle from a point on a surface (pbrt-v4's warp): the
+/// |cosine| between the surface normal and the direction to a corner p of the light, at
+/// least 0.01. A bilinear warp of the sampling's uniforms by these weights at the corners
+/// of the square that map to the light's corners makes the samples follow the receiver's
+/// cosine roughly. (LightContext::n is 0 in a medium: callers check onSurface first.)
+inline bool onSurface(const LightContext &at) { return at.n.x != 0 || at.n.y != 0 || at.n.z != 0; }
+inline float receiverCosine(const LightContext &at, const Vec3f &p) {
+    return std::max(0.01f, absDot(at.n, normalize(p - at.p)));
+}
 
 /// Sphere of `radius` at the local origin, placed by an arbitrary affine transform
 /// (non-uniform scale gives an ellipsoid). UV: u = (atan2(-z, x) + pi) / (2 pi),

@@ -11,6 +11,7 @@
 #include <string>
 #include "core/distribution.h"
 #include "core/spherical_triangle.h"
+#include "core/warp.h"
 #include "lights/light_bvh.h"
 #include "shapes/shape.h"
 
@@ -139,8 +140,13 @@ public:
             placeAt(mesh, k, squareToTriangle(u), pt);
             return areaToSolidAngle(areaDensity(mesh, k, pk), ref, pt);
         }
+        float w[4], warpPdf = 1;
+        if (cosineWeights(at, p, w)) {
+            u = warp::squareToBilinear(u, w);
+            warpPdf = warp::squareToBilinearPdf(u, w);
+        }
         placeAt(mesh, k, barycentricsAlong(ref, st.sample(u), p), pt);
-        return float(double(pk) / st.solidAngle());
+        return float(double(pk) * warpPdf / st.solidAngle());
     }
     /// The solid-angle density with which sampleToward(ref) yields pt.
     template <class Mesh>
@@ -154,7 +160,9 @@ public:
         positions(mesh, k, p);
         SphericalTriangle st;
         if (!st.init(ref, p[0], p[1], p[2])) return areaToSolidAngle(areaDensity(mesh, k, pk), ref, pt);
-        return float(double(pk) / st.solidAngle());
+        float w[4], warpPdf = 1;
+        if (cosineWeights(at, p, w)) warpPdf = warp::squareToBilinearPdf(st.invert(normalize(pt.p - ref)), w);
+        return float(double(pk) * warpPdf / st.solidAngle());
     }
     float pdf(const SurfaceHit &pt) const {
         size_t k;
@@ -219,6 +227,15 @@ private:
             pt.p = f.p[0] * b0 + f.p[1] * b.x + f.p[2] * b.y;
             pt.uv = f.uv[0] * b0 + f.uv[1] * b.x + f.uv[2] * b.y;
         }
+    }
+    /// From a point on a surface, its receiverCosine to each vertex, at the corners of the
+    /// square that SphericalTriangle::sample maps to them; false in a medium.
+    static bool cosineWeights(const LightContext &at, const Vec3f p[3], float w[4]) {
+        if (!onSurface(at)) return false;
+        w[0] = w[1] = receiverCosine(at, p[1]);
+        w[2] = receiverCosine(at, p[0]);
+        w[3] = receiverCosine(at, p[2]);
+        return true;
     }
     /// The barycentrics (of p[1] and p[2]) where the ray from ref along w meets the
     /// triangle's plane, clamped to the triangle (w points into it but for rounding).
