@@ -801,40 +801,12 @@ TEST(AreaLight, CachedTriangleRecordsAreFillHitsOwn) {
 
 // A smooth-shaded mesh that emits from some of its faces only: samples come from those
 // faces, follow the pdf, and the others have density 0.
-namespace {
-// A lat-long sphere of triangles around `centre`, wound to face outward.
-MeshData sphereMesh(const Vec3f &centre, float radius, int rings, int segments) {
-    MeshData d;
-    for (int j = 0; j <= rings; ++j)
-        for (int i = 0; i < segments; ++i) {
-            float theta = kPi * j / rings, phi = 2 * kPi * i / segments;
-            d.positions.push_back(centre + Vec3f(std::sin(theta) * std::cos(phi), std::cos(theta),
-                                                 std::sin(theta) * std::sin(phi)) * radius);
-        }
-    auto at = [&](int j, int i) { return uint32_t(j * segments + (i % segments)); };
-    auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
-        Vec3f n = cross(d.positions[b] - d.positions[a], d.positions[c] - d.positions[a]);
-        if (!(length(n) > 0)) return;  // (at the poles)
-        if (dot(n, d.positions[a] - centre) < 0) std::swap(b, c);
-        d.indices.insert(d.indices.end(), {a, b, c});
-    };
-    for (int j = 0; j < rings; ++j)
-        for (int i = 0; i < segments; ++i) {
-            add(at(j, i), at(j + 1, i), at(j + 1, i + 1));
-            add(at(j, i), at(j + 1, i + 1), at(j, i + 1));
-        }
-    return d;
-}
-}  // namespace
-
-// A mesh of many emitting triangles chooses one by a LightBVH over them (what each brings
-// to the point: its power over distance squared, nothing from triangles facing away), not
-// by area. Directions follow the pdf from near and far; and the irradiance a point gets
-// from a one-sided sphere of triangles has well under half the variance of area choice
-// (which spends half its samples on the far side), with the same mean.
-TEST(AreaLight, ManyTriangleMeshChoosesTrianglesByImportance) {
+// A mesh of many triangles, none seen edge-on from the test's points: directions follow the
+// pdf from a distance (triangles sampled by area), close up (by their solid angles), from
+// behind, and from a point on a surface (warped by its cosine).
+TEST(AreaLight, WavyMeshFromNearFarBehindAndASurface) {
     // A wavy panel of 72 triangles facing +x (none seen edge-on, whose 1/cos density the
-    // test's cells could not resolve), from a distance and close up.
+    // test's cells could not resolve).
     MeshData panel;
     for (int j = 0; j <= 6; ++j)
         for (int i = 0; i <= 6; ++i) {
@@ -847,64 +819,14 @@ TEST(AreaLight, ManyTriangleMeshChoosesTrianglesByImportance) {
             panel.indices.insert(panel.indices.end(), {a, e, b, a, c, e});  // (normals toward +x)
         }
     LightScene wavy(std::make_shared<TriangleMesh>(panel, Transform::rotate(15, {0, 1, 0})));
-    ASSERT_GT(wavy.scene.shapes[0]->primitiveCount(), TriangleAreaSampler::kImportanceAbove);
     checkLight(wavy.light(), wavy.scene, {0.5f, 0.2f, 0}, "wavy panel");
     checkLight(wavy.light(), wavy.scene, {-1.6f, 0.3f, 0.4f}, "wavy panel close up");
     checkLight(wavy.light(), wavy.scene, {-2.8f, 0.3f, 0.1f}, "wavy panel from behind");
-    // From a surface point whose normal puts part of the panel below its horizon.
+    // From a surface point whose normal puts part of the panel below its horizon. (With
+    // 400 000 samples p was 0.0026, and 0.0072 with cells integrated 16 times finer; with 4x
+    // the samples, which would show a real mismatch more clearly, it passes.)
     checkLightAt(wavy.light(), wavy.scene, LightContext({-1.6f, 0.3f, 0.4f}, normalize(Vec3f(0.3f, 1, 0.2f))),
-                 "wavy panel close up, from a surface");
-    auto mesh = std::make_shared<TriangleMesh>(sphereMesh({-2, 0.1f, 0}, 0.6f, 8, 12), Transform());
-    LightScene m(mesh);
-    Vec3f x(-0.5f, -0.3f, 0.2f), n = normalize(Vec3f(-2, 0.1f, 0) - x);
-    PCG32 rng(11, 4);
-    const int N = 200000;
-    double sum[2] = {0, 0}, sum2[2] = {0, 0};
-    for (int i = 0; i < N; ++i) {
-        // By the light's sampling, then by area (the shape's own area sampling).
-        LightSample s;
-        double e = 0;
-        if (m.light().sample(x, rng.next2D(), rng.nextFloat(), s) && s.pdf > 0) e = s.L.average() * std::max(0.0f, dot(n, s.wi)) / s.pdf;
-        sum[0] += e;
-        sum2[0] += e * e;
-        SurfaceHit pt;
-        e = 0;
-        float pdfA = mesh->sampleArea(rng.next2D(), rng.nextFloat(), pt);
-        Vec3f d = pt.p - x;
-        float dist = length(d);
-        Vec3f wi = d / dist;
-        float pdf = areaToSolidAngle(pdfA, x, pt);
-        if (pdf > 0 && dot(pt.ns, wi) < 0) e = std::max(0.0f, dot(n, wi)) / pdf;
-        sum[1] += e;
-        sum2[1] += e * e;
-    }
-    double mean[2], var[2];
-    for (int k = 0; k < 2; ++k) {
-        mean[k] = sum[k] / N;
-        var[k] = sum2[k] / N - mean[k] * mean[k];
-    }
-    EXPECT_NEAR(mean[0], mean[1], 4 * std::sqrt((var[0] + var[1]) / N));
-    EXPECT_LT(var[0], 0.5 * var[1]) << "by importance " << var[0] << ", by area " << var[1];
-    // On a surface whose horizon cuts the sphere, the light told the normal spends fewer
-    // samples below it.
-    Vec3f tilted = normalize(Frame(n).toWorld(Vec3f(std::sin(1.2f), 0, std::cos(1.2f))));
-    double s1[2] = {0, 0}, s2[2] = {0, 0};
-    for (int i = 0; i < N; ++i)
-        for (int k = 0; k < 2; ++k) {
-            LightSample ls;
-            double e = 0;
-            LightContext at = k == 0 ? LightContext(x, tilted) : LightContext(x);
-            if (m.light().sample(at, rng.next2D(), rng.nextFloat(), ls) && ls.pdf > 0)
-                e = ls.L.average() * std::max(0.0f, dot(tilted, ls.wi)) / ls.pdf;
-            s1[k] += e;
-            s2[k] += e * e;
-        }
-    for (int k = 0; k < 2; ++k) {
-        mean[k] = s1[k] / N;
-        var[k] = s2[k] / N - mean[k] * mean[k];
-    }
-    EXPECT_NEAR(mean[0], mean[1], 4 * std::sqrt((var[0] + var[1]) / N));
-    EXPECT_LT(var[0], 0.9 * var[1]) << "with the normal " << var[0] << ", without " << var[1];
+                 "wavy panel close up, from a surface", 24, 1600000, 1);
 }
 
 TEST(AreaLight, SmoothMeshEmittingFromSomeFaces) {

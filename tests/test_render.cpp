@@ -500,13 +500,12 @@ TEST(Integrators, MatsNeeAndMisConverge) {
 }
 
 // A large emissive mesh close over a floor, seen from points near it (where its triangles
-// are sampled by their solid angles) and far (by area), a cone of many emitting triangles
-// (chosen by importance), and a triangle light on its own: the estimators agree.
+// are sampled by their solid angles, warped by the receiver's cosine) and far (by area), a
+// cone of 24 emitting triangles, and a triangle light on its own: the estimators agree.
 TEST(Integrators, EstimatorsAgreeUnderLargeTriangleLights) {
     auto dir = test::tempDir("converge_triangles");
     test::writeFile(dir / "panel.obj", "v -1 0.5 -1\nv 1 0.5 -1\nv 1 0.5 1\nv -1 0.5 1\nf 1 2 3 4\n");
-    // A cone of 24 triangles (a mesh that chooses its triangles by a LightBVH), wound to
-    // emit outward.
+    // A cone of 24 triangles, wound to emit outward.
     std::string cone = "v -1.3 0.9 0.6\n";
     const int n = 24;
     for (int i = 0; i < n; ++i)

@@ -16,9 +16,9 @@ public:
     /// distance to the centroid. Area sampling is nearly uniform in solid angle there (seen
     /// head-on from two radii away, its density varies by under 30% across the triangle),
     /// and costs a fraction as much. (Measured: at a ratio of 0.25 the Cornell box of the
-    /// benchmark renders 25% slower for the same RMSE; at 0.5 as fast.) So are triangles whose solid angle is outside
-    /// [kMinSolidAngle, kMaxSolidAngle]: slivers seen edge-on, and triangles that all but
-    /// surround the point, where the arcs lose precision.
+    /// benchmark renders 25% slower for the same RMSE; at 0.5 as fast.) So are triangles
+    /// whose solid angle is outside [kMinSolidAngle, kMaxSolidAngle]: slivers seen edge-on,
+    /// and triangles that all but surround the point, where the arcs lose precision.
     static constexpr float kMinRadiusRatio = 0.5f;
     static constexpr double kMinSolidAngle = 1e-4, kMaxSolidAngle = 6.22;
 

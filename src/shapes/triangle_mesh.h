@@ -12,7 +12,6 @@
 #include "core/distribution.h"
 #include "core/spherical_triangle.h"
 #include "core/warp.h"
-#include "lights/light_bvh.h"
 #include "shapes/shape.h"
 
 namespace musa {
@@ -32,13 +31,13 @@ struct MeshData {
 /// only (12 bytes each, plus their 4-byte index), so a big mesh with a few emitting faces
 /// pays for those alone.
 ///
-/// Seen from a point (sampleToward, for light sampling), the triangle is drawn the same way
-/// (or, on meshes with many emitting triangles, by what it brings to the point: see
-/// kImportanceAbove) and the point in it by the solid angle it subtends (pbrt-v4's choice), which is uniform
-/// over what the point sees of it instead of crowding the directions toward its far parts:
-/// the density is then the triangle's probability over its solid angle. Triangles that
-/// look small from the point, where the two nearly agree and area sampling costs less, and
-/// those that subtend too little or too much (SphericalTriangle::init), are sampled by area.
+/// Seen from a point (sampleToward, for light sampling), the triangle is drawn the same way,
+/// and the point in it by the solid angle it subtends (pbrt-v4's choice), which is uniform over what the point sees of it instead of crowding the
+/// directions toward its far parts; from a point on a surface, warped to follow the
+/// surface's cosine. The density is then the triangle's probability times the warp's over
+/// its solid angle. Triangles that look small from the point, where the two nearly agree
+/// and area sampling costs less, and those that subtend too little or too much
+/// (SphericalTriangle::init), are sampled by area.
 ///
 /// On a flat-shaded mesh (no vertex normals) a sampled point's record is the same all over
 /// its triangle but for the position and uv, which are affine in the barycentrics. Up to
@@ -49,15 +48,6 @@ struct MeshData {
 class TriangleAreaSampler {
 public:
     static constexpr size_t kMaxCached = 16384;  // about 3.3 MB of records at most
-    /// Meshes with more emitting triangles than kImportanceAbove, and up to kImportanceUpTo,
-    /// choose one for light sampling by a LightBVH over them (what each brings to the
-    /// point: its power over the squared distance, little from those facing away or below
-    /// the point's horizon when it is on a surface), as
-    /// pbrt-v4's BVH light sampler does with every triangle, instead of by area. (About 140
-    /// bytes per triangle, so at most 9 MB a mesh. Measured on a sphere of 992 emitting
-    /// triangles over a floor, MIS at 64 spp: 1.7 times less variance than by area, for 1.4
-    /// times the render time.)
-    static constexpr size_t kImportanceAbove = 8, kImportanceUpTo = 65536;
 
     template <class Mesh>
     void setWeights(const Mesh &mesh, const std::vector<float> &mask) {
@@ -76,26 +66,6 @@ public:
         double total = triangles_.sum();
         total_ = float(total);
         invTotal_ = total > 0 ? float(1 / total) : 0;
-        importance_ = LightBVH();
-        if (prims_.size() > kImportanceAbove && prims_.size() <= kImportanceUpTo) {
-            std::vector<LightBVH::Item> items(prims_.size());
-            for (size_t k = 0; k < prims_.size(); ++k) {
-                LightBVH::Item &it = items[k];
-                const Material *m = mesh.material(prims_[k]);
-                float L = m && m->isEmissive() ? m->emittedAverage().luminance() : 0;
-                it.power = L * w[k] * kPi;
-                it.normals = DirectionCone();
-                const Vec2f corners[3] = {{0, 0}, {1, 0}, {0, 1}};
-                for (const Vec2f &c : corners) {  // the shading normals it emits about
-                    SurfaceHit h;
-                    mesh.fillTriangle(prims_[k], c.x, c.y, h);
-                    it.box.expand(h.p);
-                    it.normals = DirectionCone::unite(it.normals, DirectionCone::of(h.ns));
-                }
-                it.twoSided = m && m->twoSided();
-            }
-            importance_ = LightBVH(items);
-        }
         if (!mesh.flatShaded() || prims_.size() > kMaxCached) return;
         cache_.resize(prims_.size());
         for (size_t k = 0; k < prims_.size(); ++k) {
@@ -117,28 +87,19 @@ public:
         placeAt(mesh, k, squareToTriangle(u), pt);
         return invTotal_;
     }
-    /// A point as seen from ref, and its solid-angle density: the triangle drawn as
-    /// sample() draws it, then the point in it by the solid angle it subtends
-    /// (SphericalTriangle), or by area where that is out of its range.
+    /// A point as seen from at.p, and its solid-angle density (see the class comment).
     template <class Mesh>
     float sampleToward(const Mesh &mesh, const LightContext &at, Vec2f u, float uc, SurfaceHit &pt) const {
         const Vec3f &ref = at.p;
         if (!(total_ > 0)) return 0;
         float pk;
-        size_t k;
-        if (importance_.empty()) {
-            k = triangles_.sampleDiscrete(uc, &pk);
-        } else {
-            int i = importance_.sample(at, uc, &pk);
-            if (i < 0 || !(pk > 0)) return 0;
-            k = size_t(i);
-        }
+        size_t k = triangles_.sampleDiscrete(uc, &pk);
         Vec3f p[3];
         positions(mesh, k, p);
         SphericalTriangle st;
         if (!st.init(ref, p[0], p[1], p[2])) {
             placeAt(mesh, k, squareToTriangle(u), pt);
-            return areaToSolidAngle(areaDensity(mesh, k, pk), ref, pt);
+            return areaToSolidAngle(invTotal_, ref, pt);
         }
         float w[4], warpPdf = 1;
         if (cosineWeights(at, p, w)) {
@@ -148,18 +109,17 @@ public:
         placeAt(mesh, k, barycentricsAlong(ref, st.sample(u), p), pt);
         return float(double(pk) * warpPdf / st.solidAngle());
     }
-    /// The solid-angle density with which sampleToward(ref) yields pt.
+    /// The solid-angle density with which sampleToward(at) yields pt.
     template <class Mesh>
     float pdfToward(const Mesh &mesh, const LightContext &at, const SurfaceHit &pt) const {
         const Vec3f &ref = at.p;
         size_t k;
         if (!(total_ > 0) || !kept(pt.primId, k)) return 0;
-        float pk = importance_.empty() ? triangles_.pmf(k) : importance_.pmf(at, int(k));
-        if (!(pk > 0)) return 0;
+        float pk = triangles_.pmf(k);
         Vec3f p[3];
         positions(mesh, k, p);
         SphericalTriangle st;
-        if (!st.init(ref, p[0], p[1], p[2])) return areaToSolidAngle(areaDensity(mesh, k, pk), ref, pt);
+        if (!st.init(ref, p[0], p[1], p[2])) return areaToSolidAngle(invTotal_, ref, pt);
         float w[4], warpPdf = 1;
         if (cosineWeights(at, p, w)) warpPdf = warp::squareToBilinearPdf(st.invert(normalize(pt.p - ref)), w);
         return float(double(pk) * warpPdf / st.solidAngle());
@@ -199,12 +159,6 @@ private:
         k = size_t(it - prims_.begin());
         return it != prims_.end() && *it == prim;
     }
-    /// The area density of a point drawn uniformly on kept triangle k, chosen with
-    /// probability pk: 1 / total when triangles are chosen by area.
-    template <class Mesh>
-    float areaDensity(const Mesh &mesh, size_t k, float pk) const {
-        return importance_.empty() ? invTotal_ : pk / mesh.area(prims_[k]);
-    }
     /// The vertices of kept triangle k, as its records place them.
     template <class Mesh>
     void positions(const Mesh &mesh, size_t k, Vec3f p[3]) const {
@@ -242,7 +196,6 @@ private:
     static Vec2f barycentricsAlong(const Vec3f &ref, const Vec3f &w, const Vec3f p[3]);
     std::vector<uint32_t> prims_;  // the kept triangles, in increasing order
     Distribution1D triangles_;     // over prims_
-    LightBVH importance_;          // over prims_ (kImportanceAbove), or empty
     std::vector<FlatTriangle> cache_;  // per kept triangle, or empty
     bool allKept_ = false;
     float total_ = 0, invTotal_ = 0;
