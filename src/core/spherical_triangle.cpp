@@ -5,9 +5,7 @@
 namespace musa {
 
 namespace {
-struct V {
-    double x, y, z;
-};
+using V = SphericalTriangle::D3;
 V operator-(V a, V b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 V operator+(V a, V b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 V operator*(double s, V a) { return {s * a.x, s * a.y, s * a.z}; }
@@ -33,7 +31,7 @@ bool SphericalTriangle::init(const Vec3f &ref, const Vec3f &p0, const Vec3f &p1,
     // centroid (|N . v| / 2 over |v|^3, N the doubled area's normal), is below the least.
     float nv = dot(cross(p1 - p0, p2 - p0), v);
     if (!(double(nv) * nv > 4 * kMinSolidAngle * kMinSolidAngle * double(d2) * d2 * d2)) return false;
-    V o{ref.x, ref.y, ref.z}, a, b, c;
+    V o{ref.x, ref.y, ref.z}, a{}, b{}, c{};
     if (!unit(V{p0.x, p0.y, p0.z} - o, a) || !unit(V{p1.x, p1.y, p1.z} - o, b) || !unit(V{p2.x, p2.y, p2.z} - o, c))
         return false;
     // The solid angle by Van Oosterom and Strackee's formula, accurate for small triangles
@@ -45,25 +43,23 @@ bool SphericalTriangle::init(const Vec3f &ref, const Vec3f &p0, const Vec3f &p1,
     // a x b and a x c of their planes, whose cross product is (a . (b x c)) a and whose dot
     // product is b . c - (a . b)(c . a): no normalisation needed.
     double y = bc - ab * ca, h = std::sqrt(triple * triple + y * y);
-    V cPerp;
-    if (!(h > 0) || !unit(c - ca * a, cPerp)) return false;
+    if (!(h > 0) || !unit(c - ca * a, cPerp_)) return false;
     cosAlpha_ = y / h;
     sinAlpha_ = triple / h;
-    alpha_ = std::atan2(triple, y);
     cosC_ = ab;
-    a_ = {a.x, a.y, a.z};
-    b_ = {b.x, b.y, b.z};
-    cPerp_ = {cPerp.x, cPerp.y, cPerp.z};
+    a_ = a;
+    b_ = b;
     return sinAlpha_ > 0;
 }
 
 Vec3f SphericalTriangle::sample(Vec2f u) const {
-    V a{a_.x, a_.y, a_.z}, b{b_.x, b_.y, b_.z}, cPerp{cPerp_.x, cPerp_.y, cPerp_.z};
+    const V &a = a_, &b = b_, &cPerp = cPerp_;
     // The sub-triangle a b c' of area u.x times the whole, c' on the arc from a to c: the
     // cosine q of the arc from a to c' follows from the area, by Arvo's relation between a
     // spherical triangle's area, its angle at a and its side a b.
-    double s = std::sin(u.x * area_ - alpha_), t = std::cos(u.x * area_ - alpha_);
-    double cosA = cosAlpha_, sinA = sinAlpha_;
+    // (s, t: the sine and cosine of u.x area - alpha, by the difference formulas.)
+    double cosA = cosAlpha_, sinA = sinAlpha_, su = std::sin(u.x * area_), cu = std::cos(u.x * area_);
+    double s = su * cosA - cu * sinA, t = cu * cosA + su * sinA;
     double uu = t - cosA, vv = s + sinA * cosC_;
     double q = ((vv * t - uu * s) * cosA - vv) / ((vv * s + uu * t) * sinA);
     q = std::isfinite(q) ? std::clamp(q, -1.0, 1.0) : 1.0;
@@ -80,7 +76,8 @@ Vec3f SphericalTriangle::sample(Vec2f u) const {
 }
 
 Vec2f SphericalTriangle::invert(const Vec3f &wf) const {
-    V a{a_.x, a_.y, a_.z}, b{b_.x, b_.y, b_.z}, cPerp{cPerp_.x, cPerp_.y, cPerp_.z}, w{wf.x, wf.y, wf.z};
+    const V &a = a_, &b = b_, &cPerp = cPerp_;
+    V w{wf.x, wf.y, wf.z};
     // c' is where the great circle through b and w meets the arc from a to c (the side
     // of it with a positive component along cPerp).
     V cp;

@@ -11,6 +11,10 @@ namespace musa {
 
 class SphericalTriangle {
 public:
+    /// A direction in double (the arcs' arithmetic needs it for small triangles).
+    struct D3 {
+        double x, y, z;
+    };
     /// Triangles that look small from the point are left to area sampling: those whose
     /// bounding sphere (about their centroid) has a radius under kMinRadiusRatio of the
     /// distance to the centroid. Area sampling is nearly uniform in solid angle there (seen
@@ -35,14 +39,11 @@ public:
     Vec2f invert(const Vec3f &w) const;
 
 private:
-    struct D3 {
-        double x, y, z;
-    };
-    D3 a_{}, b_{};                 // unit directions toward the first two vertices
-    D3 cPerp_{};                   // unit, orthogonal to a, in the plane of a and the third
-    double alpha_ = 0, area_ = 0;  // the angle at a, and the area (solid angle)
-    double cosAlpha_ = 1, sinAlpha_ = 0;
-    double cosC_ = 0;              // cosine of the arc from a to b
+    D3 a_{}, b_{};                       // unit directions toward the first two vertices
+    D3 cPerp_{};                         // unit, orthogonal to a, in the plane of a and the third
+    double area_ = 0;                    // the area (solid angle)
+    double cosAlpha_ = 1, sinAlpha_ = 0;  // of the angle at a
+    double cosC_ = 0;                    // cosine of the arc from a to b
 };
 
 }  // namespace musa

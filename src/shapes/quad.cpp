@@ -87,11 +87,10 @@ private:
     /// which SphericalRectangle::sample's square maps to; false in a medium.
     bool cosineWeights(const LightContext &at, float w[4]) const {
         if (!onSurface(at)) return false;
-        Vec3f ex = rect_.x * float(rect_.lengthX), ey = rect_.y * float(rect_.lengthY);
         w[0] = receiverCosine(at, rect_.corner);
-        w[1] = receiverCosine(at, rect_.corner + ex);
-        w[2] = receiverCosine(at, rect_.corner + ey);
-        w[3] = receiverCosine(at, rect_.corner + ex + ey);
+        w[1] = receiverCosine(at, rect_.corner + dpdu_);
+        w[2] = receiverCosine(at, rect_.corner + dpdv_);
+        w[3] = receiverCosine(at, rect_.corner + dpdu_ + dpdv_);
         return true;
     }
 
