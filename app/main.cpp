@@ -58,15 +58,20 @@ int main(int argc, char **argv) {
     auto *envPdf = app.add_subcommand("envmap-pdf", "Write an environment map's sampling density as an image");
     std::string mapPath, diagOut;
     float diagExposure = 0;
+    bool diagCompensated = false;
+    const char *compensatedHelp =
+        "The distribution the MIS path tracers sample (luminance above the map's mean), not the full one";
     envPdf->add_option("map", mapPath, "Lat-long map (.exr, .hdr, .pfm)")->required();
     envPdf->add_option("-o,--output", diagOut, "Output image")->required();
     envPdf->add_option("--exposure", diagExposure, "Exposure (stops) of a PNG or JPEG, on top of its median at mid-grey");
+    envPdf->add_flag("--compensated", diagCompensated, compensatedHelp);
     auto *envSamples = app.add_subcommand("envmap-samples", "Mark drawn samples (red) over an environment map");
     int sampleCount = 1000;
     envSamples->add_option("map", mapPath, "Lat-long map (.exr, .hdr, .pfm)")->required();
     envSamples->add_option("-o,--output", diagOut, "Output image")->required();
     envSamples->add_option("--count", sampleCount, "Number of samples")->check(CLI::Range(1, 100000000));
     envSamples->add_option("--exposure", diagExposure, "Exposure (stops) of the map underneath");
+    envSamples->add_flag("--compensated", diagCompensated, compensatedHelp);
 
     auto *rayBench = app.add_subcommand("raybench", "Measure the raw incoherent rays/s Embree reaches on a scene's geometry");
     std::string probeScene;
@@ -116,7 +121,7 @@ int main(int argc, char **argv) {
             auto img = std::make_shared<musa::Image>(musa::Image::read(mapPath));
             musa::EnvironmentMap env(img, 1, musa::Transform());
             if (envPdf->parsed()) {
-                musa::Image pdf = env.pdfImage();
+                musa::Image pdf = env.pdfImage(diagCompensated);
                 // A PNG or JPEG shows the density like a photograph of the map: the median
                 // lit texel at 0.18 (mid-grey), so the sky and ground read and a sun
                 // clips to white. Float formats keep absolute values (per steradian).
@@ -138,7 +143,8 @@ int main(int argc, char **argv) {
                 musa::PCG32 rng(53, 1);
                 for (int i = 0; i < sampleCount; ++i) {
                     musa::LightSample ls;
-                    if (!env.sample(musa::Vec3f(0), rng.next2D(), 0, ls)) continue;
+                    if (!env.sample(musa::LightContext(musa::Vec3f(0), musa::Vec3f(0), diagCompensated), rng.next2D(), 0, ls))
+                        continue;
                     musa::Vec2f uv = musa::EnvironmentMap::directionToUV(ls.wi);
                     int x = std::min(out.width() - 1, int(uv.x * out.width()));
                     int y = std::min(out.height() - 1, int(uv.y * out.height()));

@@ -302,6 +302,29 @@ TEST(Cli, EnvmapDiagnostics) {
             integral += double(pdf.at(x, y).r) * std::sin(M_PI * (y + 0.5) / h) * (2 * M_PI / w) * (M_PI / h);
     EXPECT_NEAR(integral, 1, 0.02);
 
+    // --compensated: the distribution of the luminance above the mean, which this sun
+    // raises above the whole sky (mean about 3.4): only the sun's cells are left.
+    ASSERT_EQ(run("envmap-pdf " + m + " --compensated -o " + (dir / "comp.pfm").string()).code, 0);
+    Image comp = Image::read((dir / "comp.pfm").string());
+    double compIntegral = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            compIntegral += double(comp.at(x, y).r) * std::sin(M_PI * (y + 0.5) / h) * (2 * M_PI / w) * (M_PI / h);
+    EXPECT_NEAR(compIntegral, 1, 0.02);
+    EXPECT_EQ(comp.at(12, 25).r, 0);
+    EXPECT_GT(comp.at(sunX, sunY).r, pdf.at(sunX, sunY).r);
+    ASSERT_EQ(run("envmap-samples " + m + " --compensated --count 500 -o " + (dir / "cs.png").string()).code, 0);
+    Image cs = Image::read((dir / "cs.png").string());
+    int marked = 0, nearSun = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (cs.at(x, y).r == 1 && cs.at(x, y).g == 0 && cs.at(x, y).b == 0) {
+                ++marked;
+                nearSun += std::abs(x - sunX) <= 1 && std::abs(y - sunY) <= 1;
+            }
+    EXPECT_GT(marked, 0);
+    EXPECT_EQ(nearSun, marked) << "compensated samples fall in the sun's cells only";
+
     ASSERT_EQ(run("envmap-samples " + m + " --count 2000 -o " + (dir / "s.png").string()).code, 0);
     Image s = Image::read((dir / "s.png").string());
     int red = 0;

@@ -463,6 +463,110 @@ TEST(EnvironmentMap, SyntheticTwoDegreeSun) {
     checkLight(env, empty, {0, 0, 0}, "2-degree sun", 24, 1600000);
 }
 
+// MIS compensation (LightContext::allowIncompletePdf): the second distribution, of the
+// luminance above the map's mean, follows its own pdf (chi-square, integral 1, pdf of the
+// sample as reported), under a rotated map and with a portal; directions dimmer than the
+// mean get pdf 0, the rest more than the full distribution gives them; a constant map keeps
+// the full distribution, and the light's power is the full map's.
+TEST(EnvironmentMap, CompensatedSamplingFollowsItsPdf) {
+    auto img = std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/scenes/envmaps/chinese_garden_1k.hdr"));
+    EnvironmentMap env(img, 1, Transform());
+    float power = env.power();
+    Scene empty;
+    const LightContext incomplete(Vec3f(0), Vec3f(0), true);
+    checkLightAt(env, empty, incomplete, "compensated chinese garden", 96, 1600000);
+    EXPECT_EQ(env.power(), power);
+    EnvironmentMap rotated(img, 2, Transform::rotate(70, {0.3f, 1, 0.2f}));
+    checkLightAt(rotated, empty, incomplete, "compensated, rotated", 96, 1600000);
+    EnvironmentMap::Portal window{{-2, -0.4f, -0.6f}, {0, 0, 1.2f}, {0, 0.8f, 0}};
+    EnvironmentMap portal(img, 1, Transform(), {window});
+    checkLightAt(portal, empty, LightContext({-1.7f, 0.1f, 0.2f}, Vec3f(0), true), "compensated, portal", 48, 1600000, 4);
+
+    // Zero below the mean, and more above it: at texel centres (where the lookup is the
+    // texel's own value), for texels whose neighbours are also under the mean (the density
+    // interpolates between them). The mean luminance is that of the lookup over the sphere
+    // (estimated here from the texels, weighted by their solid angles).
+    const int w = img->width(), h = img->height();
+    double sum = 0, weight = 0;
+    for (int y = 0; y < h; ++y) {
+        double sinTheta = std::sin(M_PI * (y + 0.5) / h);
+        for (int x = 0; x < w; ++x) sum += sinTheta * img->at(x, y).luminance();
+        weight += sinTheta * w;
+    }
+    const double mean = sum / weight;
+    PCG32 rng(5, 3);
+    int dim = 0, bright = 0, n = 20000;
+    for (int i = 0; i < n; ++i) {
+        int x = int(rng.nextUInt(uint32_t(w))), y = 1 + int(rng.nextUInt(uint32_t(h - 2)));
+        Vec3f d = EnvironmentMap::uvToDirection({(x + 0.5f) / w, (y + 0.5f) / h});
+        float full = env.pdf(Vec3f(0), d, nullptr), comp = env.pdf(incomplete, d, nullptr);
+        float around = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) around = std::max(around, img->at((x + dx + w) % w, y + dy).luminance());
+        float L = img->at(x, y).luminance();
+        if (around < 0.98 * mean) {
+            EXPECT_EQ(comp, 0) << "texel " << x << ", " << y << ": luminance " << L << " under the mean " << mean;
+            ++dim;
+        } else if (L > 4 * mean) {
+            EXPECT_GT(comp, full) << "texel " << x << ", " << y << ": luminance " << L << ", mean " << mean;
+            ++bright;
+        }
+    }
+    EXPECT_GT(dim, n / 2);  // most of the sky is under the mean, which the sun raises
+    EXPECT_GT(bright, 10);
+
+    // A constant map has nothing above its mean: the full (uniform) distribution stays.
+    EnvironmentMap constant(std::make_shared<Image>(64, 32, Color3(0.7f)), 1, Transform());
+    for (int i = 0; i < 100; ++i) {
+        Vec3f d = warp::squareToUniformSphere(rng.next2D());
+        float full = constant.pdf(Vec3f(0), d, nullptr);
+        EXPECT_NEAR(constant.pdf(incomplete, d, nullptr), full, 1e-6f * full);
+        EXPECT_NEAR(full, 1 / (4 * M_PI), 0.02 / (4 * M_PI));
+    }
+}
+
+// What the compensation is for, and what it costs: the irradiance of a surface under the
+// garden map, estimated by MIS of a cosine-weighted sample and a light sample with the power
+// heuristic, has the same mean with compensated light samples as with full ones; facing
+// the sun, a sixth of the variance; facing away, where the light samples the sun in vain and
+// the sky is left to the cosine sample, about 1.1 times the variance (as measured; pbrt-v4's
+// compensation has the same trade).
+TEST(EnvironmentMap, CompensationLowersMisVariance) {
+    auto img = std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/scenes/envmaps/chinese_garden_1k.hdr"));
+    EnvironmentMap env(img, 1, Transform());
+    auto moments = [&](bool incomplete, const Vec3f &n) {
+        const LightContext at(Vec3f(0), n, incomplete);
+        Frame frame(n);
+        PCG32 rng(7, 1);
+        const int N = 400000;
+        double s1 = 0, s2 = 0;
+        for (int i = 0; i < N; ++i) {
+            double f = 0;
+            Vec3f wb = frame.toWorld(warp::squareToCosineHemisphere(rng.next2D()));
+            float pb = std::max(0.0f, dot(wb, n)) * float(M_1_PI), pl = env.pdf(at, wb, nullptr);
+            if (pb > 0) f += env.Le(wb).luminance() * dot(wb, n) * pb / (pb * pb + pl * pl);
+            LightSample ls;
+            if (env.sample(at, rng.next2D(), 0, ls) && dot(ls.wi, n) > 0) {
+                float cb = dot(ls.wi, n) * float(M_1_PI);
+                f += ls.L.luminance() * dot(ls.wi, n) * ls.pdf / (ls.pdf * ls.pdf + cb * cb);
+            }
+            s1 += f;
+            s2 += f * f;
+        }
+        double m = s1 / N;
+        return std::pair<double, double>(m, (s2 / N - m * m) / N);  // the mean and its variance
+    };
+    // (Measured ratios: 0.157, 0.159 and 0.172 toward the sun; 1.11, 1.14 and 1.13 away.)
+    for (Vec3f n : {Vec3f(0, 1, 0), Vec3f(0, 0, 1), Vec3f(-1, 0, 0), Vec3f(1, 0, 0), Vec3f(0, 0, -1), Vec3f(0, -1, 0)}) {
+        auto [mFull, vFull] = moments(false, n);
+        auto [mComp, vComp] = moments(true, n);
+        std::string facing = "normal " + std::to_string(n.x) + " " + std::to_string(n.y) + " " + std::to_string(n.z);
+        EXPECT_NEAR(mComp, mFull, 5 * std::sqrt(vFull + vComp)) << facing;
+        bool towardSun = mFull > 2;  // (3.1 to 4.2, against 0.43 to 0.52 away from it)
+        EXPECT_LT(vComp, (towardSun ? 0.3 : 1.3) * vFull) << facing << ": " << vComp / vFull << " of the variance";
+    }
+}
+
 // Portals: most samples follow the map's luminance restricted to what the point sees
 // through the portals, the rest the whole map; the reported pdf is that mixture's, from a
 // distance, close up, beside the portal, from both sides, under a rotated map, with two
@@ -552,23 +656,24 @@ TEST(EnvironmentMap, LeAndPdfAgreeWithLeAndPdfApart) {
             Vec3f dir = warp::squareToUniformSphere(rng.next2D());
             Vec3f ref(rng.nextFloat() * 4 - 3, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f);
             float pdf = -1;
-            Color3 L = l->LeAndPdf(dir, ref, &pdf);
+            const LightContext from(ref, Vec3f(0), i % 2 == 1);  // the full and the compensated pdf
+            Color3 L = l->LeAndPdf(dir, from, &pdf);
             Color3 Le = l->Le(dir);
             EXPECT_EQ(L.r, Le.r) << "light " << k << ", direction " << i;
             EXPECT_EQ(L.b, Le.b) << "light " << k << ", direction " << i;
-            float apart = l->pdf(ref, dir, nullptr);
+            float apart = l->pdf(from, dir, nullptr);
             EXPECT_NEAR(pdf, apart, 1e-5f * apart) << "light " << k << ", direction " << i;  // float rounding
-            EXPECT_EQ(l->LeAndPdf(dir, ref, nullptr).g, L.g);  // no pdf asked for: the same radiance
-            positive += pdf > 0;
+            EXPECT_EQ(l->LeAndPdf(dir, from, nullptr).g, L.g);  // no pdf asked for: the same radiance
+            positive += !from.allowIncompletePdf && pdf > 0;  // (the compensated one is 0 for most)
             // A longer vector is the same direction (to rounding, which moves a steep sun's
             // density a little).
             float scaledPdf;
             Vec3f longer = dir * (0.3f + 4 * rng.nextFloat());
-            Color3 Ls = l->LeAndPdf(longer, ref, &scaledPdf);
+            Color3 Ls = l->LeAndPdf(longer, from, &scaledPdf);
             EXPECT_EQ(Ls.g, l->Le(longer).g);
             scaledOff += !(std::abs(scaledPdf - pdf) <= 1e-2f * pdf);
         }
-        EXPECT_GT(positive, n * 9 / 10) << "light " << k;
+        EXPECT_GT(positive, n / 2 * 9 / 10) << "light " << k;
         EXPECT_LT(scaledOff, n / 200) << "light " << k;
     }
 }

@@ -499,6 +499,40 @@ TEST(Integrators, MatsNeeAndMisConverge) {
     EXPECT_LT(var[2], var[0]);
 }
 
+// MIS compensation leaves the directions dimmer than an environment map's mean to the BSDF
+// and phase samples: on a sunlit map, over every kind of lobe (anisotropic and rough
+// metal, rough glass, plastic, a diffuse sheet lit from behind, a blend, a bump-mapped
+// sphere whose shading normals tilt) and a medium lit both directly and by forced
+// in-scattering, MIS (compensated) agrees with NEE and with BSDF sampling (full pdfs).
+TEST(Integrators, EstimatorsAgreeUnderASunlitMapOnEveryLobe) {
+    auto dir = writeSky("converge_lobes", false);
+    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.3, 4], "at": [0, 0.4, 0]},
+            "vfov": 45, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 128},
+            "background": {"type": "envmap", "filename": "sky.exr"},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 4},
+            "media": [{"name": "haze", "type": "homogeneous", "total": 2, "albedo": 0.8,
+                       "phase_function": {"type": "hg", "g": 0.4}}],
+            "surfaces": [{"type": "quad", "size": 8, "material": {"type": "lambertian", "albedo": 0.6},
+                          "transform": {"rotate": [-90, 1, 0, 0]}},
+                         {"type": "sphere", "radius": 0.35, "transform": {"translate": [-1.1, 0.35, 0]},
+                          "material": {"type": "rough_conductor", "alpha_u": 0.05, "alpha_v": 0.3, "albedo": 0.9}},
+                         {"type": "sphere", "radius": 0.35, "transform": {"translate": [-0.35, 0.35, 0.3]},
+                          "material": {"type": "rough_dielectric", "roughness": 0.4, "ior": 1.5}},
+                         {"type": "sphere", "radius": 0.35, "transform": {"translate": [0.4, 0.35, 0]},
+                          "material": {"type": "rough_plastic", "albedo": [0.7, 0.3, 0.2], "roughness": 0.3}},
+                         {"type": "sphere", "radius": 0.35, "transform": {"translate": [1.15, 0.35, 0.3]},
+                          "material": {"type": "blend", "amount": 0.5, "a": {"type": "lambertian", "albedo": 0.5},
+                                       "b": {"type": "rough_conductor", "roughness": 0.2}}},
+                         {"type": "sphere", "radius": 0.3, "transform": {"translate": [0.3, 1.1, -0.6]},
+                          "material": {"type": "lambertian", "albedo": 0.7,
+                                       "bump_map": {"type": "noise", "scale": 12}, "bump_scale": 0.03}},
+                         {"type": "quad", "size": [0.8, 0.6], "transform": [{"rotate": [-60, 0, 1, 0]}, {"translate": [-0.8, 0.9, -0.7]}],
+                          "material": {"type": "diffuse_transmission", "reflectance": 0.3, "transmittance": 0.6}},
+                         {"type": "sphere", "radius": 0.45, "interior": "haze", "transform": {"translate": [-0.3, 1.2, -0.3]}}]})",
+        {"path_tracer_mats", "path_tracer_nee", "path_tracer_mis", "path_tracer_mis\", \"in_scatter\": \"forced"});
+    EXPECT_LT(var[2], var[0]);
+}
+
 // A large emissive mesh close over a floor, seen from points near it (where its triangles
 // are sampled by their solid angles, warped by the receiver's cosine) and far (by area), a
 // cone of 24 emitting triangles, and a triangle light on its own: the estimators agree.

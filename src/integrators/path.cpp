@@ -120,13 +120,13 @@ public:
                         prevPdf = 0;
                     } else {
                         if (strategy_ != Strategy::Mats && !forcedSegment)
-                            L += beta * sampleLight(scene, sampler, p, medium, phaseValue, shadowRay);
+                            L += beta * sampleLight(scene, sampler, misContext(p), medium, phaseValue, shadowRay);
                         prevPdf = phase.sample(wo, sampler.next2D(), wi);  // weight 1
                     }
                     directFromScatterCovered = forcedSegment;
                     specular = false;
                     nonSpecularBefore = true;
-                    prev = LightContext(p);
+                    prev = misContext(p);
                     ++mediumDepth;
                     if (!mediumRoulette(mediumDepth, beta, sampler)) break;
                     ray = Ray(p, wi);
@@ -138,7 +138,7 @@ public:
                 if (directFromScatterCovered) break;
                 for (const Light *l : scene.infiniteLights()) {
                     float lightPdf = 0;
-                    Color3 Le = l->LeAndPdf(ray.d, prev.p, weighsEmission(specular) ? &lightPdf : nullptr);
+                    Color3 Le = l->LeAndPdf(ray.d, prev, weighsEmission(specular) ? &lightPdf : nullptr);
                     if (!Le.isBlack()) L += beta * Le * emissionWeight(specular, prevPdf, prev, l, lightPdf);
                 }
                 break;
@@ -181,6 +181,7 @@ public:
                 return std::isinf(dist) ? spawnRay(h, wi) : spawnRayTo(h, target);
             };
             const Medium *lightMedium = scene.mediumAfter(h, h.toViewer, medium);
+            const LightContext at = misContext(h.p, h.ng);
             Vec3f wiWorld;
             if (strategy_ == Strategy::Mixture) {
                 if (!m.isDeltaOnly()) L += beta * sampleDeltaLights(scene, sampler, h.p, lightMedium, bsdfValue, shadowRay);
@@ -204,7 +205,7 @@ public:
                 prevPdf = 0;
             } else {
                 if (strategy_ != Strategy::Mats && !m.isDeltaOnly())
-                    L += beta * sampleLight(scene, sampler, {h.p, h.ng}, lightMedium, bsdfValue, shadowRay);
+                    L += beta * sampleLight(scene, sampler, at, lightMedium, bsdfValue, shadowRay);
                 BSDFSample bs;
                 Vec2f u = sampler.next2D();
                 float uc = sampler.next1D();
@@ -217,7 +218,7 @@ public:
                 prevPdf = bs.pdf;
             }
             if (beta.isBlack()) break;
-            prev = LightContext(h.p, h.ng);
+            prev = at;
             medium = scene.mediumAfter(h, wiWorld, medium);
             ++depth;
             if (!russianRoulette(depth, beta, sampler)) break;
@@ -256,7 +257,8 @@ private:
         float t, pdfT;
         if (medium->sampleTruncated(tMax, uc, ud, t, pdfT)) {
             Vec3f p = ray(t);
-            Color3 Ld = sampleLight(scene, sampler, p, medium, [&](const Vec3f &wi, float &ppdf) {
+            const LightContext at = misContext(p);  // (phase sampling is on with "mis")
+            Color3 Ld = sampleLight(scene, sampler, at, medium, [&](const Vec3f &wi, float &ppdf) {
                 ppdf = phase.eval(wo, wi);
                 return Color3(ppdf);
             }, [&](const Vec3f &wi, float dist, const Vec3f &target) { return mediumShadowRay(p, wi, dist, target); },
@@ -266,7 +268,7 @@ private:
             });
             Vec3f wi;
             float phasePdf = phaseSampling ? phase.sample(wo, sampler.next2D(), wi) : 0;  // weight 1
-            if (phasePdf > 0) Ld += phaseEmission(scene, p, wi, medium, [&](const Light *l, float pl) {
+            if (phasePdf > 0) Ld += phaseEmission(scene, at, wi, medium, [&](const Light *l, float pl) {
                 return misWeight(pdfT * phasePdf, pdfT * lights_.pmf(l, p) * pl, pdfB(l, t) * pl);
             });
             L += medium->transmittance(t) * medium->sigmaS() * Ld / pdfT;
@@ -311,11 +313,13 @@ private:
         return L + techniqueB(light, pmfB, ue, u, ul);
     }
 
-    /// Emission a phase-sampled direction wi from p reaches, through medium interfaces,
+    /// Emission a phase-sampled direction wi from at.p reaches, through medium interfaces,
     /// times transmittance; `weight(light, pdf)` gives its MIS weight from the light and
     /// the light's solid-angle density of wi.
     template <class Weight>
-    Color3 phaseEmission(const Scene &scene, const Vec3f &p, const Vec3f &wi, const Medium *medium, Weight weight) const {
+    Color3 phaseEmission(const Scene &scene, const LightContext &at, const Vec3f &wi, const Medium *medium,
+                         Weight weight) const {
+        const Vec3f &p = at.p;
         SurfaceHit h;
         Color3 Tr, Ld(0);
         Ray r(p, wi);
@@ -323,7 +327,7 @@ private:
             if (Tr.isBlack()) return Ld;
             for (const Light *l : scene.infiniteLights()) {
                 float lightPdf;
-                Color3 Le = l->LeAndPdf(wi, p, &lightPdf);
+                Color3 Le = l->LeAndPdf(wi, at, &lightPdf);
                 if (!Le.isBlack()) Ld += Tr * Le * weight(l, lightPdf);
             }
             return Ld;
@@ -333,7 +337,7 @@ private:
         if (m.twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
         Color3 Le = m.emitted(h, h.shading.toLocal(h.toViewer));
         const Light *light = scene.areaLight(h.shape);
-        if (!Le.isBlack() && light) Ld += Tr * Le * weight(light, light->pdf(p, wi, &h));
+        if (!Le.isBlack() && light) Ld += Tr * Le * weight(light, light->pdf(at, wi, &h));
         return Ld;
     }
 
@@ -351,6 +355,14 @@ private:
         if (!m.twoSided()) return true;  // transmissive materials choose their own side
         bool reflects = dot(wi, h.shading.n) * dot(h.toViewer, h.shading.n) > 0;
         return (dot(wi, h.ng) * dot(h.toViewer, h.ng) > 0) == reflects;
+    }
+
+    /// The context of a light sample taken at p (normal n on a surface) and of the MIS pdf
+    /// of what the BSDF or phase sample from there finds: with "mis", the scattering sample
+    /// covers every direction it scatters into, so lights may leave to it the directions
+    /// they light only dimly (LightContext::allowIncompletePdf).
+    LightContext misContext(const Vec3f &p, const Vec3f &n = Vec3f(0)) const {
+        return LightContext(p, n, strategy_ == Strategy::Mis);
     }
 
     float mis(float a, float b) const { return misWeight(a, b, 0); }

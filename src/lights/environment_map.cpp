@@ -28,19 +28,14 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
     // half-precision texels (when exact) halve the memory they miss in.
     if (!half_.empty()) image_.reset();
     int w = width_, h = height_;
-    std::vector<float> rowY(size_t(h) + 2), values((size_t(h) + 2) * (size_t(w) + 1));
     rowSin_.resize(size_t(h) + 2);
+    rowY_.resize(size_t(h) + 2);
     for (int j = 0; j < h + 2; ++j) {
-        rowY[size_t(j)] = j == 0 ? 0.0f : j == h + 1 ? 1.0f : (j - 0.5f) / h;
-        rowSin_[size_t(j)] = j == 0 || j == h + 1 ? 0.0f : std::sin(kPi * rowY[size_t(j)]);
-        int y = std::clamp(j - 1, 0, h - 1);
-        for (int i = 0; i <= w; ++i)
-            values[size_t(j) * (size_t(w) + 1) + size_t(i)] = vertexValue(texel(i == w ? 0 : i, y), j);
+        rowY_[size_t(j)] = j == 0 ? 0.0f : j == h + 1 ? 1.0f : (j - 0.5f) / h;
+        rowSin_[size_t(j)] = j == 0 || j == h + 1 ? 0.0f : std::sin(kPi * rowY_[size_t(j)]);
     }
-    // The grid's values are read back from the texels when sampling (cellValues), so the
-    // distribution keeps no copy: the lines the draw reads are then the ones the radiance
-    // lookup of the drawn direction reads next.
-    dist_ = BilinearDistribution2D(std::move(values), w + 1, std::move(rowY), false);
+    full_.offset = 0;
+    full_.dist = buildDistribution(0);
     halfTexel_ = 0.5f / float(w);
     // Portal tables with two cells per texel row: coarser
     // tables spread a small sun over too wide a cell (measured: 3.4x the variance of
@@ -49,6 +44,37 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const Image> image, float scale, 
     for (const Portal &p : portals)
         for (bool flip : {false, true})
             portalSides_.emplace_back(p.corner, p.ex, p.ey, flip, [&](const Vec3f &d) { return Le(d).luminance(); }, n);
+}
+
+BilinearDistribution2D EnvironmentMap::buildDistribution(float offset) const {
+    // The grid's values are read back from the texels when sampling (cellValues), so the
+    // distribution keeps no copy: the lines the draw reads are then the ones the radiance
+    // lookup of the drawn direction reads next.
+    int w = width_, h = height_;
+    std::vector<float> values((size_t(h) + 2) * (size_t(w) + 1));
+    for (int j = 0; j < h + 2; ++j) {
+        int y = std::clamp(j - 1, 0, h - 1);
+        for (int i = 0; i <= w; ++i)
+            values[size_t(j) * (size_t(w) + 1) + size_t(i)] = vertexValue(texel(i == w ? 0 : i, y), j, offset);
+    }
+    return BilinearDistribution2D(std::move(values), w + 1, rowY_, false);
+}
+
+const EnvironmentMap::Sampling &EnvironmentMap::sampling(bool incomplete) const {
+    if (!incomplete) return full_;
+    if (const Sampling *s = compensatedReady_.load(std::memory_order_acquire)) return *s;
+    std::call_once(compensatedOnce_, [this] {
+        // MIS compensation: the luminance above the map's mean (over solid angle, of the
+        // lookup: pi/2 times the grid's integral of luminance x sin(theta) over du dv);
+        // what is dimmer, BSDF sampling finds. A map with nothing above its mean (a
+        // constant one) keeps the full distribution.
+        auto s = std::make_unique<Sampling>();
+        s->offset = float(0.5 * M_PI * full_.dist.integral());
+        s->dist = buildDistribution(s->offset);
+        if (s->dist.integral() > 0) compensated_ = std::move(s);
+        compensatedReady_.store(compensated_ ? compensated_.get() : &full_, std::memory_order_release);
+    });
+    return *compensatedReady_.load(std::memory_order_acquire);
 }
 
 Vec2f EnvironmentMap::directionToUV(const Vec3f &d) {
@@ -113,36 +139,40 @@ Color3 EnvironmentMap::lookup(const Footprint &f) const {
     return c * scale_;
 }
 
-float EnvironmentMap::vertexValue(const Color3 &texel, int row) const {
-    float l = texel.luminance();
+float EnvironmentMap::vertexValue(const Color3 &texel, int row, float offset) const {
+    float l = texel.luminance() - offset;
     return std::isfinite(l) && l > 0 ? l * rowSin_[size_t(row)] : 0;
 }
 
-void EnvironmentMap::cellValues(const Footprint &f, float v[4]) const {
-    v[0] = vertexValue(f.t[0], f.row);
-    v[1] = vertexValue(f.t[1], f.row);
-    v[2] = vertexValue(f.t[2], f.row + 1);
-    v[3] = vertexValue(f.t[3], f.row + 1);
+void EnvironmentMap::cellValues(const Footprint &f, float offset, float v[4]) const {
+    v[0] = vertexValue(f.t[0], f.row, offset);
+    v[1] = vertexValue(f.t[1], f.row, offset);
+    v[2] = vertexValue(f.t[2], f.row + 1, offset);
+    v[3] = vertexValue(f.t[3], f.row + 1, offset);
 }
 
-float EnvironmentMap::uvPdf(Vec2f uv, const Footprint &f) const {
+float EnvironmentMap::uvPdf(Vec2f uv, const Footprint &f, const Sampling &s) const {
     // The distribution's density, from the four texels the lookup reads (the grid cell's
     // vertices): an escaped ray's MIS weight costs no memory access beyond its radiance.
     float v[4];
-    cellValues(f, v);
+    cellValues(f, s.offset, v);
     float x = uv.x - halfTexel_;
-    return dist_.densityAt(size_t(f.row), size_t(f.x0), v, {x < 0 ? x + 1 : x, uv.y});
+    return s.dist.densityAt(size_t(f.row), size_t(f.x0), v, {x < 0 ? x + 1 : x, uv.y});
 }
 
-float EnvironmentMap::mapPdf(const Vec3f &local, Vec2f uv, const Footprint &f) const {
+float EnvironmentMap::mapPdf(const Vec3f &local, Vec2f uv, const Footprint &f, const Sampling &s) const {
     float sinTheta = safeSqrt(1 - local.y * local.y);
     if (!(sinTheta > 1e-6f)) return 0;
-    return uvPdf(uv, f) / (2 * kPi * kPi * sinTheta);
+    return uvPdf(uv, f, s) / (2 * kPi * kPi * sinTheta);
 }
 
-Color3 EnvironmentMap::Le(const Vec3f &dir) const { return LeAndPdf(dir, {}, nullptr); }
+Color3 EnvironmentMap::Le(const Vec3f &dir) const { return radiance(dir, nullptr, nullptr); }
 
-Color3 EnvironmentMap::LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOut) const {
+Color3 EnvironmentMap::LeAndPdf(const Vec3f &dir, const LightContext &from, float *pdfOut) const {
+    return radiance(dir, &from, pdfOut);
+}
+
+Color3 EnvironmentMap::radiance(const Vec3f &dir, const LightContext *from, float *pdfOut) const {
     Vec3f d = toLocal_.vector(dir);
     float l = length(d);
     if (pdfOut) *pdfOut = 0;
@@ -151,11 +181,14 @@ Color3 EnvironmentMap::LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOu
     Vec2f uv = directionToUV(d);
     Footprint f = footprint(uv);
     Color3 c = lookup(f);
-    if (pdfOut && !c.isBlack()) *pdfOut = withPortals(ref, normalize(dir), mapPdf(d, uv, f));
+    if (pdfOut && from && !c.isBlack()) {
+        const Sampling &s = sampling(from->allowIncompletePdf);
+        *pdfOut = withPortals(from->p, normalize(dir), mapPdf(d, uv, f, s));
+    }
     return c;
 }
 
-bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
+bool EnvironmentMap::sampleMap(Vec2f u, const Sampling &sm, LightSample &s) const {
     Vec2f uv;
     float pdfUV, v[4];
     BilinearDistribution2D::Cell cell;
@@ -164,10 +197,10 @@ bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
     auto prefetch = [this](size_t band, size_t column) {
         prefetchCells(int(band), int(column), int(BilinearDistribution2D::kFan));
     };
-    if (!dist_.locate(u, cell, prefetch)) return false;
+    if (!sm.dist.locate(u, cell, prefetch)) return false;
     Footprint fc = cellFootprint(int(cell.j), int(cell.i));
-    cellValues(fc, v);
-    if (!dist_.place(cell, v, uv, pdfUV)) return false;
+    cellValues(fc, sm.offset, v);
+    if (!sm.dist.place(cell, v, uv, pdfUV)) return false;
     uv.x += halfTexel_;
     if (uv.x >= 1) uv.x -= 1;
     Vec3f dl = uvToDirection(uv);
@@ -181,13 +214,13 @@ bool EnvironmentMap::sampleMap(Vec2f u, LightSample &s) const {
     return true;
 }
 
-float EnvironmentMap::pdfMap(const Vec3f &wi) const {
+float EnvironmentMap::pdfMap(const Vec3f &wi, const Sampling &s) const {
     Vec3f d = toLocal_.vector(wi);
     float l = length(d);
     if (!(l > 0)) return 0;
     d = d / l;
     Vec2f uv = directionToUV(d);
-    return mapPdf(d, uv, footprint(uv));
+    return mapPdf(d, uv, footprint(uv), s);
 }
 
 double EnvironmentMap::portalWindows(const Vec3f &ref, PortalDistribution::Window *w) const {
@@ -210,12 +243,13 @@ float EnvironmentMap::mixturePdf(const Vec3f &wi, float mapPdf, const PortalDist
 
 bool EnvironmentMap::sample(const LightContext &at, Vec2f u, float uc, LightSample &s) const {
     const Vec3f &ref = at.p;
-    if (portalSides_.empty()) return sampleMap(u, s);
+    const Sampling &sm = sampling(at.allowIncompletePdf);
+    if (portalSides_.empty()) return sampleMap(u, sm, s);
     PortalDistribution::Window w[2 * kMaxPortals];
     double total = portalWindows(ref, w);
-    if (!(total > 0)) return sampleMap(u, s);
+    if (!(total > 0)) return sampleMap(u, sm, s);
     if (uc < kMapFraction) {
-        if (!sampleMap(u, s)) return false;
+        if (!sampleMap(u, sm, s)) return false;
     } else {
         double pick = double(uc - kMapFraction) / (1 - kMapFraction) * total;
         size_t i = 0, last = 0;  // the side whose interval holds pick (one with mass > 0)
@@ -227,7 +261,7 @@ bool EnvironmentMap::sample(const LightContext &at, Vec2f u, float uc, LightSamp
         s.dist = INFINITY;
         s.delta = false;
     }
-    s.pdf = mixturePdf(s.wi, pdfMap(s.wi), w, total);
+    s.pdf = mixturePdf(s.wi, pdfMap(s.wi, sm), w, total);
     return s.pdf > 0;
 }
 
@@ -239,23 +273,24 @@ float EnvironmentMap::withPortals(const Vec3f &ref, const Vec3f &wi, float mapPd
 }
 
 float EnvironmentMap::pdf(const LightContext &at, const Vec3f &wi, const SurfaceHit *) const {
-    return withPortals(at.p, wi, pdfMap(wi));
+    return withPortals(at.p, wi, pdfMap(wi, sampling(at.allowIncompletePdf)));
 }
 
 float EnvironmentMap::power() const {
     // The integral of luminance over the sphere is the grid's (luminance x sin(theta) over
     // du dv) times the 2 pi^2 of d omega = 2 pi^2 sin(theta) du dv.
-    return float(2 * M_PI * M_PI * dist_.integral()) * scale_ * kPi * radius_ * radius_;
+    return float(2 * M_PI * M_PI * full_.dist.integral()) * scale_ * kPi * radius_ * radius_;
 }
 
-Image EnvironmentMap::pdfImage() const {
+Image EnvironmentMap::pdfImage(bool incomplete) const {
+    const Sampling &s = sampling(incomplete);
     int w = width_, h = height_;  // one value per texel (at its centre)
     Image out(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             Vec2f uv((x + 0.5f) / w, (y + 0.5f) / h);
             float sinTheta = std::sin(kPi * uv.y);
-            out.at(x, y) = Color3(uvPdf(uv, footprint(uv)) / (2 * kPi * kPi * sinTheta));
+            out.at(x, y) = Color3(uvPdf(uv, footprint(uv), s) / (2 * kPi * kPi * sinTheta));
         }
     return out;
 }

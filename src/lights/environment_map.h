@@ -11,6 +11,12 @@
 // cdf, under 6e-8 of the band, is never drawn, though its pdf is not 0; with MIS the BSDF
 // samples still find it.)
 //
+// Where the caller allows an incomplete pdf (LightContext::allowIncompletePdf: MIS with a
+// BSDF or phase sample), sampling follows a second distribution built the same way from
+// the luminance above the map's mean (MIS compensation, Karlik et al. 2019, as pbrt-v4's
+// image infinite light): directions dimmer than the mean get pdf 0 and are left to the
+// BSDF sample, so light samples go to the sun and the bright sky. It is built on first use.
+//
 // Portals (pbrt-v4's name) are rectangles, such as windows, through which the map lights
 // an interior. They change only sampling, never the light: from a point, most samples
 // follow the map's distribution restricted to what the point sees through the portals
@@ -19,6 +25,9 @@
 // let light in.
 #pragma once
 #include <algorithm>
+#include <atomic>
+#include <memory>
+#include <mutex>
 #include <vector>
 #include "core/distribution.h"
 #include "core/half_image.h"
@@ -48,19 +57,31 @@ public:
     bool isInfinite() const override { return true; }
     Color3 Le(const Vec3f &dir) const override;
     /// One direction-to-texel mapping and one texel fetch for both.
-    Color3 LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOut) const override;
+    Color3 LeAndPdf(const Vec3f &dir, const LightContext &from, float *pdfOut) const override;
     void preprocess(const Vec3f &, float radius) override { radius_ = radius; }
 
     /// Map-frame direction <-> (u, v).
     static Vec2f directionToUV(const Vec3f &d);
     static Vec3f uvToDirection(Vec2f uv);
 
-    /// The solid-angle density of each texel's centre direction, as an image.
-    Image pdfImage() const;
+    /// The solid-angle density of each texel's centre direction, as an image: of the
+    /// compensated distribution if `incomplete` (see above).
+    Image pdfImage(bool incomplete = false) const;
     /// Whether the texels are held in half precision (HalfImage: when that is exact).
     bool halfTexels() const { return !half_.empty(); }
 
 private:
+    /// One of the two sampling distributions: over (u - half a texel, v), vertices at texel
+    /// centres, whose values are (luminance - offset) x sin(theta), at least 0.
+    struct Sampling {
+        BilinearDistribution2D dist;
+        float offset = 0;
+    };
+    BilinearDistribution2D buildDistribution(float offset) const;
+    /// The full distribution, or (if `incomplete`) the compensated one.
+    const Sampling &sampling(bool incomplete) const;
+    /// Le(dir) and, with `from` and pdfOut, the pdf from `from`.
+    Color3 radiance(const Vec3f &dir, const LightContext *from, float *pdfOut) const;
     /// A bilinear lookup at uv: its four texels (x0, y0), (x1, y0), (x0, y1), (x1, y1),
     /// read once for both the radiance and the density, their weights, and the row of
     /// the sampling grid it falls in (grid rows 1..h are the texel rows; 0 and h + 1 the
@@ -90,18 +111,19 @@ private:
         y1 = std::min(row, height_ - 1);
     }
     Color3 lookup(const Footprint &f) const;
-    /// A vertex of the sampling grid: a texel's luminance x sin(theta) of the grid row.
-    float vertexValue(const Color3 &texel, int row) const;
+    /// A vertex of the sampling grid: a texel's luminance less `offset`, at least 0, x
+    /// sin(theta) of the grid row.
+    float vertexValue(const Color3 &texel, int row, float offset) const;
     /// The vertex values of the footprint's grid cell (in BilinearDistribution2D::place's
     /// order), from its texels.
-    void cellValues(const Footprint &f, float v[4]) const;
-    /// The sampling density at uv (whose footprint is f), w.r.t. du dv.
-    float uvPdf(Vec2f uv, const Footprint &f) const;
-    /// The solid-angle density of the map's distribution at a unit map-frame direction.
-    float mapPdf(const Vec3f &local, Vec2f uv, const Footprint &f) const;
-    /// Direction from the map's distribution: world direction, radiance, solid-angle pdf.
-    bool sampleMap(Vec2f u, LightSample &s) const;
-    float pdfMap(const Vec3f &wi) const;
+    void cellValues(const Footprint &f, float offset, float v[4]) const;
+    /// The sampling density of s at uv (whose footprint is f), w.r.t. du dv.
+    float uvPdf(Vec2f uv, const Footprint &f, const Sampling &s) const;
+    /// The solid-angle density of the map's distribution s at a unit map-frame direction.
+    float mapPdf(const Vec3f &local, Vec2f uv, const Footprint &f, const Sampling &s) const;
+    /// Direction from the map's distribution sm: world direction, radiance, solid-angle pdf.
+    bool sampleMap(Vec2f u, const Sampling &sm, LightSample &s) const;
+    float pdfMap(const Vec3f &wi, const Sampling &s) const;
     /// What ref sees through each portal side (mass 0 where nothing); the total mass.
     double portalWindows(const Vec3f &ref, PortalDistribution::Window *w) const;
     /// The pdf of the mixture, given the map's own density of wi.
@@ -114,9 +136,12 @@ private:
     int width_, height_;
     float scale_;
     Transform toWorld_, toLocal_;
-    BilinearDistribution2D dist_;  // over (u - half a texel, v): vertices at texel centres
+    Sampling full_;
+    mutable std::unique_ptr<Sampling> compensated_;  // built by the first sampling(true)
+    mutable std::once_flag compensatedOnce_;
+    mutable std::atomic<const Sampling *> compensatedReady_{nullptr};  // compensated_, or full_ if none
     float halfTexel_ = 0;
-    std::vector<float> rowSin_;               // sin(theta) of each grid row
+    std::vector<float> rowY_, rowSin_;  // v and sin(theta) of each grid row
     float radius_ = 1;
     std::vector<PortalDistribution> portalSides_;  // two per portal: seen from either side
 };

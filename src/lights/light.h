@@ -64,11 +64,11 @@ public:
     }
     /// Radiance arriving along a ray that escapes the scene in direction `dir` (infinite lights).
     virtual Color3 Le(const Vec3f &) const { return Color3(0); }
-    /// Le(dir) and, unless `pdfOut` is null, pdf(ref, dir) (the MIS weight of an escaped
+    /// Le(dir) and, unless `pdfOut` is null, pdf(from, dir) (the MIS weight of an escaped
     /// ray needs both); lights that can share the work of the two override it.
-    virtual Color3 LeAndPdf(const Vec3f &dir, const Vec3f &ref, float *pdfOut) const {
+    virtual Color3 LeAndPdf(const Vec3f &dir, const LightContext &from, float *pdfOut) const {
         Color3 c = Le(dir);
-        if (pdfOut) *pdfOut = c.isBlack() ? 0 : pdf(ref, dir, nullptr);
+        if (pdfOut) *pdfOut = c.isBlack() ? 0 : pdf(from, dir, nullptr);
         return c;
     }
     /// Called once the scene bounds are known (infinite lights use the radius).
