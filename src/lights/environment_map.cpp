@@ -166,13 +166,9 @@ float EnvironmentMap::mapPdf(const Vec3f &local, Vec2f uv, const Footprint &f, c
     return uvPdf(uv, f, s) / (2 * kPi * kPi * sinTheta);
 }
 
-Color3 EnvironmentMap::Le(const Vec3f &dir) const { return radiance(dir, nullptr, nullptr); }
+Color3 EnvironmentMap::Le(const Vec3f &dir) const { return LeAndPdf(dir, Vec3f(0), nullptr); }
 
 Color3 EnvironmentMap::LeAndPdf(const Vec3f &dir, const LightContext &from, float *pdfOut) const {
-    return radiance(dir, &from, pdfOut);
-}
-
-Color3 EnvironmentMap::radiance(const Vec3f &dir, const LightContext *from, float *pdfOut) const {
     Vec3f d = toLocal_.vector(dir);
     float l = length(d);
     if (pdfOut) *pdfOut = 0;
@@ -181,9 +177,9 @@ Color3 EnvironmentMap::radiance(const Vec3f &dir, const LightContext *from, floa
     Vec2f uv = directionToUV(d);
     Footprint f = footprint(uv);
     Color3 c = lookup(f);
-    if (pdfOut && from && !c.isBlack()) {
-        const Sampling &s = sampling(from->allowIncompletePdf);
-        *pdfOut = withPortals(from->p, normalize(dir), mapPdf(d, uv, f, s));
+    if (pdfOut && !c.isBlack()) {
+        const Sampling &s = sampling(from.allowIncompletePdf);
+        *pdfOut = withPortals(from.p, normalize(dir), mapPdf(d, uv, f, s));
     }
     return c;
 }

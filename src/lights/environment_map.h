@@ -80,8 +80,6 @@ private:
     BilinearDistribution2D buildDistribution(float offset) const;
     /// The full distribution, or (if `incomplete`) the compensated one.
     const Sampling &sampling(bool incomplete) const;
-    /// Le(dir) and, with `from` and pdfOut, the pdf from `from`.
-    Color3 radiance(const Vec3f &dir, const LightContext *from, float *pdfOut) const;
     /// A bilinear lookup at uv: its four texels (x0, y0), (x1, y0), (x0, y1), (x1, y1),
     /// read once for both the radiance and the density, their weights, and the row of
     /// the sampling grid it falls in (grid rows 1..h are the texel rows; 0 and h + 1 the
