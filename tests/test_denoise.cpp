@@ -272,11 +272,14 @@ TEST(GBuffer, HazeMixesItsAlbedoByTransmittance) {
 }
 
 TEST(Denoise, RenderIsCloserToTheReference) {
-    // On a real render at 16 spp, the denoised image is much closer (relative MSE) to a
-    // 1024-spp reference of another seed than the raw one.
-    const char *scene = R"({"camera": {"resolution": [64, 48], "vfov": 45},
+    // On a real render at 16 spp, the denoised image is closer (relative MSE) to a
+    // 1024-spp reference of another seed than the raw one: much closer for a noisy render
+    // (NEE, whose light samples go mostly to the grey background, which holds most of the
+    // scene's power: relative MSE 0.15), closer for a cleaner one (MIS, which leaves the
+    // background to BSDF samples: 0.0025).
+    const std::string scene = R"({"camera": {"resolution": [64, 48], "vfov": 45},
         "sampler": {"type": "independent", "samples": 16},
-        "integrator": {"type": "path_tracer_mis", "max_bounces": 4},
+        "integrator": {"type": "INTEGRATOR", "max_bounces": 4},
         "background": 0.1,
         "surfaces": [
           {"type": "sphere", "radius": 1, "transform": {"translate": [0, 0, -4]},
@@ -285,20 +288,27 @@ TEST(Denoise, RenderIsCloserToTheReference) {
            "material": {"type": "lambertian", "albedo": 0.6}},
           {"type": "quad", "size": 1.5, "transform": [{"angle": 90, "axis": [1, 0, 0]}, {"translate": [1, 3, -3]}],
            "material": {"type": "diffuse_light", "emit": 8}}]})";
-    auto s = loadSceneFromString(scene, "dn.json", {false});
-    RenderOptions o;
-    o.quiet = true;
-    Film film = makeFilm(s->camera, o);
-    RenderStats st;
-    render(*s, o, film, st);
-    Image raw = film.image(), var = film.varianceOfMean();
-    GBuffer g = renderGBuffer(*s, 0, 0, film.width(), film.height(), 16, 0);
-    DenoiseInput in{&raw, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};
-    Image out = denoise(in);
-    s->sampler->setSamplesPerPixel(1024);
-    s->sampler->setSeed(99);
-    Image ref = render(*s, o, st);
-    double eRaw = relMse(raw, ref), eOut = relMse(out, ref);
-    EXPECT_LT(eOut, eRaw / 4) << eRaw << " -> " << eOut;
-    std::printf("relative MSE at 16 spp: raw %.5f, denoised %.5f\n", eRaw, eOut);
+    for (const std::string integrator : {"path_tracer_nee", "path_tracer_mis"}) {
+        std::string text = scene;
+        text.replace(text.find("INTEGRATOR"), 10, integrator);
+        auto s = loadSceneFromString(text, "dn.json", {false});
+        RenderOptions o;
+        o.quiet = true;
+        Film film = makeFilm(s->camera, o);
+        RenderStats st;
+        render(*s, o, film, st);
+        Image raw = film.image(), var = film.varianceOfMean();
+        GBuffer g = renderGBuffer(*s, 0, 0, film.width(), film.height(), 16, 0);
+        DenoiseInput in{&raw, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};
+        Image out = denoise(in);
+        s->sampler->setSamplesPerPixel(1024);
+        s->sampler->setSeed(99);
+        Image ref = render(*s, o, st);
+        double eRaw = relMse(raw, ref), eOut = relMse(out, ref);
+        // (measured: NEE 0.154 -> 0.028, 5.5x; MIS 0.0025 -> 0.0016, 1.6x)
+        bool noisy = integrator == "path_tracer_nee";
+        EXPECT_GT(eRaw, noisy ? 0.05 : 0.001) << integrator << ": the raw render's error is not what this test is about";
+        EXPECT_LT(eOut, eRaw / (noisy ? 4 : 1.3)) << integrator << ": " << eRaw << " -> " << eOut;
+        std::printf("%s, relative MSE at 16 spp: raw %.5f, denoised %.5f\n", integrator.c_str(), eRaw, eOut);
+    }
 }

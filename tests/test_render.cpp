@@ -533,6 +533,28 @@ TEST(Integrators, EstimatorsAgreeUnderASunlitMapOnEveryLobe) {
     EXPECT_LT(var[2], var[0]);
 }
 
+// A colour background is a light that every BSDF sample finds at least as well as uniform
+// light samples would: with MIS, light samples leave it to them and all go to the lamp.
+// The estimators agree, and MIS has a small part of NEE's variance (measured 0.0044 with
+// the background left out; 0.063 when light samples still chose it by its power, which is
+// most of the scene's).
+TEST(Integrators, MisLeavesAColourBackgroundToBsdfSamples) {
+    auto dir = test::tempDir("converge_background");
+    auto var = expectEstimatorsAgree(dir, R"({"camera": {"transform": {"from": [0, 1.4, 4], "at": [0, 0.5, 0]},
+            "vfov": 45, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 128},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 6}, "background": 0.2,
+            "surfaces": [{"type": "quad", "size": 8, "material": {"type": "lambertian", "albedo": 0.6},
+                          "transform": {"rotate": [-90, 1, 0, 0]}},
+                         {"type": "sphere", "radius": 0.4, "material": {"type": "rough_conductor", "roughness": 0.3},
+                          "transform": {"translate": [-0.6, 0.4, 0]}},
+                         {"type": "sphere", "radius": 0.4, "material": {"type": "lambertian", "albedo": 0.7},
+                          "transform": {"translate": [0.6, 0.4, 0]}},
+                         {"type": "quad", "size": 1.6, "material": {"type": "diffuse_light", "emit": 2},
+                          "transform": [{"rotate": [100, 1, 0, 0]}, {"translate": [0.2, 2.2, 0.6]}]}]})",
+        {"path_tracer_mats", "path_tracer_nee", "path_tracer_mis"});
+    EXPECT_LT(var[2], 0.02 * var[1]) << var[2] / var[1] << " of NEE's variance";
+}
+
 // A large emissive mesh close over a floor, seen from points near it (where its triangles
 // are sampled by their solid angles, warped by the receiver's cosine) and far (by area), a
 // cone of 24 emitting triangles, and a triangle light on its own: the estimators agree.

@@ -56,7 +56,13 @@ public:
         if (strategy_ == Strategy::Mixture) {
             preprocessMixture(scene);
         } else {
-            lights_ = LightSampler(scene.lights, lightMode_);
+            // With "mis", every light sample has a BSDF or phase sample beside it, which
+            // finds a uniform background at least as well: such lights are left to it
+            // (their emission then has MIS weight 1), and light samples go to the others.
+            std::vector<LightPtr> sampled;
+            for (const LightPtr &l : scene.lights)
+                if (!(strategy_ == Strategy::Mis && l->foundAsWellByScattering())) sampled.push_back(l);
+            lights_ = LightSampler(sampled, lightMode_);
         }
         std::vector<LightPtr> positional;
         Vec3f c;

@@ -22,6 +22,7 @@ public:
     // Power through a disk of the scene's radius, from all of the sphere.
     float power() const override { return L_.luminance() * kPi * radius_ * radius_ * 4 * kPi; }
     bool isInfinite() const override { return true; }
+    bool foundAsWellByScattering() const override { return true; }
     Color3 Le(const Vec3f &) const override { return L_; }
     void preprocess(const Vec3f &, float radius) override { radius_ = radius; }
 

@@ -45,6 +45,11 @@ public:
     /// Estimated emitted power (luminance), for choosing among lights.
     virtual float power() const = 0;
     virtual bool isInfinite() const { return false; }
+    /// Whether any BSDF or phase-function sample finds this light at least as well as
+    /// sampling it would (a uniform background: light samples spread over the whole
+    /// sphere, where the scattering sample follows what it scatters), so that light
+    /// sampling combined with them by MIS may leave it out.
+    virtual bool foundAsWellByScattering() const { return false; }
     /// A point or direction with no extent: BSDF sampling can never hit it.
     virtual bool isDelta() const { return false; }
     /// A point the light's emission comes from or concentrates around (a point light's
