@@ -294,23 +294,22 @@ TEST(Cli, EnvmapDiagnostics) {
     EXPECT_NEAR(Image::read((dir / "dark.png").string()).at(12, 25).g, png.at(12, 25).g / 2, 0.01f);
 
     // In a float image, the density per steradian integrates to 1 over the sphere.
+    auto integral = [&](const Image &density) {
+        double sum = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                sum += double(density.at(x, y).r) * std::sin(M_PI * (y + 0.5) / h) * (2 * M_PI / w) * (M_PI / h);
+        return sum;
+    };
     ASSERT_EQ(run("envmap-pdf " + m + " -o " + (dir / "pdf.pfm").string()).code, 0);
     Image pdf = Image::read((dir / "pdf.pfm").string());
-    double integral = 0;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            integral += double(pdf.at(x, y).r) * std::sin(M_PI * (y + 0.5) / h) * (2 * M_PI / w) * (M_PI / h);
-    EXPECT_NEAR(integral, 1, 0.02);
+    EXPECT_NEAR(integral(pdf), 1, 0.02);
 
     // --compensated: the distribution of the luminance above the mean, which this sun
     // raises above the whole sky (mean about 3.4): only the sun's cells are left.
     ASSERT_EQ(run("envmap-pdf " + m + " --compensated -o " + (dir / "comp.pfm").string()).code, 0);
     Image comp = Image::read((dir / "comp.pfm").string());
-    double compIntegral = 0;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            compIntegral += double(comp.at(x, y).r) * std::sin(M_PI * (y + 0.5) / h) * (2 * M_PI / w) * (M_PI / h);
-    EXPECT_NEAR(compIntegral, 1, 0.02);
+    EXPECT_NEAR(integral(comp), 1, 0.02);
     EXPECT_EQ(comp.at(12, 25).r, 0);
     EXPECT_GT(comp.at(sunX, sunY).r, pdf.at(sunX, sunY).r);
     ASSERT_EQ(run("envmap-samples " + m + " --compensated --count 500 -o " + (dir / "cs.png").string()).code, 0);
