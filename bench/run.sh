@@ -63,7 +63,7 @@ done
 echo "== Denoiser: RMSE against the same references, raw and --denoise (sobol, 256x256)"
 for scene in env cbox; do
   row="$scene:"
-  for spp in 16 64; do
+  for spp in 1 16 64; do
     line=$("$musa" render "$out/${scene}_sobol.json" --spp $spp --denoise -o "$out/${scene}_dn.pfm" 2>&1 | grep '^denoised in')
     raw=$(python3 bench/rmse.py "$out/${scene}_dn.pfm" "$out/${scene}_ref.pfm")
     dn=$(python3 bench/rmse.py "$out/${scene}_dn_denoised.pfm" "$out/${scene}_ref.pfm")

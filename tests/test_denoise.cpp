@@ -89,14 +89,46 @@ TEST(Film, VarianceOfMeanFromTheSumsOfSquares) {
         f.sumSq(0) += Color3(x * x, 4 * x * x, 0);
     }
     f.count(0) = 4;
-    f.sum(1) = Color3(3);  // one sample: its mean squared stands in
-    f.sumSq(1) = Color3(9);
+    f.sum(1) = Color3(3, 6, 0);  // one sample: half its squared difference from its neighbour's mean
+    f.sumSq(1) = Color3(9, 36, 0);
     f.count(1) = 1;
     Image v = f.varianceOfMean();
     EXPECT_NEAR(v.at(0, 0).r, 1.75f, 1e-5f);
     EXPECT_NEAR(v.at(0, 0).g, 7.0f, 1e-5f);
     EXPECT_EQ(v.at(0, 0).b, 0.0f);
-    EXPECT_EQ(v.at(1, 0).r, 9.0f);
+    EXPECT_NEAR(v.at(1, 0).r, 0.5f * 0.5f * 0.5f, 1e-6f);  // (3.5 - 3)^2 / 2
+    EXPECT_NEAR(v.at(1, 0).g, 0.5f, 1e-6f);                 // (7 - 6)^2 / 2
+    Film lone(0, 0, 1, 1);  // no neighbour: its mean squared stands in
+    lone.sum(0) = Color3(3);
+    lone.sumSq(0) = Color3(9);
+    lone.count(0) = 1;
+    EXPECT_EQ(lone.varianceOfMean().at(0, 0).r, 9.0f);
+}
+
+TEST(Film, OneSampleVarianceEstimatesTheSamplesSpread) {
+    // One sample per pixel, each of a smooth ramp plus Gaussian noise of variance s2: the
+    // estimates average to s2 plus half the ramp's squared step (here 2e-5 of it). Half a
+    // squared difference of two such samples is s2 times a chi-square of one degree,
+    // whose standard deviation is sqrt(2) s2; over 64x64 pixels (each difference shared
+    // by two) the mean's is under 0.04 s2, so 0.15 s2 is four of them. The mean squared,
+    // the stand-in before, would read 11 to 44 times s2 here.
+    const int w = 64, h = 64;
+    const float sigma = 0.3f, s2 = sigma * sigma;
+    Film f(0, 0, w, h);
+    PCG32 rng(11, 2);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float u1 = std::max(rng.nextFloat(), 1e-7f), u2 = rng.nextFloat();
+            float value = 1 + float(x) / w + sigma * std::sqrt(-2 * std::log(u1)) * std::cos(6.2831853f * u2);
+            size_t i = f.index(x, y);
+            f.sum(i) = Color3(value);
+            f.sumSq(i) = Color3(value * value);
+            f.count(i) = 1;
+        }
+    Image v = f.varianceOfMean();
+    double mean = 0;
+    for (const Color3 &p : v.pixels()) mean += p.r / double(v.pixels().size());
+    EXPECT_NEAR(mean, s2, 0.15 * s2);
 }
 
 TEST(Film, CheckpointKeepsTheSumsOfSquares) {
@@ -272,11 +304,13 @@ TEST(GBuffer, HazeMixesItsAlbedoByTransmittance) {
 }
 
 TEST(Denoise, RenderIsCloserToTheReference) {
-    // On a real render at 16 spp, the denoised image is closer (relative MSE) to a
-    // 1024-spp reference of another seed than the raw one: much closer for a noisy render
-    // (NEE, whose light samples go mostly to the grey background, which holds most of the
-    // scene's power: relative MSE 0.15), closer for a cleaner one (MIS, which leaves the
-    // background to BSDF samples: 0.0025).
+    // On a real render, the denoised image is closer (relative MSE) to a 1024-spp
+    // reference of another seed than the raw one, in three regimes:
+    // - noisy, at 16 spp: NEE, whose light samples go mostly to the grey background,
+    //   which holds most of the scene's power (relative MSE 0.15);
+    // - clean, at 16 spp: MIS, which leaves the background to BSDF samples (0.0025);
+    // - few samples, MIS at 1 and 2 spp, where the pixels' own variances are estimated
+    //   from their neighbour's mean or from two samples.
     const std::string scene = R"({"camera": {"resolution": [64, 48], "vfov": 45},
         "sampler": {"type": "independent", "samples": 16},
         "integrator": {"type": "INTEGRATOR", "max_bounces": 4},
@@ -288,27 +322,50 @@ TEST(Denoise, RenderIsCloserToTheReference) {
            "material": {"type": "lambertian", "albedo": 0.6}},
           {"type": "quad", "size": 1.5, "transform": [{"angle": 90, "axis": [1, 0, 0]}, {"translate": [1, 3, -3]}],
            "material": {"type": "diffuse_light", "emit": 8}}]})";
-    for (const std::string integrator : {"path_tracer_nee", "path_tracer_mis"}) {
+    // Measured (relative MSE raw -> denoised):
+    // - NEE 16 spp: 0.157 -> 0.023 (6.9x);
+    // - MIS 16 spp: 0.0024 -> 0.0012 (2.0x);
+    // - MIS 2 spp: 0.018 -> 0.0066 (2.8x); 1.0x with each pixel's own variance used
+    //   unaveraged;
+    // - MIS 1 spp: 0.038 -> 0.018 (2.2x); 0.5x (worse than raw) with the mean squared
+    //   standing in for a one-sample pixel's variance.
+    struct Case {
+        const char *integrator;
+        int spp;
+        double minRaw, minGain;
+    };
+    const Case cases[] = {{"path_tracer_nee", 16, 0.05, 4},
+                          {"path_tracer_mis", 16, 0.001, 1.3},
+                          {"path_tracer_mis", 2, 0.005, 1.8},
+                          {"path_tracer_mis", 1, 0.01, 1.5}};
+    std::string refFor;
+    Image ref;
+    for (const Case &c : cases) {
         std::string text = scene;
-        text.replace(text.find("INTEGRATOR"), 10, integrator);
+        text.replace(text.find("INTEGRATOR"), 10, c.integrator);
         auto s = loadSceneFromString(text, "dn.json", {false});
         RenderOptions o;
         o.quiet = true;
-        Film film = makeFilm(s->camera, o);
         RenderStats st;
+        if (refFor != c.integrator) {
+            s->sampler->setSamplesPerPixel(1024);
+            s->sampler->setSeed(99);
+            ref = render(*s, o, st);
+            refFor = c.integrator;
+        }
+        s->sampler->setSamplesPerPixel(c.spp);
+        s->sampler->setSeed(0);
+        Film film = makeFilm(s->camera, o);
         render(*s, o, film, st);
         Image raw = film.image(), var = film.varianceOfMean();
-        GBuffer g = renderGBuffer(*s, 0, 0, film.width(), film.height(), 16, 0);
+        GBuffer g = renderGBuffer(*s, 0, 0, film.width(), film.height(), std::min(c.spp, 16), 0);
         DenoiseInput in{&raw, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};
         Image out = denoise(in);
-        s->sampler->setSamplesPerPixel(1024);
-        s->sampler->setSeed(99);
-        Image ref = render(*s, o, st);
         double eRaw = relMse(raw, ref), eOut = relMse(out, ref);
-        // (measured: NEE 0.154 -> 0.028, 5.5x; MIS 0.0025 -> 0.0016, 1.6x)
-        bool noisy = integrator == "path_tracer_nee";
-        EXPECT_GT(eRaw, noisy ? 0.05 : 0.001) << integrator << ": the raw render's error is not what this test is about";
-        EXPECT_LT(eOut, eRaw / (noisy ? 4 : 1.3)) << integrator << ": " << eRaw << " -> " << eOut;
-        std::printf("%s, relative MSE at 16 spp: raw %.5f, denoised %.5f\n", integrator.c_str(), eRaw, eOut);
+        EXPECT_GT(eRaw, c.minRaw) << c.integrator << " at " << c.spp
+                                  << " spp: the raw render's error is not what this test is about";
+        EXPECT_LT(eOut, eRaw / c.minGain) << c.integrator << " at " << c.spp << " spp: " << eRaw << " -> " << eOut;
+        std::printf("%s at %d spp, relative MSE: raw %.5f, denoised %.5f (%.1fx)\n", c.integrator, c.spp, eRaw, eOut,
+                    eRaw / eOut);
     }
 }

@@ -84,6 +84,12 @@ Image denoise(const DenoiseInput &in, const DenoiseOptions &o) {
             u.c[k][i] /= d;
             vu.c[k][i] /= d * d;
         }
+    // The variance, averaged over a small box. (Measured on the denoise test's scene, as
+    // the relative MSE's gain over raw at 2 / 4 / 16 spp, each the mean of 3 seeds: MIS
+    // 1.0x / 1.6x / 1.7x unaveraged, 2.7x / 2.6x / 1.9x over 3x3; NEE 2.1x / 11x / 6.1x
+    // and 17x / 12x / 7.7x. Over 5x5 it is better only at 2 spp under NEE, 20x.)
+    if (o.varianceRadius > 0)
+        for (auto &plane : vu.c) plane = boxMean(plane, w, h, o.varianceRadius);
     // Feature variances and the per-pixel reciprocal of each feature distance's scale.
     Planes va(*in.albedoVar), vn(*in.normalVar), ia(np), in_(np);
     for (int k = 0; k < 3; ++k)

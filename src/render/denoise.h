@@ -6,7 +6,8 @@
 // - Each pixel becomes a weighted mean of the pixels in a (2r+1)^2 window. A neighbour's
 //   weight is the smallest of three:
 //   - colour: a patch distance of the demodulated image, normalised by the pixels'
-//     variances, so differences the noise explains are ignored and real edges are kept;
+//     variances (averaged over 3x3 pixels), so differences the noise explains are
+//     ignored and real edges are kept;
 //   - albedo and normal: per-pixel distances, normalised by the features' variances.
 // - Unbiased it is not: a denoised image trades a little blur for far less noise.
 //   The renderer keeps its raw output beside it.
@@ -28,6 +29,10 @@ struct DenoiseOptions {
     float kColor = 0.45f;    ///< colour tolerance (larger: more smoothing)
     float kFeature = 0.6f;   ///< feature tolerance
     float tau = 1e-3f;       ///< smallest feature variance assumed
+    /// The colour variance is averaged over a (2v+1)^2 box before use: a pixel's variance
+    /// estimated from a few samples is itself noisy (from 2 samples, often near 0, which
+    /// left that pixel unfiltered).
+    int varianceRadius = 1;
     int threads = 0;         ///< 0: all cores
 };
 

@@ -45,11 +45,29 @@ Image Film::image() const {
 
 Image Film::varianceOfMean() const {
     Image var(width_, height_);
-    for (size_t i = 0; i < count_.size(); ++i) {
-        float n = float(count_[i]);
-        Color3 mean = n > 0 ? sum_[i] / n : Color3(0);
-        var.pixels()[i] = count_[i] < 2 ? mean * mean : musa::varianceOfMean(sum_[i], sumSq_[i], count_[i]);
-    }
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x) {
+            size_t i = index(x, y);
+            if (count_[i] != 1) {  // (of no sample: 0)
+                var.pixels()[i] = musa::varianceOfMean(sum_[i], sumSq_[i], count_[i]);
+                continue;
+            }
+            // One sample cannot show its spread: half the squared difference from the
+            // next pixel's mean in the row (the previous one's at the row's end), which is
+            // the variance where the two see the same radiance. Noisy per pixel, as the
+            // sample variance of two samples is; the denoiser averages it over 3x3. (The
+            // mean squared, which stands in where nothing better is known, was about 25
+            // times the real variance on the denoise test's MIS render at 1 spp: the filter
+            // blurred that flat.)
+            int qx = x + 1 < width_ ? x + 1 : x - 1;
+            size_t q = qx >= 0 ? index(qx, y) : i;
+            Color3 v = sum_[i] * sum_[i];  // (alone: nothing better is known)
+            if (q != i && count_[q] > 0) {
+                Color3 d = sum_[i] - sum_[q] / float(count_[q]);
+                v = d * d * 0.5f;
+            }
+            var.pixels()[i] = v;
+        }
     return var;
 }
 

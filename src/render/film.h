@@ -56,8 +56,9 @@ public:
     /// Mean radiance per pixel (black where no sample was taken).
     Image image() const;
     /// Per channel, the variance of each pixel's mean: the sample variance over the
-    /// count, from the sums of squares. A pixel with fewer than 2 samples gets its mean
-    /// squared (nothing better is known).
+    /// count, from the sums of squares. A pixel of one sample gets half its squared
+    /// difference from its row neighbour's mean (the next pixel's, or the previous one's
+    /// at the row's end), or its mean squared if it has none; a pixel of no sample, 0.
     Image varianceOfMean() const;
     /// False for a film resumed from a finished image, whose sums of squares were not
     /// stored (its variances would read as zero).
