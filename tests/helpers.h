@@ -1,11 +1,13 @@
 // Shared helpers for tests: build scene objects from inline JSON.
 #pragma once
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
 #include <string>
 #include <gtest/gtest.h>
+#include "core/image.h"
 #include "materials/material.h"
 #include "render/renderer.h"
 #include "scene/load_context.h"
@@ -22,6 +24,12 @@ inline std::shared_ptr<SceneSource> testSource(const std::string &text = "{}") {
     src->dir = std::filesystem::temp_directory_path();
     src->printWarnings = false;
     return src;
+}
+
+/// Whether two images are the same size and the same, bit for bit.
+inline bool sameBits(const Image &a, const Image &b) {
+    return a.width() == b.width() && a.height() == b.height() &&
+           std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color3)) == 0;
 }
 
 /// Whether two hit records hold the same surface point, bit for bit: position, normals,

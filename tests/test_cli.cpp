@@ -9,6 +9,7 @@
 #include <tuple>
 #include "core/image.h"
 #include "render/film.h"
+#include "render/gbuffer.h"
 #include "tests/helpers.h"
 
 using namespace musa;
@@ -89,6 +90,8 @@ TEST(Cli, DenoiseWritesACopyBesideEachOutput) {
     Result r = run("render " + (dir / "s.json").string() + " --denoise -o " + exr + " -o " + png);
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("denoised in"), std::string::npos) << r.out;
+    // The feature pass takes its samples whatever the render's count (kFeatureSpp).
+    EXPECT_NE(r.out.find("(features at " + std::to_string(kFeatureSpp) + " spp)"), std::string::npos) << r.out;
     Image raw = Image::read(exr), dn = Image::read((dir / "s_denoised.exr").string());
     EXPECT_EQ(dn.width(), raw.width());
     EXPECT_EQ(dn.height(), raw.height());
@@ -214,8 +217,7 @@ TEST(Cli, InterruptSavesWhatIsRenderedAndResumeFinishesIt) {
     std::string ref = (dir / "ref.exr").string();
     ASSERT_EQ(run("render " + scene + " --quiet --spp " + spp + " -o " + ref).code, 0);
     Image a = Image::read(out), b = Image::read(ref);
-    ASSERT_EQ(a.pixels().size(), b.pixels().size());
-    EXPECT_EQ(std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color3)), 0);
+    EXPECT_TRUE(test::sameBits(a, b));
 
     // A resume that does not match is refused with a reason.
     Result m = run("render " + scene + " --quiet --seed 9 --resume " + out);

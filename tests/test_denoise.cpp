@@ -290,6 +290,30 @@ TEST(GBuffer, AlbedoAndNormalOfTheFirstDiffuseSurface) {
     EXPECT_EQ(e.normal.at(2, 2), Color3(0));
 }
 
+TEST(GBuffer, GoesOnPastTheRendersSamplesInItsSamplersPattern) {
+    // The feature pass takes kFeatureSpp samples whatever the render's count. Past a
+    // render's fewer samples, each sampler lays its pattern out for the feature pass's
+    // count: the features of a 1-spp scene are those of a 16-spp one, bit for bit. (A
+    // sphere, whose normal varies across each pixel, in rough metal, whose albedo
+    // estimate depends on its BSDF samples: stratified and Sobol' patterns depend on the
+    // count, and without that, cmj's and zsobol's features differ.)
+    for (const std::string type : {"independent", "cmj", "sobol", "zsobol"}) {
+        auto features = [&](int spp) {
+            auto scene = loadSceneFromString(R"({"camera": {"resolution": [12, 10], "vfov": 30},
+                "sampler": {"type": ")" + type + R"(", "samples": )" + std::to_string(spp) + R"(},
+                "surfaces": [{"type": "sphere", "transform": {"translate": [0, 0, -4]},
+                  "material": {"type": "rough_conductor", "roughness": 0.5}}]})",
+                                             "features.json", {false});
+            EXPECT_EQ(scene->sampler->samplesPerPixel(), spp);
+            return renderGBuffer(*scene, 0, 0, scene->camera.width(), scene->camera.height(), 16, 1);
+        };
+        GBuffer one = features(1), sixteen = features(16);
+        EXPECT_TRUE(test::sameBits(one.albedo, sixteen.albedo)) << type;
+        EXPECT_TRUE(test::sameBits(one.normal, sixteen.normal)) << type;
+        EXPECT_TRUE(test::sameBits(one.albedoVar, sixteen.albedoVar)) << type;
+    }
+}
+
 TEST(GBuffer, HazeMixesItsAlbedoByTransmittance) {
     // A grey quad 2 units away in a scattering-only haze of extinction 0.5: the feature is
     // e^-1 of the quad's albedo and 1 - e^-1 of the haze's (1); the normal fades by e^-1.
@@ -310,7 +334,8 @@ TEST(Denoise, RenderIsCloserToTheReference) {
     //   which holds most of the scene's power (relative MSE 0.15);
     // - clean, at 16 spp: MIS, which leaves the background to BSDF samples (0.0025);
     // - few samples, MIS at 1 and 2 spp, where the pixels' own variances are estimated
-    //   from their neighbour's mean or from two samples.
+    //   from their neighbour's mean or from two samples, and the features have more
+    //   samples than the render.
     const std::string scene = R"({"camera": {"resolution": [64, 48], "vfov": 45},
         "sampler": {"type": "independent", "samples": 16},
         "integrator": {"type": "INTEGRATOR", "max_bounces": 4},
@@ -322,13 +347,13 @@ TEST(Denoise, RenderIsCloserToTheReference) {
            "material": {"type": "lambertian", "albedo": 0.6}},
           {"type": "quad", "size": 1.5, "transform": [{"angle": 90, "axis": [1, 0, 0]}, {"translate": [1, 3, -3]}],
            "material": {"type": "diffuse_light", "emit": 8}}]})";
-    // Measured (relative MSE raw -> denoised):
+    // Measured (relative MSE raw -> denoised; features at kFeatureSpp):
     // - NEE 16 spp: 0.157 -> 0.023 (6.9x);
     // - MIS 16 spp: 0.0024 -> 0.0012 (2.0x);
-    // - MIS 2 spp: 0.018 -> 0.0066 (2.8x); 1.0x with each pixel's own variance used
+    // - MIS 2 spp: 0.018 -> 0.0054 (3.4x); 1.0x with each pixel's own variance used
     //   unaveraged;
-    // - MIS 1 spp: 0.038 -> 0.018 (2.2x); 0.5x (worse than raw) with the mean squared
-    //   standing in for a one-sample pixel's variance.
+    // - MIS 1 spp: 0.038 -> 0.0062 (6.3x); 0.6x (worse than raw) with the mean squared
+    //   standing in for a one-sample pixel's variance, 2.2x with features of one sample.
     struct Case {
         const char *integrator;
         int spp;
@@ -336,8 +361,8 @@ TEST(Denoise, RenderIsCloserToTheReference) {
     };
     const Case cases[] = {{"path_tracer_nee", 16, 0.05, 4},
                           {"path_tracer_mis", 16, 0.001, 1.3},
-                          {"path_tracer_mis", 2, 0.005, 1.8},
-                          {"path_tracer_mis", 1, 0.01, 1.5}};
+                          {"path_tracer_mis", 2, 0.005, 2.2},
+                          {"path_tracer_mis", 1, 0.01, 3.5}};
     std::string refFor;
     Image ref;
     for (const Case &c : cases) {
@@ -358,7 +383,7 @@ TEST(Denoise, RenderIsCloserToTheReference) {
         Film film = makeFilm(s->camera, o);
         render(*s, o, film, st);
         Image raw = film.image(), var = film.varianceOfMean();
-        GBuffer g = renderGBuffer(*s, 0, 0, film.width(), film.height(), std::min(c.spp, 16), 0);
+        GBuffer g = renderGBuffer(*s, 0, 0, film.width(), film.height(), kFeatureSpp, 0);
         DenoiseInput in{&raw, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};
         Image out = denoise(in);
         double eRaw = relMse(raw, ref), eOut = relMse(out, ref);

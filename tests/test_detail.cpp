@@ -28,11 +28,6 @@ std::string shapesScene(const std::string &material, const std::string &backgrou
                      {"type": "quad", "size": 1, "material": "lamp", "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0, 3, 1]}]}]})";
 }
 
-bool sameImage(const Image &a, const Image &b) {
-    return a.pixels().size() == b.pixels().size() &&
-           std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color3)) == 0;
-}
-
 }  // namespace
 
 TEST(NormalMap, FlatMapAndConstantBumpChangeNothing) {
@@ -41,11 +36,11 @@ TEST(NormalMap, FlatMapAndConstantBumpChangeNothing) {
     Image wrapped = renderText(shapesScene(
         R"("type": "normal map", "normals": [0.5, 0.5, 1], "nested": {"type": "lambertian", "albedo": 0.7})"));
     Image bump = renderText(shapesScene(R"("type": "lambertian", "albedo": 0.7, "bump_map": 0.3, "bump_scale": 0.1)"));
-    EXPECT_TRUE(sameImage(plain, flat));
-    EXPECT_TRUE(sameImage(plain, wrapped));
-    EXPECT_TRUE(sameImage(plain, bump));
+    EXPECT_TRUE(test::sameBits(plain, flat));
+    EXPECT_TRUE(test::sameBits(plain, wrapped));
+    EXPECT_TRUE(test::sameBits(plain, bump));
     Image tilted = renderText(shapesScene(R"("type": "lambertian", "albedo": 0.7, "normal_map": [0.7, 0.5, 0.8])"));
-    EXPECT_FALSE(sameImage(plain, tilted));  // and a real map does change the image
+    EXPECT_FALSE(test::sameBits(plain, tilted));  // and a real map does change the image
 }
 
 TEST(NormalMap, TiltsTheShadingNormalAlongTheTangents) {

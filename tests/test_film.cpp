@@ -25,11 +25,6 @@ const char *kScene = R"({"camera": {"resolution": [40, 24], "vfov": 40},
       {"type": "quad", "size": 1, "transform": [{"angle": 90, "axis": [1, 0, 0]}, {"translate": [0, 2.5, -4]}],
        "material": {"type": "diffuse_light", "emit": 6}}]})";
 
-bool sameBits(const Image &a, const Image &b) {
-    if (a.width() != b.width() || a.height() != b.height()) return false;
-    return std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color3)) == 0;
-}
-
 /// A material whose samples are NaN for hits left of x = 0 (and fine elsewhere).
 class NanMaterial final : public Material {
 public:
@@ -78,7 +73,7 @@ TEST(Film, PassesAndThreadsDoNotChangeTheImage) {
     };
     Image single = render(*scene, o, st);
     EXPECT_GE(checkpoints, 2);
-    EXPECT_TRUE(sameBits(waves, single));
+    EXPECT_TRUE(test::sameBits(waves, single));
 }
 
 TEST(Film, CheckpointRoundTripIsExact) {
@@ -154,11 +149,11 @@ TEST(Film, ResumedRenderEqualsUninterrupted) {
     o2.quiet = true;
     render(*scene, o2, resumed, st);
     EXPECT_FALSE(st.interrupted);
-    EXPECT_TRUE(sameBits(straight, resumed.image()));
+    EXPECT_TRUE(test::sameBits(straight, resumed.image()));
     // The variance the denoiser reads resumes exactly too.
     Film whole = makeFilm(scene->camera, o2);
     render(*scene, o2, whole, st);
-    EXPECT_TRUE(sameBits(whole.varianceOfMean(), resumed.varianceOfMean()));
+    EXPECT_TRUE(test::sameBits(whole.varianceOfMean(), resumed.varianceOfMean()));
 }
 
 TEST(Film, InvalidSamplesAreCountedDroppedAndReported) {

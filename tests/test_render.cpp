@@ -126,13 +126,12 @@ TEST(Determinism, SameImageForAnyThreadCount) {
     EXPECT_EQ(st.shadowRays, st7.shadowRays);
     EXPECT_GT(st.shadowRays, st.rays / 5);  // one light sample per diffuse vertex
     EXPECT_LT(st.shadowRays, st.rays / 2);
-    ASSERT_EQ(a.pixels().size(), b.pixels().size());
-    EXPECT_EQ(std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color3)), 0);
-    EXPECT_EQ(std::memcmp(a.pixels().data(), c.pixels().data(), a.pixels().size() * sizeof(Color3)), 0);
+    EXPECT_TRUE(test::sameBits(a, b));
+    EXPECT_TRUE(test::sameBits(a, c));
     // A different seed gives a different image.
     s1->sampler->setSeed(54);
     Image d = render(*s1, o, st);
-    EXPECT_NE(std::memcmp(a.pixels().data(), d.pixels().data(), a.pixels().size() * sizeof(Color3)), 0);
+    EXPECT_FALSE(test::sameBits(a, d));
     // BSDF sampling alone traces no shadow rays.
     std::string text = test::readFile(scene);
     text.replace(text.find("path_tracer_mis"), 15, "path_tracer_mats");

@@ -99,7 +99,13 @@ GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height,
     };
     parallelFor<Sampler>(
         size_t(tilesX) * size_t(tilesY), threads,
-        [&] { return std::shared_ptr<Sampler>(scene.sampler->clone()); },
+        [&] {
+            // Past the render's own samples (a render of fewer than spp), the sampler's
+            // pattern is laid out for spp (a stratified or Sobol' pattern depends on it).
+            std::shared_ptr<Sampler> s(scene.sampler->clone());
+            if (s->samplesPerPixel() < spp) s->setSamplesPerPixel(spp);
+            return s;
+        },
         [&](size_t tile, Sampler &sampler) {
             int tx = int(tile % size_t(tilesX)) * kTile, ty = int(tile / size_t(tilesX)) * kTile;
             for (int py = ty; py < std::min(ty + kTile, height); ++py)

@@ -17,9 +17,6 @@ namespace musa {
 
 namespace {
 
-/// Camera samples per pixel of the denoiser's feature pass (at most the render's spp).
-constexpr int kDenoiseFeatureSpp = 16;
-
 /// "WxH" (n = 2; also "W,H") or "X0,Y0,X1,Y1" (n = 4) as non-negative integers of at most
 /// six digits, with spaces allowed around each.
 bool parseInts(const std::string &s, std::vector<long> &out, size_t n) {
@@ -72,8 +69,7 @@ void writeDenoisedAndFeatures(const Scene &scene, const Film &film, const Render
     // the filter's planes, the feature images, and the mean and variance images
     checkMemory(uint64_t(film.pixelCount()) * ((job.denoise ? kDenoiseBytesPerPixel : 0) + 6 * sizeof(Color3)),
                 "denoising a " + std::to_string(film.width()) + "x" + std::to_string(film.height()) + " image");
-    int featureSpp = std::min(kDenoiseFeatureSpp, scene.sampler->samplesPerPixel());
-    GBuffer g = renderGBuffer(scene, film.x0(), film.y0(), film.width(), film.height(), featureSpp, job.threads);
+    GBuffer g = renderGBuffer(scene, film.x0(), film.y0(), film.width(), film.height(), kFeatureSpp, job.threads);
     Image color = film.image(), var = film.varianceOfMean();
     std::vector<std::string> wrote;
     if (job.features) {
@@ -100,7 +96,7 @@ void writeDenoisedAndFeatures(const Scene &scene, const Film &film, const Render
     if (!job.quiet) {
         double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::fprintf(stderr, "%s in %s (features at %d spp)\n", job.denoise ? "denoised" : "features written",
-                     formatDuration(s).c_str(), featureSpp);
+                     formatDuration(s).c_str(), kFeatureSpp);
         for (const auto &w : wrote) std::fprintf(stderr, "wrote %s\n", w.c_str());
     }
 }
