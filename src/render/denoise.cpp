@@ -85,9 +85,10 @@ Image denoise(const DenoiseInput &in, const DenoiseOptions &o) {
             vu.c[k][i] /= d * d;
         }
     // The variance, averaged over a small box. (Measured on the denoise test's scene, as
-    // the relative MSE's gain over raw at 2 / 4 / 16 spp, each the mean of 3 seeds: MIS
-    // 1.0x / 1.6x / 1.7x unaveraged, 2.7x / 2.6x / 1.9x over 3x3; NEE 2.1x / 11x / 6.1x
-    // and 17x / 12x / 7.7x. Over 5x5 it is better only at 2 spp under NEE, 20x.)
+    // the relative MSE's gain over raw at 1 / 2 / 4 / 16 spp, each the mean of 3 seeds,
+    // features at kFeatureSpp: MIS 1.5x / 1.0x / 1.7x / 1.7x unaveraged, 6.0x / 3.3x /
+    // 3.5x / 1.9x over 3x3, 4.4x / 4.6x / 3.8x / 1.9x over 5x5; NEE 4.2x / 2.0x / 8.0x /
+    // 6.1x, 33x / 18x / 13x / 7.7x, 34x / 21x / 11x / 7.2x.)
     if (o.varianceRadius > 0)
         for (auto &plane : vu.c) plane = boxMean(plane, w, h, o.varianceRadius);
     // Feature variances and the per-pixel reciprocal of each feature distance's scale.

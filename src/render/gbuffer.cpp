@@ -100,8 +100,8 @@ GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height,
     parallelFor<Sampler>(
         size_t(tilesX) * size_t(tilesY), threads,
         [&] {
-            // Past the render's own samples (a render of fewer than spp), the sampler's
-            // pattern is laid out for spp (a stratified or Sobol' pattern depends on it).
+            // A sampler of fewer than spp is laid out for spp: sample indices past its
+            // count would not follow its pattern (a stratified or Sobol' one depends on it).
             std::shared_ptr<Sampler> s(scene.sampler->clone());
             if (s->samplesPerPixel() < spp) s->setSamplesPerPixel(spp);
             return s;

@@ -1,8 +1,7 @@
 // Feature buffers for the denoiser: per pixel, the albedo and the shading normal of the
 // first surface a camera ray reaches that is not a perfect mirror or glass, with their
-// variances, from a few camera samples that use the render's own sampler streams (so a
-// defocused or antialiased edge is blurred in the features as in the image), and go on
-// past them where the render has fewer.
+// variances, from a few camera samples drawn by the render's own sampler (so a defocused
+// or antialiased edge is blurred in the features as in the image).
 #pragma once
 #include "core/image.h"
 
@@ -15,15 +14,16 @@ struct GBuffer {
     Image normal, normalVar;  ///< mean world-space shading normal (xyz in rgb), and its variance
 };
 
-/// Camera samples per pixel of the denoiser's feature pass: the render's first ones, and
-/// more than a render of fewer has. (Features of one sample per pixel, as a 1-spp render
-/// has, left the denoised image 2.6x further from the reference: MIS on the denoise
-/// test's scene, relative MSE 0.0172 against 0.0066.)
+/// Camera samples per pixel of the denoiser's feature pass, whatever the render's count:
+/// the render's first ones where it has more. (Features of one sample per pixel, as a
+/// 1-spp render has, left the denoised image 2.6x further from the reference: MIS on the
+/// denoise test's scene, relative MSE 0.0172 against 0.0066.)
 constexpr int kFeatureSpp = 16;
 
 /// Renders the features of the pixel window [x0, x0 + width) x [y0, y0 + height) with
-/// `spp` samples per pixel (past the scene sampler's count, its pattern is laid out for
-/// spp).
+/// `spp` samples per pixel. Where the scene's sampler has fewer, its pattern is laid out
+/// for spp (so with cmj or zsobol, whose patterns depend on the count, even the first
+/// samples are not the render's).
 ///
 /// - Albedo: the reflectance the surface's BSDF gives for the viewing direction,
 ///   estimated from four stratified BSDF samples per camera sample.
