@@ -1,6 +1,7 @@
 // The film and the render loop around it: passes, checkpoints written and read back
-// exactly, resumed renders equal to uninterrupted ones, and invalid samples counted,
-// dropped and reported.
+// exactly, resumed renders equal to uninterrupted ones (under a filter with negative lobes
+// too), signed samples' means and variances, and invalid samples counted, dropped and
+// reported.
 #include <gtest/gtest.h>
 #include <cmath>
 #include "core/resources.h"
@@ -80,9 +81,11 @@ TEST(Film, CheckpointRoundTripIsExact) {
     auto dir = test::tempDir("film");
     Film f(3, 2, 5, 4);
     PCG32 rng(1, 2);
+    f.allowNegativeWeights();  // (a filter with negative lobes)
     for (size_t i = 0; i < f.pixelCount(); ++i) {
         f.sum(i) = Color3(rng.nextFloat(), rng.nextFloat() * 1e-7f, rng.nextFloat() * 1e7f);
         f.count(i) = i % 3 ? 7 : 6;  // uneven, as after an interrupt
+        if (i % 4 == 1) f.setNegative(i, {2, Color3(rng.nextFloat(), rng.nextFloat() * 1e-5f, 3)});
     }
     RenderRecord rec{12345678901234ull, 16, "00ff00ff00ff00ff", 20, 10};
     std::string path = (dir / "cp.exr").string();
@@ -100,11 +103,16 @@ TEST(Film, CheckpointRoundTripIsExact) {
     ASSERT_EQ(g.height(), 4);
     for (size_t i = 0; i < f.pixelCount(); ++i) {
         EXPECT_EQ(g.count(i), f.count(i));
+        EXPECT_EQ(g.negative(i).count, f.negative(i).count);
+        NegativeSamples a = g.negative(i), b = f.negative(i);
+        EXPECT_EQ(std::memcmp(&a.sum, &b.sum, sizeof(Color3)), 0) << i;
         EXPECT_EQ(std::memcmp(&g.sum(i), &f.sum(i), sizeof(Color3)), 0) << i;
     }
-    // The image itself is the mean, readable by any EXR reader.
+    // The image itself is the mean, readable by any EXR reader: of pixel 1, whose samples
+    // are 5 of weight 1 and 2 of weight -1, the signed sum over 3.
     Image mean = Image::read(path);
-    EXPECT_FLOAT_EQ(mean.at(1, 0).b, f.sum(1).b / 7.0f);
+    EXPECT_FLOAT_EQ(mean.at(1, 0).b, f.sum(1).b / 3.0f);
+    EXPECT_FLOAT_EQ(mean.at(2, 0).b, f.sum(2).b / 7.0f);
     // A complete film stores only the mean, and resumes from mean x spp.
     for (size_t i = 0; i < f.pixelCount(); ++i) f.count(i) = 16;
     f.write({path}, rec, 0);
@@ -122,7 +130,13 @@ TEST(Film, CheckpointRoundTripIsExact) {
 }
 
 TEST(Film, ResumedRenderEqualsUninterrupted) {
-    auto scene = loadSceneFromString(kScene, "film.json", {false});
+  // The box, and a filter with negative lobes, whose checkpoints also hold the counts of
+  // negative samples (without them this fails).
+  for (const char *filter : {"box", "mitchell"}) {
+    SCOPED_TRACE(filter);
+    std::string text = kScene;
+    text.replace(text.find(R"("vfov": 40)"), 10, std::string(R"("vfov": 40, "filter": ")") + filter + "\"");
+    auto scene = loadSceneFromString(text, "film.json", {false});
     RenderOptions o;
     o.quiet = true;
     RenderStats st;
@@ -154,6 +168,89 @@ TEST(Film, ResumedRenderEqualsUninterrupted) {
     Film whole = makeFilm(scene->camera, o2);
     render(*scene, o2, whole, st);
     EXPECT_TRUE(test::sameBits(whole.varianceOfMean(), resumed.varianceOfMean()));
+    uint32_t negatives = 0;
+    for (size_t i = 0; i < whole.pixelCount(); ++i) negatives += whole.negative(i).count;
+    if (std::string(filter) == "box") EXPECT_EQ(negatives, 0u);
+    else EXPECT_GT(negatives, whole.totalSamples() / 50);  // (about 6% for Mitchell's)
+  }
+}
+
+// A pixel's value under signed weights is its signed sum over its signed count (so a flat
+// region is exactly flat at any spp); where the weights cancel, the mean of its samples.
+TEST(Film, SignedSamplesMeanIsTheWeightedMean) {
+    Film f(0, 0, 4, 1);
+    f.allowNegativeWeights();
+    auto pixel = [&](size_t i, std::vector<float> positive, std::vector<float> negative) {
+        NegativeSamples n;
+        for (float l : positive) f.sum(i) += Color3(l), f.sumSq(i) += Color3(l * l);
+        for (float l : negative) f.sum(i) = f.sum(i) - Color3(l), f.sumSq(i) += Color3(l * l), n.sum += Color3(l);
+        n.count = uint32_t(negative.size());
+        f.count(i) = uint32_t(positive.size() + negative.size());
+        f.setNegative(i, n);
+    };
+    pixel(0, {2, 2}, {2});     // flat: signed sum 2 over signed count 1
+    pixel(1, {1}, {3});        // the weights cancel: the mean, 2
+    pixel(2, {}, {4});         // one sample of weight -1
+    pixel(3, {1, 2, 6}, {3});  // signed sum 6 over signed count 2: 3
+    Image img = f.image();
+    EXPECT_EQ(img.at(0, 0).g, 2.0f);
+    EXPECT_EQ(img.at(1, 0).g, 2.0f);
+    EXPECT_EQ(img.at(2, 0).g, 4.0f);
+    EXPECT_EQ(img.at(3, 0).g, 3.0f);
+    // Variances: 0 for the flat pixel; where the weights cancel, the mean's (sample variance
+    // 2, over 2 samples); for pixel 3, the spread about 3, (4 + 1 + 9 + 0) / 3, over 4
+    // samples, over the mean weight 1/2 squared.
+    Image v = f.varianceOfMean();
+    EXPECT_EQ(v.at(0, 0).g, 0.0f);
+    EXPECT_FLOAT_EQ(v.at(1, 0).g, 1.0f);
+    EXPECT_FLOAT_EQ(v.at(3, 0).g, (14.0f / 3) / 4 / 0.25f);
+}
+
+// The signed mean's variance: over 20000 pixels of 64 samples, a tenth of them of weight
+// -1, the estimates average to the variance of the pixels' values, both where a sample's
+// radiance does not depend on its sign (the pixel's noise) and where it does (an edge in
+// the filter's negative lobe: those samples are brighter). Measured: 1.016 and 1.039 times
+// it (the delta method is first order, and at 64 samples reads a little high); with the
+// spread taken about the samples' plain mean instead of the signed mean, 1.001 and 2.06
+// times; without the mean weight's square, 0.63 and 0.62 times. The tolerance, 0.05, is
+// that first-order excess and the noise of a sample variance of 20000 values (1%).
+TEST(Film, SignedSamplesVarianceEstimatesTheMeansSpread) {
+    const int pixels = 20000, n = 64;
+    for (float edge : {0.0f, 1.0f}) {
+        SCOPED_TRACE(edge);
+        Film f(0, 0, pixels, 1);
+        f.allowNegativeWeights();
+        PCG32 rng(3, 9);
+        for (int p = 0; p < pixels; ++p) {
+            size_t i = size_t(p);
+            NegativeSamples neg;
+            for (int k = 0; k < n; ++k) {
+                float l = 1 + 0.5f * (rng.nextFloat() - 0.5f) * 3.4641016f;  // mean 1, sigma 0.5
+                bool negative = rng.nextFloat() < 0.1f;
+                if (negative) l += edge;
+                f.sum(i) = negative ? f.sum(i) - Color3(l) : f.sum(i) + Color3(l);
+                f.sumSq(i) += Color3(l * l);
+                if (negative) neg.count++, neg.sum += Color3(l);
+            }
+            f.count(i) = n;
+            f.setNegative(i, neg);
+        }
+        Image img = f.image(), var = f.varianceOfMean();
+        double m = 0, m2 = 0, predicted = 0;
+        for (int p = 0; p < pixels; ++p) {
+            double v = img.at(p, 0).r;
+            m += v / pixels;
+            m2 += v * v / pixels;
+            predicted += var.at(p, 0).r / pixels;
+        }
+        double empirical = (m2 - m * m) * pixels / (pixels - 1);
+        // The signed mean's expectation, (0.9 - 0.1 (1 + edge)) / 0.8, less the ratio's bias
+        // to first order, (R Var(s) - Cov(s L, s)) / (n E[s]^2) (0 where the radiance does
+        // not depend on the sign; -0.0055 for the edge).
+        double r = (0.9 - 0.1 * (1 + edge)) / 0.8, cov = 0.9 + 0.1 * (1 + edge) - r * 0.8 * 0.8;
+        EXPECT_NEAR(m, r + (r * 0.36 - cov) / (n * 0.64), 4 * std::sqrt(empirical / pixels));
+        EXPECT_NEAR(predicted / empirical, 1, 0.05);
+    }
 }
 
 TEST(Film, InvalidSamplesAreCountedDroppedAndReported) {

@@ -10,6 +10,8 @@
 #include <OpenEXR/ImfVecAttribute.h>
 #include <unistd.h>
 #include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <stdexcept>
 #include "core/resources.h"
@@ -27,6 +29,13 @@ Film::Film(int x0, int y0, int width, int height) : x0_(x0), y0_(y0), width_(wid
     count_.assign(n, 0);
 }
 
+void Film::allowNegativeWeights() {
+    if (!negative_.empty() || count_.empty()) return;
+    checkMemory(uint64_t(count_.size()) * sizeof(NegativeSamples), "a " + std::to_string(width_) + "x" +
+                                                                      std::to_string(height_) + " image's negative samples");
+    negative_.assign(count_.size(), NegativeSamples());
+}
+
 uint32_t Film::minCount() const { return count_.empty() ? 0 : *std::min_element(count_.begin(), count_.end()); }
 uint32_t Film::maxCount() const { return count_.empty() ? 0 : *std::max_element(count_.begin(), count_.end()); }
 
@@ -36,10 +45,37 @@ uint64_t Film::totalSamples() const {
     return t;
 }
 
+Color3 Film::mean(size_t i) const {
+    uint32_t n = count_[i];
+    if (n == 0) return Color3(0);
+    NegativeSamples neg = negative(i);
+    if (neg.count == 0) return sum_[i] / float(n);
+    int64_t weight = int64_t(n) - 2 * int64_t(neg.count);
+    if (weight != 0) return sum_[i] / float(weight);
+    return (sum_[i] + neg.sum * 2) / float(n);
+}
+
+Color3 Film::meanVariance(size_t i) const {
+    uint32_t n = count_[i];
+    NegativeSamples neg = negative(i);
+    if (neg.count == 0) return musa::varianceOfMean(sum_[i], sumSq_[i], n);
+    if (n < 2) return Color3(0);
+    Color3 all = sum_[i] + neg.sum * 2;  // of every sample's radiance, unsigned
+    int64_t weight = int64_t(n) - 2 * int64_t(neg.count);
+    if (weight == 0) return musa::varianceOfMean(all, sumSq_[i], n);  // of the mean that stands in
+    // The delta method for the ratio of the signed sum to the signed count: the samples'
+    // spread about the signed mean R, sum (L - R)^2 / (n - 1), over n, over the mean
+    // weight squared.
+    float fn = float(n), meanWeight = float(weight) / fn;
+    Color3 r = sum_[i] / float(weight), m = all / fn;
+    Color3 spread = (sumSq_[i] / fn - r * m * 2 + r * r) * (fn / (fn - 1));
+    Color3 v = spread / (fn * meanWeight * meanWeight);
+    return Color3(std::max(v.r, 0.f), std::max(v.g, 0.f), std::max(v.b, 0.f));
+}
+
 Image Film::image() const {
     Image img(width_, height_);
-    for (size_t i = 0; i < count_.size(); ++i)
-        if (count_[i]) img.pixels()[i] = sum_[i] / float(count_[i]);
+    for (size_t i = 0; i < count_.size(); ++i) img.pixels()[i] = mean(i);
     return img;
 }
 
@@ -49,7 +85,7 @@ Image Film::varianceOfMean() const {
         for (int x = 0; x < width_; ++x) {
             size_t i = index(x, y);
             if (count_[i] != 1) {  // (of no sample: 0)
-                var.pixels()[i] = musa::varianceOfMean(sum_[i], sumSq_[i], count_[i]);
+                var.pixels()[i] = meanVariance(i);
                 continue;
             }
             // One sample cannot show its spread: half the squared difference from the
@@ -63,7 +99,7 @@ Image Film::varianceOfMean() const {
             size_t q = qx >= 0 ? index(qx, y) : i;
             Color3 v = sum_[i] * sum_[i];  // (alone: nothing better is known)
             if (q != i && count_[q] > 0) {
-                Color3 d = sum_[i] - sum_[q] / float(count_[q]);
+                Color3 d = mean(i) - mean(q);
                 v = d * d * 0.5f;
             }
             var.pixels()[i] = v;
@@ -96,6 +132,13 @@ void writeExrAtomically(const std::string &path, const Film &film, const Image &
         for (const char *c : squares) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
         header.channels().insert("musa.spp", Imf::Channel(Imf::UINT));
     }
+    // The samples of weight -1, under a filter with negative lobes (written only then).
+    const char *negSums[] = {"musa.negsum.R", "musa.negsum.G", "musa.negsum.B"};
+    bool signedSums = !complete && film.allowsNegativeWeights();
+    if (signedSums) {
+        header.channels().insert("musa.negative", Imf::Channel(Imf::UINT));
+        for (const char *c : negSums) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+    }
     Imf::FrameBuffer fb;
     ptrdiff_t origin = ptrdiff_t(film.x0()) + ptrdiff_t(film.y0()) * w;
     auto slice = [&](const void *base, Imf::PixelType t, size_t xs, size_t off) {
@@ -110,10 +153,19 @@ void writeExrAtomically(const std::string &path, const Film &film, const Image &
         }
     }
     std::vector<uint32_t> counts;
+    std::vector<NegativeSamples> negatives;
     if (!complete) {
         counts.resize(film.pixelCount());
         for (size_t i = 0; i < counts.size(); ++i) counts[i] = film.count(i);
         fb.insert("musa.spp", slice(counts.data(), Imf::UINT, sizeof(uint32_t), 0));
+    }
+    if (signedSums) {
+        negatives.resize(film.pixelCount());
+        for (size_t i = 0; i < negatives.size(); ++i) negatives[i] = film.negative(i);
+        const size_t xs = sizeof(NegativeSamples);
+        fb.insert("musa.negative", slice(negatives.data(), Imf::UINT, xs, offsetof(NegativeSamples, count)));
+        for (int c = 0; c < 3; ++c)
+            fb.insert(negSums[c], slice(negatives.data(), Imf::FLOAT, xs, offsetof(NegativeSamples, sum) + size_t(c) * sizeof(float)));
     }
     writeAtomically(path, [&](const std::string &tmp) {
         Imf::OutputFile file(tmp.c_str(), header);
@@ -184,10 +236,28 @@ Film Film::readCheckpoint(const std::string &path, RenderRecord &rec) {
                 fb.insert(squares[c], slice(&film.sumSq(0), Imf::FLOAT, sizeof(Color3), size_t(c) * sizeof(float)));
         }
         if (exact) fb.insert("musa.spp", slice(counts.data(), Imf::UINT, sizeof(uint32_t), 0));
+        // Samples of weight -1 (a finished image resumes as if all its samples had weight 1).
+        const char *negSums[] = {"musa.negsum.R", "musa.negsum.G", "musa.negsum.B"};
+        std::vector<NegativeSamples> negatives;
+        if (exact && hd.channels().findChannel("musa.negative")) {
+            for (const char *c : negSums)
+                if (!hd.channels().findChannel(c)) throw std::runtime_error(std::string("no channel ") + c + " beside musa.negative");
+            film.allowNegativeWeights();
+            negatives.resize(film.pixelCount());
+            const size_t xs = sizeof(NegativeSamples);
+            fb.insert("musa.negative", slice(negatives.data(), Imf::UINT, xs, offsetof(NegativeSamples, count)));
+            for (int c = 0; c < 3; ++c)
+                fb.insert(negSums[c], slice(negatives.data(), Imf::FLOAT, xs, offsetof(NegativeSamples, sum) + size_t(c) * sizeof(float)));
+        }
         file.setFrameBuffer(fb);
         file.readPixels(dw.min.y, dw.max.y);
         for (size_t i = 0; i < film.pixelCount(); ++i) {
             film.count(i) = counts[i];
+            if (!negatives.empty()) {
+                if (negatives[i].count > counts[i] || !negatives[i].sum.isFinite())
+                    throw std::runtime_error("a pixel's negative samples are more than its samples, or not finite");
+                film.setNegative(i, negatives[i]);
+            }
             if (!exact) film.sum(i) = mean[i] * float(counts[i]);
             if (!film.hasVariance_) film.sumSq(i) = film.sum(i) * film.sum(i) / float(std::max(counts[i], 1u));
             if (!film.sum(i).isFinite() || !film.sumSq(i).isFinite())

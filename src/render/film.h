@@ -1,6 +1,9 @@
 // The film: accumulated radiance of a pixel window (the whole image or a crop) as
 // per-pixel RGB sums, sums of squares (for the variance the denoiser needs) and sample
-// counts. Samples are added to a pixel's running sum in
+// counts. Under a pixel filter with negative lobes a sample may have weight -1
+// (render/pixel_filter.h): the sum is then signed, the pixel also keeps the count and the
+// radiance sum of its negative samples, and its value is the signed sum over the signed
+// count (pbrt-v4's weighted mean). Samples are added to a pixel's running sum in
 // sample-index order, so the sums do not depend on how the render was split into passes
 // or threads, and a render resumed from a checkpoint that stored them ends bit-identical
 // to one that ran straight through.
@@ -30,6 +33,13 @@ inline Color3 varianceOfMean(const Color3 &sum, const Color3 &sumSq, uint32_t n)
     return Color3(std::max(v.r, 0.f), std::max(v.g, 0.f), std::max(v.b, 0.f));
 }
 
+/// A pixel's samples of weight -1 (under a filter with negative lobes): how many, and the
+/// sum of their radiance.
+struct NegativeSamples {
+    uint32_t count = 0;
+    Color3 sum = Color3(0);
+};
+
 class Film {
 public:
     Film() = default;
@@ -48,15 +58,28 @@ public:
     const Color3 &sumSq(size_t i) const { return sumSq_[i]; }
     uint32_t &count(size_t i) { return count_[i]; }
     uint32_t count(size_t i) const { return count_[i]; }
+    /// Makes room for samples of weight -1 (a pixel filter with negative lobes), none yet.
+    void allowNegativeWeights();
+    bool allowsNegativeWeights() const { return !negative_.empty(); }
+    /// The pixel's samples of weight -1 (none unless allowed).
+    NegativeSamples negative(size_t i) const { return negative_.empty() ? NegativeSamples() : negative_[i]; }
+    void setNegative(size_t i, const NegativeSamples &n) { negative_[i] = n; }
+    /// The pixel's value: its sum over its count, or with samples of weight -1 its signed
+    /// sum over its signed count (the sum holds the negative samples subtracted); black
+    /// without samples. Where the weights cancel (as many negative samples as positive,
+    /// which a few spp of Mitchell or Lanczos draw), the mean of its samples' radiance.
+    Color3 mean(size_t i) const;
     size_t pixelCount() const { return count_.size(); }
 
     uint32_t minCount() const;
     uint32_t maxCount() const;
     uint64_t totalSamples() const;
-    /// Mean radiance per pixel (black where no sample was taken).
+    /// mean() of every pixel.
     Image image() const;
     /// Per channel, the variance of each pixel's mean: the sample variance over the
-    /// count, from the sums of squares. A pixel of one sample gets half its squared
+    /// count, from the sums of squares (with samples of weight -1, of the signed mean to
+    /// first order: the samples' spread about it over the count, divided by the squared
+    /// mean weight). A pixel of one sample gets half its squared
     /// difference from its row neighbour's mean (the next pixel's, or the previous one's
     /// at the row's end), or its mean squared if it has none; a pixel of no sample, 0.
     Image varianceOfMean() const;
@@ -74,10 +97,13 @@ public:
     static Film readCheckpoint(const std::string &path, RenderRecord &record);
 
 private:
+    /// The variance of pixel i's mean (of at least two samples).
+    Color3 meanVariance(size_t i) const;
     int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;
     std::vector<Color3> sum_, sumSq_;
     bool hasVariance_ = true;
     std::vector<uint32_t> count_;
+    std::vector<NegativeSamples> negative_;  // empty unless allowNegativeWeights()
 };
 
 }  // namespace musa

@@ -46,6 +46,32 @@ PixelFilter PixelFilter::gaussian(float sigma, float radius) {
     return f;
 }
 
+namespace {
+/// Points 1/256 pixel apart across the diameter, for profiles with detail at the pixel's
+/// scale (Mitchell's cubic pieces, the sinc's lobes; their kinks in |profile| where it
+/// changes sign fall within one step).
+int finePoints(float radius) { return int(std::clamp(std::ceil(double(radius) * 512.0) + 1, 257.0, 16385.0)); }
+}  // namespace
+
+PixelFilter PixelFilter::mitchell(float radius, float b, float c) {
+    PixelFilter f;
+    f.type_ = Type::Mitchell;
+    f.radius_ = radius;
+    f.b_ = b;
+    f.c_ = c;
+    f.profile_ = tabulate(radius, finePoints(radius), [&](float x) { return std::abs(f.profile(x)); });
+    return f;
+}
+
+PixelFilter PixelFilter::lanczosSinc(float radius, float tau) {
+    PixelFilter f;
+    f.type_ = Type::LanczosSinc;
+    f.radius_ = radius;
+    f.sigma_ = tau;
+    f.profile_ = tabulate(radius, finePoints(radius), [&](float x) { return std::abs(f.profile(x)); });
+    return f;
+}
+
 float PixelFilter::profile(float x) const {
     float a = std::abs(x);
     if (!(a <= radius_)) return 0;
@@ -56,13 +82,27 @@ float PixelFilter::profile(float x) const {
             float k = -0.5f / (sigma_ * sigma_);
             return std::max(0.0f, std::exp(k * a * a) - std::exp(k * radius_ * radius_));
         }
+        case Type::Mitchell: {  // the cubic on [0, 2], stretched to the radius
+            float t = 2 * a / radius_, b = b_, c = c_;
+            if (t > 1)
+                return (((-b - 6 * c) * t + (6 * b + 30 * c)) * t + (-12 * b - 48 * c)) * t * (1.0f / 6) +
+                       (8 * b + 24 * c) * (1.0f / 6);
+            return ((12 - 9 * b - 6 * c) * t * t * t + (-18 + 12 * b + 6 * c) * t * t + (6 - 2 * b)) * (1.0f / 6);
+        }
+        case Type::LanczosSinc: {
+            auto sinc = [](float v) {
+                float pv = kPi * v;
+                return std::abs(v) < 1e-4f ? 1 - pv * pv * (1.0f / 6) : std::sin(pv) / pv;
+            };
+            return sinc(a) * sinc(a / sigma_);
+        }
     }
     return 0;
 }
 
 Vec2f PixelFilter::sampleOffset(Vec2f u) const {
     if (type_ == Type::Box) return Vec2f(radius_ * (2 * u.x - 1), radius_ * (2 * u.y - 1));
-    // Separable: each axis from its own uniform, by the tabulated profile's inverse cdf.
+    // Separable (|f| is a product too): each axis from its own uniform, by the tabulated profile's inverse cdf.
     float x = 0.5f, y = 0.5f, pdf;
     profile_->sample(u.x, x, pdf);
     profile_->sample(u.y, y, pdf);
@@ -84,6 +124,12 @@ std::string PixelFilter::describe() const {
         case Type::Tent: std::snprintf(buf, sizeof buf, "tent (radius %g)", double(radius_)); break;
         case Type::Gaussian:
             std::snprintf(buf, sizeof buf, "gaussian (sigma %g, radius %g)", double(sigma_), double(radius_));
+            break;
+        case Type::Mitchell:
+            std::snprintf(buf, sizeof buf, "mitchell (B %g, C %g, radius %g)", double(b_), double(c_), double(radius_));
+            break;
+        case Type::LanczosSinc:
+            std::snprintf(buf, sizeof buf, "lanczos sinc (radius %g, tau %g)", double(radius_), double(sigma_));
             break;
     }
     return buf;

@@ -27,6 +27,8 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
     const uint32_t spp = uint32_t(scene.sampler->samplesPerPixel());
     stats = RenderStats();
     scene.integrator->preprocess(scene);
+    const bool signedWeights = cam.filter().hasNegativeLobes();
+    if (signedWeights) film.allowNegativeWeights();
 
     uint64_t remaining = 0;
     for (size_t i = 0; i < film.pixelCount(); ++i) remaining += spp - std::min(spp, film.count(i));
@@ -47,24 +49,33 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
                 size_t i = film.index(px, py);
                 Color3 sum = film.sum(i), sumSq = film.sumSq(i);
                 uint32_t s = film.count(i);
+                NegativeSamples neg = film.negative(i);
                 for (; s < passEnd; ++s) {
                     sampler.startPixelSample(x, y, int(s));
-                    Vec2f filmPos = cam.filter().filmPosition(x, y, sampler.next2D());
+                    bool negative;  // of weight -1 (a filter's negative lobe)
+                    Vec2f filmPos = cam.filter().filmPosition(x, y, sampler.next2D(), negative);
+                    neg.count += negative;
                     Vec2f lens = sampler.next2D();
                     Ray ray = cam.generateRay(filmPos, lens);
                     Color3 L = scene.integrator->Li(scene, sampler, ray);
                     ++taken;
                     if (!L.isFinite() || L.r < 0 || L.g < 0 || L.b < 0) {
-                        ++bad;  // dropped: counts as black, so the estimate stays consistent
+                        ++bad;  // dropped: counts as black (of its weight), so the estimate stays consistent
                         size_t cur = firstInvalid.load();
                         while (i < cur && !firstInvalid.compare_exchange_weak(cur, i)) {
                         }
                         continue;
                     }
-                    sum += L;
+                    if (negative) {
+                        sum = sum - L;
+                        neg.sum += L;
+                    } else {
+                        sum += L;
+                    }
                     sumSq += L * L;
                 }
                 film.sum(i) = sum;
+                if (signedWeights) film.setNegative(i, neg);
                 film.sumSq(i) = sumSq;
                 film.count(i) = std::max(film.count(i), passEnd);
             }

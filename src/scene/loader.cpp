@@ -125,12 +125,40 @@ PixelFilter makePixelFilter(const std::string &type, const Props *p, const Props
         if (!(f.pdf(Vec2f(0, 0)) > 0)) p->fail("the gaussian's radius is too small for its sigma", {"radius"});
         return f;
     }
-    static const std::vector<std::string> negative = {"mitchell", "lanczos", "sinc", "catmullrom", "lanczos_sinc"};
-    if (std::find(negative.begin(), negative.end(), type) != negative.end())
-        c.failAt(typeAt, "pixel filter \"" + type +
-                             "\" has negative lobes, which musa does not offer (each sample counts for its own "
-                             "pixel with weight 1); use \"gaussian\", \"tent\" or \"box\"");
-    c.failAt(typeAt, "unknown pixel filter type \"" + type + "\"" + didYouMean(type, {"box", "tent", "triangle", "gaussian"}));
+    // Filters with negative lobes: pbrt-v4's "mitchell" (radius 2, B = C = 1/3) and "sinc"
+    // (radius 4, tau 3); Mitsuba 3's "mitchell" (radius 2), "catmullrom" (B 0, C 1/2) and
+    // "lanczos" (3 lobes: radius and tau).
+    PixelFilter f;
+    if (type == "mitchell" || type == "catmullrom" || type == "catmull_rom") {
+        bool catmull = type != "mitchell";
+        float b = catmull ? 0 : 1.0f / 3, c0 = catmull ? 0.5f : 1.0f / 3;
+        if (p && !catmull) {
+            b = p->getFloat({"B"}, b);
+            c0 = p->getFloat({"C"}, c0);
+        }
+        f = PixelFilter::mitchell(filterRadius(p, 2), b, c0);
+    } else if (type == "sinc" || type == "lanczos_sinc" || type == "lanczos") {
+        float radius = 4, tau = 3;
+        if (type == "lanczos") {
+            int lobes = p ? p->getInt({"lobes"}, 3) : 3;
+            if (lobes < 1 || float(lobes) > kMaxFilterRadius)
+                p->fail("expected 1 to " + std::to_string(int(kMaxFilterRadius)) + " lobes, got " + std::to_string(lobes), {"lobes"});
+            radius = tau = float(lobes);
+        } else if (p) {
+            tau = p->getPositive({"tau"}, tau);
+        }
+        f = PixelFilter::lanczosSinc(type == "lanczos" ? radius : filterRadius(p, radius), tau);
+    } else {
+        c.failAt(typeAt, "unknown pixel filter type \"" + type + "\"" +
+                             didYouMean(type, {"box", "tent", "triangle", "gaussian", "mitchell", "catmullrom", "lanczos", "sinc"}));
+    }
+    // A pixel's value is its samples' signed mean: the filter must be positive at its centre
+    // and in all.
+    double integral = 0;
+    for (int k = 0; k < 4096; ++k) integral += f.evaluate(Vec2f(f.radius() * (float(k) + 0.5f) / 2048 - f.radius(), 0));
+    if (!(f.evaluate(Vec2f(0, 0)) > 0) || !(integral > 0))
+        c.failAt(typeAt, "pixel filter \"" + f.describe() + "\" is not positive at its centre or does not integrate to a positive value");
+    return f;
 }
 
 /// The camera's "filter": a type name, or an object with a "type" and the filter's keys.

@@ -75,8 +75,10 @@ case("camera_up_parallel", '{"camera": {"transform": {"from": [0, 5, 0], "at": [
      "parallel")
 case("camera_filter_unknown", '{"camera": {"filter": "gausian"}}',
      'camera.filter: unknown pixel filter type "gausian" (did you mean "gaussian"?)')
-case("camera_filter_negative_lobes", '{"camera": {"filter": {"type": "mitchell"}}}',
-     'camera.filter.type: pixel filter "mitchell" has negative lobes')
+case("camera_filter_negative_centre", '{"camera": {"filter": {"type": "mitchell", "B": 4}}}',
+     'camera.filter.type: pixel filter "mitchell (B 4, C 0.333333, radius 2)" is not positive at its centre')
+case("camera_filter_lobes_zero", '{"camera": {"filter": {"type": "lanczos", "lobes": 0}}}',
+     "camera.filter.lobes: expected 1 to 32 lobes, got 0")
 case("camera_filter_radius_huge", '{"camera": {"filter": {"type": "gaussian", "radius": 100}}}',
      "camera.filter.radius: expected a filter radius of at most 32 pixels, got 100")
 case("camera_filter_radius_zero", '{"camera": {"filter": {"type": "box", "radius": 0}}}',
