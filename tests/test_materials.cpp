@@ -48,6 +48,9 @@ const Case kCases[] = {
     {"rough_dielectric_beckmann", R"({"type": "roughdielectric", "alpha": 0.3, "int_ior": "bk7", "distribution": "beckmann"})"},
     {"rough_dielectric", R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.4})"},
     {"rough_dielectric_water", R"({"type": "rough_dielectric", "ior": 1.33, "roughness": 0.35})"},
+    {"rough_dielectric_alpha_uv", R"({"type": "roughdielectric", "int_ior": "bk7", "alpha_u": 0.05, "alpha_v": 0.4})"},
+    {"rough_dielectric_rotated", R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.5, "anisotropy": 0.7,
+                                     "rotation": 0.15})"},
     {"oren_nayar_05", R"({"type": "diffuse", "color": 1, "roughness": 0.5})"},
     {"oren_nayar_1", R"({"type": "diffuse", "color": 1, "roughness": 1})"},
     {"add", R"({"type": "add", "a": {"type": "diffuse", "color": 0.4},
@@ -89,12 +92,15 @@ void expectIntegralIsAcceptance(const test::Chi2Result &r, const std::string &wh
 
 /// Two materials meant to be one lobe agree in eval and pdf at random pairs of directions,
 /// and a third meant to differ does differ somewhere (by more than 0.05).
-void expectSameLobe(const Material &a, const Material &b, const Material &other, const std::string &what) {
+void expectSameLobe(const Material &a, const Material &b, const Material &other, const std::string &what,
+                    bool transmits = false) {
     SurfaceHit h;
     PCG32 rng(4, 2);
     float differs = 0;
     for (int i = 0; i < 200; ++i) {
         Vec3f wo = warp::squareToCosineHemisphere(rng.next2D()), wi = warp::squareToCosineHemisphere(rng.next2D());
+        if (transmits && i % 2) wi.z = -wi.z;  // (and from inside too)
+        if (transmits && i % 4 >= 2) wo.z = -wo.z;
         float x = a.eval(h, wo, wi).g, y = b.eval(h, wo, wi).g;
         EXPECT_NEAR(x, y, 1e-4f * (1 + y)) << what;
         float pa = a.pdf(h, wo, wi), pb = b.pdf(h, wo, wi);
@@ -560,12 +566,34 @@ TEST(Blend, AmountPicksB) {
 }
 
 TEST(RoughDielectric, SampleMatchesPdfFromInside) {
-    MaterialPtr m = test::makeMaterial(R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.4})");
-    for (float deg : {20.0f, 55.0f}) {  // below and beyond the critical angle (41.8 degrees)
-        auto r = chi2Bsdf(*m, Vec3f(std::sin(radians(deg)), 0, -std::cos(radians(deg))), 2);
-        EXPECT_TRUE(r.passed) << deg << ": " << r.message;
-        expectIntegralIsAcceptance(r, "from inside at " + std::to_string(deg));
+    for (const char *json : {R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.4})",
+                             R"({"type": "rough_dielectric", "ior": 1.5, "alpha_u": 0.3, "alpha_v": 0.08})"}) {
+        MaterialPtr m = test::makeMaterial(json);
+        for (float deg : {20.0f, 55.0f}) {  // below and beyond the critical angle (41.8 degrees)
+            auto r = chi2Bsdf(*m, Vec3f(std::sin(radians(deg)), 0, -std::cos(radians(deg))), 4);
+            EXPECT_TRUE(r.passed) << json << " " << deg << ": " << r.message;
+            expectIntegralIsAcceptance(r, std::string(json) + " from inside at " + std::to_string(deg));
+        }
     }
+}
+
+// Anisotropic rough glass takes rough_conductor's conventions, reflected and refracted
+// alike: a quarter turn of a lobe stretched along the tangent is the one stretched along
+// the bitangent, and Mitsuba 3's alpha_u and alpha_v are the lobe's two alphas.
+TEST(RoughDielectric, AnisotropyIsTheConductorsBothWays) {
+    auto glass = [](const std::string &keys) {
+        return test::makeMaterial(R"({"type": "rough_dielectric", "ior": 1.5, )" + keys + "}");
+    };
+    expectSameLobe(*glass(R"("roughness": 0.5, "anisotropy": 0.6, "rotation": 0.25)"),
+                   *glass(R"("roughness": 0.5, "anisotropy": -0.6)"), *glass(R"("roughness": 0.5, "anisotropy": 0.6)"),
+                   "a quarter turn", true);
+    float a = 0.2f, k = std::sqrt(0.55f);  // anisotropy 0.5: alpha / k along u, alpha k along v
+    expectSameLobe(*glass(R"("alpha_u": )" + std::to_string(a / k) + R"(, "alpha_v": )" + std::to_string(a * k)),
+                   *glass(R"("alpha": 0.2, "anisotropy": 0.5)"),
+                   *glass(R"("alpha_v": )" + std::to_string(a / k) + R"(, "alpha_u": )" + std::to_string(a * k)),
+                   "alpha_u, alpha_v", true);
+    EXPECT_THROW(glass(R"("alpha_u": 0.1, "roughness": 0.3)"), SceneError);
+    EXPECT_THROW(glass(R"("anisotropy": -1.5)"), SceneError);
 }
 
 TEST(RoughDielectric, TransmitsAndReflects) {

@@ -1,12 +1,10 @@
 // Metals. Rough: a microfacet (GGX or Beckmann) conductor, f = F(wo.m) D(m) G(wo, wi) / (4 cos_o cos_i),
-// sampled by visible normals; `roughness` r gives alpha = r^2 (`alpha` sets it directly);
-// `anisotropy` in [-1, 1] stretches it along the tangent (> 0) or the bitangent (< 0), and
-// `rotation` (in turns, Blender's) turns that stretch about the normal. Smooth
+// sampled by visible normals; `roughness` r gives alpha = r^2 (`alpha` sets it directly),
+// anisotropic as AnisotropicRoughness reads it (materials/factories.h). Smooth
 // ("conductor", darts' exporter and Mitsuba 3): a mirror weighted by the Fresnel reflectance. Fresnel, for both: complex (eta, k) from `material`
 // presets or given directly, else Schlick with `albedo` (or `color`, the exporter's) as
 // the reflectance at normal incidence.
 #include <map>
-#include <optional>
 #include "materials/factories.h"
 #include "materials/microfacet.h"
 #include "scene/load_context.h"
@@ -49,12 +47,8 @@ struct ConductorFresnel {
 
 class RoughConductor final : public Material {
 public:
-    /// roughnessV: the bitangent's own alpha (Mitsuba's alpha_v, with roughness as alpha_u),
-    /// instead of the anisotropy.
-    RoughConductor(ConductorFresnel fresnel, Roughness roughness, std::optional<Roughness> roughnessV, float anisotropy,
-                   float rotation)
-        : fresnel_(std::move(fresnel)), rough_(std::move(roughness)), roughV_(std::move(roughnessV)), aniso_(anisotropy),
-          rotCos_(std::cos(2 * kPi * rotation)), rotSin_(std::sin(2 * kPi * rotation)) {}
+    RoughConductor(ConductorFresnel fresnel, AnisotropicRoughness roughness)
+        : fresnel_(std::move(fresnel)), rough_(std::move(roughness)) {}
 
     bool sample(const SurfaceHit &h, const Vec3f &woShading, Vec2f u, float, BSDFSample &s) const override {
         if (woShading.z <= 0) return false;
@@ -85,21 +79,11 @@ public:
     }
 
 private:
-    Microfacet dist(const SurfaceHit &h) const {
-        float a = rough_.alpha(h);
-        if (roughV_) return Microfacet(a, roughV_->alpha(h), rough_.kind).at(h.regularize);
-        float k = std::sqrt(1 - 0.9f * std::abs(aniso_));  // pbrt/Disney-style anisotropy
-        if (aniso_ < 0) k = 1 / k;                          // (Blender's sign: along the bitangent)
-        return Microfacet(a / k, a * k, rough_.kind).at(h.regularize);
-    }
-    /// The lobe's frame is the shading frame turned about the normal by the rotation.
-    Vec3f toLobe(const Vec3f &v) const { return {rotCos_ * v.x + rotSin_ * v.y, -rotSin_ * v.x + rotCos_ * v.y, v.z}; }
-    Vec3f fromLobe(const Vec3f &v) const { return {rotCos_ * v.x - rotSin_ * v.y, rotSin_ * v.x + rotCos_ * v.y, v.z}; }
+    Microfacet dist(const SurfaceHit &h) const { return rough_.at(h); }
+    Vec3f toLobe(const Vec3f &v) const { return rough_.toLobe(v); }
+    Vec3f fromLobe(const Vec3f &v) const { return rough_.fromLobe(v); }
     ConductorFresnel fresnel_;
-    Roughness rough_;
-    std::optional<Roughness> roughV_;
-    float aniso_;
-    float rotCos_, rotSin_;
+    AnisotropicRoughness rough_;
 };
 
 class SmoothConductor final : public DeltaMaterial {
@@ -151,24 +135,8 @@ ConductorFresnel readFresnel(const Props &p, LoadContext &ctx) {
 }  // namespace
 
 MaterialPtr createRoughConductor(const Props &p, LoadContext &ctx) {
-    Roughness rough = readRoughness(p, ctx);
-    std::optional<Roughness> roughV;
-    if (p.has({"alpha_u"}) || p.has({"alpha_v"})) {  // Mitsuba 3's two alphas (default 0.1 each)
-        for (const char *other : {"alpha", "roughness", "anisotropy"})
-            if (p.has({other}))
-                p.fail("alpha_u and alpha_v are the lobe's two alphas: give them, or alpha or roughness (with anisotropy), "
-                       "not both",
-                       {other});
-        rough.texture = ctx.texture(p, {"alpha_u"}, Color3(0.1f));
-        rough.isAlpha = true;
-        roughV = Roughness{ctx.texture(p, {"alpha_v"}, Color3(0.1f)), true, rough.kind};
-    }
-    float aniso = p.getFloat({"anisotropy"}, 0);
-    if (!(aniso >= -1 && aniso <= 1)) p.fail("expected anisotropy in [-1, 1]", {"anisotropy"});
-    float rotation = p.getFloat({"rotation"}, 0);  // of the lobe about the normal, in turns (Blender's)
-    if (!std::isfinite(rotation)) p.fail("expected a finite rotation (in turns)", {"rotation"});
-    return std::make_shared<RoughConductor>(readFresnel(p, ctx), std::move(rough), std::move(roughV), aniso,
-                                            rotation - std::floor(rotation));
+    AnisotropicRoughness rough = readAnisotropicRoughness(p, ctx);
+    return std::make_shared<RoughConductor>(readFresnel(p, ctx), std::move(rough));
 }
 
 MaterialPtr createConductor(const Props &p, LoadContext &ctx) { return std::make_shared<SmoothConductor>(readFresnel(p, ctx)); }

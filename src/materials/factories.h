@@ -1,5 +1,6 @@
 // Factories of the built-in materials (listed in materials/registry.cpp).
 #pragma once
+#include <optional>
 #include "materials/material.h"
 #include "materials/microfacet.h"
 #include "scene/props.h"
@@ -65,6 +66,26 @@ struct Roughness {
 /// also `trowbridge_reitz`) or `beckmann`; Blender's `multi_ggx` and others are read as ggx
 /// with a warning.
 Roughness readRoughness(const Props &p, LoadContext &ctx);
+
+/// The roughness of a microfacet lobe that may be anisotropic (rough_conductor,
+/// rough_dielectric): `u` along the tangent dp/du, and either Mitsuba 3's own alpha `v`
+/// along the bitangent, or Blender's `anisotropy` in [-1, 1], which stretches an isotropic
+/// alpha along the tangent (> 0) or the bitangent (< 0); the lobe's frame is the shading
+/// frame turned about the normal by `rotation` (in turns, Blender's).
+struct AnisotropicRoughness {
+    Roughness u;
+    std::optional<Roughness> v;
+    float anisotropy = 0;
+    float rotCos = 1, rotSin = 0;
+    /// The distribution at a hit (regularized where the hit asks for it).
+    Microfacet at(const SurfaceHit &h) const;
+    /// A shading-frame direction in the lobe's frame, and back.
+    Vec3f toLobe(const Vec3f &d) const { return {rotCos * d.x + rotSin * d.y, -rotSin * d.x + rotCos * d.y, d.z}; }
+    Vec3f fromLobe(const Vec3f &d) const { return {rotCos * d.x - rotSin * d.y, rotSin * d.x + rotCos * d.y, d.z}; }
+};
+/// readRoughness(), or Mitsuba 3's `alpha_u` and `alpha_v` (textures, 0.1 each; not with
+/// `alpha`, `roughness` or `anisotropy`), with `anisotropy` (0) and `rotation` (0).
+AnisotropicRoughness readAnisotropicRoughness(const Props &p, LoadContext &ctx);
 
 /// Wraps `nested` with a normal map read from `normalsKey` (+ "strength", "flip_green").
 MaterialPtr makeNormalMapped(MaterialPtr nested, const Props &p, LoadContext &ctx, Keys normalsKey);

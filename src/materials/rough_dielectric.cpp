@@ -1,6 +1,7 @@
 // Rough glass: microfacet (GGX or Beckmann) reflection and refraction (Walter et al. 2007), sampled
-// by visible normals. Light may arrive from either side (eta flips inside). Radiance
-// carried through the interface is scaled by 1/eta^2, as for smooth `dielectric`.
+// by visible normals; anisotropic as rough_conductor (Mitsuba 3's alpha_u and alpha_v, or
+// Blender's anisotropy and rotation). Light may arrive from either side (eta flips inside).
+// Radiance carried through the interface is scaled by 1/eta^2, as for smooth `dielectric`.
 #include "materials/factories.h"
 #include "materials/fresnel.h"
 #include "materials/microfacet.h"
@@ -12,14 +13,14 @@ namespace musa {
 namespace {
 class RoughDielectric final : public Material {
 public:
-    RoughDielectric(float ior, Roughness roughness, DielectricTints tints)
+    RoughDielectric(float ior, AnisotropicRoughness roughness, DielectricTints tints)
         : ior_(ior), rough_(std::move(roughness)), tints_(std::move(tints)) {}
 
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
         if (wo.z == 0) return false;
         float side = wo.z > 0 ? 1.0f : -1.0f, eta = wo.z > 0 ? ior_ : 1 / ior_;
-        Vec3f o = wo * side;  // work above the surface
-        Microfacet d = dist(h);
+        Vec3f o = rough_.toLobe(wo * side);  // work above the surface, in the lobe's frame
+        Microfacet d = rough_.at(h);
         Vec3f m = d.sampleVisible(o, u);
         float cosOM = dot(o, m);
         if (!(cosOM > 0)) return false;
@@ -31,7 +32,7 @@ public:
         } else {
             if (!refract(o, m, eta, i) || i.z >= 0) return false;
         }
-        s.wi = i * side;
+        s.wi = rough_.fromLobe(i * side);
         s.pdf = pdf(h, wo, s.wi);
         if (!(s.pdf > 0)) return false;
         s.weight = eval(h, wo, s.wi) / s.pdf;
@@ -57,8 +58,8 @@ private:
     void lobe(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi, float *value, float *density) const {
         if (wo.z == 0 || wi.z == 0) return;
         float side = wo.z > 0 ? 1.0f : -1.0f, eta = wo.z > 0 ? ior_ : 1 / ior_;
-        Vec3f o = wo * side, i = wi * side;
-        Microfacet d = dist(h);
+        Vec3f o = rough_.toLobe(wo * side), i = rough_.toLobe(wi * side);
+        Microfacet d = rough_.at(h);
         bool reflection = i.z > 0;
         Vec3f m = reflection ? o + i : o + i * eta;  // (generalised) half vector
         float l = length(m);
@@ -82,18 +83,14 @@ private:
             if (density) *density = (1 - F) * d.pdfVisible(o, m) * eta * eta * std::abs(cosIM) / denom;
         }
     }
-    Microfacet dist(const SurfaceHit &h) const {
-        float a = rough_.alpha(h);
-        return Microfacet(a, a, rough_.kind).at(h.regularize);
-    }
     float ior_;
-    Roughness rough_;
+    AnisotropicRoughness rough_;
     DielectricTints tints_;
 };
 }  // namespace
 
 MaterialPtr createRoughDielectric(const Props &p, LoadContext &ctx) {
-    return std::make_shared<RoughDielectric>(readIor(p, 1.5f), readRoughness(p, ctx),
+    return std::make_shared<RoughDielectric>(readIor(p, 1.5f), readAnisotropicRoughness(p, ctx),
                                              readDielectricTints(p, ctx));
 }
 
