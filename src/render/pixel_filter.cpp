@@ -6,15 +6,13 @@
 
 namespace musa {
 
-namespace {
-/// The profile tabulated at n points across [-radius, radius], for PiecewiseLinear1D.
-template <typename F>
-std::shared_ptr<const PiecewiseLinear1D> tabulate(float radius, int n, F f) {
+void PixelFilter::tabulateProfile(int n) {
+    // |profile| at n points across [-radius, radius], for PiecewiseLinear1D (the absolute
+    // value: filters with negative lobes are drawn from it).
     std::vector<float> v(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) v[size_t(i)] = f(radius * (2 * float(i) / float(n - 1) - 1));
-    return std::make_shared<const PiecewiseLinear1D>(std::move(v));
+    for (int i = 0; i < n; ++i) v[size_t(i)] = std::abs(profile(radius_ * (2 * float(i) / float(n - 1) - 1)));
+    profile_ = std::make_shared<const PiecewiseLinear1D>(std::move(v));
 }
-}  // namespace
 
 PixelFilter PixelFilter::box(float radius) {
     PixelFilter f;
@@ -27,7 +25,7 @@ PixelFilter PixelFilter::tent(float radius) {
     f.type_ = Type::Tent;
     f.radius_ = radius;
     // Linear on either side of the centre: three points describe it exactly.
-    f.profile_ = tabulate(radius, 3, [&](float x) { return f.profile(x); });
+    f.tabulateProfile(3);
     return f;
 }
 
@@ -42,7 +40,7 @@ PixelFilter PixelFilter::gaussian(float sigma, float radius) {
     // their product.
     double ratio = double(radius) / double(sigma);
     int n = int(std::clamp(std::ceil(ratio * 128.0) + 1, 257.0, 16385.0));
-    f.profile_ = tabulate(radius, n, [&](float x) { return f.profile(x); });
+    f.tabulateProfile(n);
     return f;
 }
 
@@ -59,7 +57,7 @@ PixelFilter PixelFilter::mitchell(float radius, float b, float c) {
     f.radius_ = radius;
     f.b_ = b;
     f.c_ = c;
-    f.profile_ = tabulate(radius, finePoints(radius), [&](float x) { return std::abs(f.profile(x)); });
+    f.tabulateProfile(finePoints(radius));
     return f;
 }
 
@@ -68,7 +66,7 @@ PixelFilter PixelFilter::lanczosSinc(float radius, float tau) {
     f.type_ = Type::LanczosSinc;
     f.radius_ = radius;
     f.sigma_ = tau;
-    f.profile_ = tabulate(radius, finePoints(radius), [&](float x) { return std::abs(f.profile(x)); });
+    f.tabulateProfile(finePoints(radius));
     return f;
 }
 

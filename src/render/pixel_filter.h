@@ -81,6 +81,8 @@ public:
 private:
     /// The filter along one axis, at x pixels from the centre.
     float profile(float x) const;
+    /// Sets profile_ from the profile at n points.
+    void tabulateProfile(int n);
     Type type_ = Type::Box;
     float radius_ = 0.5f, sigma_ = 0.5f;  // sigma: the gaussian's, or the sinc window's tau
     float b_ = 1.0f / 3, c_ = 1.0f / 3;   // Mitchell's
