@@ -111,6 +111,8 @@ namespace {
 
 const char *const kSeed = "musaSeed", *const kTarget = "musaTargetSpp", *const kSpp = "musaSpp",
                   *const kScene = "musaSceneHash", *const kFull = "musaResolution";
+// The sums of the samples of weight -1 (beside their counts, "musa.negative").
+const char *const kNegativeSums[] = {"musa.negsum.R", "musa.negsum.G", "musa.negsum.B"};
 
 void writeExrAtomically(const std::string &path, const Film &film, const Image &mean, const RenderRecord &rec) {
     int w = film.width(), h = film.height();
@@ -133,11 +135,10 @@ void writeExrAtomically(const std::string &path, const Film &film, const Image &
         header.channels().insert("musa.spp", Imf::Channel(Imf::UINT));
     }
     // The samples of weight -1, under a filter with negative lobes (written only then).
-    const char *negSums[] = {"musa.negsum.R", "musa.negsum.G", "musa.negsum.B"};
     bool signedSums = !complete && film.allowsNegativeWeights();
     if (signedSums) {
         header.channels().insert("musa.negative", Imf::Channel(Imf::UINT));
-        for (const char *c : negSums) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+        for (const char *c : kNegativeSums) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
     }
     Imf::FrameBuffer fb;
     ptrdiff_t origin = ptrdiff_t(film.x0()) + ptrdiff_t(film.y0()) * w;
@@ -165,7 +166,7 @@ void writeExrAtomically(const std::string &path, const Film &film, const Image &
         const size_t xs = sizeof(NegativeSamples);
         fb.insert("musa.negative", slice(negatives.data(), Imf::UINT, xs, offsetof(NegativeSamples, count)));
         for (int c = 0; c < 3; ++c)
-            fb.insert(negSums[c], slice(negatives.data(), Imf::FLOAT, xs, offsetof(NegativeSamples, sum) + size_t(c) * sizeof(float)));
+            fb.insert(kNegativeSums[c], slice(negatives.data(), Imf::FLOAT, xs, offsetof(NegativeSamples, sum) + size_t(c) * sizeof(float)));
     }
     writeAtomically(path, [&](const std::string &tmp) {
         Imf::OutputFile file(tmp.c_str(), header);
@@ -237,17 +238,16 @@ Film Film::readCheckpoint(const std::string &path, RenderRecord &rec) {
         }
         if (exact) fb.insert("musa.spp", slice(counts.data(), Imf::UINT, sizeof(uint32_t), 0));
         // Samples of weight -1 (a finished image resumes as if all its samples had weight 1).
-        const char *negSums[] = {"musa.negsum.R", "musa.negsum.G", "musa.negsum.B"};
         std::vector<NegativeSamples> negatives;
         if (exact && hd.channels().findChannel("musa.negative")) {
-            for (const char *c : negSums)
+            for (const char *c : kNegativeSums)
                 if (!hd.channels().findChannel(c)) throw std::runtime_error(std::string("no channel ") + c + " beside musa.negative");
             film.allowNegativeWeights();
             negatives.resize(film.pixelCount());
             const size_t xs = sizeof(NegativeSamples);
             fb.insert("musa.negative", slice(negatives.data(), Imf::UINT, xs, offsetof(NegativeSamples, count)));
             for (int c = 0; c < 3; ++c)
-                fb.insert(negSums[c], slice(negatives.data(), Imf::FLOAT, xs, offsetof(NegativeSamples, sum) + size_t(c) * sizeof(float)));
+                fb.insert(kNegativeSums[c], slice(negatives.data(), Imf::FLOAT, xs, offsetof(NegativeSamples, sum) + size_t(c) * sizeof(float)));
         }
         file.setFrameBuffer(fb);
         file.readPixels(dw.min.y, dw.max.y);

@@ -35,7 +35,7 @@ public:
     static PixelFilter gaussian(float sigma, float radius);
     /// Mitchell and Netravali's cubic with parameters B and C over [-radius, radius] per
     /// axis, as pbrt-v4's (its default: radius 2, B = C = 1/3; Mitsuba 3's "catmullrom" is
-    /// B = 0, C = 1/2). Negative between radius/2 and radius for the usual B and C.
+    /// B = 0, C = 1/2). Negative in its outer part: beyond 0.57 of the radius for B = C = 1/3.
     static PixelFilter mitchell(float radius, float b, float c);
     /// sinc(x) sinc(x / tau) for |x| <= radius, pbrt-v4's "sinc" (radius 4, tau 3) and
     /// Mitsuba 3's "lanczos" (radius = tau = its lobes, 3). Negative in alternate lobes.
