@@ -8,8 +8,8 @@
 #include <unistd.h>
 #include "render/progress.h"
 #include "render/ray_probe.h"
-#include "render/render_job.h"
-#include "scene/loader.h"
+#include "job/render_job.h"
+#include "loader/loader.h"
 #include "core/rng.h"
 #include "lights/environment_map.h"
 

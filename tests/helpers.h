@@ -10,9 +10,11 @@
 #include "core/image.h"
 #include "materials/material.h"
 #include "render/renderer.h"
-#include "scene/load_context.h"
-#include "scene/loader.h"
-#include "scene/registries.h"
+#include "loader/scene_builder.h"
+#include "loader/loader.h"
+#include "integrators/registry.h"
+#include "materials/registry.h"
+#include "textures/registry.h"
 #include "textures/texture.h"
 
 namespace musa::test {
@@ -44,7 +46,7 @@ inline bool samePoint(const SurfaceHit &a, const SurfaceHit &b) {
 inline MaterialPtr makeMaterial(const std::string &jsonText) {
     static json keep;  // Props refers to the json while the factory runs
     keep = json::parse(jsonText);
-    LoadContext ctx(testSource(jsonText));
+    SceneBuilder ctx(testSource(jsonText));
     Props p(keep, ctx.source, {});
     return materialRegistry().create(p, ctx);
 }
@@ -54,7 +56,7 @@ inline TexturePtr makeTexture(const std::string &jsonText, const std::filesystem
     keep = json::parse(jsonText);
     auto src = testSource(jsonText);
     if (!dir.empty()) src->dir = dir;
-    LoadContext ctx(src);
+    SceneBuilder ctx(src);
     Props p(keep, src, {});
     return textureRegistry().create(p, ctx);
 }

@@ -9,7 +9,7 @@
 #include "render/film.h"
 #include "render/gbuffer.h"
 #include "render/renderer.h"
-#include "scene/loader.h"
+#include "loader/loader.h"
 #include "tests/helpers.h"
 
 using namespace musa;

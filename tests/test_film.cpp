@@ -6,10 +6,12 @@
 #include <cmath>
 #include "core/resources.h"
 #include "render/film.h"
-#include "render/render_job.h"
+#include "job/render_job.h"
 #include "render/renderer.h"
-#include "scene/loader.h"
-#include "scene/registries.h"
+#include "loader/loader.h"
+#include "integrators/registry.h"
+#include "materials/registry.h"
+#include "textures/registry.h"
 #include "tests/helpers.h"
 
 using namespace musa;

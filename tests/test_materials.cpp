@@ -4,7 +4,7 @@
 #include <unistd.h>
 #include "core/frame.h"
 #include "core/warp.h"
-#include "materials/fresnel.h"
+#include "core/fresnel.h"
 #include "materials/microfacet.h"
 #include "tests/helpers.h"
 #include "tests/stats.h"

@@ -5,9 +5,9 @@
 #include <gtest/gtest.h>
 #include <cmath>
 #include "core/rng.h"
-#include "render/pixel_filter.h"
+#include "filters/pixel_filter.h"
 #include "render/renderer.h"
-#include "scene/loader.h"
+#include "loader/loader.h"
 #include "tests/helpers.h"
 #include "tests/stats.h"
 

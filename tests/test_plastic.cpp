@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 #include "core/warp.h"
 #include "materials/coating.h"
-#include "materials/fresnel.h"
+#include "core/fresnel.h"
 #include "materials/microfacet.h"
 #include "tests/helpers.h"
 

@@ -6,7 +6,7 @@
 #include <array>
 #include "core/rng.h"
 #include "core/warp.h"
-#include "render/camera.h"
+#include "cameras/camera.h"
 #include "render/renderer.h"
 #include "tests/helpers.h"
 

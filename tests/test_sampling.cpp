@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 #include "core/distribution.h"
 #include "core/warp.h"
-#include "render/sampler.h"
+#include "samplers/sampler.h"
 #include "tests/stats.h"
 
 using namespace musa;

@@ -8,9 +8,17 @@
 #include "core/warp.h"
 #include "integrators/integrator.h"
 #include "render/ray_probe.h"
-#include "scene/json_locate.h"
-#include "scene/names.h"
-#include "scene/registries.h"
+#include "params/json_locate.h"
+#include "params/names.h"
+#include "integrators/registry.h"
+#include "materials/registry.h"
+#include "textures/registry.h"
+#include "cameras/registry.h"
+#include "filters/registry.h"
+#include "lights/registry.h"
+#include "loader/surfaces.h"
+#include "media/registry.h"
+#include "samplers/registry.h"
 #include "tests/helpers.h"
 
 using namespace musa;
@@ -616,6 +624,13 @@ TEST(SceneFormatDocs, EveryRegisteredTypeIsDocumented) {
     check("texture", textureRegistry().allNames());
     check("material", materialRegistry().allNames());
     check("integrator", integratorRegistry().allNames());
+    check("medium", mediumRegistry().allNames());
+    check("light", lightRegistry().allNames());
+    check("background", backgroundRegistry().allNames());
+    check("surface", surfaceRegistry().allNames());
+    check("camera", cameraRegistry().allNames());
+    check("sampler", samplerRegistry().allNames());
+    check("pixel filter", filterRegistry().allNames());
 }
 
 // Every key the loader reads, in every spelling it accepts, is in docs/scene-format.md too.

@@ -6,7 +6,7 @@
 #include <map>
 #include "core/rng.h"
 #include "core/warp.h"
-#include "scene/loader.h"
+#include "loader/loader.h"
 #include "scene/scene.h"
 #include "shapes/instanced_mesh.h"
 #include "shapes/triangle_mesh.h"

@@ -1,7 +1,7 @@
 // Factories of the built-in integrators (listed in integrators/registry.cpp).
 #pragma once
 #include "integrators/integrator.h"
-#include "scene/props.h"
+#include "params/props.h"
 
 namespace musa {
 

@@ -2,7 +2,7 @@
 #pragma once
 #include <memory>
 #include "core/vector.h"
-#include "render/sampler.h"
+#include "samplers/sampler.h"
 
 namespace musa {
 

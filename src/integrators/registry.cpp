@@ -1,6 +1,6 @@
 #include <climits>
 #include "integrators/factories.h"
-#include "scene/registries.h"
+#include "integrators/registry.h"
 
 namespace musa {
 

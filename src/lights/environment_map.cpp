@@ -6,6 +6,8 @@
 #include <string>
 #include "core/latlong.h"
 #include "core/trig.h"
+#include "lights/factories.h"
+#include "params/load_context.h"
 
 namespace musa {
 
@@ -289,6 +291,62 @@ Image EnvironmentMap::pdfImage(bool incomplete) const {
             out.at(x, y) = Color3(uvPdf(uv, footprint(uv), s) / (2 * kPi * kPi * sinTheta));
         }
     return out;
+}
+
+namespace {
+/// "portal": four corners of a rectangle in order, or "portals": a list of them.
+std::vector<EnvironmentMap::Portal> loadPortals(const Props &p) {
+    std::vector<EnvironmentMap::Portal> portals;
+    auto one = [&](const json &v, const JsonPath &at) {
+        const char *expected = "expected a portal: four corners of a rectangle in order, [[x, y, z], ...]";
+        if (!v.is_array() || v.size() != 4) p.failAt(at, std::string(expected) + ", got " + describeJson(v));
+        Vec3f c[4];
+        for (size_t i = 0; i < 4; ++i) {
+            JsonPath ai = at;
+            ai.push_back(i);
+            c[i] = p.toVec3(v[i], ai);
+        }
+        Vec3f ex = c[1] - c[0], ey = c[3] - c[0];
+        float lx = length(ex), ly = length(ey);
+        bool rect = lx > 0 && ly > 0 && std::isfinite(lx) && std::isfinite(ly) &&
+                    std::abs(dot(ex, ey)) <= 1e-3f * lx * ly &&
+                    length(c[0] + ex + ey - c[2]) <= 1e-3f * std::max(lx, ly);
+        if (!rect) p.failAt(at, std::string(expected) + "; these corners do not make a rectangle");
+        if (portals.size() == size_t(EnvironmentMap::kMaxPortals))
+            p.failAt(at, "at most " + std::to_string(EnvironmentMap::kMaxPortals) + " portals");
+        portals.push_back({c[0], ex, ey});
+    };
+    if (const json *v = p.find({"portal"})) one(*v, p.pathOf(p.keyOf({"portal"})));
+    if (const json *v = p.find({"portals"})) {
+        JsonPath at = p.pathOf(p.keyOf({"portals"}));
+        if (!v->is_array()) p.failAt(at, "expected a list of portals, got " + describeJson(*v));
+        for (size_t i = 0; i < v->size(); ++i) {
+            JsonPath ai = at;
+            ai.push_back(i);
+            one((*v)[i], ai);
+        }
+    }
+    return portals;
+}
+}  // namespace
+
+/// An environment map object: {"type": "envmap", "filename", "scale", "transform" or
+/// "mapping", "portals"}, and what darts' exporter adds from Blender's Environment
+/// Texture node ("output": "color", "interpolation", "raw").
+LightPtr createEnvironmentMap(const Props &p, LoadContext &ctx) {
+    auto img = ctx.image(p, {"filename"}, p.getBool({"raw"}, false));
+    float scale = p.getPositive({"scale"}, 1, true);
+    Transform xf = p.getTransform({"transform"});
+    if (p.has({"mapping"})) {
+        Props m = p.child({"mapping"});
+        xf = m.getTransform({"transform"}) * xf;
+        m.ignore({"type"});
+        m.checkUnused();
+    }
+    if (p.getString({"output"}, "color") != "color") p.fail("an environment map's output is its colour", {"output"});
+    std::string filter = p.getString({"interpolation"}, "linear");
+    if (filter != "linear") p.warn("an environment map is looked up bilinearly, not \"" + filter + "\"", {"interpolation"});
+    return std::make_shared<EnvironmentMap>(img, scale, xf, loadPortals(p));
 }
 
 }  // namespace musa

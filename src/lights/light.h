@@ -7,7 +7,7 @@
 #include "core/direction_cone.h"
 #include "core/interaction.h"
 #include "core/vector.h"
-#include "lights/light_context.h"
+#include "core/light_context.h"
 
 namespace musa {
 

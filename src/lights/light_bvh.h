@@ -20,7 +20,7 @@
 #include "core/bounds.h"
 #include "core/direction_cone.h"
 #include "core/vector.h"
-#include "lights/light_context.h"
+#include "core/light_context.h"
 
 namespace musa {
 

@@ -9,7 +9,7 @@
 #include "core/trig.h"
 #include "core/warp.h"
 #include "lights/factories.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 
 namespace musa {
 

@@ -5,7 +5,7 @@
 #include "core/frame.h"
 #include "core/warp.h"
 #include "lights/factories.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 
 namespace musa {
 

@@ -2,8 +2,8 @@
 // a) or their sum (`add`). eval and pdf are the mixtures of the non-specular lobes; a
 // sampled specular lobe is weighted by its share over the chance of picking it.
 #include "materials/factories.h"
-#include "scene/load_context.h"
-#include "scene/registries.h"
+#include "params/load_context.h"
+#include "textures/registry.h"
 #include "textures/texture.h"
 
 namespace musa {

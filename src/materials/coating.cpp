@@ -1,7 +1,7 @@
 #include "materials/coating.h"
 #include <cmath>
 #include <map>
-#include "materials/fresnel.h"
+#include "core/fresnel.h"
 #include "materials/microfacet.h"
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>

@@ -7,8 +7,8 @@
 #include <map>
 #include "materials/factories.h"
 #include "materials/microfacet.h"
-#include "scene/load_context.h"
-#include "scene/names.h"
+#include "params/load_context.h"
+#include "params/names.h"
 #include "textures/texture.h"
 
 namespace musa {

@@ -1,8 +1,8 @@
 // Smooth dielectric (glass): Fresnel picks reflection or refraction. Radiance carried
 // through the interface is scaled by 1/eta^2 (non-symmetric scattering, as in pbrt).
 #include "materials/factories.h"
-#include "materials/fresnel.h"
-#include "scene/load_context.h"
+#include "core/fresnel.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

@@ -2,7 +2,7 @@
 // side (shading normal side) only.
 // It does not scatter light.
 #include "materials/factories.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

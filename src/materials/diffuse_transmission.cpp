@@ -8,7 +8,7 @@
 #include <algorithm>
 #include "core/warp.h"
 #include "materials/factories.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

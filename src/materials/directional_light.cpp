@@ -3,7 +3,7 @@
 // normal, so angle 90 is a diffuse_light). `falloff` (degrees) softens the edge: the
 // emission fades smoothly to 0 over the last `falloff` degrees of the cone.
 #include "materials/factories.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

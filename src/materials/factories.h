@@ -3,7 +3,7 @@
 #include <optional>
 #include "materials/material.h"
 #include "materials/microfacet.h"
-#include "scene/props.h"
+#include "params/props.h"
 
 namespace musa {
 

@@ -3,7 +3,7 @@
 // by its `color`, and with an `interior medium` it is the boundary of a volume. Mixed
 // with another material (`mix`, `add`) it lets the share it is picked with through.
 #include "materials/factories.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

@@ -2,7 +2,7 @@
 // `int_ior` and `ext_ior` (their ratio), each a number or the name of a material.
 #include <map>
 #include "materials/factories.h"
-#include "scene/names.h"
+#include "params/names.h"
 
 namespace musa {
 

@@ -7,7 +7,7 @@
 // (t0 clamped at 0 when rho >= 1). So the material is usable with light sampling and MIS.
 #include "core/warp.h"
 #include "materials/factories.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

@@ -6,7 +6,7 @@
 #include "core/frame.h"
 #include "core/warp.h"
 #include "materials/factories.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

@@ -8,10 +8,10 @@
 // cosine-weighted base.
 #include "core/warp.h"
 #include "materials/coating.h"
-#include "materials/fresnel.h"
+#include "core/fresnel.h"
 #include "materials/factories.h"
 #include "materials/microfacet.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

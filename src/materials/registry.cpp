@@ -1,5 +1,5 @@
 #include "materials/factories.h"
-#include "scene/registries.h"
+#include "materials/registry.h"
 
 namespace musa {
 

@@ -3,9 +3,9 @@
 // Blender's anisotropy and rotation). Light may arrive from either side (eta flips inside).
 // Radiance carried through the interface is scaled by 1/eta^2, as for smooth `dielectric`.
 #include "materials/factories.h"
-#include "materials/fresnel.h"
+#include "core/fresnel.h"
 #include "materials/microfacet.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include "materials/factories.h"
-#include "scene/load_context.h"
-#include "scene/names.h"
+#include "params/load_context.h"
+#include "params/names.h"
 #include "textures/texture.h"
 
 namespace musa {

@@ -8,8 +8,7 @@
 // Directions on the wrong side of the geometric surface are dropped by the integrator,
 // so perturbed normals cannot leak light or create energy.
 #include "materials/factories.h"
-#include "scene/load_context.h"
-#include "scene/registries.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

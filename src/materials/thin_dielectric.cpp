@@ -5,8 +5,8 @@
 // through, undeviated. No light is lost, and the pane is the same from both sides.
 #include <cmath>
 #include "materials/factories.h"
-#include "materials/fresnel.h"
-#include "scene/load_context.h"
+#include "core/fresnel.h"
+#include "params/load_context.h"
 #include "textures/texture.h"
 
 namespace musa {

@@ -3,7 +3,7 @@
 // Reflective materials already shade both sides alike in musa (the integrator turns the
 // frame toward the viewer), so for them it changes nothing; an emitter (diffuse_light) emits from the back as from the front.
 #include "materials/factories.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 
 namespace musa {
 

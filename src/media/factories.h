@@ -1,7 +1,7 @@
 // Reading media from scene files.
 #pragma once
 #include "media/medium.h"
-#include "scene/props.h"
+#include "params/props.h"
 
 namespace musa {
 
@@ -16,8 +16,6 @@ void readCoefficients(const Props &p, Color3 albedoDefault, Color3 &sigmaA, Colo
 /// with "values" (x fastest), placed in
 /// the box "bounds" (the file's, or [0,0,0] to [1,1,1]) moved by "transform".
 MediumPtr createHeterogeneousMedium(const Props &p);
-/// A medium of any type from its "type" key ("homogeneous", the default, or "heterogeneous").
-MediumPtr createMedium(const Props &p);
 /// The Henyey-Greenstein g of a "phase_function" key (0 for isotropic).
 float readPhaseG(const Props &p);
 

@@ -1,5 +1,5 @@
 #include "media/factories.h"
-#include "scene/names.h"
+#include "params/names.h"
 
 namespace musa {
 
@@ -64,23 +64,6 @@ MediumPtr createHomogeneousMedium(const Props &p, Color3 albedoDefault) {
     Color3 sigmaA, sigmaS;
     readCoefficients(p, albedoDefault, sigmaA, sigmaS);
     return std::make_shared<Medium>(sigmaA, sigmaS, readPhaseG(p));
-}
-
-}  // namespace musa
-
-namespace musa {
-
-MediumPtr createMedium(const Props &p) {
-    std::string type = p.type("homogeneous");
-    bool grid = type == "heterogeneous" || type == "grid" || type == "gridvolume" || type == "uniformgrid";
-    if (type != "homogeneous" && !grid) {
-        std::string raw = p.has({"type"}) ? p.raw()["type"].get<std::string>() : type;
-        p.failAt(p.pathOf("type"), "unknown medium type \"" + raw + "\"" + didYouMean(type, {"homogeneous", "heterogeneous"}));
-    }
-    p.ignore({"name"});
-    MediumPtr m = grid ? createHeterogeneousMedium(p) : createHomogeneousMedium(p);
-    p.checkUnused();
-    return m;
 }
 
 }  // namespace musa

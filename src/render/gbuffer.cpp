@@ -5,7 +5,7 @@
 #include "media/medium.h"
 #include "render/film.h"
 #include "render/parallel.h"
-#include "render/sampler.h"
+#include "samplers/sampler.h"
 #include "scene/scene.h"
 
 namespace musa {

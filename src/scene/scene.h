@@ -7,8 +7,8 @@
 #include <vector>
 #include "lights/light.h"
 #include "materials/material.h"
-#include "render/camera.h"
-#include "render/sampler.h"
+#include "cameras/camera.h"
+#include "samplers/sampler.h"
 #include "shapes/embree_scene.h"
 #include "shapes/shape.h"
 

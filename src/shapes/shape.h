@@ -9,7 +9,7 @@
 #include "core/direction_cone.h"
 #include "core/interaction.h"
 #include "core/transform.h"
-#include "lights/light_context.h"
+#include "core/light_context.h"
 #include "materials/material.h"
 #include "media/medium.h"
 

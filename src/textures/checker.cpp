@@ -2,7 +2,7 @@
 // and the one over (u, v) that Mitsuba 3 and pbrt-v4 call "checkerboard": the first colour
 // where floor(su u + du) + floor(sv v + dv) is even, the second where it is odd.
 #include <cmath>
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/factories.h"
 
 namespace musa {

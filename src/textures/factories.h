@@ -1,7 +1,7 @@
 // Factories of the built-in textures (listed in textures/registry.cpp).
 #pragma once
 #include "core/image.h"
-#include "scene/props.h"
+#include "params/props.h"
 #include "textures/texture.h"
 
 namespace musa {

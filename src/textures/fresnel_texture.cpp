@@ -1,6 +1,6 @@
 // Fresnel reflectance of a dielectric at the hit, seen from the viewer (a scalar).
-#include "materials/fresnel.h"
-#include "scene/load_context.h"
+#include "core/fresnel.h"
+#include "params/load_context.h"
 #include "textures/factories.h"
 
 namespace musa {

@@ -3,8 +3,8 @@
 // bottom-left corner.
 #include <algorithm>
 #include <cmath>
-#include "scene/names.h"
-#include "scene/load_context.h"
+#include "params/names.h"
+#include "params/load_context.h"
 #include "textures/factories.h"
 
 namespace musa {

@@ -1,6 +1,6 @@
 // Marble: lerp(veins, base, (1 + sin(scale * z + 10 * turbulence(p))) / 2).
 #include "core/perlin.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/factories.h"
 
 namespace musa {

@@ -1,7 +1,7 @@
 // Two textures mixed by a third: lerp(a, b, amount). With `threshold`, the amount
 // becomes a soft-edged mask: smoothstep(threshold - softness, threshold + softness, amount)
 // (e.g. bruises where fBm exceeds a threshold).
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/factories.h"
 
 namespace musa {

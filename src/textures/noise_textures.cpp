@@ -4,7 +4,7 @@
 //   fbm         0.5 (1 + sum_i gain^i perlin(scale lacunarity^i p) / sum_i gain^i)
 //   turbulence  sum_i gain^i |perlin(scale lacunarity^i p)| / sum_i gain^i
 #include "core/perlin.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/factories.h"
 
 namespace musa {

@@ -1,5 +1,5 @@
-#include "scene/load_context.h"
-#include "scene/registries.h"
+#include "params/load_context.h"
+#include "textures/registry.h"
 #include "textures/constant.h"
 #include "textures/factories.h"
 

@@ -5,7 +5,7 @@
 //   value = profile, darkened by grain streaks; colour = lerp(light, dark, value)
 #include "core/frame.h"
 #include "core/perlin.h"
-#include "scene/load_context.h"
+#include "params/load_context.h"
 #include "textures/factories.h"
 
 namespace musa {

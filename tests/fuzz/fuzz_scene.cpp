@@ -6,7 +6,7 @@
 #include <exception>
 #include <string>
 #include "core/resources.h"
-#include "scene/loader.h"
+#include "loader/loader.h"
 
 extern "C" int LLVMFuzzerInitialize(int *, char ***) {
     musa::setMemoryLimit(uint64_t(256) << 20);  // big allocations are refused, not fuzzed

@@ -1,8 +1,8 @@
-#include "scene/props.h"
+#include "params/props.h"
 #include <cmath>
 #include <iostream>
 #include <sstream>
-#include "scene/names.h"
+#include "params/names.h"
 
 namespace musa {
 

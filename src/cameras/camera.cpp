@@ -1,4 +1,4 @@
-#include "render/camera.h"
+#include "cameras/camera.h"
 #include "core/latlong.h"
 #include "core/warp.h"
 

@@ -1,25 +1,29 @@
-// State shared while one scene file is turned into objects: named materials,
-// loaded images, and the helpers that read texture- and material-valued keys.
+// State shared while one scene file is turned into objects: the named materials and
+// media, loaded images, OBJ files read once for all their uses. Implements the
+// LoadContext the type factories resolve their references through.
 #pragma once
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 #include "core/image.h"
 #include "media/medium.h"
-#include "scene/props.h"
+#include "params/load_context.h"
 
 namespace musa {
 
-class Texture;
-class Material;
-using TexturePtr = std::shared_ptr<const Texture>;
-using MaterialPtr = std::shared_ptr<const Material>;
+struct SharedMesh;  // loader/surfaces.cpp: an OBJ file read once for all its uses
 
-struct SharedMesh;  // shapes/surfaces.cpp: an OBJ file read once for all its uses
-
-class LoadContext {
+class SceneBuilder final : public LoadContext {
 public:
-    explicit LoadContext(std::shared_ptr<SceneSource> src) : source(std::move(src)) {}
+    explicit SceneBuilder(std::shared_ptr<SceneSource> src) : source(std::move(src)) {}
+
+    TexturePtr texture(const Props &p, Keys keys, Color3 def) override;
+    TexturePtr textureAt(const Props &parent, const json &v, const JsonPath &at) override;
+    MaterialPtr material(const Props &p, Keys keys, MaterialPtr def) override;
+    const Medium *medium(const Props &p, Keys keys) override;
+    std::shared_ptr<const Image> image(const Props &p, Keys keys, bool raw) override;
+    std::shared_ptr<const Image> imageFile(const std::string &resolved, bool raw) override;
 
     std::shared_ptr<SceneSource> source;
     std::map<std::string, MaterialPtr> namedMaterials;
@@ -33,18 +37,6 @@ public:
     /// load) and returns it.
     const Medium *keepMedium(MediumPtr m, const Props &origin);
     const Medium *haze = nullptr;     ///< the scene-wide medium ("medium" at the top level)
-
-    /// A medium parameter: a string names an entry of "media", an object is inline.
-    /// nullptr when absent.
-    const Medium *medium(const Props &p, Keys keys);
-
-    /// A colour parameter: a number or array is a constant, an object with "type" a texture.
-    TexturePtr texture(const Props &p, Keys keys, Color3 def);
-    /// Reads a texture at a value already found (e.g. array element).
-    TexturePtr textureAt(const Props &parent, const json &v, const JsonPath &at);
-    /// A material parameter: a string names an entry of "materials", an object is inline.
-    /// Returns `def` when absent.
-    MaterialPtr material(const Props &p, Keys keys, MaterialPtr def);
 
     /// A material from its object, and the media it names (darts' exporter writes a
     /// shape's `interior medium` and `exterior medium` in its material).
@@ -61,10 +53,6 @@ public:
     std::map<std::string, int> meshFileUses;
     bool instancing = true;
     std::map<std::string, std::shared_ptr<SharedMesh>> sharedMeshes;
-
-    /// Loads (once) an image named in the scene; errors give the path as written and resolved.
-    std::shared_ptr<const Image> image(const Props &p, Keys keys, bool raw);
-    std::shared_ptr<const Image> imageFile(const std::string &resolved, bool raw);
 
 private:
     std::map<std::string, std::shared_ptr<const Image>> images_;

@@ -1,4 +1,4 @@
-#include "render/render_job.h"
+#include "job/render_job.h"
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -10,8 +10,8 @@
 #include "render/gbuffer.h"
 #include "render/progress.h"
 #include "render/renderer.h"
-#include "render/sampler.h"
-#include "scene/loader.h"
+#include "samplers/sampler.h"
+#include "loader/loader.h"
 
 namespace musa {
 

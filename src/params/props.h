@@ -17,7 +17,7 @@
 #include <vector>
 #include "core/transform.h"
 #include "core/vector.h"
-#include "scene/json_locate.h"
+#include "params/json_locate.h"
 
 namespace musa {
 

@@ -1,4 +1,4 @@
-#include "scene/names.h"
+#include "params/names.h"
 #include <algorithm>
 #include <cctype>
 

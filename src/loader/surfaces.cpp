@@ -1,12 +1,12 @@
-#include "shapes/surfaces.h"
+#include "loader/surfaces.h"
 #include "core/rng.h"
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <set>
-#include "scene/load_context.h"
-#include "scene/names.h"
-#include "scene/registries.h"
+#include "loader/scene_builder.h"
+#include "params/names.h"
+#include "lights/registry.h"
 #include "shapes/instanced_mesh.h"
 #include "shapes/obj_loader.h"
 #include "shapes/triangle_mesh.h"
@@ -20,22 +20,20 @@ namespace musa {
 
 namespace {
 
-using SurfaceFactory =
-    std::function<void(const Props &, LoadContext &, const Transform &, MaterialPtr, SurfaceOutput &)>;
 
-MaterialPtr requireMaterial(const Props &p, MaterialPtr m, LoadContext &ctx) {
+MaterialPtr requireMaterial(const Props &p, MaterialPtr m, SceneBuilder &ctx) {
     if (m) return m;
     p.warn("no \"material\"; using a grey lambertian (albedo 0.8)");
     return ctx.defaultMaterial;
 }
 
-void loadSphere(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
+void loadSphere(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     auto s = std::const_pointer_cast<Shape>(makeSphere(p.getPositive({"radius"}, 1), xf));
     s->setMaterial(requireMaterial(p, mat, ctx));
     out.shapes.push_back(s);
 }
 
-void loadQuad(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
+void loadQuad(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     Vec2f size = p.getVec2({"size"}, Vec2f(1, 1));
     if (!(size.x > 0 && size.y > 0)) p.fail("expected a positive size", {"size"});
     auto s = std::const_pointer_cast<Shape>(makeQuad(size, xf));
@@ -43,7 +41,7 @@ void loadQuad(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
     out.shapes.push_back(s);
 }
 
-void loadDisk(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
+void loadDisk(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     auto s = std::const_pointer_cast<Shape>(makeDisk(p.getPositive({"radius"}, 1), xf));
     s->setMaterial(requireMaterial(p, mat, ctx));
     out.shapes.push_back(s);
@@ -64,7 +62,7 @@ std::vector<Vec3f> readPoints(const Props &p, Keys keys, size_t n) {
     return r;
 }
 
-void loadTriangle(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
+void loadTriangle(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     if (!p.has({"positions"})) p.fail("missing required \"positions\" (3 points)");
     MeshData d;
     d.positions = readPoints(p, {"positions"}, 3);
@@ -98,7 +96,7 @@ struct SharedMesh {
     std::map<uint32_t, MaterialPtr> fromMtl;  // the lambertians made from the .mtl, per OBJ material
 };
 
-void countMeshFiles(const Props &root, LoadContext &ctx) {
+void countMeshFiles(const Props &root, SceneBuilder &ctx) {
     std::function<void(const json &)> walk = [&](const json &v) {
         if (v.is_array()) {
             for (const json &e : v) walk(e);
@@ -115,7 +113,7 @@ void countMeshFiles(const Props &root, LoadContext &ctx) {
 
 namespace {
 
-void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
+void loadMesh(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     std::string written = p.getString({"filename"});
     std::string resolved = ctx.source->resolve(written).string();
     if (!std::filesystem::exists(resolved))
@@ -213,7 +211,7 @@ void loadMesh(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr
 // The spec's form of a medium: {"type": "constant_medium", "boundary": <surface>,
 // "density": sigma_t, "phase_function": {"type": "isotropic_phase_function", "albedo": a}}.
 // The boundary becomes an invisible interface with the medium inside.
-void loadConstantMedium(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr, SurfaceOutput &out) {
+void loadConstantMedium(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr, SurfaceOutput &out) {
     if (!p.has({"boundary"})) p.fail("missing required \"boundary\" (a closed surface)");
     json mj = json::object();
     if (const json *d = p.find({"density", "total", "sigma_t"})) mj["total"] = *d;
@@ -258,57 +256,51 @@ void loadConstantMedium(const Props &p, LoadContext &ctx, const Transform &xf, M
     }
 }
 
-void loadGroup(const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
+void loadGroup(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     p.ignore({"split_method", "max_leaf_size"});  // a "bbh" surface: Embree builds the BVH
     for (const Props &c : p.array({"children", "surfaces"})) loadSurface(c, ctx, xf, mat, out);
 }
 
-// Lights that are entries of "surfaces" but not shapes.
-SurfaceFactory light(LightPtr (*f)(const Props &, LoadContext &, const Transform &)) {
-    return [f](const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr, SurfaceOutput &out) {
-        out.lights.push_back(f(p, ctx, xf));
+// A surface factory appends what its entry yields; the registry's factories return it.
+using SurfaceLoader = void (*)(const Props &, SceneBuilder &, const Transform &, MaterialPtr, SurfaceOutput &);
+SurfaceRegistry::Factory surface(SurfaceLoader f) {
+    return [f](const Props &p, LoadContext &ctx, const Transform &xf, MaterialPtr mat) {
+        auto out = std::make_shared<SurfaceOutput>();
+        f(p, static_cast<SceneBuilder &>(ctx), xf, std::move(mat), *out);  // (only loadSurface calls them)
+        return out;
     };
-}
-
-const std::map<std::string, SurfaceFactory> &factories() {
-    static const std::map<std::string, SurfaceFactory> f = {
-        {"sphere", loadSphere},
-        {"quad", loadQuad},
-        {"disk", loadDisk},
-        {"triangle", loadTriangle},
-        {"mesh", loadMesh},
-        {"group", loadGroup},
-        {"bbh", loadGroup},
-        {"constant_medium", loadConstantMedium},
-        {"point_light", light(createPointLight)},
-        {"spot_light", light(createSpotLight)},
-        {"sun_light", light(createSunLight)},
-        {"directional_emitter", light(createSunLight)},
-    };
-    return f;
 }
 
 }  // namespace
 
-const std::vector<std::string> &surfaceTypeNames() {
-    static const std::vector<std::string> names = [] {
-        std::vector<std::string> n;
-        for (auto &[k, v] : factories()) n.push_back(k);
-        return n;
+const SurfaceRegistry &surfaceRegistry() {
+    static const SurfaceRegistry r = [] {
+        SurfaceRegistry reg("surface");
+        reg.add({"sphere"}, surface(loadSphere));
+        reg.add({"quad"}, surface(loadQuad));
+        reg.add({"disk"}, surface(loadDisk));
+        reg.add({"triangle"}, surface(loadTriangle));
+        reg.add({"mesh"}, surface(loadMesh));
+        reg.add({"group", "bbh"}, surface(loadGroup));
+        reg.add({"constant_medium"}, surface(loadConstantMedium));
+        return reg;
     }();
-    return names;
+    return r;
 }
 
-void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, MaterialPtr inherited,
+void loadSurface(const Props &p, SceneBuilder &ctx, const Transform &parent, MaterialPtr inherited,
                  SurfaceOutput &out) {
     if (!p.isObject()) p.fail("expected a surface object, got " + describeJson(p.raw()));
+    // Lights that are not shapes (point, spot, sun) are entries of "surfaces" too.
     std::string type = p.type();
-    auto it = factories().find(type);
-    if (it == factories().end())
+    bool isLight = lightRegistry().contains(type);
+    if (!isLight && !surfaceRegistry().contains(type)) {
+        std::vector<std::string> names = surfaceRegistry().allNames(), lights = lightRegistry().allNames();
+        names.insert(names.end(), lights.begin(), lights.end());
         p.failAt(p.pathOf("type"), "unknown surface type \"" + p.raw()["type"].get<std::string>() + "\"" +
-                                       didYouMean(type, surfaceTypeNames()));
+                                       didYouMean(type, names));
+    }
     Transform xf = parent * p.getTransform({"transform"});
-    bool isLight = type == "point_light" || type == "spot_light" || type == "sun_light" || type == "directional_emitter";
     // Media on either side: a boundary without a material is an invisible interface.
     const Medium *inside = ctx.medium(p, {"interior", "interior_medium"});
     const Medium *outside = ctx.medium(p, {"exterior", "exterior_medium"});
@@ -318,7 +310,13 @@ void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, Mate
     MaterialPtr mat = isLight ? nullptr : ctx.material(p, {"material"}, inherited);
     p.ignore({"name"});
     size_t first = out.shapes.size();
-    it->second(p, ctx, xf, mat, out);
+    if (isLight) {
+        out.lights.push_back(lightRegistry().factory(p)(p, ctx, xf));
+    } else {
+        SurfaceOutput made = std::move(*surfaceRegistry().factory(p)(p, ctx, xf, mat));
+        out.shapes.insert(out.shapes.end(), made.shapes.begin(), made.shapes.end());
+        out.lights.insert(out.lights.end(), made.lights.begin(), made.lights.end());
+    }
     for (size_t i = first; i < out.shapes.size(); ++i) {
         Shape &shape = const_cast<Shape &>(*out.shapes[i]);
         if (hasMedia) {
@@ -328,7 +326,7 @@ void loadSurface(const Props &p, LoadContext &ctx, const Transform &parent, Mate
         // Or named by its materials (darts' exporter puts them there, and an OBJ's usemtl
         // picks them per face); the surface's own win. A shape has one medium interface,
         // so all its faces must agree.
-        const LoadContext::Media *media = nullptr;
+        const SceneBuilder::Media *media = nullptr;
         bool some = false, all = true;
         for (const Material *m : shape.materials()) {
             auto named = ctx.materialMedia.find(m);

@@ -1,4 +1,4 @@
-#include "render/pixel_filter.h"
+#include "filters/pixel_filter.h"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -2,7 +2,7 @@
 #pragma once
 #include <memory>
 #include <string>
-#include "scene/props.h"
+#include "params/props.h"
 #include "scene/scene.h"
 
 namespace musa {
@@ -19,7 +19,5 @@ std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opt
 /// Same, from text; `filename` is used in messages and its folder for relative paths.
 std::unique_ptr<Scene> loadSceneFromString(const std::string &text, const std::string &filename,
                                            const LoadOptions &opts = {});
-
-constexpr int kMaxResolution = 16384;
 
 }  // namespace musa

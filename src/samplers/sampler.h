@@ -8,6 +8,9 @@
 
 namespace musa {
 
+/// The seed of every render that names none (--seed, RenderSettings::seed): darts' 53.
+constexpr uint64_t kDefaultSeed = 53;
+
 class Sampler {
 public:
     Sampler(int spp, uint64_t seed) : spp_(spp), seed_(seed) {}

@@ -1,14 +1,16 @@
-#include "scene/load_context.h"
+#include "loader/scene_builder.h"
 #include <filesystem>
 #include "materials/material.h"
-#include "media/factories.h"
-#include "scene/names.h"
-#include "scene/registries.h"
+#include "media/medium.h"
+#include "params/names.h"
+#include "materials/registry.h"
+#include "media/registry.h"
+#include "textures/registry.h"
 #include "textures/constant.h"
 
 namespace musa {
 
-TexturePtr LoadContext::textureAt(const Props &parent, const json &v, const JsonPath &at) {
+TexturePtr SceneBuilder::textureAt(const Props &parent, const json &v, const JsonPath &at) {
     if (v.is_object()) {
         Props tp(v, parent.sourcePtr(), at);
         return textureRegistry().create(tp, *this);
@@ -32,13 +34,13 @@ const typename Map::mapped_type &findNamed(const Map &map, const Props &p, const
 }
 }  // namespace
 
-TexturePtr LoadContext::texture(const Props &p, Keys keys, Color3 def) {
+TexturePtr SceneBuilder::texture(const Props &p, Keys keys, Color3 def) {
     const json *v = p.find(keys);
     if (!v) return std::make_shared<ConstantTexture>(def);
     return textureAt(p, *v, p.pathOf(p.keyOf(keys)));
 }
 
-MaterialPtr LoadContext::material(const Props &p, Keys keys, MaterialPtr def) {
+MaterialPtr SceneBuilder::material(const Props &p, Keys keys, MaterialPtr def) {
     const json *v = p.find(keys);
     if (!v) return def;
     JsonPath at = p.pathOf(p.keyOf(keys));
@@ -50,7 +52,7 @@ MaterialPtr LoadContext::material(const Props &p, Keys keys, MaterialPtr def) {
     p.failAt(at, "expected a material name or an object with \"type\", got " + describeJson(*v));
 }
 
-MaterialPtr LoadContext::createMaterial(const Props &mp) {
+MaterialPtr SceneBuilder::createMaterial(const Props &mp) {
     Media media;
     if (mp.isObject()) {
         media.interior = medium(mp, {"interior", "interior_medium"});
@@ -61,25 +63,25 @@ MaterialPtr LoadContext::createMaterial(const Props &mp) {
     return m;
 }
 
-const Medium *LoadContext::keepMedium(MediumPtr m, const Props &origin) {
+const Medium *SceneBuilder::keepMedium(MediumPtr m, const Props &origin) {
     allMedia.push_back(std::move(m));
     mediumOrigins.emplace_back(allMedia.back().get(), origin);
     return allMedia.back().get();
 }
 
-const Medium *LoadContext::medium(const Props &p, Keys keys) {
+const Medium *SceneBuilder::medium(const Props &p, Keys keys) {
     const json *v = p.find(keys);
     if (!v) return nullptr;
     JsonPath at = p.pathOf(p.keyOf(keys));
     if (v->is_string()) return findNamed(namedMedia, p, at, v->get<std::string>(), "medium", "media").get();
     if (v->is_object()) {
         Props mp(*v, p.sourcePtr(), at);
-        return keepMedium(createMedium(mp), mp);
+        return keepMedium(mediumRegistry().create(mp, *this), mp);
     }
     p.failAt(at, "expected a medium name or an object, got " + describeJson(*v));
 }
 
-std::shared_ptr<const Image> LoadContext::imageFile(const std::string &resolved, bool raw) {
+std::shared_ptr<const Image> SceneBuilder::imageFile(const std::string &resolved, bool raw) {
     std::string key = resolved + (raw ? "#raw" : "");
     auto it = images_.find(key);
     if (it != images_.end()) return it->second;
@@ -88,7 +90,7 @@ std::shared_ptr<const Image> LoadContext::imageFile(const std::string &resolved,
     return img;
 }
 
-std::shared_ptr<const Image> LoadContext::image(const Props &p, Keys keys, bool raw) {
+std::shared_ptr<const Image> SceneBuilder::image(const Props &p, Keys keys, bool raw) {
     std::string written = p.getString(keys);
     std::string resolved = source->resolve(written).string();
     if (!std::filesystem::exists(resolved))

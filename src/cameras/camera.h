@@ -12,9 +12,12 @@
 #pragma once
 #include "core/transform.h"
 #include "core/vector.h"
-#include "render/pixel_filter.h"
+#include "filters/pixel_filter.h"
 
 namespace musa {
+
+/// The largest image side a scene or a render setting may ask for.
+constexpr int kMaxResolution = 16384;
 
 class Camera {
 public:

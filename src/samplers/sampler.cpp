@@ -1,4 +1,4 @@
-#include "render/sampler.h"
+#include "samplers/sampler.h"
 #include <algorithm>
 #include <array>
 #include <cmath>

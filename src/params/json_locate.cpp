@@ -1,4 +1,4 @@
-#include "scene/json_locate.h"
+#include "params/json_locate.h"
 
 namespace musa {
 
