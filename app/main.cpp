@@ -1,17 +1,12 @@
 // The musa command line: `musa render SCENE.json [options]`.
 #include <CLI/CLI.hpp>
-#include <algorithm>
 #include <atomic>
-#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <unistd.h>
-#include "render/progress.h"
-#include "render/ray_probe.h"
 #include "job/render_job.h"
-#include "loader/loader.h"
-#include "core/rng.h"
-#include "lights/environment_map.h"
+#include "tools/envmap_diagnostics.h"
+#include "tools/raybench.h"
 
 namespace {
 
@@ -56,103 +51,35 @@ int main(int argc, char **argv) {
 
     // Diagnostics of environment-map importance sampling (the spec's pictures).
     auto *envPdf = app.add_subcommand("envmap-pdf", "Write an environment map's sampling density as an image");
-    std::string mapPath, diagOut;
-    float diagExposure = 0;
-    bool diagCompensated = false;
+    musa::EnvmapDiagnosticOptions diag;
     const char *compensatedHelp =
         "The distribution the MIS path tracers sample (luminance above the map's mean), not the full one";
-    envPdf->add_option("map", mapPath, "Lat-long map (.exr, .hdr, .pfm)")->required();
-    envPdf->add_option("-o,--output", diagOut, "Output image")->required();
-    envPdf->add_option("--exposure", diagExposure, "Exposure (stops) of a PNG or JPEG, on top of its median at mid-grey");
-    envPdf->add_flag("--compensated", diagCompensated, compensatedHelp);
+    envPdf->add_option("map", diag.mapPath, "Lat-long map (.exr, .hdr, .pfm)")->required();
+    envPdf->add_option("-o,--output", diag.output, "Output image")->required();
+    envPdf->add_option("--exposure", diag.exposure, "Exposure (stops) of a PNG or JPEG, on top of its median at mid-grey");
+    envPdf->add_flag("--compensated", diag.compensated, compensatedHelp);
     auto *envSamples = app.add_subcommand("envmap-samples", "Mark drawn samples (red) over an environment map");
-    int sampleCount = 1000;
-    envSamples->add_option("map", mapPath, "Lat-long map (.exr, .hdr, .pfm)")->required();
-    envSamples->add_option("-o,--output", diagOut, "Output image")->required();
-    envSamples->add_option("--count", sampleCount, "Number of samples")->check(CLI::Range(1, 100000000));
-    envSamples->add_option("--exposure", diagExposure, "Exposure (stops) of the map underneath");
-    envSamples->add_flag("--compensated", diagCompensated, compensatedHelp);
+    envSamples->add_option("map", diag.mapPath, "Lat-long map (.exr, .hdr, .pfm)")->required();
+    envSamples->add_option("-o,--output", diag.output, "Output image")->required();
+    envSamples->add_option("--count", diag.count, "Number of samples")->check(CLI::Range(1, 100000000));
+    envSamples->add_option("--exposure", diag.exposure, "Exposure (stops) of the map underneath");
+    envSamples->add_flag("--compensated", diag.compensated, compensatedHelp);
 
     auto *rayBench = app.add_subcommand("raybench", "Measure the raw incoherent rays/s Embree reaches on a scene's geometry");
-    std::string probeScene;
-    long long probeRays = 8 << 20;
-    int probeThreads = 0;
-    rayBench->add_option("scene", probeScene, "Scene file (JSON)")->required();
-    rayBench->add_option("--rays", probeRays, "Number of random rays")->check(CLI::Range(1LL, 1LL << 34));
-    rayBench->add_option("--threads", probeThreads, "Worker threads (default: all cores)")->check(CLI::Range(0, 1024));
-    bool probeAllowKeys = false;
-    rayBench->add_flag("--allow-unknown-keys", probeAllowKeys, allowKeysHelp);
+    musa::RayBenchOptions probe;
+    rayBench->add_option("scene", probe.scenePath, "Scene file (JSON)")->required();
+    rayBench->add_option("--rays", probe.rays, "Number of random rays")->check(CLI::Range(uint64_t(1), uint64_t(1) << 34));
+    rayBench->add_option("--threads", probe.threads, "Worker threads (default: all cores)")->check(CLI::Range(0, 1024));
+    rayBench->add_flag("--allow-unknown-keys", probe.allowUnknownKeys, allowKeysHelp);
 
     CLI11_PARSE(app, argc, argv);
 
-    if (rayBench->parsed()) {
-        try {
-            musa::LoadOptions lo;
-            lo.printWarnings = false;
-            lo.allowUnknownKeys = probeAllowKeys;
-            auto scene = musa::loadScene(probeScene, lo);
-            struct Mode {
-                const char *name;
-                musa::RayQuery query;
-                bool packets;
-            };
-            const Mode modes[] = {{"closest hit, one ray at a time", musa::RayQuery::Closest, false},
-                                  {"any hit (shadow rays), one at a time", musa::RayQuery::Any, false},
-                                  {"closest hit, packets of 8", musa::RayQuery::Closest, true},
-                                  {"any hit, packets of 8", musa::RayQuery::Any, true}};
-            for (const Mode &m : modes) {
-                musa::RayProbeResult r = musa::probeRayThroughput(*scene, uint64_t(probeRays), probeThreads, m.query, m.packets);
-                if (r.rays == 0) throw std::runtime_error(probeScene + ": the scene has no bounded geometry to probe");
-                if (&m == modes)
-                    std::printf("raw Embree throughput, %llu random rays, %.0f%% hit:\n", (unsigned long long)r.rays,
-                                100 * r.hitFraction);
-                std::printf("  %-38s %s rays/s (%.2f s)\n", m.name, musa::formatCount(r.raysPerSecond()).c_str(),
-                            r.seconds);
-            }
-            return 0;
-        } catch (const std::exception &e) {
-            std::fprintf(stderr, "error: %s\n", e.what());
-            return 1;
-        }
-    }
-
+    if (rayBench->parsed()) return musa::runRayBench(probe);
     if (envPdf->parsed() || envSamples->parsed()) {
         try {
-            auto img = std::make_shared<musa::Image>(musa::Image::read(mapPath));
-            musa::EnvironmentMap env(img, 1, musa::Transform());
-            if (envPdf->parsed()) {
-                musa::Image pdf = env.pdfImage(diagCompensated);
-                // A PNG or JPEG shows the density like a photograph of the map: the median
-                // lit texel at 0.18 (mid-grey), so the sky and ground read and a sun
-                // clips to white. Float formats keep absolute values (per steradian).
-                if (musa::isEightBitImageExtension(musa::fileExtension(diagOut))) {
-                    std::vector<float> lit;
-                    for (const auto &c : pdf.pixels())
-                        if (c.r > 0) lit.push_back(c.r);
-                    if (!lit.empty()) {
-                        std::nth_element(lit.begin(), lit.begin() + long(lit.size() / 2), lit.end());
-                        float k = 0.18f / lit[lit.size() / 2];
-                        for (auto &c : pdf.pixels()) c = c * k;
-                    }
-                }
-                pdf.write(diagOut, diagExposure);  // the exposure applies to 8-bit images only
-            } else {
-                musa::Image out = *img;
-                float mult = std::exp2(diagExposure);
-                for (auto &c : out.pixels()) c = c * mult;
-                musa::PCG32 rng(53, 1);
-                for (int i = 0; i < sampleCount; ++i) {
-                    musa::LightSample ls;
-                    if (!env.sample(musa::LightContext(musa::Vec3f(0), musa::Vec3f(0), diagCompensated), rng.next2D(), 0, ls))
-                        continue;
-                    musa::Vec2f uv = musa::EnvironmentMap::directionToUV(ls.wi);
-                    int x = std::min(out.width() - 1, int(uv.x * out.width()));
-                    int y = std::min(out.height() - 1, int(uv.y * out.height()));
-                    out.at(x, y) = musa::Color3(1, 0, 0);
-                }
-                out.write(diagOut);
-            }
-            std::fprintf(stderr, "wrote %s\n", diagOut.c_str());
+            if (envPdf->parsed()) musa::writeEnvmapPdf(diag);
+            else musa::writeEnvmapSamples(diag);
+            std::fprintf(stderr, "wrote %s\n", diag.output.c_str());
             return 0;
         } catch (const std::exception &e) {
             std::fprintf(stderr, "error: %s\n", e.what());

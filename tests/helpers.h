@@ -81,8 +81,8 @@ inline std::string readFile(const std::filesystem::path &p) {
 /// Loads scene text (as if from `filename`) and renders it quietly with all threads.
 inline Image renderScene(const std::string &text, const std::string &filename = "render.json", uint64_t seed = 53) {
     auto scene = loadSceneFromString(text, filename, {false});
-    scene->sampler->setSeed(seed);
-    RenderOptions o;
+    RenderSettings o;
+    o.seed = (long long)seed;
     o.quiet = true;
     RenderStats st;
     Image img = render(*scene, o, st);

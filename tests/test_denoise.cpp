@@ -158,7 +158,7 @@ TEST(Film, RenderAccumulatesSquares) {
     // Background only: every sample is exactly 0.3, so the variance is 0.
     auto scene = loadSceneFromString(R"({"camera": {"resolution": [4, 4]}, "sampler": {"samples": 6},
         "background": 0.3, "surfaces": []})", "bg.json", {false});
-    RenderOptions o;
+    RenderSettings o;
     o.quiet = true;
     Film film = makeFilm(scene->camera, o);
     RenderStats st;
@@ -369,7 +369,7 @@ TEST(Denoise, RenderIsCloserToTheReference) {
         std::string text = scene;
         text.replace(text.find("INTEGRATOR"), 10, c.integrator);
         auto s = loadSceneFromString(text, "dn.json", {false});
-        RenderOptions o;
+        RenderSettings o;
         o.quiet = true;
         RenderStats st;
         if (refFor != c.integrator) {

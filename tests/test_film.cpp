@@ -59,7 +59,7 @@ std::string nanScene() {
 
 TEST(Film, PassesAndThreadsDoNotChangeTheImage) {
     auto scene = loadSceneFromString(kScene, "film.json", {false});
-    RenderOptions o;
+    RenderSettings o;
     o.quiet = true;
     RenderStats st;
     Image waves = render(*scene, o, st);
@@ -139,7 +139,7 @@ TEST(Film, ResumedRenderEqualsUninterrupted) {
     std::string text = kScene;
     text.replace(text.find(R"("vfov": 40)"), 10, std::string(R"("vfov": 40, "filter": ")") + filter + "\"");
     auto scene = loadSceneFromString(text, "film.json", {false});
-    RenderOptions o;
+    RenderSettings o;
     o.quiet = true;
     RenderStats st;
     Image straight = render(*scene, o, st);
@@ -161,7 +161,7 @@ TEST(Film, ResumedRenderEqualsUninterrupted) {
 
     RenderRecord back;
     Film resumed = Film::readCheckpoint((dir / "partial.exr").string(), back);
-    RenderOptions o2;
+    RenderSettings o2;
     o2.quiet = true;
     render(*scene, o2, resumed, st);
     EXPECT_FALSE(st.interrupted);
@@ -257,7 +257,7 @@ TEST(Film, SignedSamplesVarianceEstimatesTheMeansSpread) {
 
 TEST(Film, InvalidSamplesAreCountedDroppedAndReported) {
     auto scene = loadSceneFromString(nanScene(), "film.json", {false});
-    RenderOptions o;
+    RenderSettings o;
     o.quiet = true;
     RenderStats st;
     Image img = render(*scene, o, st);

@@ -646,7 +646,7 @@ TEST(DiffuseTransmission, SheetUnderAUniformSkyShowsReflectanceAndTransmittance)
             "surfaces": [{"type": "quad", "size": 10, "transform": {"translate": [0, 0, -3]},
                           "material": {"type": "diffuse_transmission", "reflectance": 0.3, "transmittance": 0.6}}]})",
                                          "test.json", {false});
-        RenderOptions o;
+        RenderSettings o;
         o.quiet = true;
         RenderStats st;
         Image img = render(*scene, o, st);

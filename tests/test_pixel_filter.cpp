@@ -176,7 +176,7 @@ TEST(PixelFilter, RenderedEdgeIsBlurredByTheProfile) {
                           "material": {"type": "diffuse_light", "emit": 1}}]})";
         auto scene = load(text);
         const PixelFilter &f = scene->camera.filter();
-        RenderOptions opts;
+        RenderSettings opts;
         opts.threads = 2;
         opts.quiet = true;
         RenderStats stats;

@@ -36,7 +36,7 @@ ImageStats stats(const Image &img, double expected) {
 
 Image renderText(const std::string &text, int threads = 0) {
     auto scene = loadSceneFromString(text, "render.json", {false});
-    RenderOptions o;
+    RenderSettings o;
     o.threads = threads;
     o.quiet = true;
     RenderStats st;
@@ -110,7 +110,7 @@ TEST(Determinism, SameImageForAnyThreadCount) {
     auto s1 = loadScene(scene, {false});
     s1->camera.setResolution(40, 40);
     s1->sampler->setSamplesPerPixel(4);
-    RenderOptions o;
+    RenderSettings o;
     o.quiet = true;
     RenderStats st, st2, st7;
     o.threads = 1;
@@ -159,7 +159,7 @@ TEST(Examples, EverySceneLoadsAndRenders) {
         int w = 32, h = std::max(1, 32 * s->camera.height() / s->camera.width());
         s->camera.setResolution(w, h);
         s->sampler->setSamplesPerPixel(1);
-        RenderOptions o;
+        RenderSettings o;
         o.quiet = true;
         RenderStats st;
         Image img = render(*s, o, st);
@@ -174,7 +174,7 @@ TEST(Crop, MatchesTheSameRegionOfTheFullImage) {
     auto s = loadScene(std::string(MUSA_SOURCE_DIR) + "/scenes/cornell_box.json", {false});
     s->camera.setResolution(40, 40);
     s->sampler->setSamplesPerPixel(2);
-    RenderOptions o;
+    RenderSettings o;
     o.quiet = true;
     RenderStats st;
     Image full = render(*s, o, st);
@@ -291,7 +291,7 @@ TEST(Camera, SphericalCameraGivesBackTheEnvironmentMap) {
         "background": {"type": "envmap", "filename": ")" + (dir / "blocks.exr").string() + R"("}})",
                                      "test.json", {false});
     EXPECT_EQ(scene->camera.projection(), Camera::Projection::Spherical);
-    RenderOptions o;
+    RenderSettings o;
     o.quiet = true;
     RenderStats st;
     Image img = render(*scene, o, st);
@@ -327,7 +327,7 @@ TEST(Camera, OrthographicImageDoesNotShrinkWithDistance) {
                                              std::to_string(-distance) + R"(]},
                           "material": {"type": "diffuse_light", "emit": 1}}]})",
                                          "test.json", {false});
-        RenderOptions o;
+        RenderSettings o;
         o.quiet = true;
         RenderStats st;
         Image img = render(*scene, o, st);
@@ -360,7 +360,7 @@ std::filesystem::path writeSky(const std::string &name, bool constant) {
 Image renderFile(const std::filesystem::path &scene, uint64_t seed) {
     auto s = loadScene(scene.string(), {false});
     s->sampler->setSeed(seed);
-    RenderOptions o;
+    RenderSettings o;
     o.quiet = true;
     RenderStats st;
     return render(*s, o, st);

@@ -9,9 +9,11 @@
 #include "render/denoise.h"
 #include "render/gbuffer.h"
 #include "render/progress.h"
+#include "cameras/camera.h"
+#include "filters/pixel_filter.h"
+#include "job/job.h"
 #include "render/renderer.h"
 #include "samplers/sampler.h"
-#include "loader/loader.h"
 
 namespace musa {
 
@@ -63,13 +65,13 @@ std::string suffixedPath(const std::string &output, const std::string &suffix) {
 
 /// After the render: the feature pass, then OUTPUT_denoised.EXT for each output (denoise)
 /// and the feature images beside each .exr or .pfm output (features).
-void writeDenoisedAndFeatures(const Scene &scene, const Film &film, const RenderJob &job,
+void writeDenoisedAndFeatures(const Scene &scene, const RenderSettings &settings, const Film &film, const RenderJob &job,
                               const std::vector<std::string> &outputs) {
     auto start = std::chrono::steady_clock::now();
     // the filter's planes, the feature images, and the mean and variance images
     checkMemory(uint64_t(film.pixelCount()) * ((job.denoise ? kDenoiseBytesPerPixel : 0) + 6 * sizeof(Color3)),
                 "denoising a " + std::to_string(film.width()) + "x" + std::to_string(film.height()) + " image");
-    GBuffer g = renderGBuffer(scene, film.x0(), film.y0(), film.width(), film.height(), kFeatureSpp, job.threads);
+    GBuffer g = renderGBuffer(scene, settings, film.x0(), film.y0(), film.width(), film.height(), kFeatureSpp);
     Image color = film.image(), var = film.varianceOfMean();
     std::vector<std::string> wrote;
     if (job.features) {
@@ -105,144 +107,105 @@ void writeDenoisedAndFeatures(const Scene &scene, const Film &film, const Render
 
 std::string denoisedPath(const std::string &output) { return suffixedPath(output, "_denoised"); }
 
-std::string contentHash(const std::string &bytes) {
-    uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : bytes) {
-        h ^= c;
-        h *= 1099511628211ull;
-    }
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)h);
-    return buf;
-}
-
 int runRenderJob(const RenderJob &job) {
     try {
-        if (job.spp == 0 || job.spp < -1 || job.spp > (1 << 24))
-            throw std::runtime_error("--spp: expected 1 to 16777216, got " + std::to_string(job.spp));
-        if (job.threads < 0 || job.threads > 1024) throw std::runtime_error("--threads: expected 0 to 1024");
+        RenderOverrides o;
+        o.spp = job.spp;
+        o.seed = job.seed;
+        RenderControls ctl;
+        ctl.threads = job.threads;
+        ctl.quiet = job.quiet;
+        ctl.cancel = job.cancel;
+        ctl.checkpointSeconds = job.checkpointSeconds;
+        checkSettings(o, ctl);
         if (!std::isfinite(job.exposure)) throw std::runtime_error("--exposure: expected a finite number");
-        if (!(job.checkpointSeconds >= 0) || job.checkpointSeconds > 1e7)
-            throw std::runtime_error("--checkpoint: expected a number of seconds >= 0");
-
         std::vector<std::string> outputs = job.outputs;
         if (outputs.empty()) {
             std::filesystem::path base =
                 std::filesystem::path(job.resume.empty() ? job.scenePath : job.resume).replace_extension();
             outputs = {base.string() + ".exr", base.string() + ".png"};
         }
-        for (const auto &o : outputs)
-            if (!isWritableImageExtension(fileExtension(o)))
-                throw std::runtime_error("-o " + o + ": unknown image format \"" + fileExtension(o) +
+        for (const auto &out : outputs)
+            if (!isWritableImageExtension(fileExtension(out)))
+                throw std::runtime_error("-o " + out + ": unknown image format \"" + fileExtension(out) +
                                          "\" (expected .exr, .png, .jpg, .hdr or .pfm)");
 
         LoadOptions lo;
         lo.printWarnings = !job.quiet;
         lo.allowUnknownKeys = job.allowUnknownKeys;
         auto loadStart = std::chrono::steady_clock::now();
-        // Read once: the checkpoint's hash is of the very text that was loaded.
-        std::string sceneText = readSceneFile(job.scenePath);
-        auto scene = loadSceneFromString(sceneText, job.scenePath, lo);
+        Job render = Job::fromFile(job.scenePath, lo);
+        const Scene &scene = render.scene();
         double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loadStart).count();
         if (!job.quiet) {
-            const PixelFilter &f = scene->camera.filter();
+            const PixelFilter &f = scene.camera.filter();
             bool pixelBox = f.type() == PixelFilter::Type::Box && f.radius() == 0.5f;  // the default
             std::fprintf(stderr, "loaded %s in %s (%zu shapes, %zu primitives, %zu lights%s%s)\n", job.scenePath.c_str(),
-                         formatDuration(loadSeconds).c_str(), scene->shapes.size(), scene->accelerator().primitives(),
-                         scene->lights.size(), scene->accelerator().compact() ? ", compact BVH" : "",
+                         formatDuration(loadSeconds).c_str(), scene.shapes.size(), scene.accelerator().primitives(),
+                         scene.lights.size(), scene.accelerator().compact() ? ", compact BVH" : "",
                          pixelBox ? "" : (", " + f.describe() + " pixel filter").c_str());
         }
-        if (job.spp > 0) scene->sampler->setSamplesPerPixel(job.spp);
         if (!job.resolution.empty()) {
             std::vector<long> r;
             if (!parseInts(job.resolution, r, 2) || r[0] < 1 || r[1] < 1 || r[0] > kMaxResolution || r[1] > kMaxResolution)
                 throw std::runtime_error("--resolution: expected WxH with 1 to 16384 per side, got \"" + job.resolution + "\"");
-            scene->camera.setResolution(int(r[0]), int(r[1]));
+            o.width = int(r[0]);
+            o.height = int(r[1]);
         }
-        RenderOptions ro;
-        ro.threads = job.threads;
-        ro.quiet = job.quiet;
-        ro.cancel = job.cancel;
         if (!job.crop.empty()) {
             std::vector<long> c;
-            const Camera &cam = scene->camera;
-            if (!parseInts(job.crop, c, 4) || c[0] >= c[2] || c[1] >= c[3] || c[2] > cam.width() || c[3] > cam.height())
-                throw std::runtime_error("--crop: expected X0,Y0,X1,Y1 inside the " + std::to_string(cam.width()) + "x" +
-                                         std::to_string(cam.height()) + " image with X0<X1, Y0<Y1, got \"" + job.crop + "\"");
-            ro.cropX0 = int(c[0]);
-            ro.cropY0 = int(c[1]);
-            ro.cropX1 = int(c[2]);
-            ro.cropY1 = int(c[3]);
+            int w = o.width ? o.width : scene.camera.width(), h = o.height ? o.height : scene.camera.height();
+            if (!parseInts(job.crop, c, 4) || c[0] >= c[2] || c[1] >= c[3] || c[2] > w || c[3] > h)
+                throw std::runtime_error("--crop: expected X0,Y0,X1,Y1 inside the " + std::to_string(w) + "x" +
+                                         std::to_string(h) + " image with X0<X1, Y0<Y1, got \"" + job.crop + "\"");
+            o.crop = true;
+            o.cropX0 = int(c[0]);
+            o.cropY0 = int(c[1]);
+            o.cropX1 = int(c[2]);
+            o.cropY1 = int(c[3]);
         }
-
-        RenderRecord record;
-        record.sceneHash = contentHash(sceneText);
-        record.fullWidth = scene->camera.width();
-        record.fullHeight = scene->camera.height();
-        Film film;
+        render.setOverrides(o);
+        if (job.checkpointSeconds > 0) ctl.checkpoint = [&](const Film &) { render.write(outputs, job.exposure); };
+        render.setControls(ctl);
         if (!job.resume.empty()) {
-            RenderRecord was;
-            film = Film::readCheckpoint(job.resume, was);
-            auto mismatch = [&](const std::string &what) {
-                throw std::runtime_error("--resume " + job.resume + ": " + what);
-            };
-            if (was.sceneHash != record.sceneHash) mismatch("it was rendered from a different scene file");
-            if (was.fullWidth != record.fullWidth || was.fullHeight != record.fullHeight)
-                mismatch("it is " + std::to_string(was.fullWidth) + "x" + std::to_string(was.fullHeight) +
-                         ", the camera now " + std::to_string(record.fullWidth) + "x" + std::to_string(record.fullHeight));
-            Film window = makeFilm(scene->camera, ro);
-            if (window.x0() != film.x0() || window.y0() != film.y0() || window.width() != film.width() ||
-                window.height() != film.height())
-                mismatch("its pixel window differs from this render's (same --crop needed)");
-            if (job.seed >= 0 && uint64_t(job.seed) != was.seed)
-                mismatch("it was rendered with seed " + std::to_string(was.seed) + ", not " + std::to_string(job.seed));
-            if (film.maxCount() > uint32_t(scene->sampler->samplesPerPixel()))
-                mismatch("it already has " + std::to_string(film.maxCount()) + " spp, more than the " +
-                         std::to_string(scene->sampler->samplesPerPixel()) + " asked for");
-            scene->sampler->setSeed(was.seed);
-            if (!job.quiet && !scene->sampler->samePatternAt(was.targetSpp))
+            render.resume(job.resume);
+            const RenderRecord &was = *render.resumedRecord();
+            int spp = render.settings().spp;
+            if (!job.quiet && !renderSampler(scene, render.settings())->samePatternAt(was.targetSpp))
                 std::fprintf(stderr,
                              "warning: the %s pattern depends on spp (%d before, %d now): the samples added are not "
                              "stratified with the earlier ones (the sobol sampler extends cleanly)\n",
-                             scene->sampler->name(), was.targetSpp, scene->sampler->samplesPerPixel());
+                             scene.sampler->name(), was.targetSpp, spp);
             if (!job.quiet)
-                std::fprintf(stderr, "resuming %s: %u to %u spp per pixel done\n", job.resume.c_str(), film.minCount(),
-                             film.maxCount());
-        } else {
-            if (job.seed >= 0) scene->sampler->setSeed(uint64_t(job.seed));
-            film = makeFilm(scene->camera, ro);
+                std::fprintf(stderr, "resuming %s: %u to %u spp per pixel done\n", job.resume.c_str(),
+                             render.film().minCount(), render.film().maxCount());
         }
-        record.seed = scene->sampler->seed();
-        record.targetSpp = scene->sampler->samplesPerPixel();
-        if (job.checkpointSeconds > 0) {
-            ro.checkpointSeconds = job.checkpointSeconds;
-            ro.checkpoint = [&](const Film &f) { f.write(outputs, record, job.exposure); };
-        }
+        RenderSettings settings = render.settings();
 
-        RenderStats st;
-        render(*scene, ro, film, st);
+        RenderStats st = render.render();
+        const Film &film = render.film();
         if (job.strict && st.invalidSamples) {
             std::fprintf(stderr, "error: %llu invalid (NaN/inf/negative) samples, the first at pixel (%d, %d); no image written\n",
                          (unsigned long long)st.invalidSamples, st.firstInvalidX, st.firstInvalidY);
             return kExitInvalidSamples;
         }
-        film.write(outputs, record, job.exposure);
-        if (!job.quiet) report(st, film, record.targetSpp, outputs);
+        render.write(outputs, job.exposure);
+        if (!job.quiet) report(st, film, settings.spp, outputs);
         if ((job.denoise || job.features) && st.interrupted) {
             std::fprintf(stderr, "note: an interrupted render is not denoised (and has no feature images)\n");
         } else if (job.denoise || job.features) {
             if (film.hasVariance())
-                writeDenoisedAndFeatures(*scene, film, job, outputs);
+                writeDenoisedAndFeatures(scene, render.settings(), film, job, outputs);
             else
                 std::fprintf(stderr, "warning: not denoised: %s holds no per-pixel variance (it was a finished image)\n",
                              job.resume.c_str());
         }
         if (st.interrupted) {
-            uint64_t want = uint64_t(record.targetSpp) * film.pixelCount();
+            uint64_t want = uint64_t(settings.spp) * film.pixelCount();
             std::string next = "write an .exr output to be able to resume";
-            for (const auto &o : outputs)
-                if (fileExtension(o) == ".exr") {
-                    next = "continue with --resume " + o;
+            for (const auto &out : outputs)
+                if (fileExtension(out) == ".exr") {
+                    next = "continue with --resume " + out;
                     break;
                 }
             std::fprintf(stderr, "interrupted: saved %.1f%% of the samples (%u to %u spp per pixel); %s\n",

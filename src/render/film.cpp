@@ -36,6 +36,23 @@ void Film::allowNegativeWeights() {
     negative_.assign(count_.size(), NegativeSamples());
 }
 
+void Film::add(const Film &o) {
+    if (o.x0_ != x0_ || o.y0_ != y0_ || o.width_ != width_ || o.height_ != height_)
+        throw std::runtime_error("films of different pixel windows cannot be added");
+    if (o.allowsNegativeWeights()) allowNegativeWeights();
+    for (size_t i = 0; i < count_.size(); ++i) {
+        sum_[i] += o.sum_[i];
+        sumSq_[i] += o.sumSq_[i];
+        count_[i] += o.count_[i];
+        if (!negative_.empty()) {
+            NegativeSamples n = o.negative(i);
+            negative_[i].count += n.count;
+            negative_[i].sum += n.sum;
+        }
+    }
+    hasVariance_ = hasVariance_ && o.hasVariance_;
+}
+
 uint32_t Film::minCount() const { return count_.empty() ? 0 : *std::min_element(count_.begin(), count_.end()); }
 uint32_t Film::maxCount() const { return count_.empty() ? 0 : *std::max_element(count_.begin(), count_.end()); }
 

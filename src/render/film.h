@@ -71,6 +71,10 @@ public:
     Color3 mean(size_t i) const;
     size_t pixelCount() const { return count_.size(); }
 
+    /// Adds another film's samples (sums, squares, counts, negative samples) pixel by
+    /// pixel: the film of both sample sets, up to float rounding of the sums. The same
+    /// window is required.
+    void add(const Film &other);
     uint32_t minCount() const;
     uint32_t maxCount() const;
     uint64_t totalSamples() const;

@@ -5,6 +5,7 @@
 #include "media/medium.h"
 #include "render/film.h"
 #include "render/parallel.h"
+#include "cameras/camera.h"
 #include "samplers/sampler.h"
 #include "scene/scene.h"
 
@@ -87,6 +88,16 @@ Feature firstSurface(const Scene &scene, Sampler &sampler, Ray ray) {
 }  // namespace
 
 GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height, int spp, int threads) {
+    RenderSettings s;
+    s.threads = threads;
+    return renderGBuffer(scene, s, x0, y0, width, height, spp);
+}
+
+GBuffer renderGBuffer(const Scene &scene, const RenderSettings &settings, int x0, int y0, int width, int height,
+                      int spp) {
+    const int threads = settings.threads;
+    const Camera camera = renderCamera(scene, settings);
+    const std::unique_ptr<Sampler> prototype = renderSampler(scene, settings);
     GBuffer g;
     g.albedo = g.albedoVar = g.normal = g.normalVar = Image(width, height);
     if (width <= 0 || height <= 0 || spp < 1) return g;
@@ -102,7 +113,7 @@ GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height,
         [&] {
             // A sampler of fewer than spp is laid out for spp: sample indices past its
             // count would not follow its pattern (a stratified or Sobol' one depends on it).
-            std::shared_ptr<Sampler> s(scene.sampler->clone());
+            std::shared_ptr<Sampler> s(prototype->clone());
             if (s->samplesPerPixel() < spp) s->setSamplesPerPixel(spp);
             return s;
         },
@@ -114,9 +125,9 @@ GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height,
                     Color3 aSum(0), aSq(0), nSum(0), nSq(0);
                     for (int s = 0; s < spp; ++s) {
                         sampler.startPixelSample(x, y, s);
-                        Vec2f filmPos = scene.camera.filter().filmPosition(x, y, sampler.next2D());
+                        Vec2f filmPos = camera.filter().filmPosition(x, y, sampler.next2D());
                         Vec2f lens = sampler.next2D();
-                        Feature f = firstSurface(scene, sampler, scene.camera.generateRay(filmPos, lens));
+                        Feature f = firstSurface(scene, sampler, camera.generateRay(filmPos, lens));
                         Color3 nc(f.normal.x, f.normal.y, f.normal.z);
                         aSum += f.albedo;
                         aSq += f.albedo * f.albedo;

@@ -4,6 +4,7 @@
 // or antialiased edge is blurred in the features as in the image).
 #pragma once
 #include "core/image.h"
+#include "render/render_settings.h"
 
 namespace musa {
 
@@ -34,5 +35,7 @@ constexpr int kFeatureSpp = 16;
 ///   weight (1 - transmittance), the surface's with the transmittance, and the normal is
 ///   scaled by the transmittance (haze in front of a wall is mostly haze).
 GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height, int spp, int threads);
+/// The same for a render with settings `s`: its camera (size), sampler (seed) and threads.
+GBuffer renderGBuffer(const Scene &scene, const RenderSettings &s, int x0, int y0, int width, int height, int spp);
 
 }  // namespace musa

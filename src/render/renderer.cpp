@@ -4,6 +4,7 @@
 #include "integrators/integrator.h"
 #include "render/parallel.h"
 #include "render/progress.h"
+#include "samplers/sampler.h"
 #include "scene/scene.h"
 
 namespace musa {
@@ -12,19 +13,22 @@ namespace {
 constexpr int kTile = 16;
 }
 
-Film makeFilm(const Camera &cam, const RenderOptions &opts) {
+Film makeFilm(const Scene &scene, const RenderSettings &s) { return makeFilm(renderCamera(scene, s), s); }
+
+Film makeFilm(const Camera &cam, const RenderSettings &opts) {
     int x0 = std::max(0, opts.cropX0), y0 = std::max(0, opts.cropY0);
     int x1 = opts.cropX1 < 0 ? cam.width() : std::min(cam.width(), opts.cropX1);
     int y1 = opts.cropY1 < 0 ? cam.height() : std::min(cam.height(), opts.cropY1);
     return Film(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
 }
 
-void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderStats &stats) {
-    const Camera &cam = scene.camera;
+void render(const Scene &scene, const RenderSettings &opts, Film &film, RenderStats &stats) {
+    const Camera cam = renderCamera(scene, opts);
+    const std::unique_ptr<Sampler> prototype = renderSampler(scene, opts);
     const int w = film.width(), h = film.height(), x0 = film.x0(), y0 = film.y0();
     const int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
     const size_t nTiles = size_t(tilesX) * tilesY;
-    const uint32_t spp = uint32_t(scene.sampler->samplesPerPixel());
+    const uint32_t spp = uint32_t(prototype->samplesPerPixel());
     stats = RenderStats();
     scene.integrator->preprocess(scene);
     const bool signedWeights = cam.filter().hasNegativeLobes();
@@ -96,13 +100,14 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
         uint32_t passEnd = std::min(spp, done + passSpp);
         double passStart = progress.elapsed();
         parallelFor<Sampler>(
-            nTiles, opts.threads, [&] { return std::shared_ptr<Sampler>(scene.sampler->clone()); },
+            nTiles, opts.threads, [&] { return std::shared_ptr<Sampler>(prototype->clone()); },
             [&](size_t t, Sampler &sampler) { renderTile(t, passEnd, sampler); });
         ++stats.passes;
         if (cancelled()) break;
         double passSeconds = progress.elapsed() - passStart;
         uint32_t passTaken = passEnd - done;
         done = passEnd;
+        if (opts.onPass && !opts.onPass(film, {done, spp, stats.passes, progress.elapsed(), samples.load()})) break;
         constexpr uint32_t kMaxPass = 64;
         if (opts.checkpoint && done < spp) {
             if (progress.elapsed() - lastCheckpoint >= opts.checkpointSeconds) {
@@ -129,8 +134,8 @@ void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderSta
     stats.interrupted = film.minCount() < spp;
 }
 
-Image render(const Scene &scene, const RenderOptions &opts, RenderStats &stats) {
-    Film film = makeFilm(scene.camera, opts);
+Image render(const Scene &scene, const RenderSettings &opts, RenderStats &stats) {
+    Film film = makeFilm(scene, opts);
     render(scene, opts, film, stats);
     return film.image();
 }

@@ -7,25 +7,12 @@
 #include <functional>
 #include "core/image.h"
 #include "render/film.h"
+#include "render/render_settings.h"
 
 namespace musa {
 
 class Scene;
 class Camera;
-
-struct RenderOptions {
-    int threads = 0;  ///< 0 = all hardware threads
-    bool quiet = false;
-    /// Pixel window [x0, x1) x [y0, y1) to render; the output image is that window.
-    int cropX0 = 0, cropY0 = 0, cropX1 = -1, cropY1 = -1;
-    /// Set (e.g. by a SIGINT handler) to stop early: no new tile starts, tiles in flight
-    /// finish their pass, and the film keeps every sample taken.
-    const std::atomic<bool> *cancel = nullptr;
-    /// If set, called between passes whenever `checkpointSeconds` have passed since the
-    /// last call; passes are then sized to take about half that time.
-    std::function<void(const Film &)> checkpoint;
-    double checkpointSeconds = 0;
-};
 
 struct RenderStats {
     double seconds = 0;
@@ -40,15 +27,17 @@ struct RenderStats {
     int passes = 0;
 };
 
-/// The film for the camera image, or for the crop window of `opts`.
-Film makeFilm(const Camera &camera, const RenderOptions &opts);
+/// The film for the whole image of `camera`, or for the crop window of `s`.
+Film makeFilm(const Camera &camera, const RenderSettings &s);
+/// The film of a render of `scene` with settings `s` (their size and window).
+Film makeFilm(const Scene &scene, const RenderSettings &s);
 
-/// Adds samples to `film` until every pixel has the sampler's spp (a fresh film, or one
+/// Adds samples to `film` until every pixel has the settings' spp (a fresh film, or one
 /// read from a checkpoint). Pixels keep the samples they have; the same pixel and sample
-/// index always give the same value.
-void render(const Scene &scene, const RenderOptions &opts, Film &film, RenderStats &stats);
+/// index always give the same value. The scene is not changed.
+void render(const Scene &scene, const RenderSettings &s, Film &film, RenderStats &stats);
 
 /// Renders a fresh film and returns its mean image.
-Image render(const Scene &scene, const RenderOptions &opts, RenderStats &stats);
+Image render(const Scene &scene, const RenderSettings &s, RenderStats &stats);
 
 }  // namespace musa
