@@ -1,6 +1,7 @@
 // Whole-image checks: furnaces with known answers, determinism across thread counts,
 // crops, samplers agreeing, and the camera convention.
 #include <gtest/gtest.h>
+#include <gtest/gtest-spi.h>
 #include "lights/environment_map.h"
 #include <algorithm>
 #include <array>
@@ -457,9 +458,10 @@ std::vector<double> expectEstimatorsAgree(const std::filesystem::path &dir, cons
     }
     for (size_t a = 0; a < n; ++a)
         for (size_t b = a + 1; b < n; ++b) {
-            size_t unfound = 0;
+            size_t unfound = 0, lit = 0;
             for (size_t i = 0; i < mean[a].size(); ++i) {
                 if (!found[a][i] && !found[b][i]) continue;  // (black in both: the background)
+                lit += found[a][i] && found[b][i];
                 if (!found[a][i] && std::abs(mean[b][i]) < 0.01 * brightest[b]) {
                     ++unfound;
                     continue;
@@ -474,8 +476,25 @@ std::vector<double> expectEstimatorsAgree(const std::filesystem::path &dir, cons
                     << names[a] << " vs " << names[b] << " block " << i << ": " << mean[a][i] << " vs " << mean[b][i];
             }
             EXPECT_LE(unfound, mean[a].size() / 8) << names[a] << " vs " << names[b] << ": blocks where one found nothing";
+            // A render that comes out black in both would agree everywhere: at least half
+            // the blocks must be lit in both (the tests below light 62% or more).
+            EXPECT_GE(2 * lit, mean[a].size()) << names[a] << " vs " << names[b] << ": only " << lit << " of "
+                                               << mean[a].size() << " blocks lit in both";
         }
     return total;
+}
+
+// The agreement check cannot pass a render that comes out black: a scene without lights.
+void agreeOnABlackScene() {
+    expectEstimatorsAgree(test::tempDir("black"), R"({"camera": {"transform": {"from": [0, 1.2, 4], "at": [0, 0.4, 0]},
+            "vfov": 40, "resolution": [32, 32]}, "sampler": {"type": "independent", "samples": 4},
+            "integrator": {"type": "INTEGRATOR", "max_bounces": 4},
+            "surfaces": [{"type": "quad", "size": 8, "material": {"type": "lambertian", "albedo": 0.7},
+                          "transform": {"rotate": [-90, 1, 0, 0]}}]})",
+                          {"path_tracer_mats", "path_tracer_nee"});
+}
+TEST(Integrators, EstimatorAgreementFailsOnABlackRender) {
+    EXPECT_NONFATAL_FAILURE(agreeOnABlackScene(), "blocks lit in both");
 }
 
 // BSDF sampling, NEE, MIS and the mixture are unbiased estimators of the same image: on a
