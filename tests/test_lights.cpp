@@ -89,11 +89,9 @@ void checkLight(const Light &light, const Scene &scene, const Vec3f &ref, const 
 
 struct LightScene {
     Scene scene;
-    explicit LightScene(ShapePtr s) {
-        auto m = test::makeMaterial(R"({"type": "diffuse_light", "emit": 1})");
-        std::const_pointer_cast<Shape>(s)->setMaterial(m);
-        scene.shapes.push_back(s);
-        scene.build();
+    explicit LightScene(ShapeBuildPtr s) {
+        s->setMaterial(test::makeMaterial(R"({"type": "diffuse_light", "emit": 1})"));
+        scene.build({s});
     }
     const Light &light() const { return *scene.lights.at(0); }
 };
@@ -707,12 +705,10 @@ TEST(LightSampler, PowerProportional) {
     Scene scene;
     auto bright = test::makeMaterial(R"({"type": "diffuse_light", "emit": 3})");
     auto dim = test::makeMaterial(R"({"type": "diffuse_light", "emit": 1})");
-    auto a = std::const_pointer_cast<Shape>(makeQuad({1, 1}, Transform()));
-    auto b = std::const_pointer_cast<Shape>(makeQuad({1, 1}, Transform::translate({3, 0, 0})));
+    auto a = makeQuad({1, 1}, Transform()), b = makeQuad({1, 1}, Transform::translate({3, 0, 0}));
     a->setMaterial(bright);
     b->setMaterial(dim);
-    scene.shapes = {a, b};
-    scene.build();
+    scene.build({a, b});
     ASSERT_EQ(scene.lights.size(), 2u);
     LightSampler power(scene.lights, LightSampler::Mode::Power), uniform(scene.lights, LightSampler::Mode::Uniform),
         all(scene.lights, LightSampler::Mode::All);
@@ -844,13 +840,13 @@ TEST(DirectionCone, UnionHoldsBoth) {
 TEST(LightSampler, BvhModeSplitsEquallyThenByDistance) {
     Scene scene;
     auto lamp = test::makeMaterial(R"({"type": "diffuse_light", "emit": 2})");
-    std::vector<ShapePtr> shapes;
+    std::vector<ShapeBuildPtr> shapes;
     for (int i = 0; i < 5; ++i) {
-        auto q = std::const_pointer_cast<Shape>(makeQuad({0.5f, 0.5f}, Transform::translate({3.0f * float(i), 2, 0})));
+        auto q = makeQuad({0.5f, 0.5f}, Transform::translate({3.0f * float(i), 2, 0}));
         q->setMaterial(lamp);
-        scene.shapes.push_back(q);
+        shapes.push_back(q);
     }
-    scene.build();
+    scene.build(shapes);
     ASSERT_EQ(scene.lights.size(), 5u);
     std::vector<LightPtr> lights = scene.lights;
     lights.push_back(makeConstantInfiniteLight(Color3(0.1f)));
@@ -945,8 +941,7 @@ TEST(AreaLight, SmoothMeshEmittingFromSomeFaces) {
                         test::makeMaterial(R"({"type": "lambertian"})")},
                        faceMaterial);
     Scene scene;
-    scene.shapes.push_back(mesh);
-    scene.build();
+    scene.build({mesh});
     ASSERT_EQ(scene.lights.size(), 1u);
     EXPECT_FALSE(mesh->areaSampler().cached());
     EXPECT_NEAR(mesh->sampledArea(), mesh->area(0) + mesh->area(2), 1e-6f);

@@ -21,10 +21,7 @@ namespace {
 
 struct OneShape {
     Scene scene;
-    explicit OneShape(ShapePtr s) {
-        scene.shapes.push_back(s);
-        scene.build();
-    }
+    explicit OneShape(ShapeBuildPtr s) { scene.build({s}); }
     bool hit(Vec3f o, Vec3f d, SurfaceHit &h) { return scene.intersect(Ray(o, d), h); }
 };
 
@@ -178,9 +175,7 @@ TEST(Triangle, DegenerateTrianglesAreDropped) {
 
 TEST(Scene, OccludedAndNearestAmongShapes) {
     Scene scene;
-    scene.shapes.push_back(makeSphere(1, Transform::translate({0, 0, -10})));
-    scene.shapes.push_back(makeSphere(1, Transform::translate({0, 0, -4})));
-    scene.build();
+    scene.build({makeSphere(1, Transform::translate({0, 0, -10})), makeSphere(1, Transform::translate({0, 0, -4}))});
     SurfaceHit h;
     ASSERT_TRUE(scene.intersect(Ray({0, 0, 0}, {0, 0, -1}), h));
     EXPECT_NEAR(h.t, 3, 1e-5f);
@@ -227,24 +222,23 @@ float hitDistance(Scene &s, Vec3f o, Vec3f d) {
 
 TEST(Accelerator, CompactLayoutAboveAMillionPrimitivesAndSameHits) {
     Scene small;
-    small.shapes.push_back(gridMesh(8));
-    small.build();
+    auto grid = gridMesh(8);
+    small.build({grid});
     EXPECT_FALSE(small.accelerator().compact());
     Scene forced;
-    forced.shapes = small.shapes;
     forced.bvhLayout = EmbreeScene::Layout::Compact;
-    forced.build();
+    forced.build({grid});
     EXPECT_TRUE(forced.accelerator().compact());
     for (float x : {0.1f, 0.37f, 0.9f})
         EXPECT_EQ(hitDistance(small, {x, 0.4f, 2}, {0.1f, 0, -1}), hitDistance(forced, {x, 0.4f, 2}, {0.1f, 0, -1}));
 
     Scene big;  // 2 * 708^2 = 1002528 triangles
-    big.shapes.push_back(gridMesh(708));
-    big.build();
+    auto bigGrid = gridMesh(708);
+    big.build({bigGrid});
     EXPECT_TRUE(big.accelerator().compact());
     EXPECT_NEAR(hitDistance(big, {0.5f, 0.5f, 1}, {0, 0, -1}), 1.0f, 1e-5f);
     big.bvhLayout = EmbreeScene::Layout::Fast;
-    big.build();
+    big.build({bigGrid});
     EXPECT_FALSE(big.accelerator().compact());
 }
 

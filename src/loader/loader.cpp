@@ -235,7 +235,6 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
     countMeshFiles(root, ctx);
     SurfaceOutput surfaces;
     for (const Props &s : root.array({"surfaces"})) loadSurface(s, ctx, Transform(), nullptr, surfaces);
-    scene->shapes = std::move(surfaces.shapes);
     scene->extraLights = std::move(surfaces.lights);
     bool deltaLights = false;
     for (auto &l : scene->extraLights) deltaLights |= l->isDelta();
@@ -244,9 +243,9 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
                   "this integrator will render them black (use path_tracer_nee or path_tracer_mis)",
                   {"integrator"});
     root.checkUnused(kTopLevelKeys);
-    if (scene->shapes.empty() && scene->extraLights.empty()) root.warn("the scene has no surfaces");
+    if (surfaces.shapes.empty() && scene->extraLights.empty()) root.warn("the scene has no surfaces");
     try {
-        scene->build();
+        scene->build(std::move(surfaces.shapes));
     } catch (const std::exception &e) {
         throw SceneError(src->filename + ": " + e.what());
     }

@@ -28,7 +28,7 @@ MaterialPtr requireMaterial(const Props &p, MaterialPtr m, SceneBuilder &ctx) {
 }
 
 void loadSphere(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
-    auto s = std::const_pointer_cast<Shape>(makeSphere(p.getPositive({"radius"}, 1), xf));
+    auto s = makeSphere(p.getPositive({"radius"}, 1), xf);
     s->setMaterial(requireMaterial(p, mat, ctx));
     out.shapes.push_back(s);
 }
@@ -36,13 +36,13 @@ void loadSphere(const Props &p, SceneBuilder &ctx, const Transform &xf, Material
 void loadQuad(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
     Vec2f size = p.getVec2({"size"}, Vec2f(1, 1));
     if (!(size.x > 0 && size.y > 0)) p.fail("expected a positive size", {"size"});
-    auto s = std::const_pointer_cast<Shape>(makeQuad(size, xf));
+    auto s = makeQuad(size, xf);
     s->setMaterial(requireMaterial(p, mat, ctx));
     out.shapes.push_back(s);
 }
 
 void loadDisk(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
-    auto s = std::const_pointer_cast<Shape>(makeDisk(p.getPositive({"radius"}, 1), xf));
+    auto s = makeDisk(p.getPositive({"radius"}, 1), xf);
     s->setMaterial(requireMaterial(p, mat, ctx));
     out.shapes.push_back(s);
 }
@@ -234,7 +234,7 @@ void loadConstantMedium(const Props &p, SceneBuilder &ctx, const Transform &xf, 
     Vec3f centre = (bounds.lo + bounds.hi) * 0.5f;
     double volume = 0;
     for (size_t i = first; i < out.shapes.size(); ++i) {
-        auto sh = std::const_pointer_cast<Shape>(out.shapes[i]);
+        const ShapeBuildPtr &sh = out.shapes[i];
         sh->setSamplingWeights({});  // uniform over the whole boundary
         const int n = 64;
         PCG32 rng(7, i);
@@ -250,7 +250,7 @@ void loadConstantMedium(const Props &p, SceneBuilder &ctx, const Transform &xf, 
         std::swap(mi.inside, mi.outside);
     }
     for (size_t i = first; i < out.shapes.size(); ++i) {
-        auto s = std::const_pointer_cast<Shape>(out.shapes[i]);
+        const ShapeBuildPtr &s = out.shapes[i];
         s->setMaterial(interfaceMaterial());
         s->setMediumInterface(mi);
     }
@@ -318,7 +318,7 @@ void loadSurface(const Props &p, SceneBuilder &ctx, const Transform &parent, Mat
         out.lights.insert(out.lights.end(), made.lights.begin(), made.lights.end());
     }
     for (size_t i = first; i < out.shapes.size(); ++i) {
-        Shape &shape = const_cast<Shape &>(*out.shapes[i]);
+        Shape &shape = *out.shapes[i];
         if (hasMedia) {
             shape.setMediumInterface({inside, outside, true});
             continue;

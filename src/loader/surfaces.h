@@ -13,7 +13,7 @@ class SceneBuilder;
 /// What "surfaces" entries produce: shapes, and lights that are not shapes (point,
 /// spot and sun lights of the darts exporter).
 struct SurfaceOutput {
-    std::vector<ShapePtr> shapes;
+    std::vector<ShapeBuildPtr> shapes;  ///< still mutable: the loader sets materials and media
     std::vector<LightPtr> lights;
 };
 

@@ -3,15 +3,8 @@
 
 namespace musa {
 
-void Scene::build() {
-    accel_.build(shapes, bvhLayout);
-    lights.clear();
-    shapeLights_.clear();
-    infinite_.clear();
-    passThrough_ = false;
-    for (const auto &s : shapes)
-        for (const Material *m : s->materials()) passThrough_ = passThrough_ || (m && m->isInterface());
-    for (const auto &s : shapes) {
+void Scene::build(std::vector<ShapeBuildPtr> built) {
+    for (const auto &s : built) {
         // A per-primitive emission mask only for shapes that emit at all (a mask for every
         // triangle of a big mesh would be wasted memory).
         bool any = false;
@@ -22,7 +15,20 @@ void Scene::build() {
             const Material *m = s->material(unsigned(i));
             emissive[i] = m && m->isEmissive() ? 1.0f : 0.0f;
         }
-        const_cast<Shape &>(*s).setSamplingWeights(emissive);
+        s->setSamplingWeights(emissive);
+    }
+    shapes.assign(built.begin(), built.end());
+    accel_.build(shapes, bvhLayout);
+    lights.clear();
+    shapeLights_.clear();
+    infinite_.clear();
+    passThrough_ = false;
+    for (const auto &s : shapes)
+        for (const Material *m : s->materials()) passThrough_ = passThrough_ || (m && m->isInterface());
+    for (const auto &s : shapes) {
+        bool any = false;
+        for (const Material *m : s->materials()) any = any || (m && m->isEmissive());
+        if (!any) continue;
         lights.push_back(makeAreaLight(s.get()));
         shapeLights_[s.get()] = lights.back().get();
     }

@@ -23,7 +23,7 @@ public:
     std::shared_ptr<Integrator> integrator;
     Color3 background{0};        ///< colour background (used when there is no environment map)
     LightPtr environment;        ///< environment map, if any
-    std::vector<ShapePtr> shapes;
+    std::vector<ShapePtr> shapes;  ///< set by build()
     std::vector<std::string> warnings;
     std::vector<MediumPtr> media;          ///< owns every medium the shapes refer to
     const Medium *cameraMedium = nullptr;  ///< the medium the camera is in
@@ -56,8 +56,10 @@ public:
     /// The BVH layout build() asks for (the scene's "accelerator": {"compact": ...}).
     EmbreeScene::Layout bvhLayout = EmbreeScene::Layout::Auto;
 
-    /// Builds the acceleration structure and the lights; call after shapes are final.
-    void build();
+    /// Takes the shapes, still mutable while emitting ones set up their sampling over their
+    /// emitting primitives, then keeps them const in `shapes` and builds the acceleration
+    /// structure and the lights. Call once the shapes are final; a second call rebuilds.
+    void build(std::vector<ShapeBuildPtr> shapes);
     /// The area light of an emissive shape, or nullptr.
     const Light *areaLight(const Shape *s) const {
         auto it = shapeLights_.find(s);

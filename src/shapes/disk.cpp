@@ -64,6 +64,6 @@ private:
 };
 }  // namespace
 
-ShapePtr makeDisk(float radius, const Transform &toWorld) { return std::make_shared<Disk>(radius, toWorld); }
+ShapeBuildPtr makeDisk(float radius, const Transform &toWorld) { return std::make_shared<Disk>(radius, toWorld); }
 
 }  // namespace musa

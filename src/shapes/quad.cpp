@@ -103,6 +103,6 @@ private:
 };
 }  // namespace
 
-ShapePtr makeQuad(Vec2f size, const Transform &toWorld) { return std::make_shared<Quad>(size, toWorld); }
+ShapeBuildPtr makeQuad(Vec2f size, const Transform &toWorld) { return std::make_shared<Quad>(size, toWorld); }
 
 }  // namespace musa

@@ -80,6 +80,8 @@ private:
 };
 
 using ShapePtr = std::shared_ptr<const Shape>;
+/// A shape while it is being built (its material, media and emission still to be set).
+using ShapeBuildPtr = std::shared_ptr<Shape>;
 
 /// An area density at pt converted to solid angle seen from ref: pdfA d^2 / cos. 0 where
 /// pt is ref or seen edge-on.
@@ -98,11 +100,11 @@ inline float receiverCosine(const LightContext &at, const Vec3f &p) {
 /// Sphere of `radius` at the local origin, placed by an arbitrary affine transform
 /// (non-uniform scale gives an ellipsoid). UV: u = (atan2(-z, x) + pi) / (2 pi),
 /// v = acos(-y / r) / pi (v = 0 at the bottom pole).
-ShapePtr makeSphere(float radius, const Transform &toWorld);
+ShapeBuildPtr makeSphere(float radius, const Transform &toWorld);
 /// Rectangle spanning +-size/2 in local x and y at z = 0, normal +z; UV (0,0) at (-x,-y).
-ShapePtr makeQuad(Vec2f size, const Transform &toWorld);
+ShapeBuildPtr makeQuad(Vec2f size, const Transform &toWorld);
 /// Disk of `radius` at the local origin in z = 0, normal +z; UV u = phi / (2 pi),
 /// v = 1 - r / radius (pbrt-v4's).
-ShapePtr makeDisk(float radius, const Transform &toWorld);
+ShapeBuildPtr makeDisk(float radius, const Transform &toWorld);
 
 }  // namespace musa

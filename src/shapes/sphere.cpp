@@ -144,6 +144,6 @@ private:
 };
 }  // namespace
 
-ShapePtr makeSphere(float radius, const Transform &toWorld) { return std::make_shared<Sphere>(radius, toWorld); }
+ShapeBuildPtr makeSphere(float radius, const Transform &toWorld) { return std::make_shared<Sphere>(radius, toWorld); }
 
 }  // namespace musa

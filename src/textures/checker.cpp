@@ -44,7 +44,7 @@ private:
 // Each renderer's spelling brings its own defaults: Mitsuba 3's `color0` (0.4) and `color1`
 // (0.2) in checks half a unit of uv wide (its default when neither is given); pbrt-v4's
 // `tex1` (1) and `tex2` (0) in checks 1/uscale by 1/vscale wide, offset by udelta, vdelta.
-TexturePtr createCheckerboardTexture(const Props &p, LoadContext &ctx) {
+TextureBuildPtr createCheckerboardTexture(const Props &p, LoadContext &ctx) {
     bool pbrt = p.has({"tex1"}) || p.has({"tex2"}) || p.has({"uscale"}) || p.has({"vscale"}) || p.has({"udelta"}) ||
                 p.has({"vdelta"});
     bool mitsuba = p.has({"color0"}) || p.has({"color1"});
@@ -59,7 +59,7 @@ TexturePtr createCheckerboardTexture(const Props &p, LoadContext &ctx) {
         Vec2f(p.getFloat({"uscale"}, 1), p.getFloat({"vscale"}, 1)), Vec2f(p.getFloat({"udelta"}, 0), p.getFloat({"vdelta"}, 0)));
 }
 
-TexturePtr createCheckerTexture(const Props &p, LoadContext &ctx) {
+TextureBuildPtr createCheckerTexture(const Props &p, LoadContext &ctx) {
     return std::make_shared<CheckerTexture>(ctx.texture(p, {"even"}, Color3(1)), ctx.texture(p, {"odd"}, Color3(0)),
                                             p.getPositive({"scale"}, 1));
 }

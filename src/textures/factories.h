@@ -31,16 +31,16 @@ private:
     Color3 avg_;
 };
 
-TexturePtr createConstantTexture(const Props &p, LoadContext &ctx);
-TexturePtr createCheckerTexture(const Props &p, LoadContext &ctx);
-TexturePtr createCheckerboardTexture(const Props &p, LoadContext &ctx);
-TexturePtr createMarbleTexture(const Props &p, LoadContext &ctx);
-TexturePtr createImageTexture(const Props &p, LoadContext &ctx);
-TexturePtr createFresnelTexture(const Props &p, LoadContext &ctx);
-TexturePtr createNoiseTexture(const Props &p, LoadContext &ctx);
-TexturePtr createFbmTexture(const Props &p, LoadContext &ctx);
-TexturePtr createTurbulenceTexture(const Props &p, LoadContext &ctx);
-TexturePtr createWoodTexture(const Props &p, LoadContext &ctx);
-TexturePtr createMixTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createConstantTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createCheckerTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createCheckerboardTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createMarbleTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createImageTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createFresnelTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createNoiseTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createFbmTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createTurbulenceTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createWoodTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createMixTexture(const Props &p, LoadContext &ctx);
 
 }  // namespace musa

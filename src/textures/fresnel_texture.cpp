@@ -19,7 +19,7 @@ private:
 };
 }  // namespace
 
-TexturePtr createFresnelTexture(const Props &p, LoadContext &) {
+TextureBuildPtr createFresnelTexture(const Props &p, LoadContext &) {
     return std::make_shared<FresnelTexture>(p.getPositive({"ior"}, 1.5f));
 }
 

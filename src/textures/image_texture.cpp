@@ -76,7 +76,7 @@ ImageWrap readWrap(const Props &p, Keys keys, ImageWrap fallback) {
 }
 }  // namespace
 
-TexturePtr createImageTexture(const Props &p, LoadContext &ctx) {
+TextureBuildPtr createImageTexture(const Props &p, LoadContext &ctx) {
     bool raw = p.getBool({"raw"}, false);
     auto img = ctx.image(p, {"filename"}, raw);
     // What darts' exporter writes from Blender's Image Texture node.

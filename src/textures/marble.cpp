@@ -22,7 +22,7 @@ private:
 };
 }  // namespace
 
-TexturePtr createMarbleTexture(const Props &p, LoadContext &ctx) {
+TextureBuildPtr createMarbleTexture(const Props &p, LoadContext &ctx) {
     return std::make_shared<MarbleTexture>(ctx.texture(p, {"veins"}, Color3(0.1f)),
                                            ctx.texture(p, {"base"}, Color3(0.9f)), p.getPositive({"scale"}, 1));
 }

@@ -43,7 +43,7 @@ private:
 };
 }  // namespace
 
-TexturePtr createMixTexture(const Props &p, LoadContext &ctx) {
+TextureBuildPtr createMixTexture(const Props &p, LoadContext &ctx) {
     bool mask = p.has({"threshold"});
     float th = p.getFloat({"threshold"}, 0.5f);
     float soft = p.getPositive({"softness"}, 0.05f, true);

@@ -62,7 +62,7 @@ private:
     TexturePtr low_, high_;
 };
 
-TexturePtr make(Kind k, const Props &p, LoadContext &ctx, int octaves) {
+TextureBuildPtr make(Kind k, const Props &p, LoadContext &ctx, int octaves) {
     Octaves o = readOctaves(p, octaves);
     if (k == Kind::Noise) o.octaves = 1;
     return std::make_shared<NoiseTexture>(k, o, ctx.texture(p, {"low", "color_a", "a"}, Color3(0)),
@@ -71,11 +71,11 @@ TexturePtr make(Kind k, const Props &p, LoadContext &ctx, int octaves) {
 
 }  // namespace
 
-TexturePtr createNoiseTexture(const Props &p, LoadContext &ctx) {
+TextureBuildPtr createNoiseTexture(const Props &p, LoadContext &ctx) {
     p.ignore({"octaves"});
     return make(Kind::Noise, p, ctx, 1);
 }
-TexturePtr createFbmTexture(const Props &p, LoadContext &ctx) { return make(Kind::Fbm, p, ctx, 6); }
-TexturePtr createTurbulenceTexture(const Props &p, LoadContext &ctx) { return make(Kind::Turbulence, p, ctx, 6); }
+TextureBuildPtr createFbmTexture(const Props &p, LoadContext &ctx) { return make(Kind::Fbm, p, ctx, 6); }
+TextureBuildPtr createTurbulenceTexture(const Props &p, LoadContext &ctx) { return make(Kind::Turbulence, p, ctx, 6); }
 
 }  // namespace musa

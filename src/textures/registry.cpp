@@ -5,16 +5,16 @@
 
 namespace musa {
 
-TexturePtr createConstantTexture(const Props &p, LoadContext &) {
+TextureBuildPtr createConstantTexture(const Props &p, LoadContext &) {
     return std::make_shared<ConstantTexture>(p.getColor({"color", "value"}, Color3(1)));
 }
 
 namespace {
 // Wraps a factory with the placement every texture accepts: darts 2021 "transform",
 // or 2022 "mapping": {"type": "transform", "transform": ...}.
-Registry<const Texture>::Factory placed(TexturePtr (*f)(const Props &, LoadContext &)) {
+Registry<const Texture>::Factory placed(TextureBuildPtr (*f)(const Props &, LoadContext &)) {
     return [f](const Props &p, LoadContext &ctx) -> std::shared_ptr<const Texture> {
-        auto t = std::const_pointer_cast<Texture>(f(p, ctx));
+        TextureBuildPtr t = f(p, ctx);
         Transform place = p.getTransform({"transform"});
         if (p.has({"mapping"})) {
             Props m = p.child({"mapping"});

@@ -36,5 +36,7 @@ private:
 };
 
 using TexturePtr = std::shared_ptr<const Texture>;
+/// A texture while its factory builds it (its placement still to be set).
+using TextureBuildPtr = std::shared_ptr<Texture>;
 
 }  // namespace musa

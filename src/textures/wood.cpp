@@ -40,7 +40,7 @@ private:
 };
 }  // namespace
 
-TexturePtr createWoodTexture(const Props &p, LoadContext &ctx) {
+TextureBuildPtr createWoodTexture(const Props &p, LoadContext &ctx) {
     Vec3f axis = p.getVec3({"axis"}, Vec3f(0, 1, 0));
     if (!(length(axis) > 0)) p.fail("expected a non-zero axis", {"axis"});
     return std::make_shared<WoodTexture>(
