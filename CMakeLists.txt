@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(MUSA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MUSA_ASSERTIONS "Keep assert() in optimised builds" OFF)
 option(MUSA_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(MUSA_PYTHON "Build the Python extension musa._musa (nanobind; pip install . sets it)" OFF)
 
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
@@ -46,6 +47,18 @@ if(MUSA_ASSERTIONS)
 endif()
 target_link_libraries(musa_lib PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json
                       OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::STB OpenVDB::openvdb)
+
+if(MUSA_PYTHON)
+  set_target_properties(musa_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+  find_package(nanobind CONFIG REQUIRED)
+  nanobind_add_module(_musa NB_STATIC python/src/module.cpp)
+  target_compile_options(_musa PRIVATE -Wall -Wextra)
+  target_link_libraries(_musa PRIVATE musa_lib)
+  install(TARGETS _musa LIBRARY DESTINATION musa)
+endif()
 
 add_executable(musa app/main.cpp)
 target_compile_options(musa PRIVATE -Wall -Wextra)

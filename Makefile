@@ -19,7 +19,12 @@ TSAN_TESTS := test_render test_film test_denoise test_media test_directional
 # unlocks of unlocked mutexes).
 TSAN_SKIP := HeterogeneousMedium.ReadsOpenVdbGrids
 
-.PHONY: render test test-sanitize fuzz deps build-release build-test bench clean
+# The Python package goes into a virtual environment under build/ with pinned versions
+# (pyproject.toml's test extra): `make python` builds and installs it there.
+VENV     := build/venv
+PY_PINS  := scikit-build-core==1.2.1 nanobind==3.1.0 numpy==2.4.6 pytest==9.2.0 matplotlib==3.11.2
+
+.PHONY: render test test-sanitize fuzz deps build-release build-test python bench clean
 
 deps:
 	@scripts/install-deps
@@ -41,8 +46,17 @@ render: build-release
 	@if [ "$(DENOISE)" = 1 ] && [ -f out/showcase_denoised.png ]; then \
 	  echo "denoised: $(CURDIR)/out/showcase_denoised.exr and $(CURDIR)/out/showcase_denoised.png"; fi
 
-test: build-test
+$(VENV)/pins: Makefile
+	@[ -x $(VENV)/bin/python ] || python3 -m venv $(VENV)
+	@$(VENV)/bin/pip install -q --disable-pip-version-check $(PY_PINS)
+	@echo "$(PY_PINS)" > $@
+
+python: deps $(VENV)/pins
+	@$(VENV)/bin/pip install -q --disable-pip-version-check --no-build-isolation .
+
+test: build-test python
 	@cd build/test && ctest --output-on-failure -j $(JOBS)
+	@MUSA_BINARY=$(CURDIR)/build/test/musa $(VENV)/bin/python -m pytest -q python/tests
 
 # The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer, then the
 # threaded renderer tests under ThreadSanitizer.

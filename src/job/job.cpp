@@ -30,6 +30,14 @@ Job Job::load(const std::string &text, const std::string &filename, const LoadOp
     return job;
 }
 
+Job Job::fromScene(std::shared_ptr<const Scene> scene, const std::string &hash, const std::string &name) {
+    Job job;
+    job.scene_ = std::move(scene);
+    job.hash_ = hash;
+    job.name_ = name;
+    return job;
+}
+
 Job Job::fromFile(const std::string &path, const LoadOptions &opts) { return load(readSceneFile(path), path, opts); }
 
 Job Job::fromText(const std::string &text, const std::string &filename, const LoadOptions &opts) {

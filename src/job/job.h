@@ -39,7 +39,11 @@ public:
     static Job fromJson(const nlohmann::json &scene, const std::string &baseDir, const std::string &name = "scene.json",
                         const LoadOptions &opts = {});
 
+    /// A job on a scene already loaded (a second render of it, say): `hash` as sceneHash().
+    static Job fromScene(std::shared_ptr<const Scene> scene, const std::string &hash, const std::string &name);
+
     const Scene &scene() const { return *scene_; }
+    const std::shared_ptr<const Scene> &sharedScene() const { return scene_; }
     /// FNV-1a of the scene text, as checkpoints record it.
     const std::string &sceneHash() const { return hash_; }
     const std::string &sceneName() const { return name_; }

@@ -1,0 +1,201 @@
+"""musa: a physically based path tracer, from Python.
+
+Scenes are darts JSON, from a file or as a Python dict; images are float32 numpy arrays
+of shape (height, width, 3), linear. Rendering runs in C++ with the GIL released, through
+the same render-job API as the command line, so the same scene, seed and spp give the
+same pixels bit for bit as ``musa render``.
+
+    import musa
+    scene = musa.load_file("scenes/cornell_box.json")
+    image = scene.render(spp=64, seed=1)
+    musa.write("cornell.exr", image)
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+from typing import Any, Callable, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _musa
+
+__all__ = ["Scene", "SceneError", "load_file", "load_dict", "load_json", "read", "write", "__version__"]
+__version__: str = _musa.version
+
+PathLike = Union[str, "os.PathLike[str]"]
+Progress = Callable[[int, int, float], Optional[bool]]
+
+
+class SceneError(ValueError):
+    """A scene that cannot be loaded: its message is the command line's one-line error,
+    ``file:line:col: json.path: what was expected`` (did-you-mean hints included).
+
+    Attributes: ``file``, ``line`` and ``column`` (None when the error has no location),
+    ``path`` (the JSON path, e.g. ``surfaces[0].type``; None when there is none) and
+    ``detail`` (the message after the location and path).
+    """
+
+    _located = re.compile(r"^(?P<file>.*?):(?P<line>\d+):(?P<col>\d+): (?:(?P<path>[^\s:]+): )?(?P<detail>.*)$", re.S)
+
+    def __init__(self, message: str):
+        super().__init__(message)
+        self.file: Optional[str] = None
+        self.line: Optional[int] = None
+        self.column: Optional[int] = None
+        self.path: Optional[str] = None
+        self.detail: str = message
+        m = self._located.match(message)
+        if m:
+            self.file, self.line, self.column = m["file"], int(m["line"]), int(m["col"])
+            self.path, self.detail = m["path"], m["detail"]
+        elif ": " in message:
+            self.file, self.detail = message.split(": ", 1)
+
+
+def _scene_errors(f):
+    """Raises musa.SceneError for the core's scene errors."""
+
+    def wrapped(*args, **kwargs):
+        try:
+            return f(*args, **kwargs)
+        except _musa.SceneErrorBase as e:
+            raise SceneError(str(e)) from None
+
+    wrapped.__doc__, wrapped.__name__ = f.__doc__, f.__name__
+    return wrapped
+
+
+class Scene:
+    """A loaded scene. Nothing changes it: render it as often as wanted, with any
+    settings (one render at a time per scene object)."""
+
+    def __init__(self, core: "_musa.Scene"):
+        self._core = core
+        #: The statistics of the last render (spp, spp_done, seed, seconds, samples, rays,
+        #: passes, invalid_samples, interrupted), or None before the first.
+        self.last_stats: Optional[dict] = None
+
+    @property
+    def resolution(self) -> Tuple[int, int]:
+        """The camera's (width, height)."""
+        return self._core.width, self._core.height
+
+    @property
+    def spp(self) -> int:
+        """The scene file's samples per pixel."""
+        return self._core.spp
+
+    @property
+    def name(self) -> str:
+        """The file name errors and checkpoints use."""
+        return self._core.name
+
+    @property
+    def warnings(self) -> list:
+        """The loader's warnings (one line each)."""
+        return list(self._core.warnings)
+
+    def render(
+        self,
+        spp: Optional[int] = None,
+        seed: Optional[int] = None,
+        threads: Optional[int] = None,
+        resolution: Optional[Tuple[int, int]] = None,
+        crop: Optional[Tuple[int, int, int, int]] = None,
+        progress: Union[Progress, bool, None] = None,
+        aovs: bool = False,
+    ) -> Union[np.ndarray, dict]:
+        """Renders the scene and returns its image, float32 (height, width, 3), linear.
+
+        spp, seed, resolution (width, height) and crop (x0, y0, x1, y1; x1 and y1
+        exclusive) override the scene file's; threads defaults to all cores. The image is
+        the same, bit for bit, whatever the thread count.
+
+        progress: a callable receiving (spp done, spp total, elapsed seconds) after each
+        pass; returning False stops the render there, and the partial image comes back
+        (``last_stats["spp_done"]`` says how far it got). True prints a line per pass.
+
+        aovs: also the auxiliary outputs. Then a dict comes back: "color", "albedo" and
+        "normal" (of the first non-specular hit, as the denoiser reads them) and
+        "variance" (of each pixel's mean).
+
+        Ctrl-C stops the render once the tiles in flight are done and raises
+        KeyboardInterrupt; the scene can be rendered again afterwards.
+        """
+        if progress is True:
+            progress = _print_progress
+        elif progress is False:
+            progress = None
+        out = self._render(spp, seed, threads, resolution, crop, progress, aovs)
+        self.last_stats = out.pop("stats")
+        return out if aovs else out["color"]
+
+    @_scene_errors
+    def _render(self, spp, seed, threads, resolution, crop, progress, aovs):
+        try:
+            return self._core.render(spp, seed, threads, resolution, crop, progress, aovs)
+        except RuntimeError as e:  # a setting out of range
+            raise ValueError(str(e)) from None
+
+    def __repr__(self) -> str:
+        w, h = self.resolution
+        return f"<musa.Scene {self.name} {w}x{h} at {self.spp} spp>"
+
+
+def _print_progress(done: int, total: int, elapsed: float) -> bool:
+    print(f"{done}/{total} spp, {elapsed:.1f} s", flush=True)
+    return True
+
+
+@_scene_errors
+def load_file(path: PathLike, allow_unknown_keys: bool = False) -> Scene:
+    """Loads a darts JSON scene file. Unknown keys are errors, as on the command line,
+    unless allow_unknown_keys (then they are warnings: Scene.warnings)."""
+    return Scene(_musa.load_file(os.fspath(path), allow_unknown_keys))
+
+
+@_scene_errors
+def load_dict(
+    scene: Mapping[str, Any],
+    base_dir: Optional[PathLike] = None,
+    name: str = "scene.json",
+    allow_unknown_keys: bool = False,
+) -> Scene:
+    """Loads a scene given as a dict of the darts JSON (both spellings of its keys, as in
+    files). Relative paths in it (meshes, textures, maps) resolve against base_dir (the
+    current directory when None); errors name ``base_dir/name`` and a line of the dict's
+    JSON text, with the JSON path."""
+    text = json.dumps(scene, indent=2, allow_nan=False)
+    folder = os.fspath(base_dir) if base_dir is not None else os.getcwd()
+    return Scene(_musa.load_text(text, os.path.join(folder, name), allow_unknown_keys))
+
+
+@_scene_errors
+def load_json(path: PathLike) -> dict:
+    """A scene file as a dict, to edit and pass to load_dict. Scene files may hold
+    comments, which Python's json module refuses; this reads them as the loader does."""
+    return json.loads(_musa.json_text(os.fspath(path)))
+
+
+def read(path: PathLike) -> np.ndarray:
+    """Reads an image (EXR, PNG, JPEG, HDR, PFM) as float32 (height, width, 3), linear
+    (8-bit images are decoded from sRGB), through the command line's own code."""
+    try:
+        return _musa.read(os.fspath(path))
+    except RuntimeError as e:
+        raise OSError(str(e)) from None
+
+
+def write(path: PathLike, image: np.ndarray, exposure: float = 0.0) -> None:
+    """Writes an image by its extension (.exr float, .png/.jpg sRGB 8-bit, .hdr, .pfm),
+    atomically (an existing file is replaced only by a complete one). exposure (stops)
+    scales 8-bit outputs. image: (height, width, 3), any float dtype."""
+    a = np.ascontiguousarray(image, dtype=np.float32)
+    if a.ndim != 3 or a.shape[2] != 3:
+        raise ValueError(f"expected an image of shape (height, width, 3), got {a.shape}")
+    try:
+        _musa.write(os.fspath(path), a, float(exposure))
+    except RuntimeError as e:
+        raise OSError(str(e)) from None
