@@ -314,6 +314,22 @@ TEST(GBuffer, GoesOnPastTheRendersSamplesInItsSamplersPattern) {
     }
 }
 
+// The feature pass runs on the renderer's tile loop: its images do not depend on the
+// thread count (a buffer shared between tiles once made 19 of 6912 values differ).
+TEST(GBuffer, FeaturesDoNotDependOnTheThreadCount) {
+    auto scene = loadScene(std::string(MUSA_SOURCE_DIR) + "/scenes/cornell_box.json", {false});
+    RenderSettings one, four;
+    one.width = four.width = 96;
+    one.height = four.height = 72;
+    one.threads = 1;
+    four.threads = 4;
+    GBuffer a = renderGBuffer(*scene, one, 0, 0, 96, 72, kFeatureSpp), b = renderGBuffer(*scene, four, 0, 0, 96, 72, kFeatureSpp);
+    EXPECT_TRUE(test::sameBits(a.albedo, b.albedo));
+    EXPECT_TRUE(test::sameBits(a.normal, b.normal));
+    EXPECT_TRUE(test::sameBits(a.albedoVar, b.albedoVar));
+    EXPECT_TRUE(test::sameBits(a.normalVar, b.normalVar));
+}
+
 TEST(GBuffer, HazeMixesItsAlbedoByTransmittance) {
     // A grey quad 2 units away in a scattering-only haze of extinction 0.5: the feature is
     // e^-1 of the quad's albedo and 1 - e^-1 of the haze's (1); the normal fades by e^-1.

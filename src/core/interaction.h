@@ -36,6 +36,12 @@ inline Ray spawnRay(const SurfaceHit &h, const Vec3f &dir) {
     return Ray(offsetRayOrigin(h, dir), dir, 0, INFINITY);
 }
 
+/// The ray continuing in direction `dir` past a surface it crosses unchanged (a medium
+/// boundary, a transparent surface), started just beyond the hit point.
+inline Ray continueRay(const SurfaceHit &h, const Vec3f &dir) {
+    return Ray(h.p, dir, 1e-4f * (1 + maxComponent(abs(h.p))), INFINITY);
+}
+
 /// Ray from a surface toward a point, stopping just short of it.
 inline Ray spawnRayTo(const SurfaceHit &h, const Vec3f &target) {
     Vec3f o = offsetRayOrigin(h, target - h.p);

@@ -156,10 +156,10 @@ public:
                 medium = scene.mediumAfter(h, ray.d, medium);
                 // Start exactly at the crossing (tmin skips the surface itself), so the
                 // next medium segment is measured from the boundary.
-                ray = Ray(h.p, ray.d, 1e-4f * (1 + maxComponent(abs(h.p))), INFINITY);
+                ray = continueRay(h, ray.d);
                 continue;
             }
-            if (m.twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
+            faceViewer(m, h);
             Vec3f wo = h.shading.toLocal(h.toViewer);
             h.regularize = regularize_ && nonSpecularBefore;
 
@@ -340,7 +340,7 @@ private:
         }
         const Material &m = *h.material;
         if (Tr.isBlack() || !m.isEmissive()) return Ld;
-        if (m.twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
+        faceViewer(m, h);
         Color3 Le = m.emitted(h, h.shading.toLocal(h.toViewer));
         const Light *light = scene.areaLight(h.shape);
         if (!Le.isBlack() && light) Ld += Tr * Le * weight(light, light->pdf(at, wi, &h));

@@ -53,6 +53,12 @@ public:
 
 using MaterialPtr = std::shared_ptr<const Material>;
 
+/// Turns the shading frame of a hit on a two-sided material toward the viewer, so its
+/// back face shades as its front (what every walk does before shading a hit).
+inline void faceViewer(const Material &m, SurfaceHit &h) {
+    if (m.twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
+}
+
 /// A material whose every lobe is a Dirac delta (mirrors, smooth glass): nothing to
 /// evaluate or to find by density, only sample() to write.
 class DeltaMaterial : public Material {

@@ -40,6 +40,32 @@ struct NegativeSamples {
     Color3 sum = Color3(0);
 };
 
+/// One pixel's samples while they are being added: its running sums, kept in registers
+/// and written back once (Film::pixel and Film::store).
+struct PixelSamples {
+    Color3 sum, sumSq;
+    uint32_t count = 0;
+    NegativeSamples negative;
+    /// A sample of radiance L, of weight -1 where `negative` (a filter's negative lobe).
+    void add(const Color3 &L, bool isNegative) {
+        negative.count += isNegative;
+        if (isNegative) {
+            sum = sum - L;
+            negative.sum += L;
+        } else {
+            sum += L;
+        }
+        sumSq += L * L;
+        ++count;
+    }
+    /// A sample dropped (not finite, or negative radiance): it counts as black, of its
+    /// weight, so the estimate stays consistent.
+    void addBlack(bool isNegative) {
+        negative.count += isNegative;
+        ++count;
+    }
+};
+
 class Film {
 public:
     Film() = default;
@@ -64,6 +90,14 @@ public:
     /// The pixel's samples of weight -1 (none unless allowed).
     NegativeSamples negative(size_t i) const { return negative_.empty() ? NegativeSamples() : negative_[i]; }
     void setNegative(size_t i, const NegativeSamples &n) { negative_[i] = n; }
+    /// Pixel i's samples so far, to add more to (PixelSamples::add) and store back.
+    PixelSamples pixel(size_t i) const { return {sum_[i], sumSq_[i], count_[i], negative(i)}; }
+    void store(size_t i, const PixelSamples &s) {
+        sum_[i] = s.sum;
+        sumSq_[i] = s.sumSq;
+        count_[i] = s.count;
+        if (!negative_.empty()) negative_[i] = s.negative;
+    }
     /// The pixel's value: its sum over its count, or with samples of weight -1 its signed
     /// sum over its signed count (the sum holds the negative samples subtracted); black
     /// without samples. Where the weights cancel (as many negative samples as positive,

@@ -4,7 +4,8 @@
 #include "materials/material.h"
 #include "media/medium.h"
 #include "render/film.h"
-#include "render/parallel.h"
+#include "render/renderer.h"
+#include <tuple>
 #include "cameras/camera.h"
 #include "samplers/sampler.h"
 #include "scene/scene.h"
@@ -50,10 +51,10 @@ Feature firstSurface(const Scene &scene, Sampler &sampler, Ray ray) {
         if (!m || m->isInterface()) {
             if (m) tint *= m->transparency(h);
             medium = scene.mediumAfter(h, ray.d, medium);
-            ray = Ray(h.p, ray.d, 1e-4f * (1 + maxComponent(abs(h.p))), INFINITY);
+            ray = continueRay(h, ray.d);
             continue;
         }
-        if (m->twoSided() && dot(h.toViewer, h.ns) < 0) h.shading = h.shading.flipped();
+        faceViewer(*m, h);
         Vec3f wo = h.shading.toLocal(h.toViewer);
         if (m->isEmissive()) {
             f.albedo += tint;
@@ -95,49 +96,23 @@ GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height,
 
 GBuffer renderGBuffer(const Scene &scene, const RenderSettings &settings, int x0, int y0, int width, int height,
                       int spp) {
-    const int threads = settings.threads;
-    const Camera camera = renderCamera(scene, settings);
-    const std::unique_ptr<Sampler> prototype = renderSampler(scene, settings);
     GBuffer g;
     g.albedo = g.albedoVar = g.normal = g.normalVar = Image(width, height);
     if (width <= 0 || height <= 0 || spp < 1) return g;
-    constexpr int kTile = 16;
-    const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
-    const float n = float(spp);
-    auto finish = [n, spp](Color3 sum, Color3 sumSq, Color3 &mean, Color3 &var) {
-        mean = sum / n;
-        var = varianceOfMean(sum, sumSq, uint32_t(spp));
-    };
-    parallelFor<Sampler>(
-        size_t(tilesX) * size_t(tilesY), threads,
-        [&] {
-            // A sampler of fewer than spp is laid out for spp: sample indices past its
-            // count would not follow its pattern (a stratified or Sobol' one depends on it).
-            std::shared_ptr<Sampler> s(prototype->clone());
-            if (s->samplesPerPixel() < spp) s->setSamplesPerPixel(spp);
-            return s;
-        },
-        [&](size_t tile, Sampler &sampler) {
-            int tx = int(tile % size_t(tilesX)) * kTile, ty = int(tile / size_t(tilesX)) * kTile;
-            for (int py = ty; py < std::min(ty + kTile, height); ++py)
-                for (int px = tx; px < std::min(tx + kTile, width); ++px) {
-                    int x = px + x0, y = py + y0;
-                    Color3 aSum(0), aSq(0), nSum(0), nSq(0);
-                    for (int s = 0; s < spp; ++s) {
-                        sampler.startPixelSample(x, y, s);
-                        Vec2f filmPos = camera.filter().filmPosition(x, y, sampler.next2D());
-                        Vec2f lens = sampler.next2D();
-                        Feature f = firstSurface(scene, sampler, camera.generateRay(filmPos, lens));
-                        Color3 nc(f.normal.x, f.normal.y, f.normal.z);
-                        aSum += f.albedo;
-                        aSq += f.albedo * f.albedo;
-                        nSum += nc;
-                        nSq += nc * nc;
-                    }
-                    finish(aSum, aSq, g.albedo.at(px, py), g.albedoVar.at(px, py));
-                    finish(nSum, nSq, g.normal.at(px, py), g.normalVar.at(px, py));
-                }
-        });
+    // The renderer's own pass and tile loop, with two films: albedo and normal.
+    Film albedo(x0, y0, width, height), normal(x0, y0, width, height);
+    renderAuxiliary(scene, settings, spp, {&albedo, &normal}, [&](Sampler &sampler, const Ray &ray, Color3 *out) {
+        Feature f = firstSurface(scene, sampler, ray);
+        out[0] = f.albedo;
+        out[1] = Color3(f.normal.x, f.normal.y, f.normal.z);
+    });
+    for (size_t i = 0; i < albedo.pixelCount(); ++i) {
+        for (auto [film, mean, var] : {std::tuple{&albedo, &g.albedo, &g.albedoVar}, {&normal, &g.normal, &g.normalVar}}) {
+            PixelSamples p = film->pixel(i);
+            mean->pixels()[i] = p.sum / float(p.count);
+            var->pixels()[i] = varianceOfMean(p.sum, p.sumSq, p.count);
+        }
+    }
     return g;
 }
 

@@ -11,6 +11,7 @@ namespace musa {
 
 namespace {
 constexpr int kTile = 16;
+constexpr int kMaxFilms = 4;
 }
 
 Film makeFilm(const Scene &scene, const RenderSettings &s) { return makeFilm(renderCamera(scene, s), s); }
@@ -22,17 +23,27 @@ Film makeFilm(const Camera &cam, const RenderSettings &opts) {
     return Film(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
 }
 
-void render(const Scene &scene, const RenderSettings &opts, Film &film, RenderStats &stats) {
-    const Camera cam = renderCamera(scene, opts);
-    const std::unique_ptr<Sampler> prototype = renderSampler(scene, opts);
+namespace {
+
+/// The loop every render runs, of the colour or of auxiliary outputs: tiles of the films'
+/// window in parallel, in passes (waves) of 1, 2, 4, ... up to 64 spp, as pbrt-v4: an
+/// interrupted render has every pixel at about the same spp, and a tile in flight is never
+/// long; with checkpoints, passes are sized from the measured speed to fit the interval.
+/// Each pixel gets samples up to `target` (< the sampler's spp where a render takes only
+/// its first samples) in index order, each from its own sample stream, so neither
+/// threads nor passes change a pixel. `estimate(sampler, ray, negative, px)` adds one
+/// camera sample to each film's PixelSamples px[k] and returns the samples it dropped.
+template <class Estimate>
+void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &prototype, uint32_t target,
+               const std::vector<Film *> &films, bool signedWeights, RenderStats &stats, const Estimate &estimate) {
+    Film &film = *films[0];
     const int w = film.width(), h = film.height(), x0 = film.x0(), y0 = film.y0();
     const int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
     const size_t nTiles = size_t(tilesX) * tilesY;
-    const uint32_t spp = uint32_t(prototype->samplesPerPixel());
+    const uint32_t spp = target;
     stats = RenderStats();
-    scene.integrator->preprocess(scene);
-    const bool signedWeights = cam.filter().hasNegativeLobes();
-    if (signedWeights) film.allowNegativeWeights();
+    if (signedWeights)
+        for (Film *f : films) f->allowNegativeWeights();
 
     uint64_t remaining = 0;
     for (size_t i = 0; i < film.pixelCount(); ++i) remaining += spp - std::min(spp, film.count(i));
@@ -46,42 +57,30 @@ void render(const Scene &scene, const RenderSettings &opts, Film &film, RenderSt
         if (cancelled()) return;
         uint64_t raysBefore = EmbreeScene::rayCount, shadowBefore = EmbreeScene::shadowRayCount;
         uint64_t bad = 0, taken = 0;
+        PixelSamples px[kMaxFilms];
         int tx = int(tile % size_t(tilesX)) * kTile, ty = int(tile / size_t(tilesX)) * kTile;
         for (int py = ty; py < std::min(ty + kTile, h); ++py)
-            for (int px = tx; px < std::min(tx + kTile, w); ++px) {
-                int x = px + x0, y = py + y0;
-                size_t i = film.index(px, py);
-                Color3 sum = film.sum(i), sumSq = film.sumSq(i);
-                uint32_t s = film.count(i);
-                NegativeSamples neg = film.negative(i);
-                for (; s < passEnd; ++s) {
+            for (int px0 = tx; px0 < std::min(tx + kTile, w); ++px0) {
+                int x = px0 + x0, y = py + y0;
+                size_t i = film.index(px0, py);
+                for (size_t k = 0; k < films.size(); ++k) px[k] = films[k]->pixel(i);
+                uint64_t badHere = 0;
+                for (uint32_t s = px[0].count; s < passEnd; ++s) {
                     sampler.startPixelSample(x, y, int(s));
-                    bool negative;  // of weight -1 (a filter's negative lobe)
-                    Vec2f filmPos = cam.filter().filmPosition(x, y, sampler.next2D(), negative);
-                    neg.count += negative;
+                    bool negative = false;  // of weight -1 (a filter's negative lobe)
+                    Vec2f filmPos = signedWeights ? cam.filter().filmPosition(x, y, sampler.next2D(), negative)
+                                                  : cam.filter().filmPosition(x, y, sampler.next2D());
                     Vec2f lens = sampler.next2D();
-                    Ray ray = cam.generateRay(filmPos, lens);
-                    Color3 L = scene.integrator->Li(scene, sampler, ray);
+                    badHere += estimate(sampler, cam.generateRay(filmPos, lens), negative, px);
                     ++taken;
-                    if (!L.isFinite() || L.r < 0 || L.g < 0 || L.b < 0) {
-                        ++bad;  // dropped: counts as black (of its weight), so the estimate stays consistent
-                        size_t cur = firstInvalid.load();
-                        while (i < cur && !firstInvalid.compare_exchange_weak(cur, i)) {
-                        }
-                        continue;
-                    }
-                    if (negative) {
-                        sum = sum - L;
-                        neg.sum += L;
-                    } else {
-                        sum += L;
-                    }
-                    sumSq += L * L;
                 }
-                film.sum(i) = sum;
-                if (signedWeights) film.setNegative(i, neg);
-                film.sumSq(i) = sumSq;
-                film.count(i) = std::max(film.count(i), passEnd);
+                if (badHere) {
+                    bad += badHere;
+                    size_t cur = firstInvalid.load();
+                    while (i < cur && !firstInvalid.compare_exchange_weak(cur, i)) {
+                    }
+                }
+                for (size_t k = 0; k < films.size(); ++k) films[k]->store(i, px[k]);
             }
         rays += EmbreeScene::rayCount - raysBefore;
         shadowRays += EmbreeScene::shadowRayCount - shadowBefore;
@@ -92,15 +91,12 @@ void render(const Scene &scene, const RenderSettings &opts, Film &film, RenderSt
 
     uint32_t done = film.minCount();
     double lastCheckpoint = 0;
-    // Passes (waves) of 1, 2, 4, ... up to 64 spp, as pbrt-v4: an interrupted render has
-    // every pixel at about the same spp, and a tile in flight is never long. With
-    // checkpoints, passes are sized from the measured speed to fit the interval.
     uint32_t passSpp = 1;
     while (done < spp && !cancelled()) {
         uint32_t passEnd = std::min(spp, done + passSpp);
         double passStart = progress.elapsed();
         parallelFor<Sampler>(
-            nTiles, opts.threads, [&] { return std::shared_ptr<Sampler>(prototype->clone()); },
+            nTiles, opts.threads, [&] { return std::shared_ptr<Sampler>(prototype.clone()); },
             [&](size_t t, Sampler &sampler) { renderTile(t, passEnd, sampler); });
         ++stats.passes;
         if (cancelled()) break;
@@ -132,6 +128,48 @@ void render(const Scene &scene, const RenderSettings &opts, Film &film, RenderSt
         stats.firstInvalidY = int(firstInvalid / size_t(w)) + y0;
     }
     stats.interrupted = film.minCount() < spp;
+}
+
+}  // namespace
+
+void render(const Scene &scene, const RenderSettings &opts, Film &film, RenderStats &stats) {
+    const Camera cam = renderCamera(scene, opts);
+    const std::unique_ptr<Sampler> prototype = renderSampler(scene, opts);
+    scene.integrator->preprocess(scene);
+    const Integrator &integrator = *scene.integrator;
+    runPasses(opts, cam, *prototype, uint32_t(prototype->samplesPerPixel()), {&film},
+              cam.filter().hasNegativeLobes(), stats,
+              [&](Sampler &sampler, const Ray &ray, bool negative, PixelSamples *px) -> uint64_t {
+                  Color3 L = integrator.Li(scene, sampler, ray);
+                  if (!L.isFinite() || L.r < 0 || L.g < 0 || L.b < 0) {
+                      px[0].addBlack(negative);
+                      return 1;
+                  }
+                  px[0].add(L, negative);
+                  return 0;
+              });
+}
+
+void renderAuxiliary(const Scene &scene, const RenderSettings &opts, int samples, const std::vector<Film *> &films,
+                     const AuxiliaryEstimator &estimate) {
+    if (films.empty() || films.size() > size_t(kMaxFilms)) throw std::invalid_argument("renderAuxiliary: 1 to 4 films");
+    const Camera cam = renderCamera(scene, opts);
+    std::unique_ptr<Sampler> prototype = renderSampler(scene, opts);
+    // A sampler of fewer samples is laid out for `samples`: indices past its count would
+    // not follow its pattern (a stratified or Sobol' one depends on it).
+    if (prototype->samplesPerPixel() < samples) prototype->setSamplesPerPixel(samples);
+    RenderSettings quiet = opts;
+    quiet.quiet = true;
+    quiet.onPass = nullptr;
+    quiet.checkpoint = nullptr;
+    RenderStats stats;
+    runPasses(quiet, cam, *prototype, uint32_t(samples), films, false, stats,
+              [&](Sampler &sampler, const Ray &ray, bool, PixelSamples *px) -> uint64_t {
+                  Color3 values[kMaxFilms];  // (per call: tiles run in parallel)
+                  estimate(sampler, ray, values);
+                  for (size_t k = 0; k < films.size(); ++k) px[k].add(values[k], false);
+                  return 0;
+              });
 }
 
 Image render(const Scene &scene, const RenderSettings &opts, RenderStats &stats) {

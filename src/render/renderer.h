@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <vector>
 #include "core/image.h"
 #include "render/film.h"
 #include "render/render_settings.h"
@@ -13,6 +14,8 @@ namespace musa {
 
 class Scene;
 class Camera;
+class Sampler;
+struct Ray;
 
 struct RenderStats {
     double seconds = 0;
@@ -36,6 +39,16 @@ Film makeFilm(const Scene &scene, const RenderSettings &s);
 /// read from a checkpoint). Pixels keep the samples they have; the same pixel and sample
 /// index always give the same value. The scene is not changed.
 void render(const Scene &scene, const RenderSettings &s, Film &film, RenderStats &stats);
+
+/// What one camera sample computes for auxiliary outputs: a value per film, into out[k].
+using AuxiliaryEstimator = std::function<void(Sampler &, const Ray &, Color3 *out)>;
+
+/// Renders auxiliary outputs (the denoiser's features, say) through the renderer's own
+/// pass and tile loop: `samples` camera samples per pixel of each film (the first ones of
+/// the settings' sampler, laid out for at least that many), each adding estimate's k-th
+/// value to films[k] (one to four, of one window). Samples weigh 1 whatever the filter.
+void renderAuxiliary(const Scene &scene, const RenderSettings &s, int samples, const std::vector<Film *> &films,
+                     const AuxiliaryEstimator &estimate);
 
 /// Renders a fresh film and returns its mean image.
 Image render(const Scene &scene, const RenderSettings &s, RenderStats &stats);
