@@ -46,7 +46,7 @@ if(MUSA_ASSERTIONS)
   target_compile_options(musa_lib PUBLIC -UNDEBUG)
 endif()
 target_link_libraries(musa_lib PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json
-                      OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::STB OpenVDB::openvdb)
+                      OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::STB OpenVDB::openvdb ${CMAKE_DL_LIBS})
 
 if(MUSA_PYTHON)
   set_target_properties(musa_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -22,7 +22,7 @@ TSAN_SKIP := HeterogeneousMedium.ReadsOpenVdbGrids
 # The Python package goes into a virtual environment under build/ with pinned versions
 # (pyproject.toml's test extra): `make python` builds and installs it there.
 VENV     := build/venv
-PY_PINS  := scikit-build-core==1.2.1 nanobind==3.1.0 numpy==2.4.6 pytest==9.2.0 matplotlib==3.11.2
+PY_PINS  := scikit-build-core==1.2.1 nanobind==3.1.0 numpy==2.4.6 pytest==9.2.0 matplotlib==3.11.2 pyoidn==2.5.1.0
 
 .PHONY: render test test-sanitize fuzz deps build-release build-test python bench clean
 
@@ -38,10 +38,11 @@ build-test: deps
 	@cmake --build --preset test -j $(JOBS)
 
 # RESUME=1 continues an interrupted (or checkpointed) render of the same scene.
-# DENOISE=0 skips the denoised copies (out/showcase_denoised.exr and .png).
-render: build-release
+# DENOISE=0 skips the denoised copies (out/showcase_denoised.exr and .png); they are
+# Open Image Denoise's (pyoidn, installed into build/venv) when it loads, else musa's filter.
+render: build-release $(VENV)/pins
 	@build/release/musa render $(SCENE) -o out/showcase.exr -o out/showcase.png --exposure $(EXPOSURE) \
-	  $(RENDER_FLAGS) $(if $(RESUME),--resume out/showcase.exr) $(if $(filter 1,$(DENOISE)),--denoise)
+	  $(RENDER_FLAGS) $(if $(RESUME),--resume out/showcase.exr) $(if $(filter 1,$(DENOISE)),--denoise auto)
 	@echo "showcase written to $(CURDIR)/out/showcase.exr and $(CURDIR)/out/showcase.png"
 	@if [ "$(DENOISE)" = 1 ] && [ -f out/showcase_denoised.png ]; then \
 	  echo "denoised: $(CURDIR)/out/showcase_denoised.exr and $(CURDIR)/out/showcase_denoised.png"; fi

@@ -42,8 +42,12 @@ int main(int argc, char **argv) {
     const char *allowKeysHelp = "Warn about unknown scene keys and ignore them, instead of failing (scenes written for other renderers)";
     render->add_flag("--allow-unknown-keys", job.allowUnknownKeys, allowKeysHelp);
     render->add_option("--checkpoint", job.checkpointSeconds, "Write the outputs every SECONDS while rendering");
-    render->add_flag("--denoise", job.denoise,
-                     "Also write each output denoised, as NAME_denoised.EXT (feature-guided non-local means)");
+    render->add_option("--denoise", job.denoise,
+                       "Also write each output denoised, as NAME_denoised.EXT: musa (the default: feature-guided non-local "
+                       "means), oidn (Intel Open Image Denoise, from pyoidn) or auto (oidn if it loads, else musa)")
+        ->expected(0, 1)
+        ->default_str("musa")
+        ->check(CLI::IsMember({"musa", "oidn", "auto"}));
     render->add_flag("--features", job.features,
                      "Also write the denoiser's inputs beside each .exr/.pfm output: NAME_albedo, NAME_normal, NAME_variance");
     render->add_option("--resume", job.resume,

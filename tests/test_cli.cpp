@@ -89,7 +89,7 @@ TEST(Cli, DenoiseWritesACopyBesideEachOutput) {
     std::string exr = (dir / "s.exr").string(), png = (dir / "s.png").string();
     Result r = run("render " + (dir / "s.json").string() + " --denoise -o " + exr + " -o " + png);
     ASSERT_EQ(r.code, 0) << r.out;
-    EXPECT_NE(r.out.find("denoised in"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("denoised by musa's filter in"), std::string::npos) << r.out;  // (the default denoiser)
     // The feature pass takes its samples whatever the render's count (kFeatureSpp).
     EXPECT_NE(r.out.find("(features at " + std::to_string(kFeatureSpp) + " spp)"), std::string::npos) << r.out;
     Image raw = Image::read(exr), dn = Image::read((dir / "s_denoised.exr").string());

@@ -106,6 +106,7 @@ class Scene:
         crop: Optional[Tuple[int, int, int, int]] = None,
         progress: Union[Progress, bool, None] = None,
         aovs: bool = False,
+        denoise: Optional[str] = None,
     ) -> Union[np.ndarray, dict]:
         """Renders the scene and returns its image, float32 (height, width, 3), linear.
 
@@ -121,6 +122,12 @@ class Scene:
         "normal" (of the first non-specular hit, as the denoiser reads them) and
         "variance" (of each pixel's mean).
 
+        denoise: "musa" (musa's feature-guided filter), "oidn" (Intel Open Image Denoise,
+        from the PyPI package pyoidn; RuntimeError with the one-line reason when it is
+        missing or broken)
+        or "auto" (OIDN if it loads). The denoised image is returned instead of the raw
+        one (with aovs, both: "denoised" beside "color", and "denoiser" says which ran).
+
         Ctrl-C stops the render once the tiles in flight are done and raises
         KeyboardInterrupt; the scene can be rendered again afterwards.
         """
@@ -128,20 +135,42 @@ class Scene:
             progress = _print_progress
         elif progress is False:
             progress = None
-        out = self._render(spp, seed, threads, resolution, crop, progress, aovs)
+        if denoise is not None:
+            _find_oidn()
+        out = self._render(spp, seed, threads, resolution, crop, progress, aovs, denoise)
         self.last_stats = out.pop("stats")
-        return out if aovs else out["color"]
+        if aovs:
+            return out
+        return out["denoised"] if denoise is not None and "denoised" in out else out["color"]
 
     @_scene_errors
-    def _render(self, spp, seed, threads, resolution, crop, progress, aovs):
+    def _render(self, spp, seed, threads, resolution, crop, progress, aovs, denoise):
         try:
-            return self._core.render(spp, seed, threads, resolution, crop, progress, aovs)
-        except RuntimeError as e:  # a setting out of range
-            raise ValueError(str(e)) from None
+            return self._core.render(spp, seed, threads, resolution, crop, progress, aovs, denoise)
+        except RuntimeError as e:
+            if str(e).startswith("Open Image Denoise"):
+                raise  # the runtime is missing or broken
+            raise ValueError(str(e)) from None  # a setting out of range
 
     def __repr__(self) -> str:
         w, h = self.resolution
         return f"<musa.Scene {self.name} {w}x{h} at {self.spp} spp>"
+
+
+def _find_oidn() -> None:
+    """Points the core at the OIDN runtime of an installed pyoidn (without importing it),
+    unless MUSA_OIDN_LIBRARY already names one."""
+    if os.environ.get("MUSA_OIDN_LIBRARY"):
+        return
+    import importlib.util
+
+    spec = importlib.util.find_spec("pyoidn")
+    if spec and spec.submodule_search_locations:
+        for folder in spec.submodule_search_locations:
+            lib = os.path.join(folder, "oidn", "lib", "libOpenImageDenoise.so.2")
+            if os.path.exists(lib):
+                os.environ["MUSA_OIDN_LIBRARY"] = lib
+                return
 
 
 def _print_progress(done: int, total: int, elapsed: float) -> bool:

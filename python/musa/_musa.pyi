@@ -30,6 +30,7 @@ class Scene:
         crop: Optional[Tuple[int, int, int, int]],
         progress: Optional[Callable[[int, int, float], Optional[bool]]],
         aovs: bool = False,
+        denoise: Optional[str] = None,
     ) -> dict: ...
 
 def load_file(path: str, allow_unknown_keys: bool = False) -> Scene: ...

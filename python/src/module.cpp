@@ -20,6 +20,7 @@
 #include <optional>
 #include <thread>
 #include "core/image.h"
+#include "job/denoising.h"
 #include "job/job.h"
 #include "render/gbuffer.h"
 
@@ -70,7 +71,7 @@ public:
     /// render's statistics.
     nb::dict render(std::optional<int> spp, std::optional<long long> seed, std::optional<int> threads,
                     std::optional<std::pair<int, int>> resolution, std::optional<std::tuple<int, int, int, int>> crop,
-                    std::optional<nb::callable> progress, bool aovs) {
+                    std::optional<nb::callable> progress, bool aovs, std::optional<std::string> denoise) {
         std::lock_guard<std::mutex> one(*renderMutex_);
         musa::Job job = musa::Job::fromScene(scene_, hash_, name_);
         musa::RenderOverrides &o = job.overrides();
@@ -90,6 +91,11 @@ public:
         c.quiet = true;
         c.cancel = &cancel;
         musa::RenderSettings settings = job.settings();  // checks the values before the render starts
+        std::optional<musa::Denoiser> denoiser;
+        if (denoise) {
+            denoiser = musa::parseDenoiser(*denoise);
+            musa::checkDenoiser(*denoiser);
+        }
 
         // The worker hands each pass's report over and waits for the caller's answer, so a
         // callback that returns False stops the render at that pass's end.
@@ -165,7 +171,20 @@ public:
         nb::dict out;
         const musa::Film &film = job.film();
         out["color"] = toArray(film.image());
-        if (aovs) {
+        if (denoiser && film.minCount() > 0) {
+            musa::Denoised d;
+            {
+                nb::gil_scoped_release release;
+                d = musa::denoiseFilm(*scene_, settings, film, *denoiser);
+            }
+            out["denoised"] = toArray(d.image);
+            out["denoiser"] = d.method;
+            if (aovs) {
+                out["albedo"] = toArray(d.features.albedo);
+                out["normal"] = toArray(d.features.normal);
+                out["variance"] = toArray(d.variance);
+            }
+        } else if (aovs) {
             musa::GBuffer g;
             {
                 nb::gil_scoped_release release;
@@ -219,7 +238,7 @@ NB_MODULE(_musa, m) {
         .def_prop_ro("hash", &PyScene::hash)
         .def_prop_ro("warnings", &PyScene::warnings)
         .def("render", &PyScene::render, "spp"_a.none(), "seed"_a.none(), "threads"_a.none(), "resolution"_a.none(),
-             "crop"_a.none(), "progress"_a.none(), "aovs"_a = false);
+             "crop"_a.none(), "progress"_a.none(), "aovs"_a = false, "denoise"_a.none() = nb::none());
 
     m.def(
         "load_file",

@@ -208,3 +208,31 @@ def test_examples_run(root, tmp_path):
                        env=env, cwd=tmp_path)
         img = musa.read(out)
         assert img.shape[0] > 10 and img.shape[1] > 10 and img.max() > 0, script
+
+
+def test_denoising_with_either_filter(root):
+    scene = musa.load_file(root / "scenes" / "cornell_box.json")
+    raw = scene.render(spp=4, resolution=(48, 48))
+    for method in ("musa", "oidn"):
+        out = scene.render(spp=4, resolution=(48, 48), aovs=True, denoise=method)
+        assert out["denoiser"] == method
+        assert np.array_equal(out["color"], raw)
+        d = out["denoised"]
+        assert d.shape == raw.shape and np.isfinite(d).all()
+        # smoother than the raw image: less energy between neighbours
+        assert np.abs(np.diff(d, axis=1)).mean() < 0.7 * np.abs(np.diff(raw, axis=1)).mean(), method
+        assert np.array_equal(scene.render(spp=4, resolution=(48, 48), denoise=method), d)
+
+
+def test_a_missing_oidn_is_a_one_line_runtime_error(root):
+    code = (
+        "import musa\n"
+        "s = musa.load_file(%r)\n"
+        "try:\n"
+        "    s.render(spp=1, resolution=(8, 8), denoise='oidn')\n"
+        "except RuntimeError as e:\n"
+        "    print('ERR', e)\n" % str(root / "scenes" / "cornell_box.json")
+    )
+    env = dict(os.environ, MUSA_OIDN_LIBRARY="/nonexistent/libOpenImageDenoise.so.2")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+    assert out.startswith("ERR Open Image Denoise not found") and out.count("\n") == 1, out

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include "core/resources.h"
-#include "render/denoise.h"
+#include "job/denoising.h"
 #include "render/gbuffer.h"
 #include "render/progress.h"
 #include "cameras/camera.h"
@@ -68,37 +68,40 @@ std::string suffixedPath(const std::string &output, const std::string &suffix) {
 void writeDenoisedAndFeatures(const Scene &scene, const RenderSettings &settings, const Film &film, const RenderJob &job,
                               const std::vector<std::string> &outputs) {
     auto start = std::chrono::steady_clock::now();
-    // the filter's planes, the feature images, and the mean and variance images
-    checkMemory(uint64_t(film.pixelCount()) * ((job.denoise ? kDenoiseBytesPerPixel : 0) + 6 * sizeof(Color3)),
-                "denoising a " + std::to_string(film.width()) + "x" + std::to_string(film.height()) + " image");
-    GBuffer g = renderGBuffer(scene, settings, film.x0(), film.y0(), film.width(), film.height(), kFeatureSpp);
-    Image color = film.image(), var = film.varianceOfMean();
+    Denoised d;
+    if (job.denoise.empty()) {  // features only
+        d.features = renderGBuffer(scene, settings, film.x0(), film.y0(), film.width(), film.height(), kFeatureSpp);
+        d.variance = film.varianceOfMean();
+    } else {
+        d = denoiseFilm(scene, settings, film, parseDenoiser(job.denoise));
+    }
     std::vector<std::string> wrote;
     if (job.features) {
         for (const auto &o : outputs) {
             std::string ext = fileExtension(o);
             if (ext != ".exr" && ext != ".pfm") continue;  // normals are signed: float formats only
-            for (auto [img, suffix] : {std::pair{&g.albedo, "_albedo"}, {&g.normal, "_normal"}, {&var, "_variance"}}) {
+            for (auto [img, suffix] : {std::pair{&d.features.albedo, "_albedo"}, {&d.features.normal, "_normal"},
+                                       {&d.variance, "_variance"}}) {
                 img->write(suffixedPath(o, suffix));
                 wrote.push_back(suffixedPath(o, suffix));
             }
         }
         if (wrote.empty()) std::fprintf(stderr, "warning: --features needs an .exr or .pfm output; none written\n");
     }
-    if (job.denoise) {
-        DenoiseInput in{&color, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};
-        DenoiseOptions opts;
-        opts.threads = job.threads;
-        Image out = denoise(in, opts);
+    if (!job.denoise.empty()) {
         for (const auto &o : outputs) {
-            out.write(denoisedPath(o), job.exposure);
+            d.image.write(denoisedPath(o), job.exposure);
             wrote.push_back(denoisedPath(o));
         }
     }
     if (!job.quiet) {
         double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::fprintf(stderr, "%s in %s (features at %d spp)\n", job.denoise ? "denoised" : "features written",
-                     formatDuration(s).c_str(), kFeatureSpp);
+        if (job.denoise.empty())
+            std::fprintf(stderr, "features written in %s (%d spp)\n", formatDuration(s).c_str(), kFeatureSpp);
+        else
+            std::fprintf(stderr, "denoised by %s in %s (features at %d spp)\n",
+                         d.method == "oidn" ? "Intel Open Image Denoise" : "musa's filter", formatDuration(s).c_str(),
+                         kFeatureSpp);
         for (const auto &w : wrote) std::fprintf(stderr, "wrote %s\n", w.c_str());
     }
 }
@@ -118,6 +121,7 @@ int runRenderJob(const RenderJob &job) {
         ctl.cancel = job.cancel;
         ctl.checkpointSeconds = job.checkpointSeconds;
         checkSettings(o, ctl);
+        if (!job.denoise.empty()) checkDenoiser(parseDenoiser(job.denoise));
         if (!std::isfinite(job.exposure)) throw std::runtime_error("--exposure: expected a finite number");
         std::vector<std::string> outputs = job.outputs;
         if (outputs.empty()) {
@@ -191,11 +195,18 @@ int runRenderJob(const RenderJob &job) {
         }
         render.write(outputs, job.exposure);
         if (!job.quiet) report(st, film, settings.spp, outputs);
-        if ((job.denoise || job.features) && st.interrupted) {
+        if ((!job.denoise.empty() || job.features) && st.interrupted) {
             std::fprintf(stderr, "note: an interrupted render is not denoised (and has no feature images)\n");
-        } else if (job.denoise || job.features) {
-            if (film.hasVariance())
-                writeDenoisedAndFeatures(scene, render.settings(), film, job, outputs);
+        } else if (!job.denoise.empty() || job.features) {
+            if (film.hasVariance()) {
+                try {
+                    writeDenoisedAndFeatures(scene, render.settings(), film, job, outputs);
+                } catch (const std::runtime_error &e) {
+                    if (!(job.cancel && job.cancel->load())) throw;
+                    std::fprintf(stderr, "interrupted while denoising: the raw image is written, no denoised copy\n");
+                    return kExitInterrupted;
+                }
+            }
             else
                 std::fprintf(stderr, "warning: not denoised: %s holds no per-pixel variance (it was a finished image)\n",
                              job.resume.c_str());

@@ -22,7 +22,7 @@ struct RenderJob {
     bool allowUnknownKeys = false;     ///< unknown scene keys are warnings, not errors
     double checkpointSeconds = 0;      ///< 0: no periodic checkpoints
     std::string resume;                ///< EXR to continue from, or ""
-    bool denoise = false;              ///< also write OUTPUT_denoised.EXT for each output
+    std::string denoise;               ///< "" or musa, oidn, auto (job/denoising.h): also OUTPUT_denoised.EXT
     bool features = false;             ///< also write OUTPUT_albedo/_normal/_variance beside .exr/.pfm outputs
     const std::atomic<bool> *cancel = nullptr;
 };
