@@ -85,7 +85,7 @@ inline Image renderScene(const std::string &text, const std::string &filename = 
     o.seed = (long long)seed;
     o.quiet = true;
     RenderStats st;
-    Image img = render(*scene, o, st);
+    Image img = render(scene, o, st);
     EXPECT_EQ(st.invalidSamples, 0u);
     return img;
 }

@@ -162,7 +162,7 @@ TEST(Film, RenderAccumulatesSquares) {
     o.quiet = true;
     Film film = makeFilm(scene->camera, o);
     RenderStats st;
-    render(*scene, o, film, st);
+    render(scene, o, film, st);
     EXPECT_NEAR(film.sumSq(5).g, 6 * 0.09f, 1e-6f);
     EXPECT_NEAR(film.varianceOfMean().at(1, 1).g, 0.0f, 1e-7f);
 }
@@ -391,13 +391,13 @@ TEST(Denoise, RenderIsCloserToTheReference) {
         if (refFor != c.integrator) {
             s->sampler->setSamplesPerPixel(1024);
             s->sampler->setSeed(99);
-            ref = render(*s, o, st);
+            ref = render(s, o, st);
             refFor = c.integrator;
         }
         s->sampler->setSamplesPerPixel(c.spp);
         s->sampler->setSeed(0);
         Film film = makeFilm(s->camera, o);
-        render(*s, o, film, st);
+        render(s, o, film, st);
         Image raw = film.image(), var = film.varianceOfMean();
         GBuffer g = renderGBuffer(*s, 0, 0, film.width(), film.height(), kFeatureSpp, 0);
         DenoiseInput in{&raw, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};

@@ -36,7 +36,7 @@ double irradiance(const Light &light, Vec3f p, Vec3f n, int samples = 200000) {
     return sum / samples;
 }
 
-std::unique_ptr<Scene> sceneWith(const std::string &surfaces) {
+LoadedScene sceneWith(const std::string &surfaces) {
     return loadSceneFromString(R"({"camera": {}, "integrator": {"type": "path_tracer_mis"}, "surfaces": [)" + surfaces +
                                    "]}",
                                "l.json", {false});

@@ -62,7 +62,7 @@ TEST(Film, PassesAndThreadsDoNotChangeTheImage) {
     RenderSettings o;
     o.quiet = true;
     RenderStats st;
-    Image waves = render(*scene, o, st);
+    Image waves = render(scene, o, st);
     EXPECT_EQ(st.passes, 4);  // 1 + 2 + 4 + 5 (the last wave is cut at 12 spp)
     EXPECT_FALSE(st.interrupted);
     EXPECT_EQ(st.samples, 40u * 24u * 12u);
@@ -74,7 +74,7 @@ TEST(Film, PassesAndThreadsDoNotChangeTheImage) {
         ++checkpoints;
         EXPECT_EQ(f.minCount(), f.maxCount());
     };
-    Image single = render(*scene, o, st);
+    Image single = render(scene, o, st);
     EXPECT_GE(checkpoints, 2);
     EXPECT_TRUE(test::sameBits(waves, single));
 }
@@ -142,7 +142,7 @@ TEST(Film, ResumedRenderEqualsUninterrupted) {
     RenderSettings o;
     o.quiet = true;
     RenderStats st;
-    Image straight = render(*scene, o, st);
+    Image straight = render(scene, o, st);
 
     // Interrupt after the first checkpoint, mid-way through the passes.
     std::atomic<bool> cancel{false};
@@ -152,7 +152,7 @@ TEST(Film, ResumedRenderEqualsUninterrupted) {
         if (f.minCount() >= 3) cancel = true;
     };
     Film film = makeFilm(scene->camera, o);
-    render(*scene, o, film, st);
+    render(scene, o, film, st);
     EXPECT_TRUE(st.interrupted);
     EXPECT_LT(film.minCount(), 12u);
     auto dir = test::tempDir("resume");
@@ -163,12 +163,12 @@ TEST(Film, ResumedRenderEqualsUninterrupted) {
     Film resumed = Film::readCheckpoint((dir / "partial.exr").string(), back);
     RenderSettings o2;
     o2.quiet = true;
-    render(*scene, o2, resumed, st);
+    render(scene, o2, resumed, st);
     EXPECT_FALSE(st.interrupted);
     EXPECT_TRUE(test::sameBits(straight, resumed.image()));
     // The variance the denoiser reads resumes exactly too.
     Film whole = makeFilm(scene->camera, o2);
-    render(*scene, o2, whole, st);
+    render(scene, o2, whole, st);
     EXPECT_TRUE(test::sameBits(whole.varianceOfMean(), resumed.varianceOfMean()));
     uint32_t negatives = 0;
     for (size_t i = 0; i < whole.pixelCount(); ++i) negatives += whole.negative(i).count;
@@ -260,7 +260,7 @@ TEST(Film, InvalidSamplesAreCountedDroppedAndReported) {
     RenderSettings o;
     o.quiet = true;
     RenderStats st;
-    Image img = render(*scene, o, st);
+    Image img = render(scene, o, st);
     EXPECT_GT(st.invalidSamples, 0u);
     EXPECT_LT(st.invalidSamples, st.samples / 4);
     // The first invalid pixel (scan order) is on the sphere's left half.

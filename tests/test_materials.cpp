@@ -649,7 +649,7 @@ TEST(DiffuseTransmission, SheetUnderAUniformSkyShowsReflectanceAndTransmittance)
         RenderSettings o;
         o.quiet = true;
         RenderStats st;
-        Image img = render(*scene, o, st);
+        Image img = render(scene, o, st);
         double mean = 0, sq = 0;
         for (int y = 0; y < 8; ++y)
             for (int x = 0; x < 8; ++x) {

@@ -68,7 +68,7 @@ void checkFilter(const PixelFilter &f) {
     }
 }
 
-std::unique_ptr<Scene> load(const std::string &text) { return loadSceneFromString(text, "test.json", {false}); }
+LoadedScene load(const std::string &text) { return loadSceneFromString(text, "test.json", {false}); }
 }  // namespace
 
 TEST(PixelFilter, SamplesFollowTheFilter) {
@@ -180,7 +180,7 @@ TEST(PixelFilter, RenderedEdgeIsBlurredByTheProfile) {
         opts.threads = 2;
         opts.quiet = true;
         RenderStats stats;
-        Image img = render(*scene, opts, stats);
+        Image img = render(scene, opts, stats);
         std::vector<double> column(w, 0);
         for (int x = 0; x < w; ++x) {
             double e = x + 0.5 - w / 2;  // the column centre's distance past the edge

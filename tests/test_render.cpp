@@ -41,7 +41,7 @@ Image renderText(const std::string &text, int threads = 0) {
     o.threads = threads;
     o.quiet = true;
     RenderStats st;
-    Image img = render(*scene, o, st);
+    Image img = render(scene, o, st);
     EXPECT_EQ(st.invalidSamples, 0u);
     return img;
 }
@@ -115,11 +115,11 @@ TEST(Determinism, SameImageForAnyThreadCount) {
     o.quiet = true;
     RenderStats st, st2, st7;
     o.threads = 1;
-    Image a = render(*s1, o, st);
+    Image a = render(s1, o, st);
     o.threads = 2;
-    Image b = render(*s1, o, st2);
+    Image b = render(s1, o, st2);
     o.threads = 7;
-    Image c = render(*s1, o, st7);
+    Image c = render(s1, o, st7);
     // The same paths, so the same rays: the counts do not depend on the threads either.
     EXPECT_EQ(st.rays, st2.rays);
     EXPECT_EQ(st.rays, st7.rays);
@@ -131,7 +131,7 @@ TEST(Determinism, SameImageForAnyThreadCount) {
     EXPECT_TRUE(test::sameBits(a, c));
     // A different seed gives a different image.
     s1->sampler->setSeed(54);
-    Image d = render(*s1, o, st);
+    Image d = render(s1, o, st);
     EXPECT_FALSE(test::sameBits(a, d));
     // BSDF sampling alone traces no shadow rays.
     std::string text = test::readFile(scene);
@@ -139,7 +139,7 @@ TEST(Determinism, SameImageForAnyThreadCount) {
     auto mats = loadSceneFromString(text, scene, {false});
     mats->camera.setResolution(40, 40);
     mats->sampler->setSamplesPerPixel(4);
-    render(*mats, o, st);
+    render(mats, o, st);
     EXPECT_GT(st.rays, 40u * 40u * 4u);
     EXPECT_EQ(st.shadowRays, 0u);
 }
@@ -154,16 +154,16 @@ TEST(Examples, EverySceneLoadsAndRenders) {
     ASSERT_GE(files.size(), 10u);
     for (const auto &f : files) {
         SCOPED_TRACE(f.string());
-        std::unique_ptr<Scene> s;
+        LoadedScene s;
         ASSERT_NO_THROW(s = loadScene(f.string(), {false}));
         for (const auto &w : s->warnings) ADD_FAILURE() << "warning: " << w;
-        int w = 32, h = std::max(1, 32 * s->camera.height() / s->camera.width());
-        s->camera.setResolution(w, h);
-        s->sampler->setSamplesPerPixel(1);
         RenderSettings o;
+        o.width = 32;
+        o.height = std::max(1, 32 * s->camera.height() / s->camera.width());
+        o.spp = 1;
         o.quiet = true;
         RenderStats st;
-        Image img = render(*s, o, st);
+        Image img = render(s, o, st);
         EXPECT_EQ(st.invalidSamples, 0u);
         double sum = 0;
         for (const Color3 &c : img.pixels()) sum += c.r + c.g + c.b;
@@ -178,12 +178,12 @@ TEST(Crop, MatchesTheSameRegionOfTheFullImage) {
     RenderSettings o;
     o.quiet = true;
     RenderStats st;
-    Image full = render(*s, o, st);
+    Image full = render(s, o, st);
     o.cropX0 = 10;
     o.cropY0 = 5;
     o.cropX1 = 30;
     o.cropY1 = 17;
-    Image crop = render(*s, o, st);
+    Image crop = render(s, o, st);
     ASSERT_EQ(crop.width(), 20);
     ASSERT_EQ(crop.height(), 12);
     for (int y = 0; y < 12; ++y)
@@ -295,7 +295,7 @@ TEST(Camera, SphericalCameraGivesBackTheEnvironmentMap) {
     RenderSettings o;
     o.quiet = true;
     RenderStats st;
-    Image img = render(*scene, o, st);
+    Image img = render(scene, o, st);
     int checked = 0;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -312,7 +312,7 @@ TEST(Camera, SphericalCameraGivesBackTheEnvironmentMap) {
         "integrator": {"type": "path_tracer_mis", "max_bounces": 0},
         "background": {"type": "envmap", "filename": ")" + (dir / "blocks.exr").string() + R"("}})",
                                        "test.json", {false});
-    Image half = render(*shifted, o, st);
+    Image half = render(shifted, o, st);
     EXPECT_LT(maxDiff(half.at(20, 12), map.at(52, 12)), 1e-5f);
 }
 
@@ -331,7 +331,7 @@ TEST(Camera, OrthographicImageDoesNotShrinkWithDistance) {
         RenderSettings o;
         o.quiet = true;
         RenderStats st;
-        Image img = render(*scene, o, st);
+        Image img = render(scene, o, st);
         for (int y = 0; y < 16; ++y)
             for (int x = 0; x < 16; ++x) {
                 bool lit = x >= 4 && x < 12 && y >= 4 && y < 12;
@@ -364,7 +364,7 @@ Image renderFile(const std::filesystem::path &scene, uint64_t seed) {
     RenderSettings o;
     o.quiet = true;
     RenderStats st;
-    return render(*s, o, st);
+    return render(s, o, st);
 }
 
 }  // namespace

@@ -58,7 +58,8 @@ musa::Image fromArray(const InputArray &a) {
 /// integrator prepares itself for each render).
 class PyScene {
 public:
-    PyScene(musa::Job job) : scene_(job.sharedScene()), hash_(job.sceneHash()), name_(job.sceneName()) {}
+    PyScene(musa::Job job)
+        : scene_(job.sharedScene()), integrator_(job.integrator()), hash_(job.sceneHash()), name_(job.sceneName()) {}
 
     int width() const { return scene_->camera.width(); }
     int height() const { return scene_->camera.height(); }
@@ -73,7 +74,7 @@ public:
                     std::optional<std::pair<int, int>> resolution, std::optional<std::tuple<int, int, int, int>> crop,
                     std::optional<nb::callable> progress, bool aovs, std::optional<std::string> denoise) {
         std::lock_guard<std::mutex> one(*renderMutex_);
-        musa::Job job = musa::Job::fromScene(scene_, hash_, name_);
+        musa::Job job = musa::Job::fromScene(scene_, integrator_, hash_, name_);
         musa::RenderOverrides &o = job.overrides();
         if (spp) o.spp = *spp;
         if (seed) o.seed = *seed;
@@ -212,6 +213,7 @@ public:
 
 private:
     std::shared_ptr<const musa::Scene> scene_;
+    std::shared_ptr<const musa::Integrator> integrator_;
     std::string hash_, name_;
     std::unique_ptr<std::mutex> renderMutex_ = std::make_unique<std::mutex>();
 };

@@ -9,6 +9,7 @@ namespace musa {
 namespace {
 class AOIntegrator final : public Integrator {
 public:
+    std::unique_ptr<const Integrator> prepare(const Scene &) const override { return std::make_unique<AOIntegrator>(*this); }
     explicit AOIntegrator(float distance) : distance_(distance) {}
     Color3 Li(const Scene &scene, Sampler &sampler, const Ray &ray) const override {
         SurfaceHit h;

@@ -11,14 +11,16 @@ class Scene;
 class Integrator {
 public:
     virtual ~Integrator() = default;
-    /// Called once before rendering.
-    virtual void preprocess(const Scene &) {}
+    /// A copy of this integrator made ready to render `scene` (per-scene tables, such as
+    /// the path tracers' light samplers). The integrator as loaded never changes, so it
+    /// may render several scenes, or one scene several times at once.
+    virtual std::unique_ptr<const Integrator> prepare(const Scene &scene) const = 0;
     /// One-sample estimate of the radiance arriving at ray.o from direction -ray.d.
     virtual Color3 Li(const Scene &scene, Sampler &sampler, const Ray &ray) const = 0;
     /// True if the integrator samples lights (and so sees point and directional lights).
     virtual bool samplesLights() const { return false; }
 };
 
-using IntegratorPtr = std::shared_ptr<Integrator>;
+using IntegratorPtr = std::shared_ptr<const Integrator>;
 
 }  // namespace musa

@@ -7,6 +7,7 @@ namespace musa {
 namespace {
 class NormalsIntegrator final : public Integrator {
 public:
+    std::unique_ptr<const Integrator> prepare(const Scene &) const override { return std::make_unique<NormalsIntegrator>(*this); }
     Color3 Li(const Scene &scene, Sampler &, const Ray &ray) const override {
         SurfaceHit h;
         if (!scene.intersect(ray, h)) return Color3(0);

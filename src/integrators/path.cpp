@@ -52,7 +52,13 @@ public:
           regularize_(regularize) {}
 
     bool samplesLights() const override { return strategy_ != Strategy::Mats; }
-    void preprocess(const Scene &scene) override {
+    std::unique_ptr<const Integrator> prepare(const Scene &scene) const override {
+        auto ready = std::make_unique<PathIntegrator>(*this);
+        ready->preprocess(scene);
+        return ready;
+    }
+
+    void preprocess(const Scene &scene) {
         if (strategy_ == Strategy::Mixture) {
             preprocessMixture(scene);
         } else {

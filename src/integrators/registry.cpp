@@ -18,9 +18,9 @@ PathSettings readPathSettings(const Props &p) {
     return s;
 }
 
-const Registry<Integrator> &integratorRegistry() {
-    static const Registry<Integrator> r = [] {
-        Registry<Integrator> reg("integrator");
+const Registry<const Integrator> &integratorRegistry() {
+    static const Registry<const Integrator> r = [] {
+        Registry<const Integrator> reg("integrator");
         reg.add({"normals"}, createNormalsIntegrator);
         reg.add({"ao", "ambient_occlusion"}, createAOIntegrator);
         reg.add({"path_tracer_mats", "path_mats"}, createPathMatsIntegrator);

@@ -5,6 +5,6 @@
 namespace musa {
 
 class Integrator;
-const Registry<Integrator> &integratorRegistry();
+const Registry<const Integrator> &integratorRegistry();
 
 }  // namespace musa

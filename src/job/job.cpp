@@ -24,15 +24,19 @@ std::string contentHash(const std::string &bytes) { return fnv1a(bytes); }
 
 Job Job::load(const std::string &text, const std::string &filename, const LoadOptions &opts) {
     Job job;
-    job.scene_ = loadSceneFromString(text, filename, opts);
+    LoadedScene loaded = loadSceneFromString(text, filename, opts);
+    job.scene_ = std::move(loaded.scene);
+    job.integrator_ = std::move(loaded.integrator);
     job.hash_ = contentHash(text);  // of the very text that was loaded
     job.name_ = filename;
     return job;
 }
 
-Job Job::fromScene(std::shared_ptr<const Scene> scene, const std::string &hash, const std::string &name) {
+Job Job::fromScene(std::shared_ptr<const Scene> scene, std::shared_ptr<const Integrator> integrator,
+                   const std::string &hash, const std::string &name) {
     Job job;
     job.scene_ = std::move(scene);
+    job.integrator_ = std::move(integrator);
     job.hash_ = hash;
     job.name_ = name;
     return job;
@@ -93,7 +97,7 @@ RenderStats Job::render(std::function<bool(const Film &, const PassReport &)> on
         filmReady_ = true;
     }
     RenderStats stats;
-    musa::render(*scene_, s, film_, stats);
+    musa::render(*scene_, *integrator_, s, film_, stats);
     return stats;
 }
 

@@ -39,11 +39,15 @@ public:
     static Job fromJson(const nlohmann::json &scene, const std::string &baseDir, const std::string &name = "scene.json",
                         const LoadOptions &opts = {});
 
-    /// A job on a scene already loaded (a second render of it, say): `hash` as sceneHash().
-    static Job fromScene(std::shared_ptr<const Scene> scene, const std::string &hash, const std::string &name);
+    /// A job on a scene already loaded (a second render of it, say), rendered by
+    /// `integrator`: `hash` as sceneHash().
+    static Job fromScene(std::shared_ptr<const Scene> scene, std::shared_ptr<const Integrator> integrator,
+                         const std::string &hash, const std::string &name);
 
     const Scene &scene() const { return *scene_; }
     const std::shared_ptr<const Scene> &sharedScene() const { return scene_; }
+    /// The integrator that renders it (the scene file's, unless fromScene named another).
+    const std::shared_ptr<const Integrator> &integrator() const { return integrator_; }
     /// FNV-1a of the scene text, as checkpoints record it.
     const std::string &sceneHash() const { return hash_; }
     const std::string &sceneName() const { return name_; }
@@ -86,6 +90,7 @@ private:
     Job() = default;
     static Job load(const std::string &text, const std::string &filename, const LoadOptions &opts);
     std::shared_ptr<const Scene> scene_;
+    std::shared_ptr<const Integrator> integrator_;
     std::string hash_, name_;
     RenderOverrides overrides_;
     RenderControls controls_;

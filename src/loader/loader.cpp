@@ -123,14 +123,13 @@ void loadAccelerator(const Props &root, SceneBuilder &ctx, Scene &scene) {
     a.checkUnused();
 }
 
-void loadIntegrator(const Props &root, SceneBuilder &ctx, Scene &scene) {
+std::shared_ptr<const Integrator> loadIntegrator(const Props &root, SceneBuilder &ctx) {
     if (!root.has({"integrator"})) {
         json def = {{"type", "path_tracer_mats"}, {"max_bounces", 64}};
         Props p(def, ctx.source, {});
-        scene.integrator = integratorRegistry().create(p, ctx);
-        return;
+        return integratorRegistry().create(p, ctx);
     }
-    scene.integrator = integratorRegistry().create(root.child({"integrator"}), ctx);
+    return integratorRegistry().create(root.child({"integrator"}), ctx);
 }
 
 void loadBackgroundValue(const Props &parent, Keys key, SceneBuilder &ctx, Scene &scene) {
@@ -215,7 +214,7 @@ void checkMediaResolvable(const Scene &scene, const SceneBuilder &ctx) {
     }
 }
 
-std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> src) {
+LoadedScene buildScene(const json &doc, std::shared_ptr<SceneSource> src) {
     Props root(doc, src, {});
     if (!doc.is_object()) root.fail("expected a JSON object at the top level, got " + describeJson(doc));
     if (doc.contains("type") && doc["type"] == "tests")
@@ -228,7 +227,7 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
     loadSampler(root, ctx, *scene);
     loadMedia(root, ctx);
     loadMaterials(root, ctx);  // before surfaces, whatever the order in the file
-    loadIntegrator(root, ctx, *scene);
+    std::shared_ptr<const Integrator> integrator = loadIntegrator(root, ctx);
     loadBackground(root, ctx, *scene);
     loadAccelerator(root, ctx, *scene);
     scene->media = ctx.allMedia;
@@ -238,7 +237,7 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
     scene->extraLights = std::move(surfaces.lights);
     bool deltaLights = false;
     for (auto &l : scene->extraLights) deltaLights |= l->isDelta();
-    if (deltaLights && !scene->integrator->samplesLights())
+    if (deltaLights && !integrator->samplesLights())
         root.warn("the scene has point, spot or angle-0 sun lights, which only light sampling can see; "
                   "this integrator will render them black (use path_tracer_nee or path_tracer_mis)",
                   {"integrator"});
@@ -259,13 +258,12 @@ std::unique_ptr<Scene> buildScene(const json &doc, std::shared_ptr<SceneSource> 
     }
     checkMediaResolvable(*scene, ctx);
     scene->warnings = src->warnings;
-    return scene;
+    return {std::move(scene), std::move(integrator)};
 }
 
 }  // namespace
 
-std::unique_ptr<Scene> loadSceneFromString(const std::string &text, const std::string &filename,
-                                           const LoadOptions &opts) {
+LoadedScene loadSceneFromString(const std::string &text, const std::string &filename, const LoadOptions &opts) {
     auto src = std::make_shared<SceneSource>();
     src->filename = filename;
     src->text = text;
@@ -288,7 +286,7 @@ std::string readSceneFile(const std::string &path) {
     }
 }
 
-std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opts) {
+LoadedScene loadScene(const std::string &path, const LoadOptions &opts) {
     return loadSceneFromString(readSceneFile(path), path, opts);
 }
 

@@ -3,7 +3,7 @@
 #include <memory>
 #include <string>
 #include "params/props.h"
-#include "scene/scene.h"
+#include "scene/loaded_scene.h"
 
 namespace musa {
 
@@ -15,9 +15,8 @@ struct LoadOptions {
 /// A scene file's bytes; SceneError naming the file if it is missing, a folder or unreadable.
 std::string readSceneFile(const std::string &path);
 /// Throws SceneError with a one-line "file:line:col: path: message" on any problem.
-std::unique_ptr<Scene> loadScene(const std::string &path, const LoadOptions &opts = {});
+LoadedScene loadScene(const std::string &path, const LoadOptions &opts = {});
 /// Same, from text; `filename` is used in messages and its folder for relative paths.
-std::unique_ptr<Scene> loadSceneFromString(const std::string &text, const std::string &filename,
-                                           const LoadOptions &opts = {});
+LoadedScene loadSceneFromString(const std::string &text, const std::string &filename, const LoadOptions &opts = {});
 
 }  // namespace musa

@@ -5,6 +5,7 @@
 #include "render/parallel.h"
 #include "render/progress.h"
 #include "samplers/sampler.h"
+#include "scene/loaded_scene.h"
 #include "scene/scene.h"
 
 namespace musa {
@@ -132,11 +133,11 @@ void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &pro
 
 }  // namespace
 
-void render(const Scene &scene, const RenderSettings &opts, Film &film, RenderStats &stats) {
+void render(const Scene &scene, const Integrator &loaded, const RenderSettings &opts, Film &film, RenderStats &stats) {
     const Camera cam = renderCamera(scene, opts);
     const std::unique_ptr<Sampler> prototype = renderSampler(scene, opts);
-    scene.integrator->preprocess(scene);
-    const Integrator &integrator = *scene.integrator;
+    const std::unique_ptr<const Integrator> prepared = loaded.prepare(scene);
+    const Integrator &integrator = *prepared;
     runPasses(opts, cam, *prototype, uint32_t(prototype->samplesPerPixel()), {&film},
               cam.filter().hasNegativeLobes(), stats,
               [&](Sampler &sampler, const Ray &ray, bool negative, PixelSamples *px) -> uint64_t {
@@ -172,9 +173,13 @@ void renderAuxiliary(const Scene &scene, const RenderSettings &opts, int samples
               });
 }
 
-Image render(const Scene &scene, const RenderSettings &opts, RenderStats &stats) {
-    Film film = makeFilm(scene, opts);
-    render(scene, opts, film, stats);
+void render(const LoadedScene &loaded, const RenderSettings &s, Film &film, RenderStats &stats) {
+    render(*loaded.scene, *loaded.integrator, s, film, stats);
+}
+
+Image render(const LoadedScene &loaded, const RenderSettings &opts, RenderStats &stats) {
+    Film film = makeFilm(*loaded.scene, opts);
+    render(loaded, opts, film, stats);
     return film.image();
 }
 

@@ -13,6 +13,8 @@
 namespace musa {
 
 class Scene;
+class Integrator;
+struct LoadedScene;
 class Camera;
 class Sampler;
 struct Ray;
@@ -36,9 +38,12 @@ Film makeFilm(const Camera &camera, const RenderSettings &s);
 Film makeFilm(const Scene &scene, const RenderSettings &s);
 
 /// Adds samples to `film` until every pixel has the settings' spp (a fresh film, or one
-/// read from a checkpoint). Pixels keep the samples they have; the same pixel and sample
-/// index always give the same value. The scene is not changed.
-void render(const Scene &scene, const RenderSettings &s, Film &film, RenderStats &stats);
+/// read from a checkpoint), estimated by `integrator` (prepared for the scene first: the
+/// integrator is not changed, nor is the scene). Pixels keep the samples they have; the
+/// same pixel and sample index always give the same value.
+void render(const Scene &scene, const Integrator &integrator, const RenderSettings &s, Film &film, RenderStats &stats);
+/// The same with the integrator the scene file asked for.
+void render(const LoadedScene &loaded, const RenderSettings &s, Film &film, RenderStats &stats);
 
 /// What one camera sample computes for auxiliary outputs: a value per film, into out[k].
 using AuxiliaryEstimator = std::function<void(Sampler &, const Ray &, Color3 *out)>;
@@ -51,6 +56,6 @@ void renderAuxiliary(const Scene &scene, const RenderSettings &s, int samples, c
                      const AuxiliaryEstimator &estimate);
 
 /// Renders a fresh film and returns its mean image.
-Image render(const Scene &scene, const RenderSettings &s, RenderStats &stats);
+Image render(const LoadedScene &loaded, const RenderSettings &s, RenderStats &stats);
 
 }  // namespace musa

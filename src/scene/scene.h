@@ -1,5 +1,6 @@
-// A loaded scene, ready to render: camera, sampler, integrator, shapes and the
-// Embree structure over them.
+// A loaded scene, ready to render: camera, sampler, shapes, lights, media and the Embree
+// structure over them. The integrator that renders it is not part of it (the loader gives
+// the one the scene file asks for beside it: loader/loader.h).
 #pragma once
 #include <memory>
 #include <string>
@@ -14,13 +15,10 @@
 
 namespace musa {
 
-class Integrator;
-
 class Scene {
 public:
     Camera camera;
     std::unique_ptr<Sampler> sampler;
-    std::shared_ptr<Integrator> integrator;
     Color3 background{0};        ///< colour background (used when there is no environment map)
     LightPtr environment;        ///< environment map, if any
     std::vector<ShapePtr> shapes;  ///< set by build()
