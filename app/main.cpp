@@ -50,6 +50,7 @@ int main(int argc, char **argv) {
         ->check(CLI::IsMember({"musa", "oidn", "auto"}));
     render->add_flag("--features", job.features,
                      "Also write the denoiser's inputs beside each .exr/.pfm output: NAME_albedo, NAME_normal, NAME_variance");
+    render->add_option("--stats", job.statsPath, "Also write the render's statistics (seconds, samples, rays, ...) to this JSON file");
     render->add_option("--resume", job.resume,
                        "Continue the render saved in this EXR (a checkpoint or an interrupted render) to the spp asked for");
 

@@ -83,6 +83,20 @@ TEST(Cli, DefaultOutputsBesideTheScene) {
     EXPECT_NEAR(pfm.at(0, 0).r, 0.5f, 1e-6f);  // the corner sees the background
 }
 
+TEST(Cli, StatsAreWrittenAsJson) {
+    auto dir = test::tempDir("clistats");
+    test::writeFile(dir / "s.json", kScene);
+    Result r = run("render " + (dir / "s.json").string() + " --spp 3 -q -o " + (dir / "s.exr").string() + " --stats " +
+                   (dir / "st.json").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    nlohmann::json j = nlohmann::json::parse(test::readFile(dir / "st.json"));
+    EXPECT_EQ(j["spp"], 3);
+    EXPECT_EQ(j["spp_done"], 3);
+    EXPECT_EQ(j["samples"].get<uint64_t>(), 3u * j["width"].get<uint64_t>() * j["height"].get<uint64_t>());
+    EXPECT_GT(j["seconds"].get<double>(), 0);
+    EXPECT_FALSE(j["interrupted"].get<bool>());
+}
+
 TEST(Cli, DenoiseWritesACopyBesideEachOutput) {
     auto dir = test::tempDir("clidn");
     test::writeFile(dir / "s.json", kScene);

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include "core/resources.h"
+#include <nlohmann/json.hpp>
 #include "job/denoising.h"
 #include "render/gbuffer.h"
 #include "render/progress.h"
@@ -54,6 +56,29 @@ void report(const RenderStats &st, const Film &film, int spp, const std::vector<
         std::fprintf(stderr, "warning: %llu invalid (NaN/inf/negative) samples were dropped, the first at pixel (%d, %d)\n",
                      (unsigned long long)st.invalidSamples, st.firstInvalidX, st.firstInvalidY);
     for (const auto &o : outputs) std::fprintf(stderr, "wrote %s\n", o.c_str());
+}
+
+/// The render's statistics as JSON (written atomically), for scripts: exact seconds,
+/// samples, rays, passes and the film's sample counts.
+void writeStats(const std::string &path, const RenderStats &st, const Film &film, const RenderSettings &s) {
+    nlohmann::json j = {{"seconds", st.seconds},
+                        {"samples", st.samples},
+                        {"rays", st.rays},
+                        {"shadow_rays", st.shadowRays},
+                        {"passes", st.passes},
+                        {"invalid_samples", st.invalidSamples},
+                        {"interrupted", st.interrupted},
+                        {"spp", s.spp},
+                        {"seed", s.seed},
+                        {"spp_done", film.minCount()},
+                        {"width", film.width()},
+                        {"height", film.height()},
+                        {"peak_memory_bytes", peakMemoryBytes()}};
+    writeAtomically(path, [&](const std::string &tmp) {
+        std::ofstream f(tmp, std::ios::binary);
+        f << j.dump(2) << "\n";
+        if (!f) throw std::runtime_error("--stats " + path + ": cannot write");
+    });
 }
 
 /// "out/k.png" + "_denoised" -> "out/k_denoised.png".
@@ -195,6 +220,7 @@ int runRenderJob(const RenderJob &job) {
         }
         render.write(outputs, job.exposure);
         if (!job.quiet) report(st, film, settings.spp, outputs);
+        if (!job.statsPath.empty()) writeStats(job.statsPath, st, film, settings);
         if ((!job.denoise.empty() || job.features) && st.interrupted) {
             std::fprintf(stderr, "note: an interrupted render is not denoised (and has no feature images)\n");
         } else if (!job.denoise.empty() || job.features) {

@@ -24,6 +24,7 @@ struct RenderJob {
     std::string resume;                ///< EXR to continue from, or ""
     std::string denoise;               ///< "" or musa, oidn, auto (job/denoising.h): also OUTPUT_denoised.EXT
     bool features = false;             ///< also write OUTPUT_albedo/_normal/_variance beside .exr/.pfm outputs
+    std::string statsPath;             ///< "" or a .json file for the render's statistics (scripts, benchmarks)
     const std::atomic<bool> *cancel = nullptr;
 };
 
