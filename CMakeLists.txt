@@ -50,6 +50,11 @@ target_link_libraries(musa_lib PUBLIC embree TBB::tbb nlohmann_json::nlohmann_js
 
 if(MUSA_PYTHON)
   set_target_properties(musa_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # In a shared object, calls between musa's own functions would go through the PLT
+  # (semantic interposition): with hidden symbols they are bound within the module (and the
+  # ray counters' TLS model is set where they are declared, shapes/embree_scene.h).
+  set_target_properties(musa_lib PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_compile_options(musa_lib PRIVATE -fno-semantic-interposition)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                   OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)

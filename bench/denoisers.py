@@ -23,13 +23,13 @@ def rel_mse(a, ref):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--ref-spp", type=int, default=1024)
+    p.add_argument("--ref-spp", type=int, default=512)
     p.add_argument("--save", help="folder for the 16-spp images (raw, musa, oidn) of each scene")
     args = p.parse_args()
     cases = [
         ("Cornell box 128x128", ROOT / "scenes" / "cornell_box.json", dict(resolution=(128, 128))),
-        ("kitchen preview, crop 400x225 at (280, 160)", ROOT / "scenes" / "kitchen" / "kitchen.json",
-         dict(crop=(280, 160, 680, 385))),
+        ("kitchen preview, crop 240x135 at (360, 200)", ROOT / "scenes" / "kitchen" / "kitchen.json",
+         dict(crop=(360, 200, 600, 335))),
     ]
     print(f"{platform.processor() or platform.machine()}, {os.cpu_count()} threads")
     print("| scene | spp | raw | musa's filter | OIDN | musa's time | OIDN's time |")
@@ -41,12 +41,10 @@ def main():
             row = {}
             times = {}
             for method in ("musa", "oidn"):
-                out = scene.render(spp=spp, seed=1, aovs=True, denoise=method, **kw)
                 t0 = time.perf_counter()
-                # time of the denoising alone: the feature pass and the filter, again
-                scene.render(spp=spp, seed=1, denoise=method, **kw)
-                whole = time.perf_counter() - t0
-                times[method] = whole - scene.last_stats["seconds"]
+                out = scene.render(spp=spp, seed=1, aovs=True, denoise=method, **kw)
+                # the denoising's time: the feature pass and the filter (the wall time less the render's)
+                times[method] = time.perf_counter() - t0 - scene.last_stats["seconds"]
                 row["raw"], row[method] = out["color"], out["denoised"]
             e = {k: rel_mse(v, ref) for k, v in row.items()}
             print(f"| {name} | {spp} | {e['raw']:.5f} | {e['musa']:.5f} | {e['oidn']:.5f} | "

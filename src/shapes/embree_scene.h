@@ -60,9 +60,12 @@ public:
     void occluded(const Ray *rays, bool *blocked) const;
 
     /// Rays traced by the calling thread (all scenes), and how many of them were shadow
-    /// (any-hit) rays, for statistics.
-    inline static thread_local uint64_t rayCount = 0;
-    inline static thread_local uint64_t shadowRayCount = 0;
+    /// (any-hit) rays, for statistics. Counted for every ray, so read and written in the
+    /// initial-exec TLS model: in the Python extension (a shared object) the default model
+    /// calls __tls_get_addr each time, which cost 4-9% of render time (bench/NOTES.md). The
+    /// 16 bytes come from the static TLS glibc keeps for libraries loaded later.
+    [[gnu::tls_model("initial-exec")]] inline static thread_local uint64_t rayCount = 0;
+    [[gnu::tls_model("initial-exec")]] inline static thread_local uint64_t shadowRayCount = 0;
 
 private:
     static constexpr unsigned kOpaqueMask = 1, kPassThroughMask = 2;
