@@ -49,7 +49,9 @@ def cli_seconds(binary, scene, args, out):
         with open(stats) as f:
             return json.load(f)["seconds"], wall
     # A build without --stats: its summary line (0.1 s resolution).
+    t0 = time.perf_counter()
     r = subprocess.run([binary, "render", str(ROOT / scene), *args, "-o", out], capture_output=True, text=True, check=True)
+    wall = time.perf_counter() - t0
     m = re.search(r"at \d+ spp in ([\d.]+)s", r.stderr)
     if not m:
         raise SystemExit(f"no summary line from {binary}:\n{r.stderr}")
