@@ -160,3 +160,23 @@ TEST(Oidn, MissingOrBrokenLibraryIsAOneLineError) {
     EXPECT_NE(test::readFile(dir / "err").find("denoised by musa's filter"), std::string::npos);
     EXPECT_TRUE(std::filesystem::exists(dir / "x_denoised.png"));
 }
+
+// Cancellation follows the render's flag: set, the filter stops at its next progress
+// report and the denoising fails with "denoising interrupted" (the command line then
+// keeps the raw image it wrote before denoising and exits 130).
+TEST(Oidn, StopsWhenTheRenderIsCancelled) {
+    REQUIRE_OIDN();
+    Image color(256, 256, Color3(0.5f)), albedo(256, 256, Color3(0.8f)), normal(256, 256, Color3(0, 0, 1));
+    std::atomic<bool> cancel{true};
+    OidnOptions o;
+    o.cancel = &cancel;
+    try {
+        oidnDenoise(color, albedo, normal, o);
+        FAIL() << "not interrupted";
+    } catch (const std::runtime_error &e) {
+        EXPECT_STREQ(e.what(), "denoising interrupted");
+    }
+    cancel = false;
+    Image out = oidnDenoise(color, albedo, normal, o);  // and runs again afterwards
+    EXPECT_NEAR(out.at(128, 128).g, 0.5f, 0.02f);
+}

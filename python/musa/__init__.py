@@ -119,8 +119,9 @@ class Scene:
         (``last_stats["spp_done"]`` says how far it got). True prints a line per pass.
 
         aovs: also the auxiliary outputs. Then a dict comes back: "color", "albedo" and
-        "normal" (of the first non-specular hit, as the denoiser reads them) and
-        "variance" (of each pixel's mean).
+        "normal" (of the first non-specular hit, as the denoiser reads them), "depth"
+        (height, width: the distance along the camera ray to the first surface, 0 where it
+        escapes) and "variance" (of each pixel's mean).
 
         denoise: "musa" (musa's feature-guided filter), "oidn" (Intel Open Image Denoise,
         from the PyPI package pyoidn; RuntimeError with the one-line reason when it is

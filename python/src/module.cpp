@@ -46,6 +46,16 @@ ImageArray toArray(const musa::Image &img) {
     return ImageArray(data, {size_t(img.height()), size_t(img.width()), 3}, owner);
 }
 
+/// The first channel of an image as a float32 (height, width) array.
+nb::ndarray<nb::numpy, float, nb::shape<-1, -1>, nb::c_contig> toPlane(const musa::Image &img) {
+    size_t n = size_t(img.width()) * size_t(img.height());
+    float *data = new float[n];
+    for (size_t i = 0; i < n; ++i) data[i] = img.pixels()[i].r;
+    nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<float *>(p); });
+    return nb::ndarray<nb::numpy, float, nb::shape<-1, -1>, nb::c_contig>(
+        data, {size_t(img.height()), size_t(img.width())}, owner);
+}
+
 musa::Image fromArray(const InputArray &a) {
     if (a.shape(0) == 0 || a.shape(1) == 0) throw std::invalid_argument("expected an image of at least 1x1 pixels");
     musa::Image img(int(a.shape(1)), int(a.shape(0)));
@@ -183,6 +193,7 @@ public:
             if (aovs) {
                 out["albedo"] = toArray(d.features.albedo);
                 out["normal"] = toArray(d.features.normal);
+                out["depth"] = toPlane(d.features.depth);
                 out["variance"] = toArray(d.variance);
             }
         } else if (aovs) {
@@ -194,6 +205,7 @@ public:
             }
             out["albedo"] = toArray(g.albedo);
             out["normal"] = toArray(g.normal);
+            out["depth"] = toPlane(g.depth);
             out["variance"] = toArray(film.varianceOfMean());
         }
         nb::dict st;

@@ -146,11 +146,17 @@ def test_the_render_releases_the_gil(root):
 
     t = threading.Thread(target=count)
     t.start()
-    scene.render(spp=64, resolution=(128, 128), threads=1)
+    spp = 64
+    while True:  # a render long enough to tell, whatever the machine's speed
+        ticks[0] = 0
+        scene.render(spp=spp, resolution=(128, 128), threads=1)
+        if scene.last_stats["seconds"] > 0.3 or spp >= 1 << 14:
+            break
+        spp *= 4
     during = ticks[0]
     stop.set()
     t.join()
-    assert scene.last_stats["seconds"] > 0.2, "the render was too short to tell"
+    assert scene.last_stats["seconds"] > 0.3, "the render was too short to tell"
     assert during > 20, f"the other thread ran {during} times during a {scene.last_stats['seconds']:.2f} s render"
 
 
@@ -174,9 +180,15 @@ def test_memory_stays_flat_over_50_renders(root):
 def test_auxiliary_outputs(root):
     scene = musa.load_file(root / "scenes" / "cornell_box.json")
     out = scene.render(spp=4, resolution=(40, 40), aovs=True)  # square: the box fills the frame
-    assert set(out) == {"color", "albedo", "normal", "variance"}
+    assert set(out) == {"color", "albedo", "normal", "depth", "variance"}
+    depth = out.pop("depth")
     for k, a in out.items():
         assert a.shape == (40, 40, 3) and a.dtype == np.float32, k
+    # The Cornell box's camera stands 800 in front of its open side and 1359 from its back
+    # wall (scenes/cornell_box.json): what the pixels see lies between, the boxes nearer.
+    assert depth.shape == (40, 40) and depth.dtype == np.float32
+    assert (depth > 0).mean() > 0.9 and depth.max() < 1500
+    assert 800 < depth[20, 20] < 1359
     assert np.array_equal(out["color"], scene.render(spp=4, resolution=(40, 40)))
     assert (out["variance"] >= 0).all() and out["variance"].max() > 0
     n = np.linalg.norm(out["normal"], axis=2)

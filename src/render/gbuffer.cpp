@@ -20,6 +20,7 @@ constexpr int kMaxSteps = 16;      // mirrors, glass and medium boundaries follo
 struct Feature {
     Color3 albedo{1};
     Vec3f normal{0, 0, 0};
+    float depth = 0;  ///< to the first surface the camera ray hits
 };
 
 /// Through a medium, the feature is a mix: the medium's single-scattering albedo with
@@ -47,6 +48,7 @@ Feature firstSurface(const Scene &scene, Sampler &sampler, Ray ray) {
             return f;
         }
         crossMedium(length(h.p - ray.o));
+        if (step == 0) f.depth = length(h.p - ray.o);
         const Material *m = h.material;
         if (!m || m->isInterface()) {
             if (m) tint *= m->transparency(h);
@@ -97,14 +99,15 @@ GBuffer renderGBuffer(const Scene &scene, int x0, int y0, int width, int height,
 GBuffer renderGBuffer(const Scene &scene, const RenderSettings &settings, int x0, int y0, int width, int height,
                       int spp) {
     GBuffer g;
-    g.albedo = g.albedoVar = g.normal = g.normalVar = Image(width, height);
+    g.albedo = g.albedoVar = g.normal = g.normalVar = g.depth = Image(width, height);
     if (width <= 0 || height <= 0 || spp < 1) return g;
-    // The renderer's own pass and tile loop, with two films: albedo and normal.
-    Film albedo(x0, y0, width, height), normal(x0, y0, width, height);
-    renderAuxiliary(scene, settings, spp, {&albedo, &normal}, [&](Sampler &sampler, const Ray &ray, Color3 *out) {
+    // The renderer's own pass and tile loop, with three films: albedo, normal and depth.
+    Film albedo(x0, y0, width, height), normal(x0, y0, width, height), depth(x0, y0, width, height);
+    renderAuxiliary(scene, settings, spp, {&albedo, &normal, &depth}, [&](Sampler &sampler, const Ray &ray, Color3 *out) {
         Feature f = firstSurface(scene, sampler, ray);
         out[0] = f.albedo;
         out[1] = Color3(f.normal.x, f.normal.y, f.normal.z);
+        out[2] = Color3(f.depth);
     });
     for (size_t i = 0; i < albedo.pixelCount(); ++i) {
         for (auto [film, mean, var] : {std::tuple{&albedo, &g.albedo, &g.albedoVar}, {&normal, &g.normal, &g.normalVar}}) {
@@ -112,6 +115,8 @@ GBuffer renderGBuffer(const Scene &scene, const RenderSettings &settings, int x0
             mean->pixels()[i] = p.sum / float(p.count);
             var->pixels()[i] = varianceOfMean(p.sum, p.sumSq, p.count);
         }
+        PixelSamples d = depth.pixel(i);
+        g.depth.pixels()[i] = d.sum / float(d.count);
     }
     return g;
 }

@@ -13,6 +13,10 @@ class Scene;
 struct GBuffer {
     Image albedo, albedoVar;  ///< mean directional albedo, and the variance of that mean
     Image normal, normalVar;  ///< mean world-space shading normal (xyz in rgb), and its variance
+    /// Mean distance along the camera ray to the first surface it hits (whatever its
+    /// material; 0 where the ray leaves the scene, as Mitsuba 3's depth output), in every
+    /// channel.
+    Image depth;
 };
 
 /// Camera samples per pixel of the denoiser's feature pass, whatever the render's count:
