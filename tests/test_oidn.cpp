@@ -14,10 +14,20 @@ using namespace musa;
 
 namespace {
 
-#define REQUIRE_OIDN()                                                   \
-    do {                                                                 \
-        std::string why;                                                 \
-        if (!oidnAvailable(&why)) GTEST_SKIP() << "no Open Image Denoise runtime: " << why; \
+// OIDN's runtime cannot run under AddressSanitizer: its TBB loads tbbbind with
+// RTLD_DEEPBIND, which the sanitizer's runtime refuses (the process stops). The tests that
+// load it are skipped there; the release and test builds run them.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
+#define REQUIRE_OIDN()                                                                                     \
+    do {                                                                                                   \
+        if (kSanitized) GTEST_SKIP() << "Open Image Denoise's runtime does not run under AddressSanitizer"; \
+        std::string why;                                                                                   \
+        if (!oidnAvailable(&why)) GTEST_SKIP() << "no Open Image Denoise runtime: " << why;                 \
     } while (0)
 
 /// Mean of (a - b)^2 / (b^2 + 0.01) over all pixels and channels.
