@@ -91,7 +91,9 @@ TEST(Layering, EveryFolderIsInALayer) {
     std::map<std::string, int> layers = readLayers(developersMd());
     ASSERT_GE(layers.size(), 10u) << "no ```layers block in DEVELOPERS.md";
     for (const auto &e : fs::directory_iterator(kRoot / "src"))
-        if (e.is_directory()) EXPECT_TRUE(layers.count(e.path().filename().string())) << e.path() << " is in no layer";
+        if (e.is_directory()) {
+            EXPECT_TRUE(layers.count(e.path().filename().string())) << e.path() << " is in no layer";
+        }
     EXPECT_TRUE(layers.count("app"));
 }
 
