@@ -36,6 +36,18 @@ inline bool sameBits(const Image &a, const Image &b) {
 
 /// Whether two hit records hold the same surface point, bit for bit: position, normals,
 /// uv, tangents, shading frame and primitive.
+/// Mean of (a - b)^2 / (b^2 + 0.01) over all pixels and channels: the relative squared
+/// error of an image against a reference (the denoisers' measure).
+inline double relMse(const Image &a, const Image &b) {
+    double e = 0;
+    for (size_t i = 0; i < a.pixels().size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            double d = double(a.pixels()[i][k]) - double(b.pixels()[i][k]);
+            e += d * d / (double(b.pixels()[i][k]) * b.pixels()[i][k] + 0.01);
+        }
+    return e / (3.0 * double(a.pixels().size()));
+}
+
 inline bool samePoint(const SurfaceHit &a, const SurfaceHit &b) {
     auto same = [](const Vec3f &x, const Vec3f &y) { return x.x == y.x && x.y == y.y && x.z == y.z; };
     return same(a.p, b.p) && same(a.ng, b.ng) && same(a.ns, b.ns) && a.uv.x == b.uv.x && a.uv.y == b.uv.y &&

@@ -68,17 +68,6 @@ double rmse(const Image &a, const Image &b, int x0 = 0, int x1 = -1) {
     return std::sqrt(e / double(n));
 }
 
-/// Mean of (a - b)^2 / (b^2 + 0.01) over all pixels and channels.
-double relMse(const Image &a, const Image &b) {
-    double e = 0;
-    for (size_t i = 0; i < a.pixels().size(); ++i)
-        for (int k = 0; k < 3; ++k) {
-            double d = double(a.pixels()[i][k]) - double(b.pixels()[i][k]);
-            e += d * d / (double(b.pixels()[i][k]) * b.pixels()[i][k] + 0.01);
-        }
-    return e / (3.0 * double(a.pixels().size()));
-}
-
 }  // namespace
 
 TEST(Film, VarianceOfMeanFromTheSumsOfSquares) {
@@ -402,7 +391,7 @@ TEST(Denoise, RenderIsCloserToTheReference) {
         GBuffer g = renderGBuffer(*s, 0, 0, film.width(), film.height(), kFeatureSpp, 0);
         DenoiseInput in{&raw, &var, &g.albedo, &g.albedoVar, &g.normal, &g.normalVar};
         Image out = denoise(in);
-        double eRaw = relMse(raw, ref), eOut = relMse(out, ref);
+        double eRaw = test::relMse(raw, ref), eOut = test::relMse(out, ref);
         EXPECT_GT(eRaw, c.minRaw) << c.integrator << " at " << c.spp
                                   << " spp: the raw render's error is not what this test is about";
         EXPECT_LT(eOut, eRaw / c.minGain) << c.integrator << " at " << c.spp << " spp: " << eRaw << " -> " << eOut;

@@ -70,12 +70,12 @@ TEST(Job, SettingsFollowTheirPrecedence) {
     EXPECT_EQ(s.width, 20);
     EXPECT_EQ(s.height, 10);
     job.overrides().spp = 0;
-    EXPECT_THROW(job.settings(), std::runtime_error);
+    EXPECT_THROW(job.settings(), std::invalid_argument);
     job.overrides().spp = 3;
     job.overrides().crop = true;
     job.overrides().cropX1 = 21;  // wider than the 20-pixel image
     job.overrides().cropY1 = 5;
-    EXPECT_THROW(job.settings(), std::runtime_error);
+    EXPECT_THROW(job.settings(), std::invalid_argument);
 }
 
 // Overrides change the render, never the loaded scene: a second render at the scene's

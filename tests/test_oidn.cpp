@@ -30,17 +30,6 @@ constexpr bool kSanitized = false;
         if (!oidnAvailable(&why)) GTEST_SKIP() << "no Open Image Denoise runtime: " << why;                 \
     } while (0)
 
-/// Mean of (a - b)^2 / (b^2 + 0.01) over all pixels and channels.
-double relMse(const Image &a, const Image &b) {
-    double e = 0;
-    for (size_t i = 0; i < a.pixels().size(); ++i)
-        for (int k = 0; k < 3; ++k) {
-            double d = double(a.pixels()[i][k]) - double(b.pixels()[i][k]);
-            e += d * d / (double(b.pixels()[i][k]) * b.pixels()[i][k] + 0.01);
-        }
-    return e / (3.0 * double(a.pixels().size()));
-}
-
 /// Sum of squared differences between horizontal and vertical neighbours (of the mean
 /// of the channels) over the window: the energy of the image's edges.
 double gradientEnergy(const Image &img, int x0, int y0, int x1, int y1) {
@@ -99,8 +88,8 @@ TEST(Oidn, CloserToTheReferenceThanRawAndOwnFilter) {
         Denoised own = denoiseFilm(job.scene(), s, job.film(), Denoiser::Musa);
         EXPECT_EQ(oidn.method, "oidn");
         EXPECT_EQ(own.method, "musa");
-        double eRaw = relMse(job.image(), reference), eMusa = relMse(own.image, reference),
-               eOidn = relMse(oidn.image, reference);
+        double eRaw = test::relMse(job.image(), reference), eMusa = test::relMse(own.image, reference),
+               eOidn = test::relMse(oidn.image, reference);
         std::printf("%d spp: raw %.5f, musa %.5f, oidn %.5f\n", c.spp, eRaw, eMusa, eOidn);
         EXPECT_LT(eOidn * c.gainOverRaw, eRaw) << c.spp << " spp";
         EXPECT_LT(eOidn * c.gainOverMusa, eMusa) << c.spp << " spp";

@@ -146,12 +146,8 @@ class Scene:
 
     @_scene_errors
     def _render(self, spp, seed, threads, resolution, crop, progress, aovs, denoise):
-        try:
-            return self._core.render(spp, seed, threads, resolution, crop, progress, aovs, denoise)
-        except RuntimeError as e:
-            if str(e).startswith("Open Image Denoise"):
-                raise  # the runtime is missing or broken
-            raise ValueError(str(e)) from None  # a setting out of range
+        # (settings out of range raise ValueError, a missing denoiser RuntimeError)
+        return self._core.render(spp, seed, threads, resolution, crop, progress, aovs, denoise)
 
     def __repr__(self) -> str:
         w, h = self.resolution

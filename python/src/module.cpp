@@ -30,30 +30,35 @@ using namespace nb::literals;
 namespace {
 
 using ImageArray = nb::ndarray<nb::numpy, float, nb::shape<-1, -1, 3>, nb::c_contig>;
+using PlaneArray = nb::ndarray<nb::numpy, float, nb::shape<-1, -1>, nb::c_contig>;
 using InputArray = nb::ndarray<const float, nb::shape<-1, -1, 3>, nb::c_contig, nb::device::cpu>;
 
-/// A float32 (height, width, 3) array owning a copy of the image.
-ImageArray toArray(const musa::Image &img) {
-    size_t n = size_t(img.width()) * size_t(img.height()) * 3;
+/// A float32 numpy array of `shape` owning `n` values that fill(data) writes.
+template <class Array, class Fill>
+Array ownedArray(size_t n, std::initializer_list<size_t> shape, Fill fill) {
     float *data = new float[n];
-    for (size_t i = 0; i < img.pixels().size(); ++i) {
-        const musa::Color3 &c = img.pixels()[i];
-        data[3 * i] = c.r;
-        data[3 * i + 1] = c.g;
-        data[3 * i + 2] = c.b;
-    }
+    fill(data);
     nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<float *>(p); });
-    return ImageArray(data, {size_t(img.height()), size_t(img.width()), 3}, owner);
+    return Array(data, shape, owner);
+}
+
+/// A float32 (height, width, 3) array holding a copy of the image.
+ImageArray toArray(const musa::Image &img) {
+    const size_t h = size_t(img.height()), w = size_t(img.width());
+    return ownedArray<ImageArray>(h * w * 3, {h, w, 3}, [&](float *d) {
+        for (size_t i = 0; i < img.pixels().size(); ++i) {
+            const musa::Color3 &c = img.pixels()[i];
+            d[3 * i] = c.r, d[3 * i + 1] = c.g, d[3 * i + 2] = c.b;
+        }
+    });
 }
 
 /// The first channel of an image as a float32 (height, width) array.
-nb::ndarray<nb::numpy, float, nb::shape<-1, -1>, nb::c_contig> toPlane(const musa::Image &img) {
-    size_t n = size_t(img.width()) * size_t(img.height());
-    float *data = new float[n];
-    for (size_t i = 0; i < n; ++i) data[i] = img.pixels()[i].r;
-    nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<float *>(p); });
-    return nb::ndarray<nb::numpy, float, nb::shape<-1, -1>, nb::c_contig>(
-        data, {size_t(img.height()), size_t(img.width())}, owner);
+PlaneArray toPlane(const musa::Image &img) {
+    const size_t h = size_t(img.height()), w = size_t(img.width());
+    return ownedArray<PlaneArray>(h * w, {h, w}, [&](float *d) {
+        for (size_t i = 0; i < img.pixels().size(); ++i) d[i] = img.pixels()[i].r;
+    });
 }
 
 musa::Image fromArray(const InputArray &a) {

@@ -176,24 +176,22 @@ int runRenderJob(const RenderJob &job) {
         }
         if (!job.resolution.empty()) {
             std::vector<long> r;
-            if (!parseInts(job.resolution, r, 2) || r[0] < 1 || r[1] < 1 || r[0] > kMaxResolution || r[1] > kMaxResolution)
+            if (!parseInts(job.resolution, r, 2))
                 throw std::runtime_error("--resolution: expected WxH with 1 to 16384 per side, got \"" + job.resolution + "\"");
             o.width = int(r[0]);
             o.height = int(r[1]);
         }
         if (!job.crop.empty()) {
             std::vector<long> c;
-            int w = o.width ? o.width : scene.camera.width(), h = o.height ? o.height : scene.camera.height();
-            if (!parseInts(job.crop, c, 4) || c[0] >= c[2] || c[1] >= c[3] || c[2] > w || c[3] > h)
-                throw std::runtime_error("--crop: expected X0,Y0,X1,Y1 inside the " + std::to_string(w) + "x" +
-                                         std::to_string(h) + " image with X0<X1, Y0<Y1, got \"" + job.crop + "\"");
+            if (!parseInts(job.crop, c, 4))
+                throw std::runtime_error("--crop: expected X0,Y0,X1,Y1 (whole numbers), got \"" + job.crop + "\"");
             o.crop = true;
             o.cropX0 = int(c[0]);
             o.cropY0 = int(c[1]);
             o.cropX1 = int(c[2]);
             o.cropY1 = int(c[3]);
         }
-        render.setOverrides(o);
+        render.setOverrides(o);  // (its values are checked against the scene by render.settings())
         if (job.checkpointSeconds > 0) ctl.checkpoint = [&](const Film &) { render.write(outputs, job.exposure); };
         render.setControls(ctl);
         if (!job.resume.empty()) {

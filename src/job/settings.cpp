@@ -8,10 +8,10 @@ namespace musa {
 
 void checkSettings(const RenderOverrides &o, const RenderControls &c) {
     if (o.spp == 0 || o.spp < -1 || o.spp > (1 << 24))
-        throw std::runtime_error("--spp: expected 1 to 16777216, got " + std::to_string(o.spp));
-    if (c.threads < 0 || c.threads > 1024) throw std::runtime_error("--threads: expected 0 to 1024");
+        throw std::invalid_argument("--spp: expected 1 to 16777216, got " + std::to_string(o.spp));
+    if (c.threads < 0 || c.threads > 1024) throw std::invalid_argument("--threads: expected 0 to 1024");
     if (!(c.checkpointSeconds >= 0) || c.checkpointSeconds > 1e7)
-        throw std::runtime_error("--checkpoint: expected a number of seconds >= 0");
+        throw std::invalid_argument("--checkpoint: expected a number of seconds >= 0");
 }
 
 RenderSettings mergeSettings(const Scene &scene, const RenderOverrides &o, const RenderControls &c,
@@ -22,7 +22,7 @@ RenderSettings mergeSettings(const Scene &scene, const RenderOverrides &o, const
     s.seed = o.seed >= 0 ? o.seed : resumed ? (long long)resumed->seed : (long long)scene.sampler->seed();
     if (o.width || o.height) {
         if (o.width < 1 || o.height < 1 || o.width > kMaxResolution || o.height > kMaxResolution)
-            throw std::runtime_error("--resolution: expected WxH with 1 to 16384 per side, got " + std::to_string(o.width) +
+            throw std::invalid_argument("--resolution: expected WxH with 1 to 16384 per side, got " + std::to_string(o.width) +
                                      "x" + std::to_string(o.height));
         s.width = o.width;
         s.height = o.height;
@@ -33,7 +33,7 @@ RenderSettings mergeSettings(const Scene &scene, const RenderOverrides &o, const
     if (o.crop) {
         if (o.cropX0 < 0 || o.cropY0 < 0 || o.cropX0 >= o.cropX1 || o.cropY0 >= o.cropY1 || o.cropX1 > s.width ||
             o.cropY1 > s.height)
-            throw std::runtime_error("--crop: expected X0,Y0,X1,Y1 inside the " + std::to_string(s.width) + "x" +
+            throw std::invalid_argument("--crop: expected X0,Y0,X1,Y1 inside the " + std::to_string(s.width) + "x" +
                                      std::to_string(s.height) + " image with X0<X1, Y0<Y1, got " +
                                      std::to_string(o.cropX0) + "," + std::to_string(o.cropY0) + "," +
                                      std::to_string(o.cropX1) + "," + std::to_string(o.cropY1));

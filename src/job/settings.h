@@ -33,11 +33,13 @@ struct RenderControls {
     std::function<void(const Film &)> checkpoint;
 };
 
-/// A one-line error for overrides or controls out of range, before any scene is read.
+/// A one-line std::invalid_argument for overrides or controls out of range, before any
+/// scene is read.
 void checkSettings(const RenderOverrides &o, const RenderControls &c);
 
 /// The settings of a render of `scene` (a checkpoint's record when resuming, else null),
-/// by the precedence above; a one-line error for values out of range (naming the option).
+/// by the precedence above; a one-line std::invalid_argument for values out of range
+/// (naming the option).
 RenderSettings mergeSettings(const Scene &scene, const RenderOverrides &o, const RenderControls &c,
                              const RenderRecord *resumed);
 

@@ -16,7 +16,7 @@ const Registry<Light, const Transform &> &lightRegistry() {
 
 const Registry<Light> &backgroundRegistry() {
     static const Registry<Light> r = [] {
-        Registry<Light> reg("background");
+        Registry<Light> reg("background", nullptr, "a colour background is a number or [r, g, b]");
         reg.add({"envmap", "env_map", "environment_map"}, createEnvironmentMap);
         return reg;
     }();

@@ -22,9 +22,10 @@ public:
     using Factory = std::function<std::shared_ptr<T>(const Props &, LoadContext &, Args...)>;
 
     /// `kind` names the registry in errors ("unknown material type"); `defaultType` is the
-    /// type of an object without "type" (nullptr: "type" is required).
-    explicit Registry(std::string kind, const char *defaultType = nullptr)
-        : kind_(std::move(kind)), default_(defaultType ? defaultType : "") {}
+    /// type of an object without "type" (nullptr: "type" is required); `note` is added to
+    /// the error for an unknown type (what else the value could have been).
+    explicit Registry(std::string kind, const char *defaultType = nullptr, std::string note = "")
+        : kind_(std::move(kind)), default_(defaultType ? defaultType : ""), note_(std::move(note)) {}
 
     /// Registers a factory under its name and any aliases (darts and Mitsuba spellings).
     Registry &add(std::initializer_list<const char *> names, Factory f) {
@@ -56,7 +57,7 @@ public:
     [[noreturn]] void failUnknown(const Props &p, const JsonPath &at, const std::string &raw) const {
         std::string hint = didYouMean(canonicalName(raw), allNames());
         if (hint.empty()) hint = " (expected one of: " + join(primary_) + ")";
-        p.failAt(at, "unknown " + kind_ + " type \"" + raw + "\"" + hint);
+        p.failAt(at, "unknown " + kind_ + " type \"" + raw + "\"" + hint + (note_.empty() ? "" : "; " + note_));
     }
 
     const std::string &kind() const { return kind_; }
@@ -74,7 +75,7 @@ private:
         for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
         return s;
     }
-    std::string kind_, default_;
+    std::string kind_, default_, note_;
     std::map<std::string, Factory> factories_;
     std::vector<std::string> primary_;
 };
