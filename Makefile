@@ -22,7 +22,9 @@ TSAN_SKIP := HeterogeneousMedium.ReadsOpenVdbGrids
 # The Python package goes into a virtual environment under build/ with pinned versions
 # (pyproject.toml's test extra): `make python` builds and installs it there.
 VENV     := build/venv
-PY_PINS  := scikit-build-core==1.2.1 nanobind==3.1.0 numpy==2.4.6 pytest==9.2.0 matplotlib==3.11.2 pyoidn==2.5.1.0
+PY_PINS  := scikit-build-core==1.2.1 nanobind==3.1.0 numpy==2.4.6 pyoidn==2.5.1.0
+# What the tests add: pytest, matplotlib (the examples), Mitsuba 3 (the comparisons).
+PY_TEST_PINS := pytest==9.2.0 matplotlib==3.11.2 mitsuba==3.9.1 drjit==1.5.0
 
 .PHONY: render test test-sanitize fuzz deps build-release build-test python bench clean
 
@@ -52,10 +54,14 @@ $(VENV)/pins: Makefile
 	@$(VENV)/bin/pip install -q --disable-pip-version-check $(PY_PINS)
 	@echo "$(PY_PINS)" > $@
 
+$(VENV)/test-pins: Makefile $(VENV)/pins
+	@$(VENV)/bin/pip install -q --disable-pip-version-check $(PY_TEST_PINS)
+	@echo "$(PY_TEST_PINS)" > $@
+
 python: deps $(VENV)/pins
 	@$(VENV)/bin/pip install -q --disable-pip-version-check --no-build-isolation .
 
-test: build-test python
+test: build-test python $(VENV)/test-pins
 	@cd build/test && ctest --output-on-failure -j $(JOBS)
 	@MUSA_BINARY=$(CURDIR)/build/test/musa $(VENV)/bin/python -m pytest -q python/tests
 

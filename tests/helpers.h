@@ -52,7 +52,8 @@ inline bool samePoint(const SurfaceHit &a, const SurfaceHit &b) {
     auto same = [](const Vec3f &x, const Vec3f &y) { return x.x == y.x && x.y == y.y && x.z == y.z; };
     return same(a.p, b.p) && same(a.ng, b.ng) && same(a.ns, b.ns) && a.uv.x == b.uv.x && a.uv.y == b.uv.y &&
            same(a.dpdu, b.dpdu) && same(a.dpdv, b.dpdv) && same(a.shading.s, b.shading.s) &&
-           same(a.shading.t, b.shading.t) && same(a.shading.n, b.shading.n) && a.primId == b.primId;
+           same(a.shading.t, b.shading.t) && same(a.shading.n, b.shading.n) && same(a.pError, b.pError) &&
+           a.primId == b.primId;
 }
 
 inline MaterialPtr makeMaterial(const std::string &jsonText) {

@@ -399,8 +399,8 @@ TEST(Furnace, EmittingBoxWithLightSampling) {
     }
 }
 
-/// Renders `scene` with each integrator (its text replaces INTEGRATOR, or `token`, so it may
-/// add keys: `volpath", "in_scatter": "forced`) and 4 seeds; every pair must agree per 8x8 block
+/// Renders `scene` with each integrator (its text replaces INTEGRATOR, or `token`, wherever
+/// it occurs, so it may add keys: `volpath", "in_scatter": "forced`) and 4 seeds; every pair must agree per 8x8 block
 /// within 5 standard errors. Returns each integrator's summed variance of the mean. By
 /// default: BSDF sampling, NEE, MIS and darts' mixture. The blocks compare the average of
 /// the colour channels, or each channel on its own with `perChannel`.
@@ -414,7 +414,8 @@ std::vector<double> expectEstimatorsAgree(const std::filesystem::path &dir, cons
     std::vector<double> total(n, 0);
     for (size_t k = 0; k < n; ++k) {
         std::string text = scene;
-        text.replace(text.find(token), token.size(), names[k]);
+        for (size_t at = text.find(token); at != std::string::npos; at = text.find(token, at + names[k].size()))
+            text.replace(at, token.size(), names[k]);
         test::writeFile(dir / "s.json", text);
         std::vector<std::vector<double>> perSeed(seeds);
         int w = 0, h = 0;
@@ -924,4 +925,30 @@ TEST(Integrators, EnvironmentPortalChangesNoiseNotTheImage) {
               {"type": "quad", "size": [1, 0.4], "material": "white", "transform": {"translate": [0, 1.8, 1]}}]})",
         {"", R"(, "portal": [[-0.5, 0.8, 1], [0.5, 0.8, 1], [0.5, 1.6, 1], [-0.5, 1.6, 1]])"}, "PORTAL");
     EXPECT_LT(var[1], 0.5 * var[0]) << var[1] / var[0];
+}
+
+// Rays leave a surface from the error bound of the hit point (core/interaction.h), so the
+// image of things that touch (a box resting on a floor, a sphere against a wall and the
+// floor) does not depend on where the scene is: the same scene moved 1000 units from the
+// origin, where a float's spacing is 6e-5, renders the same within noise. (With rays
+// offset by 1e-4 (1 + |p|), as before, it does not: the sphere's contacts leak light.)
+TEST(Integrators, ContactsDoNotMoveWithTheScene) {
+    auto dir = test::tempDir("contacts");
+    test::writeFile(dir / "cube.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                                      "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n");
+    test::writeFile(dir / "wall.obj", "v -4 -4 0\nv 4 -4 0\nv 4 4 0\nv -4 4 0\nf 1 2 3 4\n");
+    expectEstimatorsAgree(dir, R"({"camera": {"transform": [{"from": [0, 0.9, 2.4], "at": [0, 0.3, -0.5]},
+            {"translate": OFFSET}], "vfov": 40, "resolution": [48, 32]},
+            "sampler": {"type": "independent", "samples": 64},
+            "integrator": {"type": "path_tracer_mis", "max_bounces": 6},
+            "materials": [{"name": "white", "type": "lambertian", "albedo": 0.7}],
+            "surfaces": [
+                {"type": "quad", "size": 8, "material": "white", "transform": [{"rotate": [-90, 1, 0, 0]}, {"translate": OFFSET}]},
+                {"type": "mesh", "filename": "wall.obj", "material": "white", "transform": [{"translate": [0, 0, -1]}, {"translate": OFFSET}]},
+                {"type": "mesh", "filename": "cube.obj", "material": "white",
+                 "transform": [{"scale": 0.5}, {"rotate": [30, 0, 1, 0]}, {"translate": [-0.7, 0, -0.2]}, {"translate": OFFSET}]},
+                {"type": "sphere", "radius": 0.3, "material": "white", "transform": [{"translate": [0.55, 0.3, -0.7]}, {"translate": OFFSET}]},
+                {"type": "quad", "size": 1.5, "material": {"type": "diffuse_light", "emit": 6},
+                 "transform": [{"rotate": [90, 1, 0, 0]}, {"translate": [0.3, 2.5, 0.2]}, {"translate": OFFSET}]}]})",
+                          {"[0, 0, 0]", "[1000, 0, 1000]"}, "OFFSET");
 }

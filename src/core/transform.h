@@ -2,6 +2,7 @@
 #pragma once
 #include <array>
 #include <optional>
+#include "core/float_error.h"
 #include "core/vector.h"
 
 namespace musa {
@@ -55,6 +56,17 @@ public:
         const auto &a = inv_.m;  // (M^-1)^T n
         return {a[0][0] * n.x + a[1][0] * n.y + a[2][0] * n.z, a[0][1] * n.x + a[1][1] * n.y + a[2][1] * n.z,
                 a[0][2] * n.x + a[1][2] * n.y + a[2][2] * n.z};
+    }
+    /// A bound on the absolute error of point(p) (affine transforms), given a bound pErr
+    /// on the error already in p (pbrt-v4's Transform::operator() with error).
+    Vec3f pointError(const Vec3f &p, const Vec3f &pErr = Vec3f(0)) const {
+        const auto &a = m_.m;
+        Vec3f e;
+        for (int r = 0; r < 3; ++r)
+            e[r] = gamma(3) * (std::abs(a[r][0] * p.x) + std::abs(a[r][1] * p.y) + std::abs(a[r][2] * p.z) +
+                               std::abs(a[r][3])) +
+                   (gamma(3) + 1) * (std::abs(a[r][0]) * pErr.x + std::abs(a[r][1]) * pErr.y + std::abs(a[r][2]) * pErr.z);
+        return e;
     }
     Ray ray(const Ray &r) const { return Ray(point(r.o), vector(r.d), r.tmin, r.tmax); }
 

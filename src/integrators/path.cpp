@@ -106,8 +106,8 @@ public:
                 beta *= m.transparency(h);
                 if (beta.isBlack()) break;
                 medium = scene.mediumAfter(h, ray.d, medium);
-                // Start exactly at the crossing (tmin skips the surface itself), so the
-                // next medium segment is measured from the boundary.
+                // From just past the crossing, so the next medium segment is measured
+                // from the boundary.
                 ray = continueRay(h, ray.d);
                 continue;
             }

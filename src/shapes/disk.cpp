@@ -17,9 +17,9 @@ public:
         area_ = kPi * r_ * r_ * length(cross(toWorld_.vector(Vec3f(1, 0, 0)), toWorld_.vector(Vec3f(0, 1, 0))));
     }
 
-    double intersectLocal(const Vec3f &o, const Vec3f &d, double tmin, double tmax) const override {
+    double intersectLocal(const Vec3d &o, const Vec3d &d, double tmin, double tmax) const override {
         if (d.z == 0) return -1;
-        double t = -double(o.z) / d.z;
+        double t = -o.z / d.z;
         if (!(t > tmin && t < tmax)) return -1;
         double x = o.x + t * d.x, y = o.y + t * d.y;
         if (x * x + y * y > double(r_) * r_) return -1;
@@ -37,6 +37,7 @@ public:
         if (phi < 0) phi += 2 * kPi;
         h.uv = Vec2f(std::min(phi * kInv2Pi, 0x1.fffffep-1f), std::max(0.0f, 1 - r / r_));
         h.p = toWorld_.point(pl);
+        h.pError = toWorld_.pointError(pl);  // (exact in the plane z = 0)
         h.ng = ng_;
         h.ns = ng_;
         // p = (1 - v) R (cos phi, sin phi, 0): dp/du = 2 pi (-y, x, 0), dp/dv = -R (cos phi, sin phi, 0).

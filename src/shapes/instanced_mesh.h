@@ -39,6 +39,9 @@ public:
     void fillTriangle(unsigned tri, float b1, float b2, SurfaceHit &h) const {
         prototype_->mesh().fillTrianglePlaced(toWorld_, tri, b1, b2, h);
     }
+    Vec3f pointError(unsigned tri, float b1, float b2, const Vec3f &p) const {
+        return prototype_->mesh().pointErrorPlaced(toWorld_, tri, b1, b2, p);
+    }
     void trianglePositions(unsigned tri, Vec3f p[3]) const {
         prototype_->mesh().trianglePositionsPlaced(toWorld_, tri, p);
     }

@@ -21,9 +21,9 @@ public:
 
     DirectionCone normalCone() const override { return DirectionCone::of(ng_); }
 
-    double intersectLocal(const Vec3f &o, const Vec3f &d, double tmin, double tmax) const override {
+    double intersectLocal(const Vec3d &o, const Vec3d &d, double tmin, double tmax) const override {
         if (d.z == 0) return -1;
-        double t = -double(o.z) / d.z;
+        double t = -o.z / d.z;
         if (!(t > tmin && t < tmax)) return -1;
         double x = o.x + t * d.x, y = o.y + t * d.y;
         if (std::abs(x) > half_.x || std::abs(y) > half_.y) return -1;
@@ -38,6 +38,7 @@ public:
         pl.z = 0;
         h.uv = Vec2f(pl.x / size_.x + 0.5f, pl.y / size_.y + 0.5f);
         h.p = toWorld_.point(pl);
+        h.pError = toWorld_.pointError(pl);  // (exact in the plane z = 0)
         h.ng = ng_;
         h.ns = ng_;
         h.dpdu = dpdu_;

@@ -18,7 +18,7 @@ public:
         worldR_ = r * lx;
     }
 
-    double intersectLocal(const Vec3f &o, const Vec3f &d, double tmin, double tmax) const override {
+    double intersectLocal(const Vec3d &o, const Vec3d &d, double tmin, double tmax) const override {
         // |o + t d|^2 = r^2, solved in double with the numerically stable form.
         double ox = o.x, oy = o.y, oz = o.z, dx = d.x, dy = d.y, dz = d.z;
         double a = dx * dx + dy * dy + dz * dz;
@@ -64,6 +64,7 @@ public:
         Vec3f dpdu = Vec3f(r_ * st * sp, 0, r_ * st * cp) * (2 * kPi);
         Vec3f dpdv = Vec3f(-r_ * ct * cp, r_ * st, r_ * ct * sp) * kPi;
         h.p = toWorld_.point(pl);
+        h.pError = toWorld_.pointError(pl, abs(pl) * gamma(5));  // (pbrt-v4's bound for the reprojection)
         h.ng = normalize(toWorld_.normal(nl));
         h.ns = h.ng;
         h.dpdu = toWorld_.vector(dpdu);

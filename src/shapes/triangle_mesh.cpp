@@ -216,15 +216,72 @@ struct Placed {
         float l = length(w);
         return l > 0 ? w / l : Vec3f(0);
     }
+    /// The error of placing the object-space point at barycentrics b of the triangle with
+    /// object-space vertices l: the object-space sum's, carried through the transform; and
+    /// that of Embree's own map of a ray from the world to the instance (in float, with
+    /// the inverse matrix), as far as it moves the origin of a ray leaving from p, seen
+    /// in the world: an error in every direction, for the map mixes the axes.
+    Vec3f placementError(const Vec3f *l, const float *b, const Vec3f &p) const {
+        Vec3f pl = l[0] * b[0] + l[1] * b[1] + l[2] * b[2];
+        Vec3f err = (abs(l[0] * b[0]) + abs(l[1] * b[1]) + abs(l[2] * b[2])) * gamma(7);
+        const auto &m = xf.matrix().m, &inv = xf.inverseMatrix().m;
+        float norm = 0, invNorm = 0, invShift = 0;  // (infinity norms)
+        for (int r = 0; r < 3; ++r) {
+            norm = std::max(norm, std::abs(m[r][0]) + std::abs(m[r][1]) + std::abs(m[r][2]));
+            invNorm = std::max(invNorm, std::abs(inv[r][0]) + std::abs(inv[r][1]) + std::abs(inv[r][2]));
+            invShift = std::max(invShift, std::abs(inv[r][3]));
+        }
+        float mapError = gamma(8) * norm * (invNorm * maxComponent(abs(p)) + invShift);
+        return xf.pointError(pl, err) + Vec3f(mapError);
+    }
 };
+}  // namespace
+
+namespace {
+/// The error bound of p = b0 p0 + b1 p1 + b2 p2 (SurfaceHit::pError): pbrt-v4's bound for
+/// a barycentric sum (b0 + b1 + b2 = 1), and Embree's own rounding: it intersects in
+/// coordinates relative to the ray origin, so its error in the hit's distance from the
+/// plane grows with the triangle's extent around the point (|p_i - p| is at most
+/// |p1 - p0| + |p2 - p0| in each coordinate).
+Vec3f barycentricError(const Vec3f &p0, const Vec3f &p1, const Vec3f &p2, float b0, float b1, float b2) {
+    Vec3f extent = abs(p1 - p0) + abs(p2 - p0);
+    return (abs(p0 * b0) + abs(p1 * b1) + abs(p2 * b2)) * gamma(7) + Vec3f(maxComponent(extent) * gamma(4));
+}
 }  // namespace
 
 void TriangleMesh::placeIn(const Vec3f &p0, const Vec3f &p1, const Vec3f &p2, const uint32_t *i, float b1, float b2,
                            SurfaceHit &h) const {
     float b0 = 1 - b1 - b2;
     h.p = p0 * b0 + p1 * b1 + p2 * b2;
+    h.pError = barycentricError(p0, p1, p2, b0, b1, b2);
     // (Without UVs, the default parameterisation uv = (b1, b2): vertices at (0,0), (1,0), (0,1).)
     h.uv = d_.uvs.empty() ? Vec2f(b1, b2) : d_.uvs[i[0]] * b0 + d_.uvs[i[1]] * b1 + d_.uvs[i[2]] * b2;
+}
+
+template <class Space>
+Vec3f TriangleMesh::pointErrorIn(const Space &space, const uint32_t *i, float b1, float b2, const Vec3f &p) const {
+    const auto &p0 = space.point(d_.positions[i[0]]), &p1 = space.point(d_.positions[i[1]]),
+               &p2 = space.point(d_.positions[i[2]]);
+    float b0 = 1 - b1 - b2;
+    Vec3f e = barycentricError(p0, p1, p2, b0, b1, b2);
+    if constexpr (!std::is_same_v<Space, AsStored>) e += placementError(space, i, b0, b1, b2, p);
+    return e;
+}
+
+template <class Space>
+Vec3f TriangleMesh::placementError(const Space &space, const uint32_t *i, float b0, float b1, float b2,
+                                   const Vec3f &p) const {
+    const Vec3f l[3] = {d_.positions[i[0]], d_.positions[i[1]], d_.positions[i[2]]};
+    const float b[3] = {b0, b1, b2};
+    return space.placementError(l, b, p);
+}
+
+Vec3f TriangleMesh::pointError(unsigned tri, float b1, float b2, const Vec3f &p) const {
+    return pointErrorIn(AsStored{}, &d_.indices[3 * size_t(tri)], b1, b2, p);
+}
+
+Vec3f TriangleMesh::pointErrorPlaced(const Transform &toWorld, unsigned tri, float b1, float b2, const Vec3f &p) const {
+    return pointErrorIn(Placed{toWorld}, &d_.indices[3 * size_t(tri)], b1, b2, p);
 }
 
 template <class Space>
@@ -235,6 +292,7 @@ void TriangleMesh::fillHitIn(const Space &space, const uint32_t *i, float b1, fl
                &p2 = space.point(d_.positions[i[2]]);
     float b0 = 1 - b1 - b2;
     placeIn(p0, p1, p2, i, b1, b2, h);
+    if constexpr (!std::is_same_v<Space, AsStored>) h.pError += placementError(space, i, b0, b1, b2, h.p);
     Vec3f e1 = p1 - p0, e2 = p2 - p0;
     Vec3f n = cross(e1, e2);
     float n2 = lengthSquared(n);

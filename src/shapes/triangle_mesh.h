@@ -179,6 +179,7 @@ private:
             float b0 = 1 - b.x - b.y;
             pt = f.at;
             pt.p = f.p[0] * b0 + f.p[1] * b.x + f.p[2] * b.y;
+            pt.pError = mesh.pointError(prims_[k], b.x, b.y, pt.p);
             pt.uv = f.uv[0] * b0 + f.uv[1] * b.x + f.uv[2] * b.y;
         }
     }
@@ -237,6 +238,8 @@ public:
     void fillTriangle(unsigned tri, float b1, float b2, SurfaceHit &h) const;
     /// The vertices of triangle `tri`.
     void trianglePositions(unsigned tri, Vec3f p[3]) const;
+    /// The error bound (SurfaceHit::pError) of fillTriangle's point p at those barycentrics.
+    Vec3f pointError(unsigned tri, float b1, float b2, const Vec3f &p) const;
     /// How many quads Embree intersects (0 when it intersects triangles).
     size_t quadCount() const { return quads_.size(); }
     Bounds3 bounds() const override;
@@ -257,6 +260,7 @@ public:
     void fillTrianglePlaced(const Transform &toWorld, unsigned tri, float b1, float b2, SurfaceHit &h) const;
     float areaPlaced(const Transform &toWorld, unsigned primId) const;
     void trianglePositionsPlaced(const Transform &toWorld, unsigned tri, Vec3f p[3]) const;
+    Vec3f pointErrorPlaced(const Transform &toWorld, unsigned tri, float b1, float b2, const Vec3f &p) const;
 
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
     float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(pt); }
@@ -275,11 +279,16 @@ private:
     template <class Space>
     void fillEmbreeHit(const Space &space, unsigned prim, float u, float v, SurfaceHit &h) const;
     /// The parts of that record that vary over a flat triangle: the point (from its
-    /// vertices p0, p1, p2 as read) and the uv.
+    /// vertices p0, p1, p2 as read), its error bound and the uv.
     void placeIn(const Vec3f &p0, const Vec3f &p1, const Vec3f &p2, const uint32_t *i, float b1, float b2,
                  SurfaceHit &h) const;
     /// The triangle a hit on a quad falls in: its index and vertices, and (u, v) made its
     /// barycentrics.
+    template <class Space>
+    Vec3f pointErrorIn(const Space &space, const uint32_t *i, float b1, float b2, const Vec3f &p) const;
+    /// What placing the mesh adds to that bound (instances).
+    template <class Space>
+    Vec3f placementError(const Space &space, const uint32_t *i, float b0, float b1, float b2, const Vec3f &p) const;
     unsigned quadHitToTriangle(unsigned quad, float &u, float &v, uint32_t i[3]) const;
     /// Fills quads_: consecutive triangles that share an edge first (OBJ quads and
     /// strips), then any two that do (greedy, in triangle order).

@@ -57,6 +57,25 @@ void occludedFn(const RTCOccludedFunctionNArguments *args) {
 
 }  // namespace
 
+LocalShape::LocalShape(const Transform &toWorld) : toWorld_(toWorld), toLocal_(toWorld.inverse()) {
+    const auto &m = toWorld.matrix().m;
+    double a[3][3];
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) a[r][c] = m[r][c];
+    // The inverse of the 3x3 part from its cofactors; the translation follows.
+    double inv[3][3] = {{a[1][1] * a[2][2] - a[1][2] * a[2][1], a[0][2] * a[2][1] - a[0][1] * a[2][2],
+                         a[0][1] * a[1][2] - a[0][2] * a[1][1]},
+                        {a[1][2] * a[2][0] - a[1][0] * a[2][2], a[0][0] * a[2][2] - a[0][2] * a[2][0],
+                         a[0][2] * a[1][0] - a[0][0] * a[1][2]},
+                        {a[1][0] * a[2][1] - a[1][1] * a[2][0], a[0][1] * a[2][0] - a[0][0] * a[2][1],
+                         a[0][0] * a[1][1] - a[0][1] * a[1][0]}};
+    double det = a[0][0] * inv[0][0] + a[0][1] * inv[1][0] + a[0][2] * inv[2][0];
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) exactInverse_[r][c] = inv[r][c] / det;
+        exactInverse_[r][3] = -(exactInverse_[r][0] * m[0][3] + exactInverse_[r][1] * m[1][3] + exactInverse_[r][2] * m[2][3]);
+    }
+}
+
 unsigned LocalShape::attach(RTCDevice device, RTCScene scene) const {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
     rtcSetGeometryUserPrimitiveCount(g, 1);

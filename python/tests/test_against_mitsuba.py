@@ -1,0 +1,153 @@
+"""musa against Mitsuba 3 (PyPI `mitsuba`, its scalar_rgb variant) on scenes both render
+the same way: the images must agree within their noise.
+
+Each renderer renders each scene with 8 seeds; per 8x8 block, the difference of the two
+means over its standard error (from the scatter of the seeds) must stay under a bound
+set for the number of blocks (Sidak) and the few degrees of freedom of those errors. The
+check can fail: a material 1% darker does (test_the_comparison_sees_a_one_percent_change).
+"""
+import os
+
+import numpy as np
+import pytest
+
+import musa
+
+import mitsuba as mi  # (make test installs it into build/venv)
+mi.set_variant("scalar_rgb")
+
+W, H, SPP, SEEDS, B = 64, 48, 32, 8, 8
+
+CUBE_OBJ = ("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+            "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n")
+
+
+def box_on_a_plane(tmp):
+    """A box resting on a floor (a quad), lit from above; the camera looks at its base."""
+    cube = os.path.join(tmp, "cube.obj")
+    with open(cube, "w") as f:
+        f.write(CUBE_OBJ)
+    return {"camera": ([0.2, 0.45, 1.6], [-0.1, 0.15, 0], 32),
+            "shapes": [("quad", 8, {"rotate_x": -90}),
+                       ("obj", cube, {"scale": 0.5, "rotate_y": 30, "translate": [-0.25, 0, -0.25]}),
+                       ("light", 1.5, {"translate": [0.6, 2.5, 0.4]})]}
+
+
+def sphere_against_a_wall(tmp):
+    """A sphere touching a wall and the floor, lit from above and in front."""
+    return {"camera": ([0.5, 0.5, 1.3], [0, 0.3, -0.6], 35),
+            "shapes": [("quad", 8, {"rotate_x": -90}),
+                       ("quad", 8, {"translate": [0, 0, -1]}),
+                       ("sphere", 0.3, {"translate": [0, 0.3, -0.7]}),
+                       ("light", 1.5, {"translate": [0.3, 2.5, 0.6]})]}
+
+
+def musa_scene(d, albedo):
+    (frm, at, fov) = d["camera"]
+    surfaces = []
+    for kind, size, place in d["shapes"]:
+        xf = []
+        if "scale" in place:
+            xf.append({"scale": place["scale"]})
+        if "rotate_y" in place:
+            xf.append({"rotate": [place["rotate_y"], 0, 1, 0]})
+        if "rotate_x" in place:
+            xf.append({"rotate": [place["rotate_x"], 1, 0, 0]})
+        xf.append({"translate": place.get("translate", [0, 0, 0])})
+        material = {"type": "lambertian", "albedo": albedo}
+        if kind == "quad":
+            s = {"type": "quad", "size": size}
+        elif kind == "light":  # a quad facing down
+            s = {"type": "quad", "size": size}
+            xf.insert(0, {"rotate": [90, 1, 0, 0]})
+            material = {"type": "diffuse_light", "emit": 6}
+        elif kind == "sphere":
+            s = {"type": "sphere", "radius": size}
+        else:
+            s = {"type": "mesh", "filename": size}
+        s.update({"transform": xf, "material": material})
+        surfaces.append(s)
+    return {"camera": {"transform": {"from": frm, "at": at}, "vfov": fov, "resolution": [W, H]},
+            "sampler": {"type": "independent", "samples": SPP},
+            "integrator": {"type": "path_tracer_mis", "max_bounces": 6},
+            "surfaces": surfaces}
+
+
+def mitsuba_scene(d, albedo):
+    T = mi.ScalarTransform4f
+    (frm, at, fov) = d["camera"]
+    scene = {"type": "scene",
+             "integrator": {"type": "path", "max_depth": 7, "rr_depth": 5},  # darts' bounces + 1
+             "sensor": {"type": "perspective", "fov": fov, "fov_axis": "y",
+                        "to_world": T().look_at(origin=frm, target=at, up=[0, 1, 0]),
+                        "sampler": {"type": "independent", "sample_count": SPP},
+                        "film": {"type": "hdrfilm", "width": W, "height": H, "rfilter": {"type": "box"},
+                                 "pixel_format": "rgb"}}}
+    for i, (kind, size, place) in enumerate(d["shapes"]):
+        t = T().translate(place.get("translate", [0, 0, 0]))
+        if "rotate_x" in place:
+            t = t @ T().rotate([1, 0, 0], place["rotate_x"])
+        if "rotate_y" in place:
+            t = t @ T().rotate([0, 1, 0], place["rotate_y"])
+        if "scale" in place:
+            t = t @ T().scale(place["scale"])
+        bsdf = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [albedo] * 3}}
+        if kind in ("quad", "light"):  # Mitsuba's rectangle spans [-1, 1]^2
+            if kind == "light":
+                t = t @ T().rotate([1, 0, 0], 90)
+            s = {"type": "rectangle", "to_world": t @ T().scale([size / 2, size / 2, 1])}
+        elif kind == "sphere":
+            s = {"type": "sphere", "radius": size, "to_world": t}
+        else:
+            s = {"type": "obj", "filename": size, "to_world": t, "face_normals": True}  # (musa: flat without vn)
+        if kind == "light":
+            s["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": [6, 6, 6]}}
+            bsdf = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0, 0, 0]}}
+        s["bsdf"] = bsdf
+        scene["shape%d" % i] = s
+    return scene
+
+
+def blocks(img):
+    g = img.mean(axis=2)[: H // B * B, : W // B * B]
+    return g.reshape(H // B, B, W // B, B).mean(axis=(1, 3)).ravel()
+
+
+def render_musa(d, albedo):
+    scene = musa.load_dict(musa_scene(d, albedo))
+    return np.array([blocks(scene.render(seed=100 + s)) for s in range(SEEDS)])
+
+
+def render_mitsuba(d, albedo):
+    # (The seed of mi.render: seeds given to the sampler's dict gave images whose scatter
+    # understated their error several times over.)
+    scene = mi.load_dict(mitsuba_scene(d, albedo))
+    return np.array([blocks(np.array(mi.render(scene, seed=100 + s))) for s in range(SEEDS)])
+
+
+def worst_z(a, b):
+    """The largest |difference of means| / standard error over the blocks lit in both."""
+    ma, mb = a.mean(axis=0), b.mean(axis=0)
+    va, vb = a.var(axis=0, ddof=1) / len(a), b.var(axis=0, ddof=1) / len(b)
+    lit = (ma > 0) & (mb > 0)
+    assert lit.sum() > 0.9 * len(ma), "the scene came out dark"
+    return float(np.max(np.abs(ma - mb)[lit] / np.sqrt(va + vb)[lit]))
+
+
+# The errors come from 8 seeds each (Welch: about 14 degrees of freedom), so z has the tails
+# of Student's t, not of a normal: over 48 blocks at a 1e-3 chance of a false alarm (Sidak),
+# the bound is t(14) at 1 - 1e-3 / 96, about 5.7.
+Z_BOUND = 5.7
+
+
+@pytest.mark.parametrize("make", [box_on_a_plane, sphere_against_a_wall])
+def test_contacts_agree_with_mitsuba(tmp_path, make):
+    d = make(str(tmp_path))
+    z = worst_z(render_musa(d, 0.7), render_mitsuba(d, 0.7))
+    assert z < Z_BOUND, f"{make.__name__}: a block differs by {z:.1f} standard errors"
+
+
+def test_the_comparison_sees_a_one_percent_change(tmp_path):
+    d = box_on_a_plane(str(tmp_path))
+    z = worst_z(render_musa(d, 0.7), render_mitsuba(d, 0.693))
+    assert z > Z_BOUND, f"a 1% darker albedo went unseen (worst block {z:.1f} standard errors)"
