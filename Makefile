@@ -23,8 +23,11 @@ TSAN_SKIP := HeterogeneousMedium.ReadsOpenVdbGrids
 # (pyproject.toml's test extra): `make python` builds and installs it there.
 VENV     := build/venv
 PY_PINS  := scikit-build-core==1.2.1 nanobind==3.1.0 numpy==2.4.6 pyoidn==2.5.1.0
-# What the tests add: pytest, matplotlib (the examples), Mitsuba 3 (the comparisons).
+# What the tests add: pytest, matplotlib (the examples), Mitsuba 3 (the comparisons), Ray
+# (the distributed driver, python/musa/ray.py).
 PY_TEST_PINS := pytest==9.2.0 matplotlib==3.11.2 mitsuba==3.9.1 drjit==1.5.0
+# Ray alone may fail to install (no wheel for a platform): its tests then skip, saying so.
+PY_RAY_PIN   := ray==2.61.0
 
 .PHONY: render test test-sanitize fuzz deps build-release build-test python bench clean
 
@@ -56,7 +59,9 @@ $(VENV)/pins: Makefile
 
 $(VENV)/test-pins: Makefile $(VENV)/pins
 	@$(VENV)/bin/pip install -q --disable-pip-version-check $(PY_TEST_PINS)
-	@echo "$(PY_TEST_PINS)" > $@
+	@$(VENV)/bin/pip install -q --disable-pip-version-check $(PY_RAY_PIN) || \
+	  echo "warning: $(PY_RAY_PIN) could not be installed: the distributed tests will skip"
+	@echo "$(PY_TEST_PINS) $(PY_RAY_PIN)" > $@
 
 python: deps $(VENV)/pins
 	@$(VENV)/bin/pip install -q --disable-pip-version-check --no-build-isolation .
@@ -85,7 +90,7 @@ fuzz:
 	@cmake --preset fuzz >/dev/null
 	@cmake --build --preset fuzz -j $(JOBS)
 	@mkdir -p build/fuzz/crashes
-	@for t in scene obj image; do \
+	@for t in scene obj image part; do \
 	  mkdir -p build/fuzz/corpus/$$t; \
 	  echo "fuzzing $$t for $(SECONDS) s"; \
 	  build/fuzz/tests/fuzz/fuzz_$$t -max_total_time=$(SECONDS) -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \

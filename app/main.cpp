@@ -1,4 +1,4 @@
-// The musa command line: `musa render SCENE.json [options]`.
+// The musa command line: `musa render SCENE.json [options]`, `musa merge PARTS -o OUT`.
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
@@ -36,6 +36,9 @@ int main(int argc, char **argv) {
     render->add_option("--seed", job.seed, "Random seed (default 53, as darts)");
     render->add_option("--resolution", job.resolution, "Image size WxH (overrides the camera's)");
     render->add_option("--crop", job.crop, "Render only pixels X0,Y0,X1,Y1 (X1, Y1 exclusive)");
+    render->add_option("--samples", job.samples,
+                       "Render only sample indices A to B-1 of each pixel (A:B), as the whole render would take them: a "
+                       "part for musa merge");
     render->add_option("--exposure", job.exposure, "Exposure in stops applied to PNG/JPEG output");
     render->add_flag("-q,--quiet", job.quiet, "No progress or summary output");
     render->add_flag("--strict", job.strict, "Fail (exit 3, no image written) if any sample is NaN, infinite or negative");
@@ -53,6 +56,13 @@ int main(int argc, char **argv) {
     render->add_option("--stats", job.statsPath, "Also write the render's statistics (seconds, samples, rays, ...) to this JSON file");
     render->add_option("--resume", job.resume,
                        "Continue the render saved in this EXR (a checkpoint or an interrupted render) to the spp asked for");
+
+    auto *merge = app.add_subcommand("merge", "Add parts of a render (musa render --samples A:B) into one image");
+    musa::MergeJob mergeJob;
+    merge->add_option("parts", mergeJob.parts, "EXRs of the parts (any order)")->required();
+    merge->add_option("-o,--output", mergeJob.outputs, "Output image(s); format by extension")->required();
+    merge->add_option("--exposure", mergeJob.exposure, "Exposure in stops applied to PNG/JPEG output");
+    merge->add_flag("-q,--quiet", mergeJob.quiet, "No summary output");
 
     // Diagnostics of environment-map importance sampling (the spec's pictures).
     auto *envPdf = app.add_subcommand("envmap-pdf", "Write an environment map's sampling density as an image");
@@ -80,6 +90,7 @@ int main(int argc, char **argv) {
     CLI11_PARSE(app, argc, argv);
 
     if (rayBench->parsed()) return musa::runRayBench(probe);
+    if (merge->parsed()) return musa::runMergeJob(mergeJob);
     if (envPdf->parsed() || envSamples->parsed()) {
         try {
             if (envPdf->parsed()) musa::writeEnvmapPdf(diag);

@@ -244,6 +244,40 @@ TEST(Cli, InterruptSavesWhatIsRenderedAndResumeFinishesIt) {
     EXPECT_NE(m.out.find("different scene file"), std::string::npos) << m.out;
 }
 
+// musa render --samples A:B writes parts that musa merge adds into the whole render's
+// image; a part that does not fit is refused in one line naming its file.
+TEST(Cli, PartsMergeIntoTheWholeRender) {
+    auto dir = test::tempDir("climerge");
+    test::writeFile(dir / "s.json", kScene);
+    std::string scene = (dir / "s.json").string(), d = dir.string();
+    ASSERT_EQ(run("render " + scene + " --quiet --spp 8 -o " + d + "/full.exr").code, 0);
+    Result p = run("render " + scene + " --spp 8 --samples 0:4 -o " + d + "/a.exr");
+    ASSERT_EQ(p.code, 0) << p.out;
+    EXPECT_NE(p.out.find("at samples 0:4 of 8 spp"), std::string::npos) << p.out;
+    ASSERT_EQ(run("render " + scene + " --quiet --spp 8 --samples 4:8 -o " + d + "/b.exr").code, 0);
+    Result m = run("merge " + d + "/b.exr " + d + "/a.exr -o " + d + "/merged.exr -o " + d + "/merged.png");
+    ASSERT_EQ(m.code, 0) << m.out;
+    EXPECT_NE(m.out.find("merged 2 parts: 16x8 at 8 spp"), std::string::npos) << m.out;
+    EXPECT_TRUE(test::sameBits(Image::read(d + "/merged.exr"), Image::read(d + "/full.exr")));
+    RenderRecord rec;
+    Film::readCheckpoint(d + "/merged.exr", rec);
+    EXPECT_FALSE(rec.partial());
+
+    ASSERT_EQ(run("render " + scene + " --quiet --spp 8 --samples 2:8 -o " + d + "/c.exr").code, 0);
+    Result bad = run("merge " + d + "/a.exr " + d + "/c.exr -o " + d + "/bad.exr");
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_EQ(bad.out, "error: " + d + "/c.exr: cannot merge: its samples 2:8 overlap " + d + "/a.exr's 0:4\n");
+    EXPECT_FALSE(std::filesystem::exists(d + "/bad.exr"));
+    for (const char *range : {"4:2", "0:9", "x:4", "3", "-1:2"}) {
+        Result r = run("render " + scene + " --quiet --spp 8 --samples " + range + " -o " + d + "/r.exr");
+        EXPECT_EQ(r.code, 1) << range;
+        EXPECT_NE(r.out.find("--samples: expected A:B"), std::string::npos) << range << ": " << r.out;
+    }
+    Result missing = run("merge " + d + "/nothere.exr -o " + d + "/x.exr");
+    EXPECT_EQ(missing.code, 1);
+    EXPECT_EQ(missing.out.rfind("error: " + d + "/nothere.exr: ", 0), 0u) << missing.out;
+}
+
 TEST(Cli, ResumingAtAnotherSppWarnsWhereThePatternDependsOnIt) {
     // cmj's pattern depends on spp, zsobol's on spp rounded up to a power of two, sobol's
     // not at all: a render continued to more spp warns only where the pattern changes.

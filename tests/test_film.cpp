@@ -63,10 +63,10 @@ TEST(Film, PassesAndThreadsDoNotChangeTheImage) {
     o.quiet = true;
     RenderStats st;
     Image waves = render(scene, o, st);
-    EXPECT_EQ(st.passes, 4);  // 1 + 2 + 4 + 5 (the last wave is cut at 12 spp)
+    EXPECT_EQ(st.passes, 5);  // [0,1) [1,2) [2,4) [4,8) [8,12) (the last pass of the plan cut at 12 spp)
     EXPECT_FALSE(st.interrupted);
     EXPECT_EQ(st.samples, 40u * 24u * 12u);
-    // One pass per sample (what a checkpointing render with a tiny interval does).
+    // One thread, and a checkpoint at every pass's end (a tiny interval).
     o.threads = 1;
     o.checkpointSeconds = 1e-9;
     int checkpoints = 0;

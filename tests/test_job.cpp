@@ -1,6 +1,6 @@
 // The render-job API (job/job.h): loading from a file, text or JSON value, settings merged
-// by their precedence, a callback after each pass that may stop the render, resume and
-// merge, and a scene that nothing changes.
+// by their precedence, a callback after each pass that may stop the render, resume, and
+// a scene that nothing changes (merges of parts: test_merge.cpp).
 #include <gtest/gtest.h>
 #include <atomic>
 #include <stdexcept>
@@ -93,16 +93,16 @@ TEST(Job, TheSceneIsNotChanged) {
 }
 
 TEST(Job, PassCallbackSeesEachPassAndMayStop) {
-    Job job = smallJob(8);
+    Job job = smallJob(20);
     std::vector<uint32_t> done;
     RenderStats st = job.render([&](const Film &film, const PassReport &r) {
         EXPECT_EQ(film.minCount(), r.sppDone);
-        EXPECT_EQ(r.sppTotal, 8u);
+        EXPECT_EQ(r.sppTotal, 20u);
         EXPECT_EQ(r.pass, int(done.size()) + 1);
         done.push_back(r.sppDone);
         return true;
     });
-    EXPECT_EQ(done, (std::vector<uint32_t>{1, 3, 7, 8}));  // passes of 1, 2, 4, then the rest
+    EXPECT_EQ(done, (std::vector<uint32_t>{1, 2, 4, 8, 16, 20}));  // the pass plan (render/renderer.h)
     EXPECT_FALSE(st.interrupted);
 
     Job stopped = smallJob(8);
@@ -110,8 +110,8 @@ TEST(Job, PassCallbackSeesEachPassAndMayStop) {
     st = stopped.render([&](const Film &, const PassReport &) { return ++calls < 2; });
     EXPECT_EQ(calls, 2);
     EXPECT_TRUE(st.interrupted);
-    EXPECT_EQ(stopped.film().minCount(), 3u);
-    EXPECT_EQ(stopped.film().maxCount(), 3u);
+    EXPECT_EQ(stopped.film().minCount(), 2u);
+    EXPECT_EQ(stopped.film().maxCount(), 2u);
 }
 
 // Stopped after two passes, written, and resumed by another job: the image of a render
@@ -127,36 +127,12 @@ TEST(Job, ResumeContinuesBitForBit) {
     Job second = smallJob(8);  // the seed comes from the checkpoint
     second.resume(part);
     EXPECT_EQ(second.settings().seed, 5);
-    EXPECT_EQ(second.film().minCount(), 3u);
+    EXPECT_EQ(second.film().minCount(), 2u);
     second.render();
     EXPECT_TRUE(sameBits(second.image(), full.image()));
 
     Job otherSeed = smallJob(8, 6);
     EXPECT_THROW(otherSeed.resume(part), std::runtime_error);
-    Job tooFew = smallJob(2);
-    EXPECT_THROW(tooFew.resume(part), std::runtime_error);  // it has 3 spp already
-}
-
-TEST(Job, MergeAddsFilmsOfTheSameRender) {
-    Job a = smallJob(4, 5), b = smallJob(4, 5);
-    a.render();
-    b.render();
-    Image before = a.image();
-    a.merge(b);  // the same samples twice: sums and counts double, the mean is unchanged
-    EXPECT_EQ(a.film().minCount(), 8u);
-    EXPECT_TRUE(sameBits(a.image(), before));
-
-    Job seed = smallJob(4, 6);
-    seed.render();
-    EXPECT_THROW(a.merge(seed), std::runtime_error);
-    Job size = smallJob(4, 5);
-    size.overrides().width = 20;
-    size.overrides().height = 15;
-    size.render();
-    EXPECT_THROW(a.merge(size), std::runtime_error);
-    Job other = Job::fromFile(std::string(MUSA_SOURCE_DIR) + "/scenes/envmap.json", {false});
-    other.setOverrides(a.overrides());
-    other.controls().quiet = true;
-    other.render();
-    EXPECT_THROW(a.merge(other), std::runtime_error);
+    Job tooFew = smallJob(1);
+    EXPECT_THROW(tooFew.resume(part), std::runtime_error);  // it has 2 spp already
 }

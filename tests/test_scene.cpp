@@ -652,3 +652,23 @@ TEST(SceneFormatDocs, EveryKeyTheLoaderReadsIsDocumented) {
     }
     EXPECT_GT(keys, 200u);  // (the scan finds the getters' lists)
 }
+
+// Scene::files lists what a render elsewhere needs beside the scene file: the files it
+// names (meshes, textures, maps) and those they read (an OBJ's material library and its
+// map_Kd), each once.
+TEST(SceneLoad, FilesListEverythingTheSceneReads) {
+    const std::filesystem::path scenes = std::filesystem::path(MUSA_SOURCE_DIR) / "scenes";
+    LoadedScene kitchen = loadScene((scenes / "kitchen" / "kitchen.json").string(), {false});
+    const std::vector<std::string> &files = kitchen.scene->files;
+    auto has = [&](const std::filesystem::path &p) {
+        return std::find(files.begin(), files.end(), p.lexically_normal().string()) != files.end();
+    };
+    EXPECT_TRUE(has(scenes / "envmaps" / "chinese_garden_1k.hdr"));
+    EXPECT_TRUE(has(scenes / "kitchen" / "assets" / "table" / "wooden_table_02.obj"));
+    EXPECT_TRUE(has(scenes / "kitchen" / "assets" / "table" / "wooden_table_02.mtl"));
+    EXPECT_TRUE(has(scenes / "kitchen" / "assets" / "table" / "textures" / "wooden_table_02_diff_1k.jpg"));
+    EXPECT_TRUE(has(scenes / "meshes" / "banana" / "texture_map.png"));
+    std::set<std::string> once(files.begin(), files.end());
+    EXPECT_EQ(once.size(), files.size());
+    for (const auto &f : files) EXPECT_TRUE(std::filesystem::is_regular_file(f)) << f;
+}

@@ -55,35 +55,46 @@ Job Job::fromJson(const nlohmann::json &scene, const std::string &baseDir, const
 
 RenderSettings Job::settings() const { return mergeSettings(*scene_, overrides_, controls_, resumed_.get()); }
 
-RenderRecord Job::record() const {
-    RenderSettings s = settings();
+namespace {
+RenderRecord recordOf(const RenderSettings &s, const std::string &hash) {
     RenderRecord r;
-    r.sceneHash = hash_;
+    r.sceneHash = hash;
     r.seed = uint64_t(s.seed);
     r.targetSpp = s.spp;
+    r.sampleBegin = s.sampleBegin;
+    r.sampleEnd = s.sampleEnd > 0 ? s.sampleEnd : s.spp;
     r.fullWidth = s.width;
     r.fullHeight = s.height;
     return r;
 }
+}  // namespace
+
+RenderRecord Job::record() const { return recordOf(settings(), hash_); }
 
 void Job::resume(const std::string &path) {
     RenderRecord was;
     Film film = Film::readCheckpoint(path, was);
     auto mismatch = [&](const std::string &what) { throw std::runtime_error("--resume " + path + ": " + what); };
-    RenderRecord now = record();
+    const RenderSettings settingsNow = mergeSettings(*scene_, overrides_, controls_, &was);
+    const RenderRecord now = recordOf(settingsNow, hash_);
     if (was.sceneHash != now.sceneHash) mismatch("it was rendered from a different scene file");
     if (was.fullWidth != now.fullWidth || was.fullHeight != now.fullHeight)
         mismatch("it is " + std::to_string(was.fullWidth) + "x" + std::to_string(was.fullHeight) + ", the camera now " +
                  std::to_string(now.fullWidth) + "x" + std::to_string(now.fullHeight));
-    Film window = makeFilm(*scene_, settings());
+    Film window = makeFilm(*scene_, settingsNow);
     if (window.x0() != film.x0() || window.y0() != film.y0() || window.width() != film.width() ||
         window.height() != film.height())
         mismatch("its pixel window differs from this render's (same --crop needed)");
     if (overrides_.seed >= 0 && uint64_t(overrides_.seed) != was.seed)
         mismatch("it was rendered with seed " + std::to_string(was.seed) + ", not " + std::to_string(overrides_.seed));
-    if (film.maxCount() > uint32_t(now.targetSpp))
+    if ((was.partial() || now.partial()) &&
+        (was.sampleBegin != now.sampleBegin || was.end() != now.end() || was.targetSpp != now.targetSpp))
+        mismatch("it holds samples " + std::to_string(was.sampleBegin) + ":" + std::to_string(was.end()) + " of " +
+                 std::to_string(was.targetSpp) + " spp, this render " + std::to_string(now.sampleBegin) + ":" +
+                 std::to_string(now.end()) + " of " + std::to_string(now.targetSpp) + " (the same --samples and --spp are needed)");
+    if (film.maxCount() > uint32_t(now.rangeSpp()))
         mismatch("it already has " + std::to_string(film.maxCount()) + " spp, more than the " +
-                 std::to_string(now.targetSpp) + " asked for");
+                 std::to_string(now.rangeSpp()) + " asked for");
     resumed_ = std::make_unique<RenderRecord>(was);
     film_ = std::move(film);
     filmReady_ = true;
@@ -105,16 +116,6 @@ void Job::write(const std::vector<std::string> &outputs, float exposure) const {
     film_.write(outputs, record(), exposure);
 }
 
-void Job::merge(const Job &other) {
-    RenderRecord a = record(), b = other.record();
-    if (a.sceneHash != b.sceneHash) throw std::runtime_error("merge: the films are of different scene files");
-    if (a.seed != b.seed)
-        throw std::runtime_error("merge: the films have seeds " + std::to_string(a.seed) + " and " + std::to_string(b.seed));
-    const Film &f = other.film_;
-    if (a.fullWidth != b.fullWidth || a.fullHeight != b.fullHeight || f.x0() != film_.x0() || f.y0() != film_.y0() ||
-        f.width() != film_.width() || f.height() != film_.height())
-        throw std::runtime_error("merge: the films have different sizes or pixel windows");
-    film_.add(f);
-}
+RenderPart Job::part() const { return RenderPart{sceneName(), record(), film_}; }
 
 }  // namespace musa

@@ -13,13 +13,15 @@
 // Settings: job.settings() is the scene file's merged with overrides() and a resumed
 // checkpoint (mergeSettings, job/settings.h, says the precedence). resume() continues a
 // checkpoint (an EXR a render wrote) to the spp asked for, bit for bit as if never
-// stopped; merge() adds another job's film of the same scene, seed and window.
+// stopped; part() is the film with its record, which mergeParts (job/merge.h) adds to the
+// other parts of a render split by sample ranges.
 // Errors are exceptions whose message is one line (a SceneError names file:line:col).
 #pragma once
 #include <memory>
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
+#include "job/merge.h"
 #include "job/settings.h"
 #include "loader/loader.h"
 #include "render/film.h"
@@ -81,10 +83,8 @@ public:
     /// keep the sums and counts a resume or merge needs. `exposure` applies to 8-bit ones.
     void write(const std::vector<std::string> &outputs, float exposure = 0) const;
 
-    /// Adds `other`'s samples to this film: the same scene, seed and pixel window, with
-    /// sample ranges that do not overlap. Sums are added in float, so equal to one render's
-    /// up to rounding.
-    void merge(const Job &other);
+    /// The film with its record, as a part of the render (job/merge.h).
+    RenderPart part() const;
 
 private:
     Job() = default;

@@ -21,9 +21,9 @@ namespace musa {
 
 namespace {
 
-/// "WxH" (n = 2; also "W,H") or "X0,Y0,X1,Y1" (n = 4) as non-negative integers of at most
-/// six digits, with spaces allowed around each.
-bool parseInts(const std::string &s, std::vector<long> &out, size_t n) {
+/// n non-negative integers of at most six digits parted by one of `separators` ("WxH" or
+/// "W,H"; "X0,Y0,X1,Y1"; "A:B"), with spaces allowed around each.
+bool parseInts(const std::string &s, std::vector<long> &out, size_t n, const std::string &separators) {
     out.clear();
     size_t k = 0;
     auto skipSpaces = [&] {
@@ -33,7 +33,7 @@ bool parseInts(const std::string &s, std::vector<long> &out, size_t n) {
         skipSpaces();
         if (i > 0) {
             char c = k < s.size() ? s[k] : '\0';
-            if (!(c == ',' || (n == 2 && (c == 'x' || c == 'X')))) return false;
+            if (c == '\0' || separators.find(c) == std::string::npos) return false;
             ++k;
             skipSpaces();
         }
@@ -46,10 +46,16 @@ bool parseInts(const std::string &s, std::vector<long> &out, size_t n) {
     return k == s.size();
 }
 
-void report(const RenderStats &st, const Film &film, int spp, const std::vector<std::string> &outputs) {
+/// "64 spp", or "samples 64:128 of 256 spp" for a part of a render.
+std::string describeSamples(const RenderRecord &r) {
+    std::string spp = std::to_string(r.targetSpp) + " spp";
+    return r.partial() ? "samples " + std::to_string(r.sampleBegin) + ":" + std::to_string(r.end()) + " of " + spp : spp;
+}
+
+void report(const RenderStats &st, const Film &film, const RenderRecord &rec, const std::vector<std::string> &outputs) {
     double t = std::max(st.seconds, 1e-9);
-    std::fprintf(stderr, "rendered %dx%d at %d spp in %s: %ssamples/s, %srays/s (%.0f%% any-hit), peak memory %.1f MiB\n",
-                 film.width(), film.height(), spp, formatDuration(st.seconds).c_str(),
+    std::fprintf(stderr, "rendered %dx%d at %s in %s: %ssamples/s, %srays/s (%.0f%% any-hit), peak memory %.1f MiB\n",
+                 film.width(), film.height(), describeSamples(rec).c_str(), formatDuration(st.seconds).c_str(),
                  formatCount(double(st.samples) / t).c_str(), formatCount(double(st.rays) / t).c_str(),
                  st.rays ? 100.0 * double(st.shadowRays) / double(st.rays) : 0.0, double(peakMemoryBytes()) / (1 << 20));
     if (st.invalidSamples)
@@ -133,6 +139,31 @@ void writeDenoisedAndFeatures(const Scene &scene, const RenderSettings &settings
 
 }  // namespace
 
+int runMergeJob(const MergeJob &job) {
+    try {
+        if (job.outputs.empty()) throw std::runtime_error("merge: no output (-o OUT.exr)");
+        if (!std::isfinite(job.exposure)) throw std::runtime_error("--exposure: expected a finite number");
+        for (const auto &out : job.outputs)
+            if (!isWritableImageExtension(fileExtension(out)))
+                throw std::runtime_error("-o " + out + ": unknown image format \"" + fileExtension(out) +
+                                         "\" (expected .exr, .png, .jpg, .hdr or .pfm)");
+        std::vector<RenderPart> parts;
+        for (const auto &path : job.parts) parts.push_back(readRenderPart(path));
+        RenderPart merged = mergeParts(std::move(parts));
+        merged.film.write(job.outputs, merged.record, job.exposure);
+        if (!job.quiet) {
+            std::fprintf(stderr, "merged %zu part%s: %dx%d at %s%s\n", job.parts.size(), job.parts.size() == 1 ? "" : "s",
+                         merged.film.width(), merged.film.height(), describeSamples(merged.record).c_str(),
+                         merged.record.partial() ? " (a part still: merge it with the rest)" : "");
+            for (const auto &o : job.outputs) std::fprintf(stderr, "wrote %s\n", o.c_str());
+        }
+        return kExitOk;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return kExitError;
+    }
+}
+
 std::string denoisedPath(const std::string &output) { return suffixedPath(output, "_denoised"); }
 
 int runRenderJob(const RenderJob &job) {
@@ -176,20 +207,29 @@ int runRenderJob(const RenderJob &job) {
         }
         if (!job.resolution.empty()) {
             std::vector<long> r;
-            if (!parseInts(job.resolution, r, 2))
+            if (!parseInts(job.resolution, r, 2, ",xX"))
                 throw std::runtime_error("--resolution: expected WxH with 1 to 16384 per side, got \"" + job.resolution + "\"");
             o.width = int(r[0]);
             o.height = int(r[1]);
         }
         if (!job.crop.empty()) {
             std::vector<long> c;
-            if (!parseInts(job.crop, c, 4))
+            if (!parseInts(job.crop, c, 4, ","))
                 throw std::runtime_error("--crop: expected X0,Y0,X1,Y1 (whole numbers), got \"" + job.crop + "\"");
             o.crop = true;
             o.cropX0 = int(c[0]);
             o.cropY0 = int(c[1]);
             o.cropX1 = int(c[2]);
             o.cropY1 = int(c[3]);
+        }
+        if (!job.samples.empty()) {
+            std::vector<long> r;
+            if (!parseInts(job.samples, r, 2, ":"))
+                throw std::runtime_error("--samples: expected A:B (sample indices A to B-1), got \"" + job.samples + "\"");
+            o.sampleBegin = int(r[0]);
+            o.sampleEnd = int(r[1]);
+            if (o.sampleEnd == 0)
+                throw std::runtime_error("--samples: expected A:B with A < B, got \"" + job.samples + "\"");
         }
         render.setOverrides(o);  // (its values are checked against the scene by render.settings())
         if (job.checkpointSeconds > 0) ctl.checkpoint = [&](const Film &) { render.write(outputs, job.exposure); };
@@ -217,7 +257,7 @@ int runRenderJob(const RenderJob &job) {
             return kExitInvalidSamples;
         }
         render.write(outputs, job.exposure);
-        if (!job.quiet) report(st, film, settings.spp, outputs);
+        if (!job.quiet) report(st, film, render.record(), outputs);
         if (!job.statsPath.empty()) writeStats(job.statsPath, st, film, settings);
         if ((!job.denoise.empty() || job.features) && st.interrupted) {
             std::fprintf(stderr, "note: an interrupted render is not denoised (and has no feature images)\n");
@@ -236,7 +276,7 @@ int runRenderJob(const RenderJob &job) {
                              job.resume.c_str());
         }
         if (st.interrupted) {
-            uint64_t want = uint64_t(settings.spp) * film.pixelCount();
+            uint64_t want = uint64_t(render.record().rangeSpp()) * film.pixelCount();
             std::string next = "write an .exr output to be able to resume";
             for (const auto &out : outputs)
                 if (fileExtension(out) == ".exr") {

@@ -16,6 +16,7 @@ struct RenderJob {
     long long seed = -1;               ///< -1: the scene's (or the checkpoint's)
     std::string resolution;            ///< "WxH" or ""
     std::string crop;                  ///< "X0,Y0,X1,Y1" or ""
+    std::string samples;               ///< "A:B": only sample indices A to B-1 (a part, job/merge.h), or ""
     float exposure = 0;
     bool quiet = false;
     bool strict = false;
@@ -33,6 +34,18 @@ enum RenderExit { kExitOk = 0, kExitError = 1, kExitInvalidSamples = 3, kExitInt
 
 /// Runs the job, printing progress, the summary and one-line errors on stderr.
 int runRenderJob(const RenderJob &job);
+
+/// One `musa merge` run: parts of a render (job/merge.h) added into one film, written to
+/// every output (an .exr of a merge that is still a part keeps its sums, to merge again).
+struct MergeJob {
+    std::vector<std::string> parts;
+    std::vector<std::string> outputs;
+    float exposure = 0;
+    bool quiet = false;
+};
+
+/// Runs the merge: 0, or 1 with a one-line error naming the file at fault.
+int runMergeJob(const MergeJob &job);
 
 /// Where the denoised version of an output goes: "out/kitchen.png" -> "out/kitchen_denoised.png".
 std::string denoisedPath(const std::string &output);

@@ -18,7 +18,19 @@ RenderSettings mergeSettings(const Scene &scene, const RenderOverrides &o, const
                              const RenderRecord *resumed) {
     checkSettings(o, c);
     RenderSettings s;
-    s.spp = o.spp > 0 ? o.spp : scene.sampler->samplesPerPixel();
+    const bool resumedPart = resumed && resumed->partial();
+    s.spp = o.spp > 0 ? o.spp : resumedPart ? resumed->targetSpp : scene.sampler->samplesPerPixel();
+    if (o.sampleEnd != 0) {
+        if (o.sampleBegin < 0 || o.sampleBegin >= o.sampleEnd || o.sampleEnd > s.spp)
+            throw std::invalid_argument("--samples: expected A:B with 0 <= A < B <= " + std::to_string(s.spp) +
+                                        " (the spp), got " + std::to_string(o.sampleBegin) + ":" +
+                                        std::to_string(o.sampleEnd));
+        s.sampleBegin = o.sampleBegin;
+        s.sampleEnd = o.sampleEnd;
+    } else if (resumedPart && resumed->end() <= s.spp) {
+        s.sampleBegin = resumed->sampleBegin;
+        s.sampleEnd = resumed->end();
+    }
     s.seed = o.seed >= 0 ? o.seed : resumed ? (long long)resumed->seed : (long long)scene.sampler->seed();
     if (o.width || o.height) {
         if (o.width < 1 || o.height < 1 || o.width > kMaxResolution || o.height > kMaxResolution)

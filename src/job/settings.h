@@ -2,7 +2,8 @@
 //   1. the overrides: the command line's --spp, --seed, --resolution, --crop, --threads,
 //      or the same fields set through the job API;
 //   2. a checkpoint being resumed: its seed (a different --seed is an error, not an
-//      override: the samples would not continue the same streams);
+//      override: the samples would not continue the same streams), and for a part of a
+//      render (--samples) its sample range and spp;
 //   3. the scene file: its sampler's "samples", its camera's "resolution";
 //   4. the defaults: 1 spp, 512x512, seed kDefaultSeed (53, darts'), the whole image, all
 //      hardware threads.
@@ -22,6 +23,9 @@ struct RenderOverrides {
     int width = 0, height = 0;  ///< 0: not set
     bool crop = false;          ///< set: [cropX0, cropX1) x [cropY0, cropY1)
     int cropX0 = 0, cropY0 = 0, cropX1 = 0, cropY1 = 0;
+    /// Set (sampleEnd > 0): render only sample indices [sampleBegin, sampleEnd) of the
+    /// spp (job/merge.h).
+    int sampleBegin = 0, sampleEnd = 0;
 };
 
 /// How the render runs, which does not change its image.

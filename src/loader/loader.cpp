@@ -258,6 +258,7 @@ LoadedScene buildScene(const json &doc, std::shared_ptr<SceneSource> src) {
     }
     checkMediaResolvable(*scene, ctx);
     scene->warnings = src->warnings;
+    scene->files = src->files;
     return {std::move(scene), std::move(integrator)};
 }
 

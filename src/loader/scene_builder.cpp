@@ -85,6 +85,7 @@ std::shared_ptr<const Image> SceneBuilder::imageFile(const std::string &resolved
     std::string key = resolved + (raw ? "#raw" : "");
     auto it = images_.find(key);
     if (it != images_.end()) return it->second;
+    source->uses(resolved);
     auto img = std::make_shared<const Image>(Image::read(resolved, raw));
     images_[key] = img;
     return img;

@@ -126,6 +126,7 @@ void loadMesh(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPt
             p.fail("cannot read OBJ \"" + written + "\" (" + resolved + "): " + e.what(), {"filename"});
         }
         for (const auto &w : obj.warnings) p.warn("OBJ " + written + ": " + w, {"filename"});
+        for (const auto &f : obj.libraries) ctx.source->uses(f);
         return obj;
     };
     // The shape, the OBJ's materials, and its material per triangle.

@@ -1,4 +1,5 @@
 #include "params/props.h"
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -22,7 +23,13 @@ void SceneSource::warn(const std::string &message) {
 
 std::filesystem::path SceneSource::resolve(const std::string &p) const {
     std::filesystem::path path(p);
-    return path.is_absolute() ? path : (dir / path).lexically_normal();
+    std::filesystem::path resolved = path.is_absolute() ? path : (dir / path).lexically_normal();
+    uses(resolved.string());
+    return resolved;
+}
+
+void SceneSource::uses(const std::string &resolved) const {
+    if (std::find(files.begin(), files.end(), resolved) == files.end()) files.push_back(resolved);
 }
 
 std::string describeJson(const json &v) {

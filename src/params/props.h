@@ -36,12 +36,19 @@ struct SceneSource {
     std::vector<std::string> warnings;
     bool printWarnings = true;
     bool allowUnknownKeys = false;  // unknown keys are warnings, not errors
+    /// Every file the scene reads besides itself (resolved), in order: what a render on
+    /// another machine needs with it (Scene::files).
+    mutable std::vector<std::string> files;
 
     /// "file:line:col" for a path (just "file" if it cannot be located).
     std::string where(const JsonPath &path, bool atKey = false) const;
     void warn(const std::string &message);
-    /// Resolves a path written in the scene against the scene's folder.
+    /// Resolves a path written in the scene against the scene's folder, and records it
+    /// among the files.
     std::filesystem::path resolve(const std::string &p) const;
+    /// Records a file the scene reads that it does not name itself (an OBJ's material
+    /// library or texture).
+    void uses(const std::string &resolved) const;
 };
 
 using Keys = std::initializer_list<const char *>;

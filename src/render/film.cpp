@@ -40,16 +40,7 @@ void Film::add(const Film &o) {
     if (o.x0_ != x0_ || o.y0_ != y0_ || o.width_ != width_ || o.height_ != height_)
         throw std::runtime_error("films of different pixel windows cannot be added");
     if (o.allowsNegativeWeights()) allowNegativeWeights();
-    for (size_t i = 0; i < count_.size(); ++i) {
-        sum_[i] += o.sum_[i];
-        sumSq_[i] += o.sumSq_[i];
-        count_[i] += o.count_[i];
-        if (!negative_.empty()) {
-            NegativeSamples n = o.negative(i);
-            negative_[i].count += n.count;
-            negative_[i].sum += n.sum;
-        }
-    }
+    for (size_t i = 0; i < count_.size(); ++i) add(i, o.pixel(i));
     hasVariance_ = hasVariance_ && o.hasVariance_;
 }
 
@@ -127,13 +118,15 @@ Image Film::varianceOfMean() const {
 namespace {
 
 const char *const kSeed = "musaSeed", *const kTarget = "musaTargetSpp", *const kSpp = "musaSpp",
-                  *const kScene = "musaSceneHash", *const kFull = "musaResolution";
+                  *const kScene = "musaSceneHash", *const kFull = "musaResolution", *const kRange = "musaSamples";
 // The sums of the samples of weight -1 (beside their counts, "musa.negative").
 const char *const kNegativeSums[] = {"musa.negsum.R", "musa.negsum.G", "musa.negsum.B"};
 
 void writeExrAtomically(const std::string &path, const Film &film, const Image &mean, const RenderRecord &rec) {
     int w = film.width(), h = film.height();
-    bool complete = film.minCount() >= uint32_t(rec.targetSpp);
+    // A finished render needs only its image; an unfinished one, or a part of a render
+    // (which a merge adds to others), keeps its exact sums and counts.
+    bool complete = film.minCount() >= uint32_t(rec.rangeSpp()) && !rec.partial();
     Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(std::max(rec.fullWidth, 1) - 1, std::max(rec.fullHeight, 1) - 1));
     Imath::Box2i data(Imath::V2i(film.x0(), film.y0()), Imath::V2i(film.x0() + w - 1, film.y0() + h - 1));
     Imf::Header header(display, data);
@@ -143,6 +136,7 @@ void writeExrAtomically(const std::string &path, const Film &film, const Image &
     header.insert(kSpp, Imf::IntAttribute(int(film.minCount())));
     header.insert(kScene, Imf::StringAttribute(rec.sceneHash));
     header.insert(kFull, Imf::V2iAttribute(Imath::V2i(rec.fullWidth, rec.fullHeight)));
+    header.insert(kRange, Imf::V2iAttribute(Imath::V2i(rec.sampleBegin, rec.end())));
     const char *rgb[] = {"R", "G", "B"}, *sums[] = {"musa.sum.R", "musa.sum.G", "musa.sum.B"},
                *squares[] = {"musa.sumsq.R", "musa.sumsq.G", "musa.sumsq.B"};
     for (const char *c : rgb) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
@@ -230,6 +224,15 @@ Film Film::readCheckpoint(const std::string &path, RenderRecord &rec) {
         rec.sceneHash = scene->value();
         rec.fullWidth = full->value().x;
         rec.fullHeight = full->value().y;
+        rec.sampleBegin = 0;
+        rec.sampleEnd = rec.targetSpp;
+        if (auto *range = hd.findTypedAttribute<Imf::V2iAttribute>(kRange)) {
+            rec.sampleBegin = range->value().x;
+            rec.sampleEnd = range->value().y;
+            if (rec.sampleBegin < 0 || rec.sampleBegin >= rec.sampleEnd || rec.sampleEnd > rec.targetSpp)
+                throw std::runtime_error("sample range " + std::to_string(rec.sampleBegin) + ":" +
+                                         std::to_string(rec.sampleEnd) + " outside 0:" + std::to_string(rec.targetSpp));
+        }
         Imath::Box2i dw = hd.dataWindow();
         long long w = (long long)dw.max.x - dw.min.x + 1, h = (long long)dw.max.y - dw.min.y + 1;
         if (w <= 0 || h <= 0 || dw.min.x < 0 || dw.min.y < 0 || dw.max.x >= rec.fullWidth || dw.max.y >= rec.fullHeight)
@@ -282,7 +285,7 @@ Film Film::readCheckpoint(const std::string &path, RenderRecord &rec) {
         }
         return film;
     } catch (const std::exception &e) {
-        throw std::runtime_error(path + ": cannot resume from it: " + e.what());
+        throw std::runtime_error(path + ": cannot read it as a render of musa: " + e.what());
     }
 }
 

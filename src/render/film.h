@@ -19,9 +19,17 @@ namespace musa {
 /// What a film was rendered from; stored in EXR headers so a render can be resumed.
 struct RenderRecord {
     uint64_t seed = 0;
-    int targetSpp = 0;        ///< samples per pixel asked for
+    int targetSpp = 0;        ///< samples per pixel of the whole render
     std::string sceneHash;    ///< FNV-1a of the scene file's bytes, hex
     int fullWidth = 0, fullHeight = 0;  ///< camera resolution
+    /// The sample indices [sampleBegin, sampleEnd) this film renders (a part of the whole
+    /// render, `--samples A:B`); sampleEnd 0: to targetSpp.
+    int sampleBegin = 0, sampleEnd = 0;
+    int end() const { return sampleEnd > 0 ? sampleEnd : targetSpp; }
+    /// Samples per pixel of a finished film of this record.
+    int rangeSpp() const { return end() - sampleBegin; }
+    /// Whether it is a part of the render rather than all of it.
+    bool partial() const { return sampleBegin != 0 || end() != targetSpp; }
 };
 
 /// The variance of the mean of n samples (their unbiased sample variance over n), from
@@ -105,9 +113,20 @@ public:
     Color3 mean(size_t i) const;
     size_t pixelCount() const { return count_.size(); }
 
-    /// Adds another film's samples (sums, squares, counts, negative samples) pixel by
-    /// pixel: the film of both sample sets, up to float rounding of the sums. The same
-    /// window is required.
+    /// Adds samples to pixel i (sums, squares, counts, negative samples): the renderer
+    /// adds each pass's samples so, and add(Film) each pixel of another film.
+    void add(size_t i, const PixelSamples &s) {
+        sum_[i] += s.sum;
+        sumSq_[i] += s.sumSq;
+        count_[i] += s.count;
+        if (!negative_.empty()) {
+            negative_[i].count += s.negative.count;
+            negative_[i].sum += s.negative.sum;
+        }
+    }
+    /// Adds another film's samples pixel by pixel: the film of both sample sets. The same
+    /// window is required. The sums are those of one render that took this film's
+    /// samples and then the other's as one pass (render/renderer.h: its pass plan).
     void add(const Film &other);
     uint32_t minCount() const;
     uint32_t maxCount() const;

@@ -18,7 +18,7 @@ class Scene;
 /// What the renderer reports after each pass.
 struct PassReport {
     uint32_t sppDone = 0;    ///< every pixel of the film has at least this many samples
-    uint32_t sppTotal = 0;   ///< the render's samples per pixel
+    uint32_t sppTotal = 0;   ///< the samples per pixel this render takes (of its sample range)
     int pass = 0;            ///< passes done, this one included
     double elapsed = 0;      ///< seconds since the render started
     uint64_t samples = 0;    ///< camera samples taken so far in this run
@@ -26,6 +26,10 @@ struct PassReport {
 
 struct RenderSettings {
     int spp = 0;                 ///< samples per pixel; 0: the scene's sampler's
+    /// The sample indices [sampleBegin, sampleEnd) to take of each pixel's spp (a part of
+    /// the render, which `musa merge` adds to the others); sampleEnd 0: to spp. Each
+    /// sample is the one the whole render would take at that index.
+    int sampleBegin = 0, sampleEnd = 0;
     long long seed = -1;         ///< -1: the scene's sampler's (kDefaultSeed, darts' 53)
     int width = 0, height = 0;   ///< image size; 0: the camera's (the field of view is kept)
     /// Pixel window [x0, x1) x [y0, y1) to render; the output image is that window. -1:
@@ -40,8 +44,7 @@ struct RenderSettings {
     /// returning false stops the render there, as cancel does.
     std::function<bool(const Film &, const PassReport &)> onPass;
     /// If set, called between passes whenever `checkpointSeconds` have passed since the
-    /// last call; passes are then sized to take about half that time. Otherwise passes
-    /// are of 1, 2, 4, ... up to 64 spp.
+    /// last call. (Passes follow the pass plan whatever the time: render/renderer.h.)
     std::function<void(const Film &)> checkpoint;
     double checkpointSeconds = 0;
 };

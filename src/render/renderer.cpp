@@ -1,5 +1,6 @@
 #include "render/renderer.h"
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include "integrators/integrator.h"
 #include "render/parallel.h"
@@ -9,6 +10,11 @@
 #include "scene/scene.h"
 
 namespace musa {
+
+uint32_t passEnd(uint32_t s) {
+    constexpr uint32_t kMaxPass = 16;
+    return s < kMaxPass ? std::bit_ceil(s + 1) : (s / kMaxPass + 1) * kMaxPass;
+}
 
 namespace {
 constexpr int kTile = 16;
@@ -27,21 +33,20 @@ Film makeFilm(const Camera &cam, const RenderSettings &opts) {
 namespace {
 
 /// The loop every render runs, of the colour or of auxiliary outputs: tiles of the films'
-/// window in parallel, in passes (waves) of 1, 2, 4, ... up to 64 spp, as pbrt-v4: an
+/// window in parallel, in the passes of the plan (renderer.h), as pbrt-v4's waves: an
 /// interrupted render has every pixel at about the same spp, and a tile in flight is never
-/// long; with checkpoints, passes are sized from the measured speed to fit the interval.
-/// Each pixel gets samples up to `target` (< the sampler's spp where a render takes only
-/// its first samples) in index order, each from its own sample stream, so neither
-/// threads nor passes change a pixel. `estimate(sampler, ray, negative, px)` adds one
-/// camera sample to each film's PixelSamples px[k] and returns the samples it dropped.
+/// long. Each pixel gets sample indices [begin, end) of the sampler's layout in index
+/// order, each from its own sample stream, so neither threads nor passes change a pixel.
+/// `estimate(sampler, ray, negative, px)` adds one camera sample to each film's
+/// PixelSamples px[k] and returns the samples it dropped.
 template <class Estimate>
-void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &prototype, uint32_t target,
+void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &prototype, uint32_t begin, uint32_t end,
                const std::vector<Film *> &films, bool signedWeights, RenderStats &stats, const Estimate &estimate) {
     Film &film = *films[0];
     const int w = film.width(), h = film.height(), x0 = film.x0(), y0 = film.y0();
     const int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
     const size_t nTiles = size_t(tilesX) * tilesY;
-    const uint32_t spp = target;
+    const uint32_t spp = end - begin;  // the samples each pixel gets
     stats = RenderStats();
     if (signedWeights)
         for (Film *f : films) f->allowNegativeWeights();
@@ -53,8 +58,9 @@ void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &pro
     std::atomic<size_t> firstInvalid{SIZE_MAX};  // pixel index in the film
     auto cancelled = [&] { return opts.cancel && opts.cancel->load(std::memory_order_relaxed); };
 
-    // Every pixel of the tile gets samples up to index `passEnd` (exclusive).
-    auto renderTile = [&](size_t tile, uint32_t passEnd, Sampler &sampler) {
+    // Every pixel of the tile gets samples up to index `until` (exclusive), summed from
+    // zero and then added to the film's sums.
+    auto renderTile = [&](size_t tile, uint32_t until, Sampler &sampler) {
         if (cancelled()) return;
         uint64_t raysBefore = EmbreeScene::rayCount, shadowBefore = EmbreeScene::shadowRayCount;
         uint64_t bad = 0, taken = 0;
@@ -64,9 +70,9 @@ void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &pro
             for (int px0 = tx; px0 < std::min(tx + kTile, w); ++px0) {
                 int x = px0 + x0, y = py + y0;
                 size_t i = film.index(px0, py);
-                for (size_t k = 0; k < films.size(); ++k) px[k] = films[k]->pixel(i);
+                for (size_t k = 0; k < films.size(); ++k) px[k] = PixelSamples();
                 uint64_t badHere = 0;
-                for (uint32_t s = px[0].count; s < passEnd; ++s) {
+                for (uint32_t s = begin + film.count(i); s < until; ++s) {
                     sampler.startPixelSample(x, y, int(s));
                     bool negative = false;  // of weight -1 (a filter's negative lobe)
                     Vec2f filmPos = signedWeights ? cam.filter().filmPosition(x, y, sampler.next2D(), negative)
@@ -81,7 +87,7 @@ void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &pro
                     while (i < cur && !firstInvalid.compare_exchange_weak(cur, i)) {
                     }
                 }
-                for (size_t k = 0; k < films.size(); ++k) films[k]->store(i, px[k]);
+                for (size_t k = 0; k < films.size(); ++k) films[k]->add(i, px[k]);
             }
         rays += EmbreeScene::rayCount - raysBefore;
         shadowRays += EmbreeScene::shadowRayCount - shadowBefore;
@@ -90,32 +96,20 @@ void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &pro
         progress.advance(taken, taken);
     };
 
-    uint32_t done = film.minCount();
+    uint32_t done = begin + film.minCount();  // a sample index every pixel has reached
     double lastCheckpoint = 0;
-    uint32_t passSpp = 1;
-    while (done < spp && !cancelled()) {
-        uint32_t passEnd = std::min(spp, done + passSpp);
-        double passStart = progress.elapsed();
+    while (done < end && !cancelled()) {
+        uint32_t until = std::min(end, passEnd(done));
         parallelFor<Sampler>(
             nTiles, opts.threads, [&] { return std::shared_ptr<Sampler>(prototype.clone()); },
-            [&](size_t t, Sampler &sampler) { renderTile(t, passEnd, sampler); });
+            [&](size_t t, Sampler &sampler) { renderTile(t, until, sampler); });
         ++stats.passes;
         if (cancelled()) break;
-        double passSeconds = progress.elapsed() - passStart;
-        uint32_t passTaken = passEnd - done;
-        done = passEnd;
-        if (opts.onPass && !opts.onPass(film, {done, spp, stats.passes, progress.elapsed(), samples.load()})) break;
-        constexpr uint32_t kMaxPass = 64;
-        if (opts.checkpoint && done < spp) {
-            if (progress.elapsed() - lastCheckpoint >= opts.checkpointSeconds) {
-                opts.checkpoint(film);
-                lastCheckpoint = progress.elapsed();
-            }
-            double perSpp = std::max(passSeconds, 1e-6) / double(passTaken);
-            double want = std::max(0.5 * opts.checkpointSeconds, 1e-3) / perSpp;
-            passSpp = uint32_t(std::clamp(want, 1.0, double(kMaxPass)));
-        } else {
-            passSpp = std::min(kMaxPass, 2 * passSpp);
+        done = until;
+        if (opts.onPass && !opts.onPass(film, {done - begin, spp, stats.passes, progress.elapsed(), samples.load()})) break;
+        if (opts.checkpoint && done < end && progress.elapsed() - lastCheckpoint >= opts.checkpointSeconds) {
+            opts.checkpoint(film);
+            lastCheckpoint = progress.elapsed();
         }
     }
     progress.finish();
@@ -138,7 +132,12 @@ void render(const Scene &scene, const Integrator &loaded, const RenderSettings &
     const std::unique_ptr<Sampler> prototype = renderSampler(scene, opts);
     const std::unique_ptr<const Integrator> prepared = loaded.prepare(scene);
     const Integrator &integrator = *prepared;
-    runPasses(opts, cam, *prototype, uint32_t(prototype->samplesPerPixel()), {&film},
+    const int spp = prototype->samplesPerPixel();
+    const int end = opts.sampleEnd > 0 ? opts.sampleEnd : spp;
+    if (opts.sampleBegin < 0 || opts.sampleBegin >= end || end > spp)
+        throw std::invalid_argument("sample range " + std::to_string(opts.sampleBegin) + ":" + std::to_string(end) +
+                                    " is not within 0:" + std::to_string(spp));
+    runPasses(opts, cam, *prototype, uint32_t(opts.sampleBegin), uint32_t(end), {&film},
               cam.filter().hasNegativeLobes(), stats,
               [&](Sampler &sampler, const Ray &ray, bool negative, PixelSamples *px) -> uint64_t {
                   Color3 L = integrator.Li(scene, sampler, ray);
@@ -164,7 +163,7 @@ void renderAuxiliary(const Scene &scene, const RenderSettings &opts, int samples
     quiet.onPass = nullptr;
     quiet.checkpoint = nullptr;
     RenderStats stats;
-    runPasses(quiet, cam, *prototype, uint32_t(samples), films, false, stats,
+    runPasses(quiet, cam, *prototype, 0, uint32_t(samples), films, false, stats,
               [&](Sampler &sampler, const Ray &ray, bool, PixelSamples *px) -> uint64_t {
                   Color3 values[kMaxFilms];  // (per call: tiles run in parallel)
                   estimate(sampler, ray, values);

@@ -1,6 +1,14 @@
 // The render loop: image tiles rendered in parallel (oneTBB), each pixel from its own
 // sample stream, so the result does not depend on the thread count. Samples go into a
 // Film in passes; between passes the film can be checkpointed.
+//
+// The pass plan is fixed by sample index, whatever the time, the threads or where a
+// render was stopped: passes end at indices 1, 2, 4, 8, 16 and then at every multiple
+// of 16 (passEnd). Each pass sums its samples per pixel from zero and then adds that sum
+// to the film's (Film::add). So a render resumed from a checkpoint ends bit for bit as
+// one run straight through; and parts of a render (sample ranges) merged in order give,
+// bit for bit, the film of the whole render where every part after the first is one pass
+// of the plan (a part [16k, 16k + 16), say), and otherwise the same up to float rounding.
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -32,13 +40,17 @@ struct RenderStats {
     int passes = 0;
 };
 
+/// The end of the pass of the plan that sample index `s` falls in.
+uint32_t passEnd(uint32_t s);
+
 /// The film for the whole image of `camera`, or for the crop window of `s`.
 Film makeFilm(const Camera &camera, const RenderSettings &s);
 /// The film of a render of `scene` with settings `s` (their size and window).
 Film makeFilm(const Scene &scene, const RenderSettings &s);
 
-/// Adds samples to `film` until every pixel has the settings' spp (a fresh film, or one
-/// read from a checkpoint), estimated by `integrator` (prepared for the scene first: the
+/// Adds samples to `film` until every pixel has the settings' samples (sample indices
+/// [sampleBegin, sampleEnd) of spp; a fresh film, or one read from a checkpoint of the
+/// same range), estimated by `integrator` (prepared for the scene first: the
 /// integrator is not changed, nor is the scene). Pixels keep the samples they have; the
 /// same pixel and sample index always give the same value.
 void render(const Scene &scene, const Integrator &integrator, const RenderSettings &s, Film &film, RenderStats &stats);

@@ -23,6 +23,9 @@ public:
     LightPtr environment;        ///< environment map, if any
     std::vector<ShapePtr> shapes;  ///< set by build()
     std::vector<std::string> warnings;
+    /// The files the scene file names or reads through them (meshes, material libraries,
+    /// textures, maps, volumes), as resolved paths.
+    std::vector<std::string> files;
     std::vector<MediumPtr> media;          ///< owns every medium the shapes refer to
     const Medium *cameraMedium = nullptr;  ///< the medium the camera is in
     bool hasMedia() const { return !media.empty(); }

@@ -57,7 +57,7 @@ struct ObjCounts {
 };
 
 std::string scanObj(std::istream &objText, const std::filesystem::path &dir, std::vector<std::string> &warnings,
-                    ObjCounts &counts) {
+                    std::vector<std::string> &libraries, ObjCounts &counts) {
     std::string mtl;
     std::set<std::string> used;
     std::string number;
@@ -89,6 +89,7 @@ std::string scanObj(std::istream &objText, const std::filesystem::path &dir, std
             }
             try {
                 mtl += readFileBytes(f.string(), uint64_t(1) << 28) + "\n";
+                libraries.push_back(f.lexically_normal().string());
             } catch (const std::exception &e) {
                 throw std::runtime_error("material library " + name + ": " + e.what());
             }
@@ -317,7 +318,7 @@ namespace {
 ObjData parseObjStream(const OpenStream &open, const std::filesystem::path &dir) {
     ObjData out;
     ObjCounts counts;
-    std::string mtlText = scanObj(*open(), dir, out.warnings, counts);
+    std::string mtlText = scanObj(*open(), dir, out.warnings, out.libraries, counts);
     {
         std::map<std::string, int> ids;
         std::vector<tinyobj::material_t> materials;

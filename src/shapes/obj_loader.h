@@ -19,6 +19,7 @@ struct ObjData {
     std::vector<uint32_t> faceMaterial;  ///< index into materials per triangle (or ~0u); empty if no usemtl names one
     std::vector<ObjMaterial> materials;
     std::vector<std::string> warnings;
+    std::vector<std::string> libraries;  ///< the material libraries read (paths)
 };
 
 /// Reads an OBJ file; polygons are triangulated. Throws std::runtime_error on failure.

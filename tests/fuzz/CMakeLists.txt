@@ -1,5 +1,5 @@
 # libFuzzer targets (clang only: configure with the `fuzz` preset).
-foreach(t fuzz_scene fuzz_obj fuzz_image)
+foreach(t fuzz_scene fuzz_obj fuzz_image fuzz_part)
   add_executable(${t} ${t}.cpp)
   target_compile_options(${t} PRIVATE -Wall -Wextra)
   target_link_libraries(${t} PRIVATE musa_lib)

@@ -6,7 +6,7 @@ root="$(cd "$(dirname "$0")/../.." && pwd)"
 musa="${1:-$root/build/release/musa}"
 out="$root/tests/fuzz/corpus"
 # Inputs that once crashed a target (regression_*) are kept.
-mkdir -p "$out"/{scene,obj,image}
+mkdir -p "$out"/{scene,obj,image,part}
 find "$out" -type f ! -name 'regression_*' -delete
 cd "$root"
 
@@ -46,4 +46,12 @@ for f in tests/bad-inputs/data/*.{png,pfm,exr,hdr}; do
   case "$f" in *.png) n=0;; *.hdr) n=2;; *.exr) n=3;; *.pfm) n=4;; esac
   prefix $n "$f" "$out/image/bad_$(basename "$f")"
 done
-echo "corpus: $(ls "$out/scene" | wc -l) scenes, $(ls "$out/obj" | wc -l) meshes, $(ls "$out/image" | wc -l) images"
+# Parts of a render (musa render --samples): a first part, a later one, one with negative
+# filter weights, one of a crop window, and an interrupted render.
+"$musa" render "$tmp/tiny.json" --quiet --spp 8 --samples 0:4 -o "$out/part/first.exr"
+"$musa" render "$tmp/tiny.json" --quiet --spp 8 --samples 4:8 -o "$out/part/later.exr"
+"$musa" render "$tmp/tiny.json" --quiet --spp 8 --samples 2:3 --crop 2,2,7,6 -o "$out/part/crop.exr"
+sed 's/"resolution": \[12, 9\]}/"resolution": [12, 9], "filter": "mitchell"}/' "$tmp/tiny.json" > "$tmp/signed.json"
+"$musa" render "$tmp/signed.json" --quiet --spp 8 --samples 0:2 -o "$out/part/signed.exr"
+cp tests/bad-inputs/data/*.exr "$out/part/" 2>/dev/null || true
+echo "corpus: $(ls "$out/scene" | wc -l) scenes, $(ls "$out/obj" | wc -l) meshes, $(ls "$out/image" | wc -l) images, $(ls "$out/part" | wc -l) parts"
