@@ -21,7 +21,21 @@ import numpy as np
 
 from . import _musa
 
-__all__ = ["Scene", "SceneError", "load_file", "load_dict", "load_json", "read", "write", "__version__"]
+__all__ = [
+    "Scene",
+    "SceneError",
+    "MergeError",
+    "load_file",
+    "load_dict",
+    "load_json",
+    "read",
+    "write",
+    "merge",
+    "Merger",
+    "part_info",
+    "pass_plan",
+    "__version__",
+]
 __version__: str = _musa.version
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -54,6 +68,17 @@ class SceneError(ValueError):
             self.file, self.detail = message.split(": ", 1)
 
 
+class MergeError(ValueError):
+    """A part of a render that cannot be read or merged: its message is the command
+    line's one-line error, ``FILE: cannot merge: why`` (another scene, seed, spp,
+    resolution or window; overlapping ranges, a gap, an unfinished part). ``file`` is the
+    part at fault."""
+
+    def __init__(self, message: str):
+        super().__init__(message)
+        self.file: Optional[str] = message.split(": ", 1)[0] if ": " in message else None
+
+
 def _scene_errors(f):
     """Raises musa.SceneError for the core's scene errors."""
 
@@ -73,8 +98,8 @@ class Scene:
 
     def __init__(self, core: "_musa.Scene"):
         self._core = core
-        #: The statistics of the last render (spp, spp_done, seed, seconds, samples, rays,
-        #: passes, invalid_samples, interrupted), or None before the first.
+        #: The statistics of the last render (spp, spp_done, spp_max, sample_range, seed,
+        #: seconds, samples, rays, passes, invalid_samples, interrupted), or None before the first.
         self.last_stats: Optional[dict] = None
 
     @property
@@ -93,9 +118,20 @@ class Scene:
         return self._core.name
 
     @property
+    def hash(self) -> str:
+        """The scene text's hash, as the EXRs of its renders record it (musaSceneHash)."""
+        return self._core.hash
+
+    @property
     def warnings(self) -> list:
         """The loader's warnings (one line each)."""
         return list(self._core.warnings)
+
+    @property
+    def files(self) -> list:
+        """Every file the scene reads besides its own (meshes, material libraries,
+        textures, maps, volumes), as resolved paths: what a render elsewhere needs."""
+        return list(self._core.files)
 
     def render(
         self,
@@ -107,6 +143,8 @@ class Scene:
         progress: Union[Progress, bool, None] = None,
         aovs: bool = False,
         denoise: Optional[str] = None,
+        samples: Optional[Tuple[int, int]] = None,
+        output: Union[PathLike, Sequence[PathLike], None] = None,
     ) -> Union[np.ndarray, dict]:
         """Renders the scene and returns its image, float32 (height, width, 3), linear.
 
@@ -129,6 +167,14 @@ class Scene:
         or "auto" (OIDN if it loads). The denoised image is returned instead of the raw
         one (with aovs, both: "denoised" beside "color", and "denoiser" says which ran).
 
+        samples: (a, b) renders only sample indices a to b-1 of each pixel of the spp, the
+        very samples the whole render takes there: a part of the render, which
+        ``musa.merge`` adds to the others (as ``musa render --samples a:b``).
+
+        output: a file name or a list of them, written as ``musa render -o`` writes them
+        (by extension, atomically; an .exr of a part or an unfinished render keeps the
+        sums and counts that ``merge`` and a resume need).
+
         Ctrl-C stops the render once the tiles in flight are done and raises
         KeyboardInterrupt; the scene can be rendered again afterwards.
         """
@@ -138,20 +184,106 @@ class Scene:
             progress = None
         if denoise is not None:
             _find_oidn()
-        out = self._render(spp, seed, threads, resolution, crop, progress, aovs, denoise)
+        out = self._render(spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, _paths(output))
         self.last_stats = out.pop("stats")
         if aovs:
             return out
         return out["denoised"] if denoise is not None and "denoised" in out else out["color"]
 
     @_scene_errors
-    def _render(self, spp, seed, threads, resolution, crop, progress, aovs, denoise):
+    def _render(self, spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, outputs):
         # (settings out of range raise ValueError, a missing denoiser RuntimeError)
-        return self._core.render(spp, seed, threads, resolution, crop, progress, aovs, denoise)
+        return self._core.render(spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, outputs)
 
     def __repr__(self) -> str:
         w, h = self.resolution
         return f"<musa.Scene {self.name} {w}x{h} at {self.spp} spp>"
+
+
+def _paths(output: Union[PathLike, Sequence[PathLike], None]) -> list:
+    if output is None:
+        return []
+    if isinstance(output, (str, os.PathLike)):
+        return [os.fspath(output)]
+    return [os.fspath(p) for p in output]
+
+
+def merge(parts: Sequence[PathLike], output: Union[PathLike, Sequence[PathLike], None] = None) -> np.ndarray:
+    """Adds parts of a render (EXRs of ``render(samples=...)`` or ``musa render
+    --samples``; any order) into one image, as ``musa merge`` does, and returns it.
+
+    Parts that cover 0..spp give the whole render's image: bit for bit where each part
+    after the first is one pass of the renderer's plan (0:1, 1:2, 2:4, 4:8, 8:16, then
+    every 16k:16k+16), otherwise equal up to float rounding. output (a file or a list)
+    is written like a render's; a merge that does not cover every sample is still a part
+    and its .exr can be merged again. Raises MergeError (naming the file) for parts of
+    another scene, seed, spp, resolution or window, overlapping ranges, a gap, or an
+    unfinished part."""
+    try:
+        image, _ = _musa.merge([os.fspath(p) for p in parts], _paths(output))
+    except (RuntimeError, ValueError) as e:
+        raise MergeError(str(e)) from None
+    return image
+
+
+class Merger:
+    """Merges parts of one render as they come, in any order (what a distributed
+    render's driver holds): each part is checked when added, against the first and
+    against every range added before, and merged once the run of samples from origin
+    reaches it, so the result is the same whatever the order of arrival."""
+
+    def __init__(self, origin: int = 0):
+        self._core = _musa.Merger(origin)
+
+    def add(self, path: PathLike) -> None:
+        """Reads a part and merges it, or keeps it until the run reaches it. Raises
+        MergeError (and changes nothing) for a part of another render, an unfinished
+        one, or one overlapping a range added before."""
+        try:
+            self._core.add(os.fspath(path))
+        except (RuntimeError, ValueError) as e:
+            raise MergeError(str(e)) from None
+
+    @property
+    def run_end(self) -> int:
+        """Samples origin to run_end - 1 are merged."""
+        return self._core.run_end
+
+    @property
+    def pending(self) -> int:
+        """Parts added that the run has not reached yet."""
+        return self._core.pending
+
+    def info(self) -> Optional[dict]:
+        """part_info of the run so far (None before its first part)."""
+        return self._core.info()
+
+    def image(self) -> Optional[np.ndarray]:
+        """The image of the run so far (None before its first part)."""
+        return self._core.image()
+
+    def write(self, output: Union[PathLike, Sequence[PathLike]]) -> None:
+        """Writes the run so far, as a render writes itself (an .exr of a run that is not
+        yet the whole render keeps its sums: a checkpoint to merge on from)."""
+        self._core.write(_paths(output))
+
+
+def pass_plan(end: int, begin: int = 0) -> list:
+    """The renderer's passes over sample indices [begin, end), as (a, b) ranges: 0:1,
+    1:2, 2:4, 4:8, 8:16, then every 16k:16k+16 (the last cut at end). Parts that are
+    each one of these (the first may be any prefix) merge bit for bit into the whole
+    render."""
+    return _musa.pass_plan(begin, end)
+
+
+def part_info(path: PathLike) -> dict:
+    """What an EXR written by a render says of itself: scene_hash, seed, spp (of the whole
+    render), samples (a, b), resolution (width, height), window (x0, y0, x1, y1),
+    spp_done and finished. Raises MergeError when it is no render's."""
+    try:
+        return _musa.part_info(os.fspath(path))
+    except RuntimeError as e:
+        raise MergeError(str(e)) from None
 
 
 def _find_oidn() -> None:

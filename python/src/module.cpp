@@ -12,6 +12,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
 #include <nanobind/stl/vector.h>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -22,6 +23,8 @@
 #include "core/image.h"
 #include "job/denoising.h"
 #include "job/job.h"
+#include "job/merge.h"
+#include "render/renderer.h"
 #include "render/gbuffer.h"
 
 namespace nb = nanobind;
@@ -82,12 +85,14 @@ public:
     const std::string &name() const { return name_; }
     const std::string &hash() const { return hash_; }
     std::vector<std::string> warnings() const { return scene_->warnings; }
+    std::vector<std::string> files() const { return scene_->files; }
 
     /// Renders; returns the colour and, when asked, the auxiliary outputs, with the
     /// render's statistics.
     nb::dict render(std::optional<int> spp, std::optional<long long> seed, std::optional<int> threads,
                     std::optional<std::pair<int, int>> resolution, std::optional<std::tuple<int, int, int, int>> crop,
-                    std::optional<nb::callable> progress, bool aovs, std::optional<std::string> denoise) {
+                    std::optional<nb::callable> progress, bool aovs, std::optional<std::string> denoise,
+                    std::optional<std::pair<int, int>> samples, std::vector<std::string> outputs) {
         std::lock_guard<std::mutex> one(*renderMutex_);
         musa::Job job = musa::Job::fromScene(scene_, integrator_, hash_, name_);
         musa::RenderOverrides &o = job.overrides();
@@ -101,6 +106,13 @@ public:
             o.crop = true;
             std::tie(o.cropX0, o.cropY0, o.cropX1, o.cropY1) = *crop;
         }
+        if (samples) {
+            if (samples->second <= 0) throw std::invalid_argument("samples: expected (a, b) with 0 <= a < b <= spp");
+            std::tie(o.sampleBegin, o.sampleEnd) = *samples;
+        }
+        for (const auto &path : outputs)
+            if (!musa::isWritableImageExtension(musa::fileExtension(path)))
+                throw std::invalid_argument("output " + path + ": unknown image format (expected .exr, .png, .jpg, .hdr or .pfm)");
         std::atomic<bool> cancel{false};
         musa::RenderControls &c = job.controls();
         c.threads = threads.value_or(0);
@@ -184,6 +196,10 @@ public:
         if (callbackError) throw std::move(*callbackError);
         if (failure) std::rethrow_exception(failure);
 
+        if (!outputs.empty()) {
+            nb::gil_scoped_release release;
+            job.write(outputs);
+        }
         nb::dict out;
         const musa::Film &film = job.film();
         out["color"] = toArray(film.image());
@@ -218,6 +234,8 @@ public:
         st["spp_done"] = film.minCount();
         st["spp_max"] = film.maxCount();
         st["seed"] = settings.seed;
+        musa::RenderRecord rec = job.record();
+        st["sample_range"] = std::make_pair(rec.sampleBegin, rec.end());
         st["seconds"] = stats.seconds;
         st["samples"] = stats.samples;
         st["rays"] = stats.rays;
@@ -234,6 +252,20 @@ private:
     std::string hash_, name_;
     std::unique_ptr<std::mutex> renderMutex_ = std::make_unique<std::mutex>();
 };
+
+/// What a part of a render says of itself (job/merge.h).
+nb::dict recordDict(const musa::RenderPart &p) {
+    nb::dict d;
+    d["scene_hash"] = p.record.sceneHash;
+    d["seed"] = p.record.seed;
+    d["spp"] = p.record.targetSpp;
+    d["samples"] = std::make_pair(p.record.sampleBegin, p.record.end());
+    d["resolution"] = std::make_pair(p.record.fullWidth, p.record.fullHeight);
+    d["window"] = std::make_tuple(p.film.x0(), p.film.y0(), p.film.x0() + p.film.width(), p.film.y0() + p.film.height());
+    d["finished"] = p.finished();
+    d["spp_done"] = p.film.minCount();
+    return d;
+}
 
 musa::LoadOptions loadOptions(bool allowUnknownKeys) {
     musa::LoadOptions lo;
@@ -256,8 +288,10 @@ NB_MODULE(_musa, m) {
         .def_prop_ro("name", &PyScene::name)
         .def_prop_ro("hash", &PyScene::hash)
         .def_prop_ro("warnings", &PyScene::warnings)
+        .def_prop_ro("files", &PyScene::files)
         .def("render", &PyScene::render, "spp"_a.none(), "seed"_a.none(), "threads"_a.none(), "resolution"_a.none(),
-             "crop"_a.none(), "progress"_a.none(), "aovs"_a = false, "denoise"_a.none() = nb::none());
+             "crop"_a.none(), "progress"_a.none(), "aovs"_a = false, "denoise"_a.none() = nb::none(),
+             "samples"_a.none() = nb::none(), "outputs"_a = std::vector<std::string>());
 
     m.def(
         "load_file",
@@ -283,6 +317,75 @@ NB_MODULE(_musa, m) {
             } catch (const nlohmann::json::exception &e) {
                 throw musa::SceneError(path + ": " + e.what());
             }
+        },
+        "path"_a);
+    m.def(
+        "merge",
+        [](const std::vector<std::string> &paths, const std::vector<std::string> &outputs) {
+            musa::RenderPart merged;
+            {
+                nb::gil_scoped_release release;
+                std::vector<musa::RenderPart> parts;
+                for (const auto &p : paths) parts.push_back(musa::readRenderPart(p));
+                merged = musa::mergeParts(std::move(parts));
+                merged.film.write(outputs, merged.record, 0);
+            }
+            return std::make_pair(toArray(merged.film.image()), recordDict(merged));
+        },
+        "paths"_a, "outputs"_a);
+    nb::class_<musa::PartMerger>(m, "Merger")
+        .def(nb::init<int>(), "origin"_a = 0)
+        .def(
+            "add",
+            [](musa::PartMerger &merger, const std::string &path) {
+                nb::gil_scoped_release release;
+                merger.add(musa::readRenderPart(path));
+            },
+            "path"_a)
+        .def_prop_ro("run_end", &musa::PartMerger::runEnd)
+        .def_prop_ro("pending", &musa::PartMerger::pending)
+        .def(
+            "info",
+            [](const musa::PartMerger &merger) -> std::optional<nb::dict> {
+                if (!merger.run()) return std::nullopt;
+                return recordDict(*merger.run());
+            })
+        .def(
+            "image",
+            [](const musa::PartMerger &merger) -> std::optional<ImageArray> {
+                if (!merger.run()) return std::nullopt;
+                return toArray(merger.run()->film.image());
+            })
+        .def(
+            "write",
+            [](const musa::PartMerger &merger, const std::vector<std::string> &outputs) {
+                if (!merger.run()) throw std::invalid_argument("merge: nothing merged yet");
+                nb::gil_scoped_release release;
+                merger.run()->film.write(outputs, merger.run()->record, 0);
+            },
+            "outputs"_a);
+    m.def(
+        "pass_plan",
+        [](int begin, int end) {
+            if (begin < 0 || begin >= end) throw std::invalid_argument("pass_plan: expected 0 <= begin < end");
+            std::vector<std::pair<int, int>> passes;
+            for (uint32_t s = uint32_t(begin); s < uint32_t(end);) {
+                uint32_t e = std::min(uint32_t(end), musa::passEnd(s));
+                passes.emplace_back(int(s), int(e));
+                s = e;
+            }
+            return passes;
+        },
+        "begin"_a, "end"_a);
+    m.def(
+        "part_info",
+        [](const std::string &path) {
+            musa::RenderPart p;
+            {
+                nb::gil_scoped_release release;
+                p = musa::readRenderPart(path);
+            }
+            return recordDict(p);
         },
         "path"_a);
     m.def(

@@ -103,10 +103,10 @@ def test_a_progress_callback_sees_each_pass_and_may_stop_the_render(root):
         return len(seen) < 2
 
     img = scene.render(spp=16, resolution=SMALL, progress=progress)
-    assert seen == [(1, 16), (3, 16)]
-    assert scene.last_stats["spp_done"] == 3 and scene.last_stats["interrupted"]
-    # The partial image is the first 3 samples of every pixel: a 3-spp render.
-    assert np.array_equal(img, scene.render(spp=3, resolution=SMALL))
+    assert seen == [(1, 16), (2, 16)]  # passes [0,1) and [1,2) of the plan
+    assert scene.last_stats["spp_done"] == 2 and scene.last_stats["interrupted"]
+    # The partial image is the first 2 samples of every pixel: a 2-spp render.
+    assert np.array_equal(img, scene.render(spp=2, resolution=SMALL))
     assert not scene.last_stats["interrupted"]
 
 
