@@ -27,6 +27,9 @@ endif()
 find_package(OpenVDB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# cpp-httplib (the browser preview): Debian builds it as a library, with these flags,
+# which only the file that includes it needs.
+pkg_check_modules(HTTPLIB REQUIRED cpp-httplib)
 
 file(GLOB_RECURSE MUSA_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(musa_lib STATIC ${MUSA_SOURCES})
@@ -46,7 +49,10 @@ if(MUSA_ASSERTIONS)
   target_compile_options(musa_lib PUBLIC -UNDEBUG)
 endif()
 target_link_libraries(musa_lib PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json
-                      OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::STB OpenVDB::openvdb ${CMAKE_DL_LIBS})
+                      OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::STB OpenVDB::openvdb
+                      ${HTTPLIB_LINK_LIBRARIES} ${CMAKE_DL_LIBS})
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/preview/preview_server.cpp PROPERTIES
+                            COMPILE_OPTIONS "${HTTPLIB_CFLAGS}")
 
 if(MUSA_PYTHON)
   set_target_properties(musa_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -54,6 +54,18 @@ int main(int argc, char **argv) {
     render->add_flag("--features", job.features,
                      "Also write the denoiser's inputs beside each .exr/.pfm output: NAME_albedo, NAME_normal, NAME_variance");
     render->add_option("--stats", job.statsPath, "Also write the render's statistics (seconds, samples, rays, ...) to this JSON file");
+    render->add_option("--preview", job.preview,
+                       "Watch the render in a browser: serve a page on HOST:PORT (default 127.0.0.1 and a free port) "
+                       "and print its address, with its access token")
+        ->expected(0, 1)
+        ->default_str("127.0.0.1:0");
+    render->add_option("--preview-bind", job.previewBind,
+                       "Serve the preview on this address even if it is not loopback (HOST[:PORT]; other machines "
+                       "can reach it)");
+    render->add_flag("--preview-hold", job.previewHold, "Keep the preview up after the render ends, until Ctrl-C");
+    render->add_option("--tev", job.tev, "Stream the image to a running tev or HDRView (HOST:PORT, default 127.0.0.1:14158)")
+        ->expected(0, 1)
+        ->default_str("127.0.0.1:14158");
     render->add_option("--resume", job.resume,
                        "Continue the render saved in this EXR (a checkpoint or an interrupted render) to the spp asked for");
 

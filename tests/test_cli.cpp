@@ -41,7 +41,8 @@ TEST(Cli, HelpAndVersion) {
     EXPECT_EQ(h.code, 0);
     EXPECT_NE(h.out.find("render"), std::string::npos);
     Result rh = run("render --help");
-    for (const char *opt : {"--spp", "--threads", "--seed", "--resolution", "--crop", "--quiet", "--exposure", "-o"})
+    for (const char *opt : {"--spp", "--threads", "--seed", "--resolution", "--crop", "--quiet", "--exposure", "-o",
+                            "--samples", "--preview", "--preview-bind", "--preview-hold", "--tev"})
         EXPECT_NE(rh.out.find(opt), std::string::npos) << opt;
     Result v = run("--version");
     EXPECT_EQ(v.code, 0);
@@ -276,6 +277,27 @@ TEST(Cli, PartsMergeIntoTheWholeRender) {
     Result missing = run("merge " + d + "/nothere.exr -o " + d + "/x.exr");
     EXPECT_EQ(missing.code, 1);
     EXPECT_EQ(missing.out.rfind("error: " + d + "/nothere.exr: ", 0), 0u) << missing.out;
+}
+
+// --preview prints the page's address and serves it while the render runs; an address
+// that is not loopback needs --preview-bind.
+TEST(Cli, PreviewPrintsItsAddressAndBindsLoopback) {
+    auto dir = test::tempDir("clipreview");
+    test::writeFile(dir / "s.json", kScene);
+    std::string scene = (dir / "s.json").string(), out = (dir / "p.exr").string();
+    Result r = run("render " + scene + " --spp 4 --preview -o " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("preview: http://127.0.0.1:"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("/?token="), std::string::npos) << r.out;
+    Result remote = run("render " + scene + " --spp 4 --preview 0.0.0.0:0 -o " + out);
+    EXPECT_EQ(remote.code, 1);
+    EXPECT_NE(remote.out.find("error: --preview: 0.0.0.0 is not a loopback address; --preview-bind 0.0.0.0 serves"),
+              std::string::npos) << remote.out;
+    Result port = run("render " + scene + " --spp 4 --preview 127.0.0.1:70000 -o " + out);
+    EXPECT_EQ(port.code, 1);
+    EXPECT_NE(port.out.find("--preview: expected HOST:PORT"), std::string::npos) << port.out;
+    Result tev = run("render " + scene + " --spp 4 --tev 127.0.0.1:1 -q -o " + out);  // no viewer there
+    EXPECT_EQ(tev.code, 0) << tev.out;
 }
 
 TEST(Cli, ResumingAtAnotherSppWarnsWhereThePatternDependsOnIt) {

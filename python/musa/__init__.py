@@ -145,6 +145,7 @@ class Scene:
         denoise: Optional[str] = None,
         samples: Optional[Tuple[int, int]] = None,
         output: Union[PathLike, Sequence[PathLike], None] = None,
+        preview: Union[bool, str] = False,
     ) -> Union[np.ndarray, dict]:
         """Renders the scene and returns its image, float32 (height, width, 3), linear.
 
@@ -175,6 +176,12 @@ class Scene:
         (by extension, atomically; an .exr of a part or an unfinished render keeps the
         sums and counts that ``merge`` and a resume need).
 
+        preview: True serves the render's live preview to a browser while it runs (as
+        ``musa render --preview``: 127.0.0.1, a free port, a token; the address is printed
+        on stderr and kept in ``last_stats["preview_url"]``), or "HOST:PORT" (a loopback
+        address). Its stop button stops the render as a progress callback returning
+        False does: the partial image comes back.
+
         Ctrl-C stops the render once the tiles in flight are done and raises
         KeyboardInterrupt; the scene can be rendered again afterwards.
         """
@@ -184,16 +191,23 @@ class Scene:
             progress = None
         if denoise is not None:
             _find_oidn()
-        out = self._render(spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, _paths(output))
+        address = None
+        if preview is True:
+            address = "127.0.0.1:0"
+        elif preview:
+            address = str(preview)
+        out = self._render(spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, _paths(output),
+                           address)
         self.last_stats = out.pop("stats")
         if aovs:
             return out
         return out["denoised"] if denoise is not None and "denoised" in out else out["color"]
 
     @_scene_errors
-    def _render(self, spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, outputs):
+    def _render(self, spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, outputs, preview):
         # (settings out of range raise ValueError, a missing denoiser RuntimeError)
-        return self._core.render(spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, outputs)
+        return self._core.render(spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, outputs,
+                                 preview)
 
     def __repr__(self) -> str:
         w, h = self.resolution

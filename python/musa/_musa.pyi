@@ -35,6 +35,7 @@ class Scene:
         denoise: Optional[str] = None,
         samples: Optional[Tuple[int, int]] = None,
         outputs: list[str] = [],
+        preview: Optional[str] = None,
     ) -> dict: ...
 
 def load_file(path: str, allow_unknown_keys: bool = False) -> Scene: ...

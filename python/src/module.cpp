@@ -24,7 +24,10 @@
 #include "job/denoising.h"
 #include "job/job.h"
 #include "job/merge.h"
+#include "preview/preview_server.h"
 #include "render/renderer.h"
+#include <cstdio>
+#include <filesystem>
 #include "render/gbuffer.h"
 
 namespace nb = nanobind;
@@ -92,7 +95,8 @@ public:
     nb::dict render(std::optional<int> spp, std::optional<long long> seed, std::optional<int> threads,
                     std::optional<std::pair<int, int>> resolution, std::optional<std::tuple<int, int, int, int>> crop,
                     std::optional<nb::callable> progress, bool aovs, std::optional<std::string> denoise,
-                    std::optional<std::pair<int, int>> samples, std::vector<std::string> outputs) {
+                    std::optional<std::pair<int, int>> samples, std::vector<std::string> outputs,
+                    std::optional<std::string> preview) {
         std::lock_guard<std::mutex> one(*renderMutex_);
         musa::Job job = musa::Job::fromScene(scene_, integrator_, hash_, name_);
         musa::RenderOverrides &o = job.overrides();
@@ -119,6 +123,16 @@ public:
         c.quiet = true;
         c.cancel = &cancel;
         musa::RenderSettings settings = job.settings();  // checks the values before the render starts
+        // The browser preview: its stop button stops the render as Ctrl-C does.
+        std::unique_ptr<musa::LiveRender> live;
+        std::unique_ptr<musa::PreviewServer> server;
+        if (preview) {
+            live = std::make_unique<musa::LiveRender>(*scene_, settings,
+                                                      std::filesystem::path(name_).filename().string());
+            server = std::make_unique<musa::PreviewServer>(
+                *live, musa::parsePreviewAddress(*preview, "preview"), &cancel);
+            std::fprintf(stderr, "preview: %s\n", server->url().c_str());
+        }
         std::optional<musa::Denoiser> denoiser;
         if (denoise) {
             denoiser = musa::parseDenoiser(*denoise);
@@ -135,7 +149,8 @@ public:
         std::exception_ptr failure;
         std::thread worker([&] {
             try {
-                stats = job.render([&](const musa::Film &, const musa::PassReport &r) {
+                stats = job.render([&](const musa::Film &film, const musa::PassReport &r) {
+                    if (live) live->update(film, r);
                     if (!progress) return true;
                     std::unique_lock<std::mutex> lock(m);
                     report = r;
@@ -192,6 +207,7 @@ public:
             nb::gil_scoped_release release;
             worker.join();
         }
+        if (live) live->finish(job.film(), stats.interrupted);
         if (interrupted) throw nb::python_error();  // the KeyboardInterrupt PyErr_CheckSignals raised
         if (callbackError) throw std::move(*callbackError);
         if (failure) std::rethrow_exception(failure);
@@ -242,6 +258,7 @@ public:
         st["passes"] = stats.passes;
         st["invalid_samples"] = stats.invalidSamples;
         st["interrupted"] = stats.interrupted;
+        if (server) st["preview_url"] = server->url();
         out["stats"] = st;
         return out;
     }
@@ -291,7 +308,8 @@ NB_MODULE(_musa, m) {
         .def_prop_ro("files", &PyScene::files)
         .def("render", &PyScene::render, "spp"_a.none(), "seed"_a.none(), "threads"_a.none(), "resolution"_a.none(),
              "crop"_a.none(), "progress"_a.none(), "aovs"_a = false, "denoise"_a.none() = nb::none(),
-             "samples"_a.none() = nb::none(), "outputs"_a = std::vector<std::string>());
+             "samples"_a.none() = nb::none(), "outputs"_a = std::vector<std::string>(),
+             "preview"_a.none() = nb::none());
 
     m.def(
         "load_file",

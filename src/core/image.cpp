@@ -292,6 +292,18 @@ std::vector<unsigned char> Image::toSrgb8(float exposure) const {
     return bytes;
 }
 
+std::string Image::encodePng(float exposure) const {
+    if (empty()) throw std::runtime_error("cannot encode an empty image");
+    std::vector<unsigned char> bytes = toSrgb8(exposure);
+    std::string out;
+    auto append = [](void *context, void *data, int size) {
+        static_cast<std::string *>(context)->append(static_cast<const char *>(data), size_t(size));
+    };
+    if (!stbi_write_png_to_func(append, &out, width_, height_, 3, bytes.data(), width_ * 3))
+        throw std::runtime_error("PNG encoding failed");
+    return out;
+}
+
 void Image::write(const std::string &path, float exposure) const {
     std::string ext = fileExtension(path);
     if (!isWritableImageExtension(ext))

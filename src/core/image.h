@@ -32,6 +32,8 @@ public:
     void write(const std::string &path, float exposure = 0) const;
     /// sRGB-encoded 8-bit RGB, clamped, after scaling by 2^exposure; NaN/Inf become 0.
     std::vector<unsigned char> toSrgb8(float exposure = 0) const;
+    /// The bytes of a PNG file of toSrgb8(exposure), as write() would store.
+    std::string encodePng(float exposure = 0) const;
 
 private:
     int width_ = 0, height_ = 0;

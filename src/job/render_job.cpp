@@ -15,7 +15,10 @@
 #include "filters/pixel_filter.h"
 #include "job/job.h"
 #include "render/renderer.h"
+#include "preview/preview_server.h"
+#include "preview/tev_stream.h"
 #include "samplers/sampler.h"
+#include <thread>
 
 namespace musa {
 
@@ -249,7 +252,42 @@ int runRenderJob(const RenderJob &job) {
         }
         RenderSettings settings = render.settings();
 
-        RenderStats st = render.render();
+        // Watchers: the browser preview and the tev stream read a copy of the film after
+        // each pass, on threads of their own.
+        std::unique_ptr<LiveRender> live;
+        std::unique_ptr<PreviewServer> server;
+        std::unique_ptr<TevStream> tev;
+        if (!job.preview.empty() || !job.previewBind.empty() || !job.tev.empty())
+            live = std::make_unique<LiveRender>(scene, settings, std::filesystem::path(job.scenePath).filename().string());
+        if (!job.preview.empty() || !job.previewBind.empty()) {
+            PreviewOptions po = job.previewBind.empty() ? parsePreviewAddress(job.preview, "--preview")
+                                                        : parsePreviewAddress(job.previewBind, "--preview-bind");
+            po.allowRemote = !job.previewBind.empty();
+            server = std::make_unique<PreviewServer>(*live, po, job.cancel);
+            std::fprintf(stderr, "preview: %s\n", server->url().c_str());
+            if (!isLoopback(po.host))
+                std::fprintf(stderr, "warning: the preview listens on %s, reachable from other machines by anyone with "
+                                     "its address\n", po.host.c_str());
+        }
+        if (!job.tev.empty()) {
+            PreviewOptions to = parsePreviewAddress(job.tev, "--tev");
+            tev = std::make_unique<TevStream>(*live, to.host, to.port ? to.port : TevStream::kDefaultPort,
+                                              std::filesystem::path(job.scenePath).filename().string());
+        }
+        // With --preview-hold, the page stays up on the finished render until Ctrl-C.
+        auto hold = [&] {
+            if (!server || !job.previewHold || !job.cancel) return;
+            job.cancel->store(false);
+            std::fprintf(stderr, "preview held at %s: Ctrl-C to quit\n", server->url().c_str());
+            while (!job.cancel->load()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        };
+
+        RenderStats st = live ? render.render([&](const Film &f, const PassReport &r) {
+            live->update(f, r);
+            return true;
+        })
+                              : render.render();
+        if (live) live->finish(render.film(), st.interrupted);
         const Film &film = render.film();
         if (job.strict && st.invalidSamples) {
             std::fprintf(stderr, "error: %llu invalid (NaN/inf/negative) samples, the first at pixel (%d, %d); no image written\n",
@@ -286,8 +324,10 @@ int runRenderJob(const RenderJob &job) {
             std::fprintf(stderr, "interrupted: saved %.1f%% of the samples (%u to %u spp per pixel); %s\n",
                          want ? 100.0 * double(film.totalSamples()) / double(want) : 100.0, film.minCount(),
                          film.maxCount(), next.c_str());
+            hold();
             return kExitInterrupted;
         }
+        hold();
         return kExitOk;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "error: %s\n", e.what());

@@ -26,7 +26,12 @@ struct RenderJob {
     std::string denoise;               ///< "" or musa, oidn, auto (job/denoising.h): also OUTPUT_denoised.EXT
     bool features = false;             ///< also write OUTPUT_albedo/_normal/_variance beside .exr/.pfm outputs
     std::string statsPath;             ///< "" or a .json file for the render's statistics (scripts, benchmarks)
-    const std::atomic<bool> *cancel = nullptr;
+    std::string preview;               ///< "" or HOST:PORT of the browser preview (preview/preview_server.h)
+    std::string previewBind;           ///< "" or HOST[:PORT]: serve the preview there, loopback or not
+    bool previewHold = false;          ///< keep the preview up after the render, until Ctrl-C
+    std::string tev;                   ///< "" or HOST:PORT of a tev or HDRView to stream to
+    /// Ctrl-C's flag; the preview's stop button sets it too.
+    std::atomic<bool> *cancel = nullptr;
 };
 
 /// Exit codes of a render.

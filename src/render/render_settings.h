@@ -22,6 +22,7 @@ struct PassReport {
     int pass = 0;            ///< passes done, this one included
     double elapsed = 0;      ///< seconds since the render started
     uint64_t samples = 0;    ///< camera samples taken so far in this run
+    uint64_t rays = 0;       ///< rays traced so far in this run (shadow rays included)
 };
 
 struct RenderSettings {

@@ -106,7 +106,7 @@ void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &pro
         ++stats.passes;
         if (cancelled()) break;
         done = until;
-        if (opts.onPass && !opts.onPass(film, {done - begin, spp, stats.passes, progress.elapsed(), samples.load()})) break;
+        if (opts.onPass && !opts.onPass(film, {done - begin, spp, stats.passes, progress.elapsed(), samples.load(), rays.load()})) break;
         if (opts.checkpoint && done < end && progress.elapsed() - lastCheckpoint >= opts.checkpointSeconds) {
             opts.checkpoint(film);
             lastCheckpoint = progress.elapsed();
