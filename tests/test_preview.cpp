@@ -319,9 +319,12 @@ struct MockTev {
             int64_t off[3], stride[3];
             for (auto &o : off) o = i64();
             for (auto &s : stride) s = i64();
-            const float *data = reinterpret_cast<const float *>(p.data() + k);
-            if (p.size() - k != size_t(w) * h * 3 * 4) error = "wrong data size";
+            // (the floats follow the names unaligned: copied, not cast)
+            std::vector<float> data(size_t(std::max(0, w)) * size_t(std::max(0, h)) * 3);
+            if (p.size() - k != data.size() * 4) error = "wrong data size";
+            else std::memcpy(data.data(), p.data() + k, data.size() * 4);
             Image &img = images.back();
+            if (!error.empty()) return;
             if (img.empty() || x + w > img.width() || y + h > img.height()) error = "a tile outside the image";
             else
                 for (int j = 0; j < h; ++j)
