@@ -22,7 +22,9 @@ Film::Film(int x0, int y0, int width, int height) : x0_(x0), y0_(y0), width_(wid
     if (width < 0 || height < 0) throw std::runtime_error("film has a negative size");
     size_t n = size_t(width) * size_t(height);
     // sums, squares and counts here, plus the mean image and encoded outputs when writing
-    checkMemory(uint64_t(n) * (3 * sizeof(Color3) + sizeof(uint32_t) + 4),
+    // (a product too large for 64 bits is as refused as a large one)
+    constexpr uint64_t perPixel = 3 * sizeof(Color3) + sizeof(uint32_t) + 4;
+    checkMemory(uint64_t(n) > UINT64_MAX / perPixel ? UINT64_MAX : uint64_t(n) * perPixel,
                 "a " + std::to_string(width) + "x" + std::to_string(height) + " image");
     sum_.assign(n, Color3(0));
     sumSq_.assign(n, Color3(0));
@@ -221,6 +223,7 @@ Film Film::readCheckpoint(const std::string &path, RenderRecord &rec) {
             throw std::runtime_error("not an EXR written by musa render (no musa header attributes)");
         rec.seed = std::stoull(seed->value());
         rec.targetSpp = target->value();
+        if (rec.targetSpp < 1) throw std::runtime_error("its spp (" + std::to_string(rec.targetSpp) + ") is not positive");
         rec.sceneHash = scene->value();
         rec.fullWidth = full->value().x;
         rec.fullHeight = full->value().y;

@@ -4,6 +4,7 @@
 // input is written to one of this process's own.
 #include <unistd.h>
 #include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <exception>
 #include <fstream>
@@ -30,14 +31,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             merger.add(part);  // overlaps itself
         } catch (const std::exception &) {
         }
+        // The part's range again, just after itself (where that fits in an int).
         musa::RenderPart next = part;
-        int span = next.record.end() - next.record.sampleBegin;
-        next.record.sampleBegin = part.record.end();
-        next.record.sampleEnd = part.record.end() + span;
-        next.record.targetSpp = std::max(next.record.targetSpp, next.record.sampleEnd);
-        try {
-            merger.add(next);
-        } catch (const std::exception &) {
+        int64_t span = int64_t(next.record.end()) - next.record.sampleBegin, end = int64_t(part.record.end()) + span;
+        if (end <= INT32_MAX) {
+            next.record.sampleBegin = part.record.end();
+            next.record.sampleEnd = int(end);
+            next.record.targetSpp = std::max(next.record.targetSpp, next.record.sampleEnd);
+            try {
+                merger.add(next);
+            } catch (const std::exception &) {
+            }
         }
         musa::RenderPart merged = merger.take();
         (void)merged.film.image();
