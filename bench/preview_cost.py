@@ -12,7 +12,6 @@ import re
 import statistics
 import subprocess
 import tempfile
-import threading
 
 from playwright.sync_api import sync_playwright
 
@@ -24,7 +23,7 @@ def isa():
     return "AVX-512" if " avx512f" in flags else "AVX2" if " avx2" in flags else "SSE"
 
 
-def render(musa, scene, args, preview):
+def render(musa, scene, args, preview, browser=None):
     with tempfile.TemporaryDirectory() as d:
         stats = os.path.join(d, "stats.json")
         cmd = [musa, "render", scene, *args, "--stats", stats, "-o", os.path.join(d, "out.exr")]
@@ -40,20 +39,15 @@ def render(musa, scene, args, preview):
                     url = m.group(1)
                     break
 
-            def watch():
-                with sync_playwright() as p:
-                    browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=["--no-sandbox"])
-                    page = browser.new_page()
-                    page.goto(url)
-                    proc.wait()  # the page polls and reloads the image until the render ends
-                    browser.close()
-
-            watcher = threading.Thread(target=watch)
-            watcher.start()
+            # The browser was started before the render (its start-up is not the preview's
+            # cost); the page polls and reloads the image until the render ends.
+            page = browser.new_page()
+            page.goto(url)
+            while proc.poll() is None:
+                page.wait_for_timeout(200)
+            page.close()
         proc.stderr.read()
         proc.wait()
-        if watcher:
-            watcher.join()
         s = json.load(open(stats))
         return s["samples"] / s["seconds"]
 
@@ -66,9 +60,12 @@ def main():
     p.add_argument("--args", default="--spp 256 --resolution 256x256")
     a = p.parse_args()
     alone, watched = [], []
-    for _ in range(a.rounds):
-        alone.append(render(a.musa, a.scene, a.args.split(), False))
-        watched.append(render(a.musa, a.scene, a.args.split(), True))
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=["--no-sandbox"])
+        for _ in range(a.rounds):
+            alone.append(render(a.musa, a.scene, a.args.split(), False))
+            watched.append(render(a.musa, a.scene, a.args.split(), True, browser))
+        browser.close()
     ratios = [w / b for b, w in zip(alone, watched)]
     print(f"{os.cpu_count()} cores, widest vector ISA {isa()}; {a.scene} {a.args}; {a.rounds} interleaved rounds")
     print(f"alone:   median {statistics.median(alone) / 1e6:.3f} M samples/s ({', '.join(f'{x / 1e6:.3f}' for x in alone)})")
