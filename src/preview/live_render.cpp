@@ -29,30 +29,27 @@ LiveRender::LiveRender(const Scene &scene, const RenderSettings &s, std::string 
     status_.scene = std::move(name);
 }
 
-void LiveRender::update(const Film &film, const PassReport &r) {
-    auto copy = std::make_shared<const Film>(film);
-    std::lock_guard<std::mutex> lock(mutex_);
-    film_ = std::move(copy);
-    status_.width = film.width();
-    status_.height = film.height();
-    status_.sppDone = r.sppDone;
-    status_.sppTotal = r.sppTotal;
-    status_.pass = r.pass;
-    status_.elapsed = r.elapsed;
-    status_.samples = r.samples;
-    status_.rays = r.rays;
-    status_.state = LiveStatus::State::Rendering;
-    ++status_.version;
-    changed_.notify_all();
-}
+void LiveRender::update(const Film &film, const PassReport &r) { publish(film, LiveStatus::State::Rendering, &r); }
 
 void LiveRender::finish(const Film &film, bool stopped) {
-    auto copy = std::make_shared<const Film>(film);
+    publish(film, stopped ? LiveStatus::State::Stopped : LiveStatus::State::Done, nullptr);
+}
+
+void LiveRender::publish(const Film &film, LiveStatus::State state, const PassReport *r) {
+    auto copy = std::make_shared<const Film>(film);  // (outside the lock: watchers keep reading)
     std::lock_guard<std::mutex> lock(mutex_);
     film_ = std::move(copy);
     status_.width = film.width();
     status_.height = film.height();
-    status_.state = stopped ? LiveStatus::State::Stopped : LiveStatus::State::Done;
+    if (r) {
+        status_.sppDone = r->sppDone;
+        status_.sppTotal = r->sppTotal;
+        status_.pass = r->pass;
+        status_.elapsed = r->elapsed;
+        status_.samples = r->samples;
+        status_.rays = r->rays;
+    }
+    status_.state = state;
     ++status_.version;
     changed_.notify_all();
 }

@@ -58,6 +58,9 @@ public:
     Image image(Output what);
 
 private:
+    /// Keeps a copy of the film as the current one, with the pass's report if any.
+    void publish(const Film &film, LiveStatus::State state, const PassReport *r);
+
     const Scene &scene_;
     RenderSettings settings_;
     mutable std::mutex mutex_;
