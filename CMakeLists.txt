@@ -61,6 +61,12 @@ if(MUSA_PYTHON)
   # ray counters' TLS model is set where they are declared, shapes/embree_scene.h).
   set_target_properties(musa_lib PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   target_compile_options(musa_lib PRIVATE -fno-semantic-interposition)
+  # Except the OpenVDB reader: OpenVDB's headers define template statics (a tree's type
+  # name) that libopenvdb shares with whoever instantiates them. Hidden in a program, the
+  # library would bind to the program's exported copies half-initialised and crash in
+  # openvdb::initialize(); at default visibility there is one copy, as in any program.
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/media/vdb_file.cpp PROPERTIES
+                              COMPILE_OPTIONS "-fvisibility=default;-fno-visibility-inlines-hidden")
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                   OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)

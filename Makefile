@@ -30,7 +30,7 @@ PY_TEST_PINS := pytest==9.2.0 matplotlib==3.11.2 mitsuba==3.9.1 drjit==1.5.0 pla
 # Ray alone may fail to install (no wheel for a platform): its tests then skip, saying so.
 PY_RAY_PIN   := ray==2.61.0
 
-.PHONY: render test test-sanitize fuzz deps build-release build-test python bench clean
+.PHONY: render test test-sanitize fuzz deps build-release build-test python python-test bench clean
 
 deps:
 	@scripts/install-deps
@@ -39,8 +39,10 @@ build-release: deps
 	@cmake --preset release >/dev/null
 	@cmake --build --preset release -j $(JOBS)
 
-build-test: deps
-	@cmake --preset test >/dev/null
+# One tree (build/test) holds the tests, the command line and the Python extension, so
+# `make test` compiles musa once: its Python package is installed from that tree.
+build-test: deps $(VENV)/pins
+	@cmake --preset test -DPython_EXECUTABLE=$(CURDIR)/$(VENV)/bin/python >/dev/null
 	@cmake --build --preset test -j $(JOBS)
 
 # RESUME=1 continues an interrupted (or checkpointed) render of the same scene.
@@ -67,13 +69,22 @@ $(VENV)/test-pins: Makefile $(VENV)/pins
 python: deps $(VENV)/pins
 	@$(VENV)/bin/pip install -q --disable-pip-version-check --no-build-isolation .
 
-test: build-test python $(VENV)/test-pins
+# The package as `make test` tests it: built in build/test with that tree's settings (so
+# nothing is compiled again), installed into the same virtual environment.
+python-test: build-test
+	@$(VENV)/bin/pip install -q --disable-pip-version-check --no-build-isolation \
+	  -Cbuild-dir=build/test -Ccmake.build-type=RelWithDebInfo -Ccmake.define.MUSA_BUILD_TESTS=ON \
+	  -Ccmake.define.MUSA_ASSERTIONS=ON -Ccmake.define.MUSA_PYTHON=ON .
+
+test: build-test python-test $(VENV)/test-pins
 	@cd build/test && ctest --output-on-failure -j $(JOBS)
 	@MUSA_BINARY=$(CURDIR)/build/test/musa $(VENV)/bin/python -m pytest -q python/tests
 
 # The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer, then the
 # threaded renderer tests under ThreadSanitizer.
+# The ASan tree is built by clang with libFuzzer's coverage, so `make fuzz` reuses it.
 test-sanitize: deps
+	@scripts/install-deps --clang
 	@cmake --preset asan >/dev/null
 	@cmake --build --preset asan -j $(JOBS)
 	@cd build/asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
@@ -84,17 +95,19 @@ test-sanitize: deps
 	    --gtest_filter=-$(TSAN_SKIP) || exit 1; done
 	@echo "ThreadSanitizer: $(TSAN_TESTS) passed"
 
-# libFuzzer (clang, ASan + UBSan): each target for SECONDS seconds from the seed corpus
-# in tests/fuzz/corpus/; new inputs go to build/fuzz/corpus/, crashes to build/fuzz/crashes/.
+# libFuzzer (clang, ASan + UBSan, in the asan tree): each target for SECONDS seconds from
+# the seed corpus in tests/fuzz/corpus/; new inputs go to build/fuzz/corpus/, crashes to
+# build/fuzz/crashes/.
+FUZZ_TARGETS := scene obj ply image part
 fuzz:
-	@scripts/install-deps --fuzz
-	@cmake --preset fuzz >/dev/null
-	@cmake --build --preset fuzz -j $(JOBS)
+	@scripts/install-deps --clang
+	@cmake --preset asan >/dev/null
+	@cmake --build --preset asan -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
 	@mkdir -p build/fuzz/crashes
-	@for t in scene obj image part; do \
+	@for t in $(FUZZ_TARGETS); do \
 	  mkdir -p build/fuzz/corpus/$$t; \
 	  echo "fuzzing $$t for $(SECONDS) s"; \
-	  build/fuzz/tests/fuzz/fuzz_$$t -max_total_time=$(SECONDS) -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \
+	  build/asan/tests/fuzz/fuzz_$$t -max_total_time=$(SECONDS) -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \
 	    -artifact_prefix=build/fuzz/crashes/$$t- build/fuzz/corpus/$$t tests/fuzz/corpus/$$t \
 	    >build/fuzz/$$t.log 2>&1 || { tail -50 build/fuzz/$$t.log; echo "fuzz_$$t failed: see build/fuzz/crashes/"; exit 1; }; \
 	  grep -E "^(Done|stat::number_of_executed_units)" build/fuzz/$$t.log | head -1; \

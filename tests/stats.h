@@ -10,6 +10,7 @@
 #include <vector>
 #include "core/rng.h"
 #include "core/vector.h"
+#include "render/parallel.h"
 
 namespace musa::test {
 
@@ -130,8 +131,11 @@ inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 
         int pi = std::min(phiRes - 1, int(phi / (2 * M_PI) * phiRes));
         observed[size_t(zi * phiRes + pi)] += 1;
     }
-    double integral = 0;
-    for (int zi = 0; zi < zRes; ++zi)
+    // Cells are integrated in parallel (the pdf is a pure function of the direction); each
+    // writes only its own expectation, and the integral is summed in cell order after, so
+    // the result does not depend on the thread count.
+    parallelFor<int>(size_t(zRes), 0, [] { return std::make_shared<int>(0); }, [&](size_t row, int &) {
+        const int zi = int(row);
         for (int pi = 0; pi < phiRes; ++pi) {
             // Sub-samples uniform in theta within the cell (d omega = sin theta d theta d phi),
             // which resolves lobes peaked at the poles far better than steps in z.
@@ -155,8 +159,10 @@ inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 
             // again on a grid `refine` times finer.
             if (refine > 1 && std::abs(integrate(sub / 2) - sum) > 2e-3 * sum) sum = integrate(sub * refine);
             expected[size_t(zi * phiRes + pi)] = sum * samples;
-            integral += sum;
         }
+    });
+    double integral = 0;
+    for (double e : expected) integral += e / samples;
     Chi2Result r = chi2FromCounts(observed, expected, samples, significance, testCount);
     r.integral = integral;
     r.accepted = acceptedCount / samples;
