@@ -3,8 +3,11 @@
 namespace musa {
 
 namespace {
-// The page polls /status twice a second and reloads the image when the render's version
+// The page polls /status once a second and reloads the image when the render's version
 // changes or a control does; every request carries the token of the page's own address.
+// What watching costs the render is kept small: a new pass is fetched only while the tab
+// is visible, and no sooner than a second, and 30 times what the last image took to
+// arrive and decode, after the last one; a control, and the render's end, show at once.
 const char *const kPage = R"HTML(<!DOCTYPE html>
 <html lang="en">
 <head>
@@ -45,7 +48,7 @@ const char *const kPage = R"HTML(<!DOCTYPE html>
 "use strict";
 const token = new URLSearchParams(location.search).get("token") || "";
 const $ = (id) => document.getElementById(id);
-let shown = "", version = -1, busy = false;
+let shown = "", version = -1, busy = false, nextAuto = 0, final = false, asked = false;
 
 function seconds(s) {
   if (s < 0) return "?";
@@ -61,13 +64,21 @@ function imageUrl() {
   return "image?token=" + encodeURIComponent(token) + "&output=" + $("output").value +
          "&exposure=" + $("exposure").value + "&v=" + version;
 }
-function refreshImage() {
+function refreshImage(now) {
   const url = imageUrl();
-  if (url === shown || busy) return;
+  if (url === shown) return;
+  if (busy) { asked = asked || now; return; }
+  if (!now && !final && (document.hidden || performance.now() < nextAuto)) return;
   busy = true;
+  const start = performance.now(), shownVersion = String(version);
   const img = new Image();
-  img.onload = () => { $("view").src = img.src; $("view").dataset.version = String(version); shown = url; busy = false; };
-  img.onerror = () => { busy = false; };
+  img.onload = async () => {
+    try { await img.decode(); } catch (e) {}
+    $("view").src = img.src; $("view").dataset.version = shownVersion; shown = url; busy = false;
+    nextAuto = performance.now() + Math.max(1000, 30 * (performance.now() - start));
+    if (asked) { asked = false; refreshImage(true); }
+  };
+  img.onerror = () => { busy = false; asked = false; };
   img.src = url;
 }
 async function poll() {
@@ -83,8 +94,9 @@ async function poll() {
         count(rate) + "samples/s, " + count(rays) + "rays/s";
       $("status").className = "state-" + s.state;
       $("stop").disabled = s.state !== "rendering" && s.state !== "starting";
+      final = s.state === "done" || s.state === "stopped";
       if (s.version !== version && s.sppDone > 0) version = s.version;
-      if (version >= 0) refreshImage();
+      if (version >= 0) refreshImage(false);
     } else {
       $("status").textContent = "the server answered " + r.status;
     }
@@ -93,10 +105,11 @@ async function poll() {
     $("stop").disabled = true;
     return;
   }
-  setTimeout(poll, 500);
+  setTimeout(poll, 1000);
 }
-$("exposure").addEventListener("input", () => { $("exposureValue").textContent = Number($("exposure").value).toFixed(1); refreshImage(); });
-$("output").addEventListener("change", refreshImage);
+$("exposure").addEventListener("input", () => { $("exposureValue").textContent = Number($("exposure").value).toFixed(1); refreshImage(true); });
+$("output").addEventListener("change", () => refreshImage(true));
+document.addEventListener("visibilitychange", () => { if (!document.hidden && version >= 0) refreshImage(true); });
 $("fit").addEventListener("change", () => $("stage").classList.toggle("fit", $("fit").checked));
 $("stop").addEventListener("click", async () => {
   $("stop").disabled = true;

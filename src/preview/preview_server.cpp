@@ -2,6 +2,7 @@
 #include <httplib.h>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -60,6 +61,10 @@ void common(httplib::Response &res) {
 struct PreviewServer::Impl {
     httplib::Server server;
     std::thread thread;
+    // The last PNG sent, by version, output and exposure: watchers asking for the same
+    // image (several tabs, a reload) share one encoding.
+    std::mutex pngMutex;
+    std::string pngKey, png;
 };
 
 PreviewServer::PreviewServer(LiveRender &live, const PreviewOptions &opts, std::atomic<bool> *stop)
@@ -100,7 +105,7 @@ PreviewServer::PreviewServer(LiveRender &live, const PreviewOptions &opts, std::
                             {"rays", s.rays},       {"state", s.stateName()}, {"version", s.version}};
         res.set_content(j.dump(), "application/json");
     });
-    svr.Get("/image", [&live](const httplib::Request &req, httplib::Response &res) {
+    svr.Get("/image", [&live, impl = impl_.get()](const httplib::Request &req, httplib::Response &res) {
         LiveRender::Output what = LiveRender::Output::Color;
         if (req.has_param("output") && !LiveRender::parseOutput(req.get_param_value("output"), what)) {
             res.status = 400;
@@ -118,14 +123,21 @@ PreviewServer::PreviewServer(LiveRender &live, const PreviewOptions &opts, std::
                 return;
             }
         }
-        Image img = live.image(what);
-        if (img.empty()) {
-            res.status = 503;
-            res.set_header("Retry-After", "1");
-            res.set_content("503: no pass has finished yet\n", "text/plain");
-            return;
+        const std::string key = std::to_string(live.status().version) + " " + std::to_string(int(what)) + " " +
+                                std::to_string(exposure);
+        std::lock_guard<std::mutex> lock(impl->pngMutex);
+        if (key != impl->pngKey) {
+            Image img = live.image(what);
+            if (img.empty()) {
+                res.status = 503;
+                res.set_header("Retry-After", "1");
+                res.set_content("503: no pass has finished yet\n", "text/plain");
+                return;
+            }
+            impl->png = img.encodePng(exposure);
+            impl->pngKey = key;
         }
-        res.set_content(img.encodePng(exposure), "image/png");
+        res.set_content(impl->png, "image/png");
     });
     svr.Post("/stop", [stop, &live](const httplib::Request &, httplib::Response &res) {
         if (stop) stop->store(true);
