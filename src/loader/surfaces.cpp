@@ -1,5 +1,7 @@
 #include "loader/surfaces.h"
 #include "core/rng.h"
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -9,6 +11,7 @@
 #include "lights/registry.h"
 #include "shapes/instanced_mesh.h"
 #include "shapes/obj_loader.h"
+#include "shapes/ply_loader.h"
 #include "shapes/triangle_mesh.h"
 #include "lights/factories.h"
 #include "materials/factories.h"
@@ -118,14 +121,25 @@ void loadMesh(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPt
     std::string resolved = ctx.source->resolve(written).string();
     if (!std::filesystem::exists(resolved))
         p.fail("file \"" + written + "\" not found (looked for " + resolved + ")", {"filename"});
+    // A mesh file is OBJ, or PLY by its extension.
+    std::string ext = std::filesystem::path(resolved).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    const bool ply = ext == ".ply";
+    const char *format = ply ? "PLY" : "OBJ";
     auto read = [&]() {
         ObjData obj;
         try {
-            obj = loadObj(resolved);
+            if (ply) {
+                PlyData data = loadPly(resolved);
+                obj.mesh = std::move(data.mesh);
+                obj.warnings = std::move(data.warnings);
+            } else {
+                obj = loadObj(resolved);
+            }
         } catch (const std::exception &e) {
-            p.fail("cannot read OBJ \"" + written + "\" (" + resolved + "): " + e.what(), {"filename"});
+            p.fail(std::string("cannot read ") + format + " \"" + written + "\" (" + resolved + "): " + e.what(), {"filename"});
         }
-        for (const auto &w : obj.warnings) p.warn("OBJ " + written + ": " + w, {"filename"});
+        for (const auto &w : obj.warnings) p.warn(std::string(format) + " " + written + ": " + w, {"filename"});
         for (const auto &f : obj.libraries) ctx.source->uses(f);
         return obj;
     };

@@ -285,6 +285,44 @@ data("unknown_format.tga", b"\0\0\2\0\0\0\0\0" + b"\0" * 40)
 case("image_unknown_format", tex('{"type": "image", "filename": "data/unknown_format.tga"}'),
      "not a PNG, JPEG, BMP, HDR, EXR or PFM image")
 
+# PLY meshes: headers that lie about their counts are refused before anything is allocated.
+PLY_HEAD = "ply\nformat %s 1.0\nelement vertex %s\nproperty float x\nproperty float y\nproperty float z\n" \
+           "element face %s\nproperty list uchar int vertex_indices\nend_header\n"
+TRI = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
+data("huge_count.ply", (PLY_HEAD % ("binary_little_endian", "5000000000", "1")).encode() + TRI + b"\3" + struct.pack("<3i", 0, 1, 2))
+case("ply_huge_vertex_count", surf('{"type": "mesh", "filename": "data/huge_count.ply"}'),
+     "header line 3: 5000000000 vertices, more than 2^32 - 1")
+data("lying_count.ply", (PLY_HEAD % ("binary_little_endian", "3", "100000000")).encode() + TRI + b"\3" + struct.pack("<3i", 0, 1, 2))
+case("ply_count_beyond_file", surf('{"type": "mesh", "filename": "data/lying_count.ply"}'),
+     "header line 7: element face has 100000000 items, more than the file's")
+data("negative_count.ply", PLY_HEAD % ("ascii", "-3", "1") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+case("ply_negative_count", surf('{"type": "mesh", "filename": "data/negative_count.ply"}'),
+     'header line 3: expected "element NAME COUNT" with a count of 0 or more, got "element vertex -3"')
+data("truncated.ply", (PLY_HEAD % ("binary_big_endian", "3", "1")).encode() + struct.pack(">9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + b"\3\0")
+case("ply_truncated", surf('{"type": "mesh", "filename": "data/truncated.ply"}'),
+     "element face, item 0 (byte 203): the list vertex_indices has 3 entries, more than the rest of the file holds")
+data("list_too_long.ply", (PLY_HEAD % ("binary_little_endian", "3", "1")).encode() + TRI + b"\xc8" + struct.pack("<3i", 0, 1, 2))
+case("ply_list_too_long", surf('{"type": "mesh", "filename": "data/list_too_long.ply"}'),
+     "the list vertex_indices has 200 entries, more than the rest of the file holds")
+data("index_out_of_range.ply", PLY_HEAD % ("ascii", "3", "1") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")
+case("ply_index_out_of_range", surf('{"type": "mesh", "filename": "data/index_out_of_range.ply"}'),
+     "line 13, element face, item 0 (byte 179): vertex index 7 is out of range (the file has 3 vertices)")
+data("bad_number.ply", PLY_HEAD % ("ascii", "3", "1") + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n")
+case("ply_bad_number", surf('{"type": "mesh", "filename": "data/bad_number.ply"}'),
+     'line 11, element vertex, item 1 (byte 162): expected a number, got "zero"')
+data("unknown_format.ply", PLY_HEAD % ("binary_middle_endian", "3", "1") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+case("ply_unknown_format", surf('{"type": "mesh", "filename": "data/unknown_format.ply"}'),
+     'header line 2: unknown format "binary_middle_endian"')
+data("no_end_header.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n")
+case("ply_no_end_header", surf('{"type": "mesh", "filename": "data/no_end_header.ply"}'), "the header has no end_header line")
+data("point_cloud.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n")
+case("ply_point_cloud", surf('{"type": "mesh", "filename": "data/point_cloud.ply"}'), "the file has no face element")
+data("float_list_count.ply", (PLY_HEAD % ("ascii", "3", "1")).replace("list uchar int", "list float int") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+case("ply_float_list_count", surf('{"type": "mesh", "filename": "data/float_list_count.ply"}'),
+     'header line 8: a list\'s length type must be an integer type, got "float"')
+data("nan_position.ply", PLY_HEAD % ("ascii", "3", "1") + "0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n")
+case("ply_nan_position", surf('{"type": "mesh", "filename": "data/nan_position.ply"}'), "element vertex, item 1")
+
 # Keys of darts' Blender exporter, and a file nested too deep for the loader's recursion.
 case("texture_wrap_mode_unknown", '{' + CAM + ', "materials": [{"name": "m", "type": "diffuse", "color": {"type": "image", '
      '"filename": "../../scenes/textures/Bricks075B_1K-PNG_NormalGL.png", "wrap mode x": "mirrored"}}]}',

@@ -6,7 +6,7 @@ root="$(cd "$(dirname "$0")/../.." && pwd)"
 musa="${1:-$root/build/release/musa}"
 out="$root/tests/fuzz/corpus"
 # Inputs that once crashed a target (regression_*) are kept.
-mkdir -p "$out"/{scene,obj,image,part}
+mkdir -p "$out"/{scene,obj,ply,image,part}
 find "$out" -type f ! -name 'regression_*' -delete
 cd "$root"
 
@@ -19,6 +19,27 @@ done
 for f in $(find scenes -name '*.obj' -size -64k | sort) tests/bad-inputs/data/*.obj; do
   cp "$f" "$out/obj/$(echo "$f" | tr '/' '_')"
 done
+
+# PLY: the bad PLY files, and a small mesh in each format with normals, uvs and colours.
+cp tests/bad-inputs/data/*.ply "$out/ply/"
+python3 - "$out/ply" <<'PY'
+import struct, sys
+verts = [(0, 0, 0, 0, 0, 1, 0, 0, 255, 0, 0), (1, 0, 0, 0, 0, 1, 1, 0, 0, 255, 0),
+         (1, 1, 0, 0, 0, 1, 1, 1, 0, 0, 255), (0, 1, 0.5, 0, 0, 1, 0, 1, 9, 9, 9)]
+faces = [(0, 1, 2, 3), (0, 2, 1)]
+head = ("ply\nformat %s 1.0\nelement vertex 4\n" + "".join("property float %s\n" % n for n in "x y z nx ny nz u v".split()) +
+        "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        "element face 2\nproperty list uchar int vertex_indices\nend_header\n")
+with open(sys.argv[1] + "/quad_ascii.ply", "w") as f:
+    f.write(head % "ascii")
+    for v in verts: f.write(" ".join(str(x) for x in v) + "\n")
+    for fc in faces: f.write(" ".join(str(x) for x in (len(fc),) + fc) + "\n")
+for name, e in (("binary_little_endian", "<"), ("binary_big_endian", ">")):
+    with open(sys.argv[1] + "/quad_%s.ply" % name, "wb") as f:
+        f.write((head % name).encode())
+        for v in verts: f.write(struct.pack(e + "8f3B", *v))
+        for fc in faces: f.write(struct.pack(e + "B%di" % len(fc), len(fc), *fc))
+PY
 
 # Images: a tiny render in every format; the fuzz target's first byte picks the
 # extension (0 .png, 1 .jpg, 2 .hdr, 3 .exr, 4 .pfm, 5 .bmp).
