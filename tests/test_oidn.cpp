@@ -17,7 +17,12 @@ namespace {
 // OIDN's runtime cannot run under AddressSanitizer: its TBB loads tbbbind with
 // RTLD_DEEPBIND, which the sanitizer's runtime refuses (the process stops). The tests that
 // load it are skipped there; the release and test builds run them.
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MUSA_TEST_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(MUSA_TEST_ASAN)  // gcc's and clang's spellings
 constexpr bool kSanitized = true;
 #else
 constexpr bool kSanitized = false;
