@@ -4,9 +4,12 @@ the same way: the images must agree within their noise.
 Each renderer renders each scene with 8 seeds; per 8x8 block, the difference of the two
 means over its standard error (from the scatter of the seeds) must stay under a bound
 set for the number of blocks (Sidak) and the few degrees of freedom of those errors. The
-check can fail: a material 1% darker does (test_the_comparison_sees_a_one_percent_change).
+check can fail: a material 1% darker does (test_the_comparison_sees_a_one_percent_change),
+and so does the PLY sphere read without its vertex normals. The PLY scene checks musa's PLY
+reader against Mitsuba 3's, on the same file.
 """
 import os
+import struct
 
 import numpy as np
 import pytest
@@ -40,6 +43,48 @@ def sphere_against_a_wall(tmp):
                        ("quad", 8, {"translate": [0, 0, -1]}),
                        ("sphere", 0.3, {"translate": [0, 0.3, -0.7]}),
                        ("light", 1.5, {"translate": [0.3, 2.5, 0.6]})]}
+
+
+def write_ply_sphere(path, n=2):
+    """A unit sphere as a binary little-endian PLY (a cube's faces, each an n x n grid pushed
+    out onto the sphere), with the sphere's normals at the vertices, so both renderers shade
+    it smooth. Mitsuba 3 reads triangles only, so each quad is written as two."""
+    verts, faces = [], []
+    for axis in range(3):
+        for sign in (1, -1):
+            base = len(verts)
+            for a in range(n + 1):
+                for b in range(n + 1):
+                    p = [0.0, 0.0, 0.0]
+                    p[axis] = sign
+                    p[(axis + 1) % 3] = 2 * a / n - 1
+                    p[(axis + 2) % 3] = (2 * b / n - 1) * sign
+                    p = np.array(p) / np.linalg.norm(p)
+                    verts.append(tuple(p))
+            at = lambda a, b: base + a * (n + 1) + b  # noqa: E731
+            for a in range(n):
+                for b in range(n):
+                    faces += [(at(a, b), at(a + 1, b), at(a + 1, b + 1)), (at(a, b), at(a + 1, b + 1), at(a, b + 1))]
+    head = ("ply\nformat binary_little_endian 1.0\nelement vertex %d\n" % len(verts) +
+            "".join("property float %s\n" % c for c in ("x", "y", "z", "nx", "ny", "nz")) +
+            "element face %d\nproperty list uchar int vertex_indices\nend_header\n" % len(faces))
+    with open(path, "wb") as f:
+        f.write(head.encode())
+        for v in verts:
+            f.write(struct.pack("<6f", *v, *v))
+        for fc in faces:
+            f.write(struct.pack("<B3i", 3, *fc))
+
+
+def ply_sphere_on_a_plane(tmp):
+    """A coarse sphere from a PLY file (smooth normals) resting on the floor."""
+    path = os.path.join(tmp, "sphere.ply")
+    write_ply_sphere(path)
+    return {"camera": ([0.4, 0.5, 1.4], [0, 0.25, -0.3], 32),
+            "shapes": [("quad", 8, {"rotate_x": -90}),
+                       ("quad", 8, {"translate": [0, 0, -1.2]}),
+                       ("ply", path, {"scale": 0.3, "rotate_y": 20, "translate": [0, 0.3, -0.3]}),
+                       ("light", 1.5, {"translate": [0.5, 2.5, 0.6]})]}
 
 
 def musa_scene(d, albedo):
@@ -98,6 +143,8 @@ def mitsuba_scene(d, albedo):
             s = {"type": "rectangle", "to_world": t @ T().scale([size / 2, size / 2, 1])}
         elif kind == "sphere":
             s = {"type": "sphere", "radius": size, "to_world": t}
+        elif kind == "ply":
+            s = {"type": "ply", "filename": size, "to_world": t}
         else:
             s = {"type": "obj", "filename": size, "to_world": t, "face_normals": True}  # (musa: flat without vn)
         if kind == "light":
@@ -140,7 +187,7 @@ def worst_z(a, b):
 Z_BOUND = 5.7
 
 
-@pytest.mark.parametrize("make", [box_on_a_plane, sphere_against_a_wall])
+@pytest.mark.parametrize("make", [box_on_a_plane, sphere_against_a_wall, ply_sphere_on_a_plane])
 def test_contacts_agree_with_mitsuba(tmp_path, make):
     d = make(str(tmp_path))
     z = worst_z(render_musa(d, 0.7), render_mitsuba(d, 0.7))
@@ -151,3 +198,18 @@ def test_the_comparison_sees_a_one_percent_change(tmp_path):
     d = box_on_a_plane(str(tmp_path))
     z = worst_z(render_musa(d, 0.7), render_mitsuba(d, 0.693))
     assert z > Z_BOUND, f"a 1% darker albedo went unseen (worst block {z:.1f} standard errors)"
+
+
+def test_the_comparison_sees_a_ply_shaded_flat(tmp_path):
+    """The PLY sphere's vertex normals matter: read without them, musa's image differs."""
+    d = ply_sphere_on_a_plane(str(tmp_path))
+    src = [s for k, s, _ in d["shapes"] if k == "ply"][0]
+    head, body = open(src, "rb").read().split(b"end_header\n", 1)
+    n = int(head.split(b"element vertex ")[1].split(b"\n")[0])
+    flat = os.path.join(str(tmp_path), "flat.ply")
+    with open(flat, "wb") as f:  # the same file without nx ny nz (the last 12 of each vertex's 24 bytes)
+        f.write(head.replace(b"property float nx\nproperty float ny\nproperty float nz\n", b"") + b"end_header\n")
+        f.write(b"".join(body[24 * i: 24 * i + 12] for i in range(n)) + body[24 * n:])
+    flat_scene = dict(d, shapes=[(k, flat if k == "ply" else s, p) for k, s, p in d["shapes"]])
+    z = worst_z(render_musa(flat_scene, 0.7), render_mitsuba(d, 0.7))
+    assert z > Z_BOUND, f"flat shading went unseen (worst block {z:.1f} standard errors)"
