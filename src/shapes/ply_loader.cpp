@@ -365,8 +365,8 @@ PlyData parsePly(std::string_view bytes) {
             }
             if (!isVertex) continue;
             const size_t i = size_t(item);
-            Vec3f pos3(float(values[size_t(layout.p[0])]), float(values[size_t(layout.p[1])]),
-                       float(values[size_t(layout.p[2])]));
+            const Vec3f pos3{float(values[size_t(layout.p[0])]), float(values[size_t(layout.p[1])]),
+                             float(values[size_t(layout.p[2])])};
             if (!std::isfinite(pos3.x) || !std::isfinite(pos3.y) || !std::isfinite(pos3.z))
                 in.fail("the position is not finite");
             m.positions[i] = pos3;
