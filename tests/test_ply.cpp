@@ -109,7 +109,7 @@ TEST(Ply, TheThreeFormatsGiveTheSameMesh) {
         ASSERT_EQ(d.mesh.positions.size(), 5u);
         ASSERT_EQ(d.mesh.normals.size(), 5u);
         ASSERT_EQ(d.mesh.uvs.size(), 5u);
-        ASSERT_EQ(d.colors.size(), 5u);
+        ASSERT_EQ(d.mesh.colors.size(), 5u);
         EXPECT_EQ(d.polygons, 2u);
         for (int i = 0; i < 5; ++i) {
             const Vertex &v = kVertices[i];
@@ -117,7 +117,7 @@ TEST(Ply, TheThreeFormatsGiveTheSameMesh) {
             EXPECT_EQ(d.mesh.normals[size_t(i)], Vec3f(v.n[0], v.n[1], v.n[2]));
             EXPECT_EQ(d.mesh.uvs[size_t(i)].x, v.uv[0]);
             EXPECT_EQ(d.mesh.uvs[size_t(i)].y, v.uv[1]);
-            for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(d.colors[size_t(i)][c], v.c[c] / 255.0f);
+            for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(d.mesh.colors[size_t(i)][c], v.c[c] / 255.0f);
         }
         // The quad fans into 0 1 2 and 0 2 3, as Mitsuba 3 splits it; then the triangle.
         EXPECT_EQ(d.mesh.indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3, 1, 4, 2}));
@@ -243,4 +243,41 @@ TEST(Ply, AMeshSurfaceRendersAsTheSameObj) {
     for (int y = 0; y < fromPly.height(); ++y)
         for (int x = 0; x < fromPly.width(); ++x) mean += fromPly.at(x, y).average();
     EXPECT_GT(mean / (24 * 16), 0.05);  // the quad is seen, not only the background
+}
+
+TEST(Ply, VertexColoursReachTheVertexColorTexture) {
+    // A quad with a colour at each corner, placed twice (the second an instance of the
+    // first, moved and scaled), and a sphere without colours.
+    auto dir = test::tempDir("ply_colours");
+    test::writeFile(dir / "quad.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                      "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+                                      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                      "0 0 0 255 0 0\n1 0 0 0 255 0\n1 1 0 0 0 255\n0 1 0 255 255 255\n4 0 1 2 3\n");
+    auto scene = loadSceneFromString(R"({"camera": {"resolution": [4, 4]}, "surfaces": [
+        {"type": "mesh", "filename": "quad.ply", "material": {"type": "lambertian", "albedo": {"type": "vertex_color"}}},
+        {"type": "mesh", "filename": "quad.ply", "transform": [{"scale": 2}, {"translate": [5, 0, 0]}],
+         "material": {"type": "lambertian", "albedo": {"type": "vertex_color"}}},
+        {"type": "sphere", "radius": 0.5, "transform": {"translate": [10, 0, 0]}}]})",
+                                     (dir / "scene.json").string(), {false});
+    TexturePtr tex = test::makeTexture(R"({"type": "vertex_color", "default": [0.1, 0.2, 0.3]})");
+    auto colourAt = [&](Vec3f p) {
+        SurfaceHit h;
+        EXPECT_TRUE(scene->intersect(Ray(p + Vec3f(0, 0, 3), Vec3f(0, 0, -1)), h)) << p.x << " " << p.y;
+        return tex->eval(h);
+    };
+    // (0.75, 0.25) is in the triangle 0 1 2 at barycentrics 0.25, 0.5, 0.25.
+    for (Vec3f p : {Vec3f(0.75f, 0.25f, 0), Vec3f(6.5f, 0.5f, 0)}) {
+        Color3 c = colourAt(p);
+        EXPECT_NEAR(c.r, 0.25f, 1e-5f);
+        EXPECT_NEAR(c.g, 0.5f, 1e-5f);
+        EXPECT_NEAR(c.b, 0.25f, 1e-5f);
+    }
+    // (0.25, 0.75) is in the triangle 0 2 3 at 0.25, 0.25, 0.5: white's half and red's quarter.
+    Color3 c = colourAt({0.25f, 0.75f, 0});
+    EXPECT_NEAR(c.r, 0.75f, 1e-5f);
+    EXPECT_NEAR(c.g, 0.5f, 1e-5f);
+    EXPECT_NEAR(c.b, 0.75f, 1e-5f);
+    Color3 none = colourAt({10, 0, 0});
+    EXPECT_FLOAT_EQ(none.r, 0.1f);
+    EXPECT_FLOAT_EQ(none.b, 0.3f);
 }

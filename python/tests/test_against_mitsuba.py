@@ -45,10 +45,11 @@ def sphere_against_a_wall(tmp):
                        ("light", 1.5, {"translate": [0.3, 2.5, 0.6]})]}
 
 
-def write_ply_sphere(path, n=2):
+def write_ply_sphere(path, n=2, colours=False):
     """A unit sphere as a binary little-endian PLY (a cube's faces, each an n x n grid pushed
     out onto the sphere), with the sphere's normals at the vertices, so both renderers shade
-    it smooth. Mitsuba 3 reads triangles only, so each quad is written as two."""
+    it smooth. Mitsuba 3 reads triangles only, so each quad is written as two. With
+    `colours`, each vertex has an 8-bit colour that varies over the sphere."""
     verts, faces = [], []
     for axis in range(3):
         for sign in (1, -1):
@@ -67,11 +68,14 @@ def write_ply_sphere(path, n=2):
                     faces += [(at(a, b), at(a + 1, b), at(a + 1, b + 1)), (at(a, b), at(a + 1, b + 1), at(a, b + 1))]
     head = ("ply\nformat binary_little_endian 1.0\nelement vertex %d\n" % len(verts) +
             "".join("property float %s\n" % c for c in ("x", "y", "z", "nx", "ny", "nz")) +
+            ("property uchar red\nproperty uchar green\nproperty uchar blue\n" if colours else "") +
             "element face %d\nproperty list uchar int vertex_indices\nend_header\n" % len(faces))
     with open(path, "wb") as f:
         f.write(head.encode())
         for v in verts:
             f.write(struct.pack("<6f", *v, *v))
+            if colours:
+                f.write(bytes(int(round(255 * (0.15 + 0.85 * (0.5 + 0.5 * x)))) for x in v))
         for fc in faces:
             f.write(struct.pack("<B3i", 3, *fc))
 
@@ -85,6 +89,16 @@ def ply_sphere_on_a_plane(tmp):
                        ("quad", 8, {"translate": [0, 0, -1.2]}),
                        ("ply", path, {"scale": 0.3, "rotate_y": 20, "translate": [0, 0.3, -0.3]}),
                        ("light", 1.5, {"translate": [0.5, 2.5, 0.6]})]}
+
+
+def coloured_ply_sphere_on_a_plane(tmp):
+    """The PLY sphere with 8-bit vertex colours as its albedo (musa's vertex_color texture,
+    Mitsuba 3's mesh_attribute of vertex_color)."""
+    path = os.path.join(tmp, "coloured.ply")
+    write_ply_sphere(path, colours=True)
+    d = ply_sphere_on_a_plane(tmp)
+    d["shapes"] = [("coloured_ply" if k == "ply" else k, path if k == "ply" else s, p) for k, s, p in d["shapes"]]
+    return d
 
 
 def musa_scene(d, albedo):
@@ -110,6 +124,8 @@ def musa_scene(d, albedo):
             s = {"type": "sphere", "radius": size}
         else:
             s = {"type": "mesh", "filename": size}
+            if kind == "coloured_ply":
+                material = {"type": "lambertian", "albedo": {"type": "vertex_color"}}
         s.update({"transform": xf, "material": material})
         surfaces.append(s)
     return {"camera": {"transform": {"from": frm, "at": at}, "vfov": fov, "resolution": [W, H]},
@@ -143,10 +159,12 @@ def mitsuba_scene(d, albedo):
             s = {"type": "rectangle", "to_world": t @ T().scale([size / 2, size / 2, 1])}
         elif kind == "sphere":
             s = {"type": "sphere", "radius": size, "to_world": t}
-        elif kind == "ply":
+        elif kind in ("ply", "coloured_ply"):
             s = {"type": "ply", "filename": size, "to_world": t}
         else:
             s = {"type": "obj", "filename": size, "to_world": t, "face_normals": True}  # (musa: flat without vn)
+        if kind == "coloured_ply":
+            bsdf = {"type": "diffuse", "reflectance": {"type": "mesh_attribute", "name": "vertex_color"}}
         if kind == "light":
             s["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": [6, 6, 6]}}
             bsdf = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0, 0, 0]}}
@@ -187,7 +205,8 @@ def worst_z(a, b):
 Z_BOUND = 5.7
 
 
-@pytest.mark.parametrize("make", [box_on_a_plane, sphere_against_a_wall, ply_sphere_on_a_plane])
+@pytest.mark.parametrize("make", [box_on_a_plane, sphere_against_a_wall, ply_sphere_on_a_plane,
+                                  coloured_ply_sphere_on_a_plane])
 def test_contacts_agree_with_mitsuba(tmp_path, make):
     d = make(str(tmp_path))
     z = worst_z(render_musa(d, 0.7), render_mitsuba(d, 0.7))

@@ -9,6 +9,7 @@ namespace musa {
 
 class Shape;
 class Material;
+class VertexAttributes;
 
 struct SurfaceHit {
     float t = INFINITY;
@@ -22,6 +23,7 @@ struct SurfaceHit {
     Frame shading;     ///< shading frame around ns
     const Shape *shape = nullptr;
     const Material *material = nullptr;
+    const VertexAttributes *attributes = nullptr;  ///< the surface's vertex colours, if it has any
     uint32_t primId = 0;
     /// Set by the path tracers with "regularize" after a non-specular bounce: microfacet
     /// materials then widen near-specular lobes (Microfacet::regularized).

@@ -116,6 +116,7 @@ bool EmbreeScene::intersectIn(RTCScene scene, const std::vector<const Shape *> &
     const Shape *s = byGeomId[id];
     hit.t = rh.ray.tfar;
     hit.shape = s;
+    hit.attributes = s->vertexAttributes();
     hit.primId = rh.hit.primID;
     s->fillHit(ray, rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar, hit);
     hit.material = s->material(hit.primId);  // (fillHit may have mapped Embree's primitive to its own)

@@ -29,7 +29,7 @@ private:
     mutable std::vector<std::pair<RTCDevice, RTCScene>> scenes_;
 };
 
-class InstancedMesh final : public Shape {
+class InstancedMesh final : public Shape, public VertexAttributes {
 public:
     InstancedMesh(std::shared_ptr<const MeshPrototype> prototype, const Transform &toWorld);
 
@@ -49,6 +49,16 @@ public:
     size_t primitiveCount() const override { return prototype_->mesh().primitiveCount(); }
     float area(unsigned primId) const override { return prototype_->mesh().areaPlaced(toWorld_, primId); }
     bool flatShaded() const { return prototype_->mesh().flatShaded(); }
+    const VertexAttributes *vertexAttributes() const override {
+        return prototype_->mesh().vertexAttributes() ? this : nullptr;
+    }
+    Color3 vertexColor(const SurfaceHit &h) const override {
+        Vec3f p[3];
+        Color3 c[3];
+        trianglePositions(h.primId, p);
+        prototype_->mesh().triangleColors(h.primId, c);
+        return interpolateOnTriangle(p, c, h.p);
+    }
 
     float sampleArea(Vec2f u, float uc, SurfaceHit &pt) const override { return sampler_.sample(*this, u, uc, pt); }
     float pdfArea(const SurfaceHit &pt) const override { return sampler_.pdf(pt); }

@@ -310,7 +310,7 @@ PlyData parsePly(std::string_view bytes) {
     m.positions.resize(nv);
     if (layout.hasNormals()) m.normals.resize(nv);
     if (layout.uv[0] >= 0) m.uvs.resize(nv);
-    if (layout.c[0] >= 0) out.colors.resize(nv);
+    if (layout.c[0] >= 0) m.colors.resize(nv);
     const double colorScales[3] = {
         layout.c[0] >= 0 ? colorScale(vertex->props[size_t(layout.c[0])].type) : 1,
         layout.c[1] >= 0 ? colorScale(vertex->props[size_t(layout.c[1])].type) : 1,
@@ -374,8 +374,8 @@ PlyData parsePly(std::string_view bytes) {
                 m.normals[i] = Vec3f(float(values[size_t(layout.n[0])]), float(values[size_t(layout.n[1])]),
                                      float(values[size_t(layout.n[2])]));
             if (!m.uvs.empty()) m.uvs[i] = Vec2f(float(values[size_t(layout.uv[0])]), float(values[size_t(layout.uv[1])]));
-            if (!out.colors.empty())
-                for (int c = 0; c < 3; ++c) out.colors[i][c] = float(values[size_t(layout.c[c])] / colorScales[c]);
+            if (!m.colors.empty())
+                for (int c = 0; c < 3; ++c) m.colors[i][c] = float(values[size_t(layout.c[c])] / colorScales[c]);
         }
         if (isVertex) vertexRead = true;
     }

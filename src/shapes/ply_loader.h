@@ -20,8 +20,7 @@
 namespace musa {
 
 struct PlyData {
-    MeshData mesh;
-    std::vector<Color3> colors;  ///< per vertex, or empty
+    MeshData mesh;  ///< with the vertex colours, if any, in mesh.colors
     size_t polygons = 0;         ///< faces of the file (each fans into size - 2 triangles)
     std::vector<std::string> warnings;
 };

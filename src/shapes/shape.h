@@ -9,6 +9,7 @@
 #include "core/direction_cone.h"
 #include "core/interaction.h"
 #include "core/transform.h"
+#include "core/vertex_attributes.h"
 #include "core/light_context.h"
 #include "materials/material.h"
 #include "media/medium.h"
@@ -30,6 +31,9 @@ public:
     virtual size_t primitiveCount() const { return 1; }
     /// Surface area of one primitive (world space).
     virtual float area(unsigned primId) const = 0;
+    /// What the surface gives at its vertices beyond the hit record (a PLY mesh's colours),
+    /// for the hits on it; null when nothing.
+    virtual const VertexAttributes *vertexAttributes() const { return nullptr; }
 
     // Sampling, for shapes that emit light. Points come back with p, ng, ns, uv, dpdu,
     // dpdv, primId and the shading frame set.

@@ -1,5 +1,7 @@
 #include "shapes/triangle_mesh.h"
+#include <algorithm>
 #include <cstring>
+#include <stdexcept>
 #include <type_traits>
 #include "core/warp.h"
 
@@ -8,6 +10,8 @@ namespace musa {
 TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<uint32_t> *faceMaterial,
                            Pairing pairing)
     : d_(std::move(data)) {
+    if (!d_.colors.empty() && d_.colors.size() != d_.positions.size())
+        throw std::invalid_argument("a mesh's vertex colours must be one per vertex");
     d_.positions.reserve(d_.positions.size() + 1);  // the spare element Embree may read (attach())
     for (auto &p : d_.positions) p = toWorld.point(p);
     for (auto &n : d_.normals) {
@@ -379,6 +383,29 @@ void TriangleMesh::fillTriangle(unsigned tri, float b1, float b2, SurfaceHit &h)
 
 void TriangleMesh::fillTrianglePlaced(const Transform &toWorld, unsigned tri, float b1, float b2, SurfaceHit &h) const {
     fillHitIn(Placed{toWorld}, &d_.indices[3 * size_t(tri)], b1, b2, h);
+}
+
+Color3 interpolateOnTriangle(const Vec3f p[3], const Color3 c[3], const Vec3f &point) {
+    const Vec3f e1 = p[1] - p[0], e2 = p[2] - p[0], d = point - p[0];
+    const float d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2), dp1 = dot(d, e1), dp2 = dot(d, e2);
+    const float den = d11 * d22 - d12 * d12;
+    float b1 = den > 0 ? (d22 * dp1 - d12 * dp2) / den : 0, b2 = den > 0 ? (d11 * dp2 - d12 * dp1) / den : 0;
+    b1 = std::clamp(b1, 0.0f, 1.0f);
+    b2 = std::clamp(b2, 0.0f, 1.0f - b1);
+    return c[0] * (1 - b1 - b2) + c[1] * b1 + c[2] * b2;
+}
+
+Color3 TriangleMesh::vertexColor(const SurfaceHit &h) const {
+    Vec3f p[3];
+    Color3 c[3];
+    trianglePositions(h.primId, p);
+    triangleColors(h.primId, c);
+    return interpolateOnTriangle(p, c, h.p);
+}
+
+void TriangleMesh::triangleColors(unsigned tri, Color3 c[3]) const {
+    const uint32_t *i = &d_.indices[3 * size_t(tri)];
+    for (int k = 0; k < 3; ++k) c[k] = d_.colors[i[k]];
 }
 
 void TriangleMesh::trianglePositions(unsigned tri, Vec3f p[3]) const {

@@ -21,7 +21,13 @@ struct MeshData {
     std::vector<Vec3f> normals;  ///< per vertex, or empty
     std::vector<Vec2f> uvs;      ///< per vertex, or empty
     std::vector<uint32_t> indices;  ///< 3 per triangle
+    std::vector<Color3> colors;     ///< per vertex, or empty
 };
+
+/// The colour at `point` on a triangle with vertices p and vertex colours c: barycentric
+/// interpolation of the point projected onto the triangle's plane (least squares in its
+/// edges), clamped to the triangle so that a point rounded off it stays on it.
+Color3 interpolateOnTriangle(const Vec3f p[3], const Color3 c[3], const Vec3f &point);
 
 /// Area sampling among a mesh's triangles (those setWeights' mask keeps), in proportion to
 /// their areas: for TriangleMesh and its placed copies (InstancedMesh), whose area() and
@@ -202,7 +208,7 @@ private:
     float total_ = 0, invTotal_ = 0;
 };
 
-class TriangleMesh final : public Shape {
+class TriangleMesh final : public Shape, public VertexAttributes {
 public:
     /// Whether the triangles go to Embree paired into quads: Auto pairs meshes of more
     /// than kPairAbove triangles. (Measured with `musa raybench`, closest hits on wavy
@@ -248,6 +254,10 @@ public:
     size_t primitiveCount() const override { return d_.indices.size() / 3; }
     float area(unsigned primId) const override;
     const MeshData &data() const { return d_; }
+    const VertexAttributes *vertexAttributes() const override { return d_.colors.empty() ? nullptr : this; }
+    Color3 vertexColor(const SurfaceHit &h) const override;
+    /// The colours at the vertices of triangle `tri`.
+    void triangleColors(unsigned tri, Color3 c[3]) const;
     /// No vertex normals: the shading normal and tangents are constant on each triangle.
     bool flatShaded() const { return d_.normals.empty(); }
     /// Whether hits read their triangles' kept frames (kFramesUpTo; for tests).

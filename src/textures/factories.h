@@ -34,6 +34,7 @@ private:
 TextureBuildPtr createConstantTexture(const Props &p, LoadContext &ctx);
 TextureBuildPtr createCheckerTexture(const Props &p, LoadContext &ctx);
 TextureBuildPtr createCheckerboardTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createVertexColorTexture(const Props &p, LoadContext &ctx);
 TextureBuildPtr createMarbleTexture(const Props &p, LoadContext &ctx);
 TextureBuildPtr createImageTexture(const Props &p, LoadContext &ctx);
 TextureBuildPtr createFresnelTexture(const Props &p, LoadContext &ctx);

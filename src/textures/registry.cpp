@@ -44,6 +44,7 @@ const Registry<const Texture> &textureRegistry() {
         reg.add({"turbulence"}, placed(createTurbulenceTexture));
         reg.add({"wood"}, placed(createWoodTexture));
         reg.add({"mix", "blend"}, placed(createMixTexture));
+        reg.add({"vertex_color"}, placed(createVertexColorTexture));
         return reg;
     }();
     return r;
