@@ -71,7 +71,10 @@ public:
             bool forcedSegment = forced_ && medium && medium->homogeneous() && mediumDepth < settings_.maxMediumBounces;
             if (forcedSegment) L += beta * forced_->estimate(scene, strategy_.lights(), sampler, ray, hit ? h.t : INFINITY, medium);
             if (medium) {
-                MediumSample ms = medium->sample(ray, hit ? h.t : INFINITY, sampler.next1D(), sampler.next1D());
+                // The draws in a fixed order (as arguments, their order would be the
+                // compiler's): the distance's, then the channel's.
+                const float uDistance = sampler.next1D(), uChannel = sampler.next1D();
+                MediumSample ms = medium->sample(ray, hit ? h.t : INFINITY, uChannel, uDistance);
                 beta *= ms.weight;
                 if (beta.isBlack()) break;
                 if (ms.scattered) {

@@ -255,7 +255,9 @@ void loadConstantMedium(const Props &p, SceneBuilder &ctx, const Transform &xf, 
         PCG32 rng(7, i);
         for (int k = 0; k < n; ++k) {
             SurfaceHit pt;
-            float pdf = sh->sampleArea(rng.next2D(), rng.nextFloat(), pt);
+            const float uc = rng.nextFloat();  // (drawn first, as before: not left to the compiler)
+            const Vec2f u = rng.next2D();
+            float pdf = sh->sampleArea(u, uc, pt);
             if (pdf > 0) volume += dot(pt.p - centre, pt.ng) / (3.0 * pdf * n);
         }
     }

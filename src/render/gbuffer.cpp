@@ -65,7 +65,9 @@ Feature firstSurface(const Scene &scene, Sampler &sampler, Ray ray) {
         }
         if (m->isDeltaOnly()) {
             BSDFSample bs;
-            if (!m->sample(h, wo, sampler.next2D(), sampler.next1D(), bs)) return f;
+            const float uc = sampler.next1D();  // (drawn first, as before: not left to the compiler)
+            const Vec2f u = sampler.next2D();
+            if (!m->sample(h, wo, u, uc, bs)) return f;
             tint *= bs.weight;
             Vec3f wi = h.shading.toWorld(bs.wi);
             medium = scene.mediumAfter(h, wi, medium);
