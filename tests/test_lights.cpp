@@ -569,25 +569,47 @@ TEST(EnvironmentMap, CompensationLowersMisVariance) {
 // through the portals, the rest the whole map; the reported pdf is that mixture's, from a
 // distance, close up, beside the portal, from both sides, under a rotated map, with two
 // portals, and in the plane of one.
-TEST(EnvironmentMap, PortalSamplingFollowsThePdf) {
-    auto img = std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/scenes/envmaps/chinese_garden_1k.hdr"));
-    EnvironmentMap::Portal window{{-2, -0.4f, -0.6f}, {0, 0, 1.2f}, {0, 0.8f, 0}};  // facing +x, at x = -2
-    EnvironmentMap env(img, 1, Transform(), {window});
+namespace {
+// The garden map behind a window facing +x at x = -2, for the portal tests (split in three,
+// so that their chi-square checks run in parallel). The portal tables' cells are about 0.2
+// degrees wide, and the sun lights a few of them: the pdf jumps inside many bins, so those
+// are integrated on a 4x finer grid (with 48 points a side and no refinement, the expected
+// counts were off by enough that 3.2 M samples failed two checks; refined, all pass at
+// 400 k to 3.2 M). 1.6 M samples keep the pooled low-count bins few.
+struct GardenWindow {
+    static constexpr int SUB = 48, N = 1600000, REFINE = 4;
+    std::shared_ptr<Image> img =
+        std::make_shared<Image>(Image::read(std::string(MUSA_SOURCE_DIR) + "/scenes/envmaps/chinese_garden_1k.hdr"));
+    EnvironmentMap::Portal window{{-2, -0.4f, -0.6f}, {0, 0, 1.2f}, {0, 0.8f, 0}};
+    EnvironmentMap env{img, 1, Transform(), {window}};
     Scene empty;
-    // The portal tables' cells are about 0.2 degrees wide, and the sun lights a few of
-    // them: the pdf jumps inside many bins, so those are integrated on a 4x finer grid
-    // (with 48 points a side and no refinement, the expected counts were off by enough
-    // that 3.2 M samples failed two checks; refined, all pass at 400 k to 3.2 M). 1.6 M
-    // samples keep the pooled low-count bins few.
-    const int SUB = 48, N = 1600000, REFINE = 4;
-    checkLight(env, empty, {0, 0, 0}, "portal", SUB, N, REFINE);
-    checkLight(env, empty, {-1.7f, 0.1f, 0.2f}, "portal close up", SUB, N, REFINE);
-    checkLight(env, empty, {-1.9f, 0.6f, 1.1f}, "beside the portal", SUB, N, REFINE);
-    checkLight(env, empty, {-2.5f, 0.1f, -0.2f}, "from the other side", SUB, N, REFINE);
+    void check(const EnvironmentMap &map, const Vec3f &at, const char *what) {
+        checkLight(map, empty, at, what, SUB, N, REFINE);
+    }
+};
+}  // namespace
+
+TEST(EnvironmentMap, PortalSamplingFollowsThePdf) {
+    GardenWindow g;
+    g.check(g.env, {0, 0, 0}, "portal");
+    g.check(g.env, {-1.7f, 0.1f, 0.2f}, "portal close up");
+}
+
+TEST(EnvironmentMap, PortalSamplingFollowsThePdfBesideAndBehind) {
+    GardenWindow g;
+    g.check(g.env, {-1.9f, 0.6f, 1.1f}, "beside the portal");
+    g.check(g.env, {-2.5f, 0.1f, -0.2f}, "from the other side");
+}
+
+TEST(EnvironmentMap, PortalSamplingFollowsThePdfWithTwoPortals) {
+    GardenWindow g;
+    auto &img = g.img;
+    auto &window = g.window;
+    auto &env = g.env;
     EnvironmentMap::Portal skylight{{-0.5f, 1.5f, -0.5f}, {1, 0, 0}, {0, 0, 0.7f}};
     EnvironmentMap two(img, 1, Transform::rotate(70, {0.3f, 1, 0.2f}), {window, skylight});
-    checkLight(two, empty, {0.1f, 0.2f, 0}, "two portals, rotated map", SUB, N, REFINE);
-    checkLight(two, empty, {0.3f, 1.5f, 0.1f}, "in the plane of one portal", SUB, N, REFINE);
+    g.check(two, {0.1f, 0.2f, 0}, "two portals, rotated map");
+    g.check(two, {0.3f, 1.5f, 0.1f}, "in the plane of one portal");
     // 80% of the samples pass through the window; without portals, few do.
     EnvironmentMap plain(img, 1, Transform());
     PCG32 rng(2, 4);
@@ -616,7 +638,7 @@ TEST(EnvironmentMap, PortalSamplingFollowsThePdf) {
     Vec3f a = normalize(cross(sun, Vec3f(0, 1, 0))), b = cross(a, sun);
     EnvironmentMap::Portal sunny{sun * 2 - a * 0.4f - b * 0.3f, a * 0.8f, b * 0.6f};
     EnvironmentMap facing(img, 1, Transform(), {sunny});
-    checkLight(facing, empty, {0.1f, 0, 0}, "a window facing the sun", SUB, N, REFINE);
+    g.check(facing, {0.1f, 0, 0}, "a window facing the sun");
     int sunSamples = 0, plainSun = 0;
     for (int i = 0; i < n; ++i) {
         Vec2f u = rng.next2D();
