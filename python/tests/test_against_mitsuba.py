@@ -49,7 +49,8 @@ def write_ply_sphere(path, n=2, colours=False):
     """A unit sphere as a binary little-endian PLY (a cube's faces, each an n x n grid pushed
     out onto the sphere), with the sphere's normals at the vertices, so both renderers shade
     it smooth. Mitsuba 3 reads triangles only, so each quad is written as two. With
-    `colours`, each vertex has an 8-bit colour that varies over the sphere."""
+    `colours`, each vertex has a colour that varies over the sphere, as floats: Mitsuba 3
+    takes 8-bit colours unscaled (0 to 255, with a warning), musa divides them by 255."""
     verts, faces = [], []
     for axis in range(3):
         for sign in (1, -1):
@@ -68,14 +69,14 @@ def write_ply_sphere(path, n=2, colours=False):
                     faces += [(at(a, b), at(a + 1, b), at(a + 1, b + 1)), (at(a, b), at(a + 1, b + 1), at(a, b + 1))]
     head = ("ply\nformat binary_little_endian 1.0\nelement vertex %d\n" % len(verts) +
             "".join("property float %s\n" % c for c in ("x", "y", "z", "nx", "ny", "nz")) +
-            ("property uchar red\nproperty uchar green\nproperty uchar blue\n" if colours else "") +
+            ("property float red\nproperty float green\nproperty float blue\n" if colours else "") +
             "element face %d\nproperty list uchar int vertex_indices\nend_header\n" % len(faces))
     with open(path, "wb") as f:
         f.write(head.encode())
         for v in verts:
             f.write(struct.pack("<6f", *v, *v))
             if colours:
-                f.write(bytes(int(round(255 * (0.15 + 0.85 * (0.5 + 0.5 * x)))) for x in v))
+                f.write(struct.pack("<3f", *(0.15 + 0.85 * (0.5 + 0.5 * x) for x in v)))
         for fc in faces:
             f.write(struct.pack("<B3i", 3, *fc))
 
@@ -92,7 +93,7 @@ def ply_sphere_on_a_plane(tmp):
 
 
 def coloured_ply_sphere_on_a_plane(tmp):
-    """The PLY sphere with 8-bit vertex colours as its albedo (musa's vertex_color texture,
+    """The PLY sphere with vertex colours as its albedo (musa's vertex_color texture,
     Mitsuba 3's mesh_attribute of vertex_color)."""
     path = os.path.join(tmp, "coloured.ply")
     write_ply_sphere(path, colours=True)
