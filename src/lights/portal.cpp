@@ -1,7 +1,7 @@
 #include "lights/portal.h"
 #include <algorithm>
 #include <cmath>
-#include <tbb/parallel_for.h>
+#include "core/parallel_table.h"
 
 namespace musa {
 
@@ -20,7 +20,7 @@ PortalDistribution::PortalDistribution(const Vec3f &corner, const Vec3f &ex, con
     // sun smaller than a cell is neither missed nor overweighted.
     const int sub = 2;
     f_.assign(size_t(n) * n, 0);
-    tbb::parallel_for(0, n, [&](int i) {
+    parallelTable(n, [&](int i) {
         for (int j = 0; j < n; ++j) {
             double sum = 0;
             for (int a = 0; a < sub; ++a)

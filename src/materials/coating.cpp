@@ -2,9 +2,8 @@
 #include <cmath>
 #include <map>
 #include "core/fresnel.h"
+#include "core/parallel_table.h"
 #include "materials/microfacet.h"
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 namespace musa {
 
@@ -72,20 +71,17 @@ void DielectricCoating::build(int k) const {
     constexpr int kHalf = 32;
     float critical = eta_ > 1 ? std::sqrt(1 - 1 / (eta_ * eta_)) : 0.5f;
     std::array<float, 2 * kHalf> inside{};
-    // Rows are built when first used, maybe from inside a render's parallel loop: the
-    // isolation keeps this thread from taking up other work (which could need this row)
-    // while it waits.
-    tbb::this_task_arena::isolate([&] {
-        tbb::parallel_for(0, kCosines + 2 * kHalf, [&](int j) {
-            if (j < kCosines) {
-                r.T[j] = lobeAlbedo(kind_, alpha, eta_, std::max(1e-4f, j / float(kCosines - 1)), true);
-                return;
-            }
-            int i = j - kCosines;
-            float lo = i < kHalf ? 0 : critical, hi = i < kHalf ? critical : 1;
-            float mu = lo + (hi - lo) * ((i % kHalf) + 0.5f) / kHalf;
-            inside[i] = lobeAlbedo(kind_, alpha, 1 / eta_, mu, false) * mu * (hi - lo) / kHalf;
-        });
+    // Rows are built when first used, maybe from inside a render's parallel loop
+    // (parallelTable isolates its loop).
+    parallelTable(kCosines + 2 * kHalf, [&](int j) {
+        if (j < kCosines) {
+            r.T[j] = lobeAlbedo(kind_, alpha, eta_, std::max(1e-4f, j / float(kCosines - 1)), true);
+            return;
+        }
+        int i = j - kCosines;
+        float lo = i < kHalf ? 0 : critical, hi = i < kHalf ? critical : 1;
+        float mu = lo + (hi - lo) * ((i % kHalf) + 0.5f) / kHalf;
+        inside[size_t(i)] = lobeAlbedo(kind_, alpha, 1 / eta_, mu, false) * mu * (hi - lo) / kHalf;
     });
     double sum = 0;
     for (float v : inside) sum += v;
