@@ -1,11 +1,10 @@
 #include "loader/surfaces.h"
 #include "core/rng.h"
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <set>
+#include "core/image.h"
 #include "loader/scene_builder.h"
 #include "params/names.h"
 #include "lights/registry.h"
@@ -122,9 +121,7 @@ void loadMesh(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPt
     if (!std::filesystem::exists(resolved))
         p.fail("file \"" + written + "\" not found (looked for " + resolved + ")", {"filename"});
     // A mesh file is OBJ, or PLY by its extension.
-    std::string ext = std::filesystem::path(resolved).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    const bool ply = ext == ".ply";
+    const bool ply = fileExtension(resolved) == ".ply";
     const char *format = ply ? "PLY" : "OBJ";
     auto read = [&]() {
         ObjData obj;
