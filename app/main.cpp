@@ -41,6 +41,8 @@ int main(int argc, char **argv) {
                        "part for musa merge");
     render->add_option("--exposure", job.exposure, "Exposure in stops applied to PNG/JPEG output");
     render->add_flag("-q,--quiet", job.quiet, "No progress or summary output");
+    render->add_flag("--one-path", job.onePath,
+                     "Trace one path at a time (as before the batched renderer; the same image up to rounding)");
     render->add_flag("--strict", job.strict, "Fail (exit 3, no image written) if any sample is NaN, infinite or negative");
     const char *allowKeysHelp = "Warn about unknown scene keys and ignore them, instead of failing (scenes written for other renderers)";
     render->add_flag("--allow-unknown-keys", job.allowUnknownKeys, allowKeysHelp);

@@ -7,6 +7,7 @@ and the median of the per-round ratios, and the machine's vector ISA.
 
     bench/ab.py --a /tmp/old/build/release/musa --b build/release/musa      # two builds
     build/venv/bin/python bench/ab.py --b python                              # CLI vs Python
+    bench/ab.py --b build/release/musa --a-flags=--one-path                  # one path vs batched
 """
 import argparse
 import json
@@ -76,11 +77,13 @@ def main():
     p.add_argument("--spp", type=int, default=16)
     p.add_argument("--resolution", default="256x256")
     p.add_argument("--scenes", nargs="*", default=SCENES)
+    p.add_argument("--a-flags", default="", help="more `musa render` flags for A (e.g. --one-path)")
+    p.add_argument("--b-flags", default="", help="more `musa render` flags for B")
     args = p.parse_args()
     res = tuple(int(v) for v in args.resolution.split("x"))
     cli_args = ["--spp", str(args.spp), "--resolution", args.resolution, "--seed", "1"]
     print(isa())
-    print(f"A = {args.a}; B = {args.b}; {args.rounds} interleaved rounds, {args.spp} spp at {args.resolution}")
+    print(f"A = {args.a} {args.a_flags}; B = {args.b} {args.b_flags}; {args.rounds} interleaved rounds, {args.spp} spp at {args.resolution}")
     print("| scene | A median s | B median s | B/A ratio of medians | median of B/A ratios | A wall | B wall |")
     print("|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
@@ -88,11 +91,11 @@ def main():
         for scene in args.scenes:
             a, b, aw, bw = [], [], [], []
             for _ in range(args.rounds):
-                ta, wa = cli_seconds(args.a, scene, cli_args, out)
+                ta, wa = cli_seconds(args.a, scene, cli_args + args.a_flags.split(), out)
                 if args.b == "python":
                     tb, wb = python_seconds(scene, args.spp, res, out)
                 else:
-                    tb, wb = cli_seconds(args.b, scene, cli_args, out)
+                    tb, wb = cli_seconds(args.b, scene, cli_args + args.b_flags.split(), out)
                 a.append(ta), b.append(tb), aw.append(wa), bw.append(wb)
             ma, mb = statistics.median(a), statistics.median(b)
             ratios = statistics.median([y / x for x, y in zip(a, b)])

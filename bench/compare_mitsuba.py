@@ -220,13 +220,13 @@ def read_pfm(path):
     return a[::-1].astype(np.float64)
 
 
-def run_musa(musa, scene_json, spp, out, seed=53):
+def run_musa(musa, scene_json, spp, out, seed=53, flags=()):
     path = out + ".json"
     with open(path, "w") as f:
         json.dump(scene_json, f)
     t0 = time.perf_counter()
     r = subprocess.run(["/usr/bin/time", "-f", "%M", musa, "render", path, "--spp", str(spp), "--seed", str(seed),
-                        "-o", out + ".pfm"],
+                        "-o", out + ".pfm", *flags],
                        capture_output=True, text=True)
     dt = time.perf_counter() - t0
     if r.returncode != 0:
@@ -389,7 +389,8 @@ def main():
             run_musa(args.musa, musa_scene(d, res, args.ref_spp), args.ref_spp, ref_path, seed=977)
         ref = read_pfm(ref_path + ".pfm")
         results[name] = {}
-        rows = [("musa", None)] + [("mitsuba " + v, v) for v in ("scalar_rgb", "llvm_ad_rgb")]
+        # musa twice: batched (its default) and one path at a time, the loop before it.
+        rows = [("musa", None), ("musa --one-path", None)] + [("mitsuba " + v, v) for v in ("scalar_rgb", "llvm_ad_rgb")]
         # Rounds of one run of each renderer in turn, rather than all of one renderer's runs
         # and then the next's, so that a machine whose speed drifts slows all of them alike,
         # and each round's ratio compares renders made minutes apart at most.
@@ -402,8 +403,9 @@ def main():
                     continue
                 try:
                     if variant is None:
+                        flags = ["--one-path"] if label.endswith("--one-path") else []
                         img, dt, r["rays"], pk = run_musa(args.musa, musa_scene(d, res, args.spp), args.spp,
-                                                          os.path.join(CACHE, name + "_musa"))
+                                                          os.path.join(CACHE, name + "_musa"), flags=flags)
                         # The probe right after each render, so that each render's share of
                         # it compares the same state of a machine whose speed drifts.
                         r["probes"].append(run_probe(args.musa, os.path.join(CACHE, name + "_musa.json")))

@@ -146,6 +146,7 @@ class Scene:
         samples: Optional[Tuple[int, int]] = None,
         output: Union[PathLike, Sequence[PathLike], None] = None,
         preview: Union[bool, str] = False,
+        batched: bool = True,
     ) -> Union[np.ndarray, dict]:
         """Renders the scene and returns its image, float32 (height, width, 3), linear.
 
@@ -182,6 +183,11 @@ class Scene:
         address). Its stop button stops the render as a progress callback returning
         False does: the partial image comes back.
 
+        batched: False traces one path at a time (``musa render --one-path``); the
+        batched renderer, which carries many paths at once and traces their rays in
+        packets, gives the same image up to rounding (``last_stats["batched"]`` says
+        whether it rendered this scene; what it does not support falls back).
+
         Ctrl-C stops the render once the tiles in flight are done and raises
         KeyboardInterrupt; the scene can be rendered again afterwards.
         """
@@ -197,17 +203,18 @@ class Scene:
         elif preview:
             address = str(preview)
         out = self._render(spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, _paths(output),
-                           address)
+                           address, batched)
         self.last_stats = out.pop("stats")
         if aovs:
             return out
         return out["denoised"] if denoise is not None and "denoised" in out else out["color"]
 
     @_scene_errors
-    def _render(self, spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, outputs, preview):
+    def _render(self, spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, outputs, preview,
+                batched):
         # (settings out of range raise ValueError, a missing denoiser RuntimeError)
         return self._core.render(spp, seed, threads, resolution, crop, progress, aovs, denoise, samples, outputs,
-                                 preview)
+                                 preview, batched)
 
     def __repr__(self) -> str:
         w, h = self.resolution

@@ -36,6 +36,7 @@ class Scene:
         samples: Optional[Tuple[int, int]] = None,
         outputs: list[str] = [],
         preview: Optional[str] = None,
+        batched: bool = True,
     ) -> dict: ...
 
 def load_file(path: str, allow_unknown_keys: bool = False) -> Scene: ...

@@ -96,7 +96,7 @@ public:
                     std::optional<std::pair<int, int>> resolution, std::optional<std::tuple<int, int, int, int>> crop,
                     std::optional<nb::callable> progress, bool aovs, std::optional<std::string> denoise,
                     std::optional<std::pair<int, int>> samples, std::vector<std::string> outputs,
-                    std::optional<std::string> preview) {
+                    std::optional<std::string> preview, bool batched) {
         std::lock_guard<std::mutex> one(*renderMutex_);
         musa::Job job = musa::Job::fromScene(scene_, integrator_, hash_, name_);
         musa::RenderOverrides &o = job.overrides();
@@ -121,6 +121,7 @@ public:
         musa::RenderControls &c = job.controls();
         c.threads = threads.value_or(0);
         c.quiet = true;
+        c.batched = batched;
         c.cancel = &cancel;
         musa::RenderSettings settings = job.settings();  // checks the values before the render starts
         // The browser preview: its stop button stops the render as Ctrl-C does.
@@ -256,6 +257,7 @@ public:
         st["samples"] = stats.samples;
         st["rays"] = stats.rays;
         st["passes"] = stats.passes;
+        st["batched"] = stats.batched;
         st["invalid_samples"] = stats.invalidSamples;
         st["interrupted"] = stats.interrupted;
         if (server) st["preview_url"] = server->url();
@@ -309,7 +311,7 @@ NB_MODULE(_musa, m) {
         .def("render", &PyScene::render, "spp"_a.none(), "seed"_a.none(), "threads"_a.none(), "resolution"_a.none(),
              "crop"_a.none(), "progress"_a.none(), "aovs"_a = false, "denoise"_a.none() = nb::none(),
              "samples"_a.none() = nb::none(), "outputs"_a = std::vector<std::string>(),
-             "preview"_a.none() = nb::none());
+             "preview"_a.none() = nb::none(), "batched"_a = true);
 
     m.def(
         "load_file",

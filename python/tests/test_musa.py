@@ -51,6 +51,15 @@ def test_a_second_render_of_one_scene_object_is_the_same(root):
     assert scene.resolution == (256, 256)  # the overrides did not change the scene
 
 
+def test_the_batched_renderer_and_one_path_at_a_time_give_the_same_image(root):
+    scene = musa.load_file(root / "scenes" / "cornell_box.json")
+    a = scene.render(spp=2, resolution=SMALL)
+    assert scene.last_stats["batched"] is True
+    b = scene.render(spp=2, resolution=SMALL, batched=False)
+    assert scene.last_stats["batched"] is False
+    assert np.array_equal(a, b)
+
+
 def test_crop_is_the_window_of_the_full_image(root):
     scene = musa.load_file(root / "scenes" / "cornell_box.json")
     full = scene.render(spp=2, resolution=SMALL)

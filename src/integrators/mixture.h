@@ -21,13 +21,13 @@ public:
     /// a BVH of their own.
     void prepare(const Scene &scene, LightSampler::Mode mode);
 
-    template <class Vertex>
-    Color3 direct(const Scene &scene, Sampler &sampler, const Vertex &v) const {
+    template <class Vertex, class Shadow>
+    Color3 direct(const Scene &scene, Sampler &sampler, const Vertex &v, Shadow &&shadow) const {
         Color3 sum(0);
         auto one = [](const Light *, float, float, bool) { return 1.0f; };
         for (const Light *l : deltaLights_) {
             Vec2f u = sampler.next2D();
-            sum += sampleOneLight(scene, l, 1, u, sampler.next1D(), v, one);
+            sum += sampleOneLight(scene, l, 1, u, sampler.next1D(), v, one, shadow);
         }
         return sum;
     }

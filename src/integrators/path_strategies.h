@@ -1,8 +1,10 @@
 // How a path tracer finds light. The bounce loop (integrators/path.cpp) is one; at every
 // scattering vertex, on a surface or in a medium (integrators/path_vertex.h), it asks
 // its strategy three things:
-//   direct(scene, sampler, vertex)        the light samples taken there (if kSamplesLights
-//                                         and the vertex is not purely specular);
+//   direct(scene, sampler, vertex, shadow)
+//                                         the light samples taken there (if kSamplesLights
+//                                         and the vertex is not purely specular), their
+//                                         shadow rays tested by `shadow` (light_sampling.h);
 //   scatter(scene, sampler, vertex, s)    the next direction, its throughput weight, and
 //                                         the density (s.pdf) with which emission found
 //                                         along it is weighed; false ends the path;
@@ -40,8 +42,8 @@ public:
     static constexpr bool kIncompleteLightPdf = false;
     static constexpr bool kSamplesLights = false;
     void prepare(const Scene &scene, LightSampler::Mode mode) { lights_ = LightSampler(scene.lights, mode); }
-    template <class Vertex>
-    Color3 direct(const Scene &, Sampler &, const Vertex &) const { return Color3(0); }
+    template <class Vertex, class Shadow>
+    Color3 direct(const Scene &, Sampler &, const Vertex &, Shadow &&) const { return Color3(0); }
     template <class Vertex>
     bool scatter(const Scene &, Sampler &sampler, const Vertex &v, ScatterSample &s) const { return v.sample(sampler, s); }
     bool weighsEmission(bool) const { return false; }
@@ -53,9 +55,10 @@ public:
     static constexpr bool kIncompleteLightPdf = false;
     static constexpr bool kSamplesLights = true;
     void prepare(const Scene &scene, LightSampler::Mode mode) { lights_ = LightSampler(scene.lights, mode); }
-    template <class Vertex>
-    Color3 direct(const Scene &scene, Sampler &sampler, const Vertex &v) const {
-        return sampleLight(scene, lights_, sampler, v, [](const Light *, float, float, bool) { return 1.0f; });
+    template <class Vertex, class Shadow>
+    Color3 direct(const Scene &scene, Sampler &sampler, const Vertex &v, Shadow &&shadow) const {
+        return sampleLight(
+            scene, lights_, sampler, v, [](const Light *, float, float, bool) { return 1.0f; }, shadow);
     }
     template <class Vertex>
     bool scatter(const Scene &, Sampler &sampler, const Vertex &v, ScatterSample &s) const { return v.sample(sampler, s); }
@@ -80,11 +83,14 @@ public:
             if (!l->foundAsWellByScattering()) sampled.push_back(l);
         lights_ = LightSampler(sampled, mode);
     }
-    template <class Vertex>
-    Color3 direct(const Scene &scene, Sampler &sampler, const Vertex &v) const {
-        return sampleLight(scene, lights_, sampler, v, [&](const Light *, float lightPdf, float scatterPdf, bool delta) {
-            return delta ? 1.0f : mis_(lightPdf, scatterPdf);
-        });
+    template <class Vertex, class Shadow>
+    Color3 direct(const Scene &scene, Sampler &sampler, const Vertex &v, Shadow &&shadow) const {
+        return sampleLight(
+            scene, lights_, sampler, v,
+            [&](const Light *, float lightPdf, float scatterPdf, bool delta) {
+                return delta ? 1.0f : mis_(lightPdf, scatterPdf);
+            },
+            shadow);
     }
     template <class Vertex>
     bool scatter(const Scene &, Sampler &sampler, const Vertex &v, ScatterSample &s) const { return v.sample(sampler, s); }

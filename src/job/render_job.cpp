@@ -75,6 +75,7 @@ void writeStats(const std::string &path, const RenderStats &st, const Film &film
                         {"rays", st.rays},
                         {"shadow_rays", st.shadowRays},
                         {"passes", st.passes},
+                        {"batched", st.batched},
                         {"invalid_samples", st.invalidSamples},
                         {"interrupted", st.interrupted},
                         {"spp", s.spp},
@@ -177,6 +178,7 @@ int runRenderJob(const RenderJob &job) {
         RenderControls ctl;
         ctl.threads = job.threads;
         ctl.quiet = job.quiet;
+        ctl.batched = !job.onePath;
         ctl.cancel = job.cancel;
         ctl.checkpointSeconds = job.checkpointSeconds;
         checkSettings(o, ctl);

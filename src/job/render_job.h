@@ -13,6 +13,7 @@ struct RenderJob {
     std::vector<std::string> outputs;  ///< empty: SCENE.exr and SCENE.png (or the resumed file)
     int spp = -1;                      ///< -1: the scene's sampler
     int threads = 0;
+    bool onePath = false;              ///< one path at a time, not the batched renderer
     long long seed = -1;               ///< -1: the scene's (or the checkpoint's)
     std::string resolution;            ///< "WxH" or ""
     std::string crop;                  ///< "X0,Y0,X1,Y1" or ""

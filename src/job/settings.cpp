@@ -56,6 +56,7 @@ RenderSettings mergeSettings(const Scene &scene, const RenderOverrides &o, const
     }
     s.threads = c.threads;
     s.quiet = c.quiet;
+    s.batched = c.batched;
     s.cancel = c.cancel;
     s.checkpoint = c.checkpoint;
     s.checkpointSeconds = c.checkpoint ? c.checkpointSeconds : 0;

@@ -31,6 +31,7 @@ struct RenderOverrides {
 /// How the render runs, which does not change its image.
 struct RenderControls {
     int threads = 0;
+    bool batched = true;  ///< RenderSettings::batched
     bool quiet = false;
     const std::atomic<bool> *cancel = nullptr;
     double checkpointSeconds = 0;

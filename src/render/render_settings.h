@@ -37,6 +37,10 @@ struct RenderSettings {
     /// to the image's edge.
     int cropX0 = 0, cropY0 = 0, cropX1 = -1, cropY1 = -1;
     int threads = 0;  ///< 0 = all hardware threads
+    /// Many paths at once, their rays in packets, where the integrator supports the scene
+    /// (integrators/batch.h); false: one path at a time. The same image either way, up to
+    /// rounding.
+    bool batched = true;
     bool quiet = false;
     /// Set (e.g. by a SIGINT handler) to stop early: no new tile starts, tiles in flight
     /// finish their pass, and the film keeps every sample taken.

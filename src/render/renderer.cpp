@@ -2,6 +2,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
+#include <xmmintrin.h>
+#include <vector>
 #include "integrators/integrator.h"
 #include "render/parallel.h"
 #include "render/progress.h"
@@ -39,9 +42,81 @@ namespace {
 /// order, each from its own sample stream, so neither threads nor passes change a pixel.
 /// `estimate(sampler, ray, negative, px)` adds one camera sample to each film's
 /// PixelSamples px[k] and returns the samples it dropped.
+/// A worker's state: its sampler, and for batched rendering the integrator's workspace.
+struct Worker {
+    std::unique_ptr<Sampler> sampler;
+    std::unique_ptr<BatchWorkspace> batch;
+};
+
+/// One camera sample of a tile: its pixel (film index i, image x, y) and sample index.
+struct TileSample {
+    size_t i;
+    int x, y;
+    uint32_t index;
+};
+
+/// The camera samples of a tile for a batched integrator, in the one-path loop's order;
+/// their estimates are kept by id until the tile is done.
+class TileQueue final : public CameraSampleQueue {
+public:
+    TileQueue(const Camera &cam, bool signedWeights, const std::vector<TileSample> &samples, std::vector<Color3> &L,
+              std::vector<uint8_t> &negative)
+        : cam_(cam), signed_(signedWeights), samples_(samples), L_(L), negative_(negative) {}
+    bool next(Sampler &sampler, Ray &ray, uint32_t &id) override {
+        if (next_ == samples_.size()) return false;
+        const TileSample &t = samples_[next_];
+        sampler.startPixelSample(t.x, t.y, int(t.index));
+        bool negative = false;
+        Vec2f filmPos = signed_ ? cam_.filter().filmPosition(t.x, t.y, sampler.next2D(), negative)
+                                : cam_.filter().filmPosition(t.x, t.y, sampler.next2D());
+        Vec2f lens = sampler.next2D();
+        ray = cam_.generateRay(filmPos, lens);
+        negative_[next_] = negative;
+        id = uint32_t(next_++);
+        return true;
+    }
+    void finish(uint32_t id, const Color3 &L) override { L_[id] = L; }
+
+private:
+    const Camera &cam_;
+    bool signed_;
+    const std::vector<TileSample> &samples_;
+    std::vector<Color3> &L_;
+    std::vector<uint8_t> &negative_;
+    size_t next_ = 0;
+};
+
+/// Adds estimate L to a pixel's samples; false (and a black sample) if it is not a
+/// valid radiance (NaN, infinite or negative).
+bool addSample(PixelSamples &px, const Color3 &L, bool negative) {
+    if (!L.isFinite() || L.r < 0 || L.g < 0 || L.b < 0) {
+        px.addBlack(negative);
+        return false;
+    }
+    px.add(L, negative);
+    return true;
+}
+
+/// Sets the x87/SSE control word to flush denormal results and operands to zero (as
+/// Embree asks of the threads that trace rays) while it lives, then restores it.
+class FlushDenormals {
+public:
+    FlushDenormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | kFlushToZero | kDenormalsAreZero); }
+    ~FlushDenormals() { _mm_setcsr(saved_); }
+    FlushDenormals(const FlushDenormals &) = delete;
+    FlushDenormals &operator=(const FlushDenormals &) = delete;
+
+private:
+    static constexpr unsigned kFlushToZero = 0x8000, kDenormalsAreZero = 0x0040;
+    unsigned saved_;
+};
+
+/// `batch`, if set, renders the colour with its renderBatch (the scene's); else
+/// `estimate` takes each camera sample.
 template <class Estimate>
 void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &prototype, uint32_t begin, uint32_t end,
-               const std::vector<Film *> &films, bool signedWeights, RenderStats &stats, const Estimate &estimate) {
+               const std::vector<Film *> &films, bool signedWeights, RenderStats &stats, const Estimate &estimate,
+               const Integrator *batch = nullptr, const Scene *scene = nullptr) {
     Film &film = *films[0];
     const int w = film.width(), h = film.height(), x0 = film.x0(), y0 = film.y0();
     const int tilesX = (w + kTile - 1) / kTile, tilesY = (h + kTile - 1) / kTile;
@@ -60,13 +135,50 @@ void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &pro
 
     // Every pixel of the tile gets samples up to index `until` (exclusive), summed from
     // zero and then added to the film's sums.
-    auto renderTile = [&](size_t tile, uint32_t until, Sampler &sampler) {
+    auto noteInvalid = [&](size_t i) {
+        size_t cur = firstInvalid.load();
+        while (i < cur && !firstInvalid.compare_exchange_weak(cur, i)) {
+        }
+    };
+    // The batched form: the tile's camera samples through the integrator's batch, then
+    // added to each pixel in sample order, as the one-path loop adds them.
+    auto renderBatchTile = [&](int tx, int ty, uint32_t until, Worker &worker, uint64_t &bad, uint64_t &taken) {
+        thread_local std::vector<TileSample> samples;
+        thread_local std::vector<Color3> L;
+        thread_local std::vector<uint8_t> negative;
+        samples.clear();
+        for (int py = ty; py < std::min(ty + kTile, h); ++py)
+            for (int px0 = tx; px0 < std::min(tx + kTile, w); ++px0) {
+                size_t i = film.index(px0, py);
+                for (uint32_t s = begin + film.count(i); s < until; ++s) samples.push_back({i, px0 + x0, py + y0, s});
+            }
+        L.resize(samples.size());
+        negative.resize(samples.size());
+        TileQueue queue(cam, signedWeights, samples, L, negative);
+        batch->renderBatch(*scene, queue, *worker.batch);
+        for (size_t j = 0; j < samples.size();) {
+            const size_t i = samples[j].i;
+            PixelSamples px;
+            uint64_t badHere = 0;
+            for (; j < samples.size() && samples[j].i == i; ++j) badHere += !addSample(px, L[j], negative[j]);
+            if (badHere) {
+                bad += badHere;
+                noteInvalid(i);
+            }
+            film.add(i, px);
+        }
+        taken += samples.size();
+    };
+    auto renderTile = [&](size_t tile, uint32_t until, Worker &worker) {
         if (cancelled()) return;
+        FlushDenormals ftz;
         uint64_t raysBefore = EmbreeScene::rayCount, shadowBefore = EmbreeScene::shadowRayCount;
         uint64_t bad = 0, taken = 0;
         PixelSamples px[kMaxFilms];
+        Sampler &sampler = *worker.sampler;
         int tx = int(tile % size_t(tilesX)) * kTile, ty = int(tile / size_t(tilesX)) * kTile;
-        for (int py = ty; py < std::min(ty + kTile, h); ++py)
+        if (worker.batch) renderBatchTile(tx, ty, until, worker, bad, taken);
+        else for (int py = ty; py < std::min(ty + kTile, h); ++py)
             for (int px0 = tx; px0 < std::min(tx + kTile, w); ++px0) {
                 int x = px0 + x0, y = py + y0;
                 size_t i = film.index(px0, py);
@@ -83,9 +195,7 @@ void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &pro
                 }
                 if (badHere) {
                     bad += badHere;
-                    size_t cur = firstInvalid.load();
-                    while (i < cur && !firstInvalid.compare_exchange_weak(cur, i)) {
-                    }
+                    noteInvalid(i);
                 }
                 for (size_t k = 0; k < films.size(); ++k) films[k]->add(i, px[k]);
             }
@@ -100,9 +210,15 @@ void runPasses(const RenderSettings &opts, const Camera &cam, const Sampler &pro
     double lastCheckpoint = 0;
     while (done < end && !cancelled()) {
         uint32_t until = std::min(end, passEnd(done));
-        parallelFor<Sampler>(
-            nTiles, opts.threads, [&] { return std::shared_ptr<Sampler>(prototype.clone()); },
-            [&](size_t t, Sampler &sampler) { renderTile(t, until, sampler); });
+        parallelFor<Worker>(
+            nTiles, opts.threads,
+            [&] {
+                auto worker = std::make_shared<Worker>();
+                worker->sampler = prototype.clone();
+                if (batch) worker->batch = batch->newBatchWorkspace(prototype);
+                return worker;
+            },
+            [&](size_t t, Worker &worker) { renderTile(t, until, worker); });
         ++stats.passes;
         if (cancelled()) break;
         done = until;
@@ -137,17 +253,23 @@ void render(const Scene &scene, const Integrator &loaded, const RenderSettings &
     if (opts.sampleBegin < 0 || opts.sampleBegin >= end || end > spp)
         throw std::invalid_argument("sample range " + std::to_string(opts.sampleBegin) + ":" + std::to_string(end) +
                                     " is not within 0:" + std::to_string(spp));
-    runPasses(opts, cam, *prototype, uint32_t(opts.sampleBegin), uint32_t(end), {&film},
-              cam.filter().hasNegativeLobes(), stats,
-              [&](Sampler &sampler, const Ray &ray, bool negative, PixelSamples *px) -> uint64_t {
-                  Color3 L = integrator.Li(scene, sampler, ray);
-                  if (!L.isFinite() || L.r < 0 || L.g < 0 || L.b < 0) {
-                      px[0].addBlack(negative);
-                      return 1;
-                  }
-                  px[0].add(L, negative);
-                  return 0;
-              });
+    const Integrator *batch = nullptr;
+    if (opts.batched) {
+        std::string refusal = integrator.batchRefusal(scene);
+        if (refusal.empty())
+            batch = &integrator;
+        else if (!opts.quiet)
+            std::fprintf(stderr, "musa: one path at a time: the batched renderer does not support %s yet\n",
+                         refusal.c_str());
+    }
+    runPasses(
+        opts, cam, *prototype, uint32_t(opts.sampleBegin), uint32_t(end), {&film}, cam.filter().hasNegativeLobes(),
+        stats,
+        [&](Sampler &sampler, const Ray &ray, bool negative, PixelSamples *px) -> uint64_t {
+            return !addSample(px[0], integrator.Li(scene, sampler, ray), negative);
+        },
+        batch, &scene);
+    stats.batched = batch != nullptr;
 }
 
 void renderAuxiliary(const Scene &scene, const RenderSettings &opts, int samples, const std::vector<Film *> &films,

@@ -38,6 +38,7 @@ struct RenderStats {
     int firstInvalidX = -1, firstInvalidY = -1;  ///< a pixel (the first in scan order) with one
     bool interrupted = false;     ///< stopped before every pixel had the sampler's spp
     int passes = 0;
+    bool batched = false;         ///< the batched renderer took the samples (integrators/batch.h)
 };
 
 /// The end of the pass of the plan that sample index `s` falls in.

@@ -76,6 +76,13 @@ public:
         return true;
     }
     bool occluded(const Ray &ray) const { return accel_.occluded(ray); }
+    /// The same two queries for n rays at once, in Embree's packets (EmbreeScene).
+    void intersect(const Ray *rays, size_t n, SurfaceHit *hits, uint8_t *found, bool coherent) const {
+        accel_.intersect(rays, n, hits, found, coherent);
+        for (size_t k = 0; k < n; ++k)
+            if (found[k] && hits[k].material) hits[k].material->adjustShading(hits[k]);
+    }
+    void occluded(const Ray *rays, size_t n, uint8_t *blocked) const { accel_.occluded(rays, n, blocked); }
     const EmbreeScene &accelerator() const { return accel_; }
     /// Radiance arriving along a ray that leaves the scene in direction `dir`.
     Color3 backgroundRadiance(const Vec3f &dir) const {

@@ -1,4 +1,5 @@
 #include "shapes/embree_scene.h"
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +22,7 @@ EmbreeScene::EmbreeScene() {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("cannot create the Embree device");
     rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+    packetWidth_ = rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) ? 16 : 8;
 }
 
 EmbreeScene::~EmbreeScene() {
@@ -110,18 +112,22 @@ bool EmbreeScene::intersectIn(RTCScene scene, const std::vector<const Shape *> &
     rh.ray.mask = mask;
     rtcIntersect1(scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    fill(byGeomId, ray, rh.hit.geomID, rh.hit.instID[0], rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar, hit);
+    return true;
+}
+
+void EmbreeScene::fill(const std::vector<const Shape *> &byGeomId, const Ray &ray, unsigned geomId, unsigned instId,
+                       unsigned primId, float u, float v, float t, SurfaceHit &hit) const {
     // A hit inside an instance (InstancedMesh) names the instance in instID and the mesh's
     // own geometry (0 in its scene) in geomID.
-    unsigned id = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
-    const Shape *s = byGeomId[id];
-    hit.t = rh.ray.tfar;
+    const Shape *s = byGeomId[instId != RTC_INVALID_GEOMETRY_ID ? instId : geomId];
+    hit.t = t;
     hit.shape = s;
     hit.attributes = s->vertexAttributes();
-    hit.primId = rh.hit.primID;
-    s->fillHit(ray, rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar, hit);
+    hit.primId = primId;
+    s->fillHit(ray, primId, u, v, t, hit);
     hit.material = s->material(hit.primId);  // (fillHit may have mapped Embree's primitive to its own)
     hit.toViewer = -normalize(ray.d);
-    return true;
 }
 
 bool EmbreeScene::occludedBy(const Ray &ray, unsigned mask) const {
@@ -147,9 +153,9 @@ bool EmbreeScene::occludedBy(const Ray &ray, unsigned mask) const {
 }
 
 namespace {
-template <typename RayN>
-void setLanes(RayN &r, const Ray *rays) {
-    for (int k = 0; k < EmbreeScene::kPacket; ++k) {
+template <typename RayN, int W = EmbreeScene::kPacket>
+void setLanes(RayN &r, const Ray *rays, int n = W) {
+    for (int k = 0; k < n; ++k) {
         const Ray &ray = rays[k];
         r.org_x[k] = ray.o.x;
         r.org_y[k] = ray.o.y;
@@ -192,6 +198,84 @@ void EmbreeScene::occluded(const Ray *rays, bool *blocked) const {
     for (int k = 0; k < kPacket; ++k) valid[k] = -1;
     rtcOccluded8(valid, scene_, &ctx, &r);
     for (int k = 0; k < kPacket; ++k) blocked[k] = r.tfar[k] < 0;
+}
+
+namespace {
+template <int W>
+struct Packet;
+template <>
+struct Packet<8> {
+    using RayHit = RTCRayHit8;
+    using Ray = RTCRay8;
+    static void intersect(const int *valid, RTCScene s, RTCIntersectContext *c, RayHit *r) { rtcIntersect8(valid, s, c, r); }
+    static void occluded(const int *valid, RTCScene s, RTCIntersectContext *c, Ray *r) { rtcOccluded8(valid, s, c, r); }
+};
+template <>
+struct Packet<16> {
+    using RayHit = RTCRayHit16;
+    using Ray = RTCRay16;
+    static void intersect(const int *valid, RTCScene s, RTCIntersectContext *c, RayHit *r) { rtcIntersect16(valid, s, c, r); }
+    static void occluded(const int *valid, RTCScene s, RTCIntersectContext *c, Ray *r) { rtcOccluded16(valid, s, c, r); }
+};
+}  // namespace
+
+template <int W>
+void EmbreeScene::intersectPackets(const Ray *rays, size_t n, SurfaceHit *hits, uint8_t *found, bool coherent) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    alignas(64) typename Packet<W>::RayHit rh;
+    alignas(64) int valid[W];
+    for (size_t first = 0; first < n; first += W) {
+        const int lanes = int(std::min<size_t>(W, n - first));
+        setLanes<decltype(rh.ray), W>(rh.ray, rays + first, lanes);
+        for (int k = 0; k < W; ++k) {
+            valid[k] = k < lanes ? -1 : 0;
+            rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        Packet<W>::intersect(valid, scene_, &ctx, &rh);
+        for (int k = 0; k < lanes; ++k) {
+            const size_t i = first + size_t(k);
+            found[i] = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+            if (found[i])
+                fill(byGeomId_, rays[i], rh.hit.geomID[k], rh.hit.instID[0][k], rh.hit.primID[k], rh.hit.u[k],
+                     rh.hit.v[k], rh.ray.tfar[k], hits[i]);
+        }
+    }
+    rayCount += n;
+}
+
+template <int W>
+void EmbreeScene::occludedPackets(const Ray *rays, size_t n, uint8_t *blocked) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    alignas(64) typename Packet<W>::Ray r;
+    alignas(64) int valid[W];
+    for (size_t first = 0; first < n; first += W) {
+        const int lanes = int(std::min<size_t>(W, n - first));
+        setLanes<decltype(r), W>(r, rays + first, lanes);
+        for (int k = 0; k < W; ++k) valid[k] = k < lanes ? -1 : 0;
+        Packet<W>::occluded(valid, scene_, &ctx, &r);
+        for (int k = 0; k < lanes; ++k) blocked[first + size_t(k)] = r.tfar[k] < 0;
+    }
+    rayCount += n;
+    shadowRayCount += n;
+}
+
+void EmbreeScene::intersect(const Ray *rays, size_t n, SurfaceHit *hits, uint8_t *found, bool coherent) const {
+    if (packetWidth_ == 16)
+        intersectPackets<16>(rays, n, hits, found, coherent);
+    else
+        intersectPackets<8>(rays, n, hits, found, coherent);
+}
+
+void EmbreeScene::occluded(const Ray *rays, size_t n, uint8_t *blocked) const {
+    if (packetWidth_ == 16)
+        occludedPackets<16>(rays, n, blocked);
+    else
+        occludedPackets<8>(rays, n, blocked);
 }
 
 }  // namespace musa

@@ -53,7 +53,16 @@ public:
         ++rayCount;
         return intersectIn(scene_, byGeomId_, ray, hit, kOpaqueMask);
     }
-    /// The same two queries for kPacket rays at once, through Embree's packet traversal
+    /// Queries of n rays at once, traced in Embree's packets of packetWidth() rays: the
+    /// nearest hit of each (found[k], and hits[k] as intersect() fills it), or whether
+    /// each is blocked. `coherent` tells Embree the rays start close and run alike (camera
+    /// rays). Counted in rayCount (and shadowRayCount) like single rays.
+    void intersect(const Ray *rays, size_t n, SurfaceHit *hits, uint8_t *found, bool coherent) const;
+    void occluded(const Ray *rays, size_t n, uint8_t *blocked) const;
+    /// 16 where this machine's Embree traces 16 rays per instruction (AVX-512), else 8.
+    int packetWidth() const { return packetWidth_; }
+
+    /// The two raw queries for kPacket rays at once, through Embree's packet traversal
     /// (for the throughput probe: what a renderer tracing rays in packets could reach).
     static constexpr int kPacket = 8;
     void nearestHitDistances(const Ray *rays, float *t) const;
@@ -72,6 +81,13 @@ private:
     bool intersectIn(RTCScene scene, const std::vector<const Shape *> &byGeomId, const Ray &ray, SurfaceHit &hit,
                      unsigned mask) const;
     bool occludedBy(const Ray &ray, unsigned mask) const;
+    /// Fills `hit` from Embree's hit record of `ray`.
+    void fill(const std::vector<const Shape *> &byGeomId, const Ray &ray, unsigned geomId, unsigned instId,
+              unsigned primId, float u, float v, float t, SurfaceHit &hit) const;
+    template <int W>
+    void intersectPackets(const Ray *rays, size_t n, SurfaceHit *hits, uint8_t *found, bool coherent) const;
+    template <int W>
+    void occludedPackets(const Ray *rays, size_t n, uint8_t *blocked) const;
 
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
@@ -79,6 +95,7 @@ private:
     std::vector<const Shape *> byGeomId_, byPassGeomId_;
     bool compact_ = false;
     size_t primitives_ = 0;
+    int packetWidth_ = 8;
 };
 
 }  // namespace musa

@@ -19,7 +19,7 @@ void boundsFn(const RTCBoundsFunctionArguments *args) {
 }
 
 // Both callbacks serve single rays (N = 1, whose layout is the N-wide one's) and the packets
-// of the throughput probe (N = 8): every valid lane is one ray.
+// of the batched renderer and the throughput probe (N = 8 or 16): every valid lane is one ray.
 void intersectFn(const RTCIntersectFunctionNArguments *args) {
     auto *s = static_cast<const LocalShape *>(args->geometryUserPtr);
     const unsigned n = args->N;
