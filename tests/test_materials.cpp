@@ -63,6 +63,21 @@ const Case kCases[] = {
     {"diffuse_transmission_tinted", R"({"type": "diffusetransmission", "reflectance": [0.6, 0.2, 0.1],
                                         "transmittance": [0.1, 0.5, 0.3], "scale": 1.2})"},
     {"translucent", R"({"type": "translucent", "color": 1})"},
+    // The principled BSDF: its defaults (diffuse at roughness 0.5 under a dielectric
+    // specular), a metal, anisotropic glossy with a clearcoat, sheen and tints, rough and
+    // glossy transmission. (Burley's retro-reflection reflects more than it receives at
+    // grazing angles on a rough white surface, and the clearcoat adds to what is beneath
+    // without dimming it, as in Burley's and Mitsuba's models: the white cases here are
+    // smooth enough not to, and the coated one's base is 0.7.)
+    {"principled_default", R"({"type": "principled", "base_color": 0.8})"},
+    {"principled_metal", R"({"type": "principled", "base_color": [0.9, 0.6, 0.3], "metallic": 1, "roughness": 0.4})"},
+    {"principled_coated", R"({"type": "principled", "base_color": 0.7, "roughness": 0.3, "anisotropic": 0.7,
+                              "clearcoat": 1, "clearcoat_gloss": 0.6, "spec_tint": 0.5})"},
+    {"principled_sheen", R"({"type": "principled", "base_color": [0.9, 0.3, 0.2], "roughness": 0.2, "sheen": 1,
+                             "sheen_tint": 0.5, "specular": 0.8})"},
+    {"principled_glass", R"({"type": "principled", "base_color": 1, "spec_trans": 1, "roughness": 0.5, "eta": 1.5})"},
+    {"principled_half_glass", R"({"type": "principled", "base_color": 1, "spec_trans": 0.5, "roughness": 0.3,
+                                  "metallic": 0.2, "eta": 1.33})"},
     {"normal_mapped", R"({"type": "normal map", "normals": [0.6, 0.45, 0.9],
                           "nested": {"type": "rough_plastic", "albedo": 1, "roughness": 0.5}})"},
 };

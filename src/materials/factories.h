@@ -34,6 +34,7 @@ MaterialPtr createTwoSided(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughPlastic(const Props &p, LoadContext &ctx);
 MaterialPtr createPlastic(const Props &p, LoadContext &ctx);
 MaterialPtr createRoughDielectric(const Props &p, LoadContext &ctx);
+MaterialPtr createPrincipled(const Props &p, LoadContext &ctx);
 MaterialPtr createAdd(const Props &p, LoadContext &ctx);
 MaterialPtr createTransparent(const Props &p, LoadContext &ctx);
 MaterialPtr createDiffuseTransmission(const Props &p, LoadContext &ctx);

@@ -41,6 +41,7 @@ Registry<const Material> &registry() {
         reg.add({"rough_dielectric", "roughdielectric"}, detailed(createRoughDielectric));
         reg.add({"diffuse_transmission", "diffusetransmission"}, detailed(createDiffuseTransmission));
         reg.add({"translucent"}, detailed(createTranslucent));
+        reg.add({"principled"}, detailed(createPrincipled));
         return reg;
     }();
     return r;
