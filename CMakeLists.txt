@@ -25,6 +25,7 @@ if(MUSA_FIND_OPENVDB)
   list(APPEND CMAKE_MODULE_PATH ${MUSA_OPENVDB_MODULES})
 endif()
 find_package(OpenVDB REQUIRED)
+find_package(pugixml REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # cpp-httplib (the browser preview): Debian builds it as a library, with these flags,
@@ -49,7 +50,7 @@ if(MUSA_ASSERTIONS)
   target_compile_options(musa_lib PUBLIC -UNDEBUG)
 endif()
 target_link_libraries(musa_lib PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json
-                      OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::STB OpenVDB::openvdb
+                      OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::STB OpenVDB::openvdb pugixml::pugixml
                       ${HTTPLIB_LINK_LIBRARIES} ${CMAKE_DL_LIBS})
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/preview/preview_server.cpp PROPERTIES
                             COMPILE_OPTIONS "${HTTPLIB_CFLAGS}")

@@ -46,6 +46,8 @@ int main(int argc, char **argv) {
     render->add_flag("--strict", job.strict, "Fail (exit 3, no image written) if any sample is NaN, infinite or negative");
     const char *allowKeysHelp = "Warn about unknown scene keys and ignore them, instead of failing (scenes written for other renderers)";
     render->add_flag("--allow-unknown-keys", job.allowUnknownKeys, allowKeysHelp);
+    render->add_option("-D,--define", job.defines,
+                       "NAME=VALUE: set a Mitsuba XML scene's $NAME (over its <default>); repeat for several");
     render->add_option("--checkpoint", job.checkpointSeconds, "Write the outputs every SECONDS while rendering");
     render->add_option("--denoise", job.denoise,
                        "Also write each output denoised, as NAME_denoised.EXT: musa (the default: feature-guided non-local "

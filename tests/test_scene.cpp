@@ -564,8 +564,8 @@ std::string readFile(const std::filesystem::path &path) {
 
 /// The names docs/scene-format.md quotes: each `span`, and each "string" (the JSON
 /// examples' keys), canonical (separators as underscores).
-std::set<std::string> documentedNames() {
-    std::string doc = readFile(std::string(MUSA_SOURCE_DIR) + "/docs/scene-format.md");
+std::set<std::string> documentedNames(const char *page = "scene-format.md") {
+    std::string doc = readFile(std::string(MUSA_SOURCE_DIR) + "/docs/" + page);
     std::set<std::string> quoted;
     for (size_t a = doc.find('`'); a != std::string::npos; a = doc.find('`', a + 1)) {
         size_t b = doc.find('`', a + 1);
@@ -636,18 +636,23 @@ TEST(SceneFormatDocs, EveryRegisteredTypeIsDocumented) {
 // Every key the loader reads, in every spelling it accepts, is in docs/scene-format.md too.
 // The keys come from the source: a getter takes a key's spellings as a brace list of string
 // literals, {"max_bounces", "max_depth"} (the other such lists name types or values, which
-// are documented as well).
+// are documented as well). The Mitsuba XML importer's lists name Mitsuba's elements, types
+// and the musa keys it writes: each is in docs/mitsuba-xml.md or docs/scene-format.md.
 TEST(SceneFormatDocs, EveryKeyTheLoaderReadsIsDocumented) {
     std::set<std::string> quoted = documentedNames();
     ASSERT_FALSE(quoted.empty()) << "docs/scene-format.md not found";
+    std::set<std::string> mitsuba = documentedNames("mitsuba-xml.md");
+    ASSERT_FALSE(mitsuba.empty()) << "docs/mitsuba-xml.md not found";
     size_t keys = 0;
     for (const auto &e : std::filesystem::recursive_directory_iterator(std::string(MUSA_SOURCE_DIR) + "/src")) {
         std::string ext = e.path().extension().string();
         if (ext != ".cpp" && ext != ".h") continue;
         for (const std::string &k : braceListStrings(readFile(e.path()))) {
             ++keys;
-            EXPECT_TRUE(quoted.count(canonicalName(k)))
-                << "\"" << k << "\" (" << e.path().filename().string() << ") is not in docs/scene-format.md";
+            const bool importer = e.path().filename() == "mitsuba_xml.cpp";
+            EXPECT_TRUE(quoted.count(canonicalName(k)) || (importer && mitsuba.count(canonicalName(k))))
+                << "\"" << k << "\" (" << e.path().filename().string() << ") is not in docs/scene-format.md"
+                << (importer ? " nor docs/mitsuba-xml.md" : "");
         }
     }
     EXPECT_GT(keys, 200u);  // (the scan finds the getters' lists)

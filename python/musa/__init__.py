@@ -329,10 +329,12 @@ def _print_progress(done: int, total: int, elapsed: float) -> bool:
 
 
 @_scene_errors
-def load_file(path: PathLike, allow_unknown_keys: bool = False) -> Scene:
-    """Loads a darts JSON scene file. Unknown keys are errors, as on the command line,
-    unless allow_unknown_keys (then they are warnings: Scene.warnings)."""
-    return Scene(_musa.load_file(os.fspath(path), allow_unknown_keys))
+def load_file(path: PathLike, allow_unknown_keys: bool = False, **parameters: Any) -> Scene:
+    """Loads a scene file: darts JSON, or Mitsuba 3 XML (by the .xml extension; see
+    docs/mitsuba-xml.md). Unknown keys are errors, as on the command line, unless
+    allow_unknown_keys (then they are warnings: Scene.warnings). Keyword arguments set a
+    Mitsuba scene's $parameters over its <default>s (``musa render -D name=value``)."""
+    return Scene(_musa.load_file(os.fspath(path), allow_unknown_keys, {k: str(v) for k, v in parameters.items()}))
 
 
 @_scene_errors

@@ -7,6 +7,7 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/function.h>
+#include <nanobind/stl/map.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
@@ -286,10 +287,11 @@ nb::dict recordDict(const musa::RenderPart &p) {
     return d;
 }
 
-musa::LoadOptions loadOptions(bool allowUnknownKeys) {
+musa::LoadOptions loadOptions(bool allowUnknownKeys, std::map<std::string, std::string> parameters = {}) {
     musa::LoadOptions lo;
     lo.printWarnings = false;  // (the Python side shows Scene.warnings)
     lo.allowUnknownKeys = allowUnknownKeys;
+    lo.parameters = std::move(parameters);
     return lo;
 }
 
@@ -315,11 +317,11 @@ NB_MODULE(_musa, m) {
 
     m.def(
         "load_file",
-        [](const std::string &path, bool allowUnknownKeys) {
+        [](const std::string &path, bool allowUnknownKeys, std::map<std::string, std::string> parameters) {
             nb::gil_scoped_release release;
-            return PyScene(musa::Job::fromFile(path, loadOptions(allowUnknownKeys)));
+            return PyScene(musa::Job::fromFile(path, loadOptions(allowUnknownKeys, std::move(parameters))));
         },
-        "path"_a, "allow_unknown_keys"_a = false);
+        "path"_a, "allow_unknown_keys"_a = false, "parameters"_a = std::map<std::string, std::string>());
     m.def(
         "load_text",
         [](const std::string &text, const std::string &filename, bool allowUnknownKeys) {

@@ -197,7 +197,10 @@ def worst_z(a, b):
     va, vb = a.var(axis=0, ddof=1) / len(a), b.var(axis=0, ddof=1) / len(b)
     lit = (ma > 0) & (mb > 0)
     assert lit.sum() > 0.9 * len(ma), "the scene came out dark"
-    return float(np.max(np.abs(ma - mb)[lit] / np.sqrt(va + vb)[lit]))
+    # (A floor of 1e-5 of the value under the error: a block of sky alone has no noise, and
+    # the renderers' rounding of the same constant differs in the last bits.)
+    floor = (1e-5 * (ma + mb)) ** 2
+    return float(np.max(np.abs(ma - mb)[lit] / np.sqrt(va + vb + floor)[lit]))
 
 
 # The errors come from 8 seeds each (Welch: about 14 degrees of freedom), so z has the tails
@@ -233,3 +236,22 @@ def test_the_comparison_sees_a_ply_shaded_flat(tmp_path):
     flat_scene = dict(d, shapes=[(k, flat if k == "ply" else s, p) for k, s, p in d["shapes"]])
     z = worst_z(render_musa(flat_scene, 0.7), render_mitsuba(d, 0.7))
     assert z > Z_BOUND, f"flat shading went unseen (worst block {z:.1f} standard errors)"
+
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+XML_SCENES = ["contact.xml", "materials.xml"]
+
+
+@pytest.mark.parametrize("name", XML_SCENES)
+def test_mitsuba_xml_scenes_render_as_mitsuba_renders_them(name):
+    """musa's Mitsuba XML importer against Mitsuba 3 reading the same file (scenes/mitsuba):
+    each at 64x48 through its $width and $height, 32 spp, 8 seeds each."""
+    path = os.path.join(ROOT, "scenes", "mitsuba", name)
+    params = {"width": W, "height": H, "spp": SPP}
+    ours = musa.load_file(path, **params)
+    theirs = mi.load_file(path, **params)
+    a = np.array([blocks(ours.render(seed=100 + s)) for s in range(SEEDS)])
+    b = np.array([blocks(np.array(mi.render(theirs, seed=100 + s))) for s in range(SEEDS)])
+    assert abs(a.mean() / b.mean() - 1) < 0.01, f"{name}: means {a.mean():.4f} and {b.mean():.4f}"
+    z = worst_z(a, b)
+    assert z < Z_BOUND, f"{name}: a block differs by {z:.1f} standard errors"

@@ -198,6 +198,12 @@ int runRenderJob(const RenderJob &job) {
         LoadOptions lo;
         lo.printWarnings = !job.quiet;
         lo.allowUnknownKeys = job.allowUnknownKeys;
+        for (const std::string &d : job.defines) {
+            const size_t eq = d.find('=');
+            if (eq == std::string::npos || eq == 0)
+                throw std::runtime_error("-D " + d + ": expected NAME=VALUE (a Mitsuba XML scene's parameter)");
+            lo.parameters[d.substr(0, eq)] = d.substr(eq + 1);
+        }
         auto loadStart = std::chrono::steady_clock::now();
         Job render = Job::fromFile(job.scenePath, lo);
         const Scene &scene = render.scene();

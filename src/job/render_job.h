@@ -22,6 +22,7 @@ struct RenderJob {
     bool quiet = false;
     bool strict = false;
     bool allowUnknownKeys = false;     ///< unknown scene keys are warnings, not errors
+    std::vector<std::string> defines;  ///< "name=value": a Mitsuba XML scene's $parameters (-D)
     double checkpointSeconds = 0;      ///< 0: no periodic checkpoints
     std::string resume;                ///< EXR to continue from, or ""
     std::string denoise;               ///< "" or musa, oidn, auto (job/denoising.h): also OUTPUT_denoised.EXT

@@ -7,10 +7,12 @@
 #include <fstream>
 #include <sstream>
 #include "cameras/registry.h"
+#include "core/image.h"
 #include "core/resources.h"
 #include "integrators/integrator.h"
 #include "integrators/registry.h"
 #include "lights/registry.h"
+#include "loader/mitsuba_xml.h"
 #include "loader/scene_builder.h"
 #include "loader/surfaces.h"
 #include "materials/factories.h"
@@ -271,6 +273,10 @@ LoadedScene loadSceneFromString(const std::string &text, const std::string &file
     src->dir = std::filesystem::absolute(std::filesystem::path(filename)).parent_path();
     src->printWarnings = opts.printWarnings;
     src->allowUnknownKeys = opts.allowUnknownKeys;
+    if (fileExtension(filename) == ".xml") {  // a Mitsuba 3 scene
+        json doc = translateMitsubaXml(text, filename, opts.parameters, *src);
+        return buildScene(doc, src);
+    }
     json doc = parseJson(text, filename);
     return buildScene(doc, src);
 }

@@ -1,5 +1,6 @@
 // Reads a darts-style JSON scene file into a render-ready Scene.
 #pragma once
+#include <map>
 #include <memory>
 #include <string>
 #include "params/props.h"
@@ -10,6 +11,8 @@ namespace musa {
 struct LoadOptions {
     bool printWarnings = true;      ///< warnings also go to stderr
     bool allowUnknownKeys = false;  ///< unknown keys are warnings (and ignored), not errors
+    /// A Mitsuba XML scene's $parameters (-D name=value), over its <default>s.
+    std::map<std::string, std::string> parameters = {};
 };
 
 /// A scene file's bytes; SceneError naming the file if it is missing, a folder or unreadable.

@@ -8,7 +8,13 @@
 namespace musa {
 
 std::string SceneSource::where(const JsonPath &path, bool atKey) const {
-    std::string name = std::filesystem::path(filename).filename().string();
+    if (!origins.empty()) {
+        for (size_t n = path.size() + 1; n-- > 0;) {
+            auto it = origins.find(formatJsonPath(JsonPath(path.begin(), path.begin() + ptrdiff_t(n))));
+            if (it != origins.end()) return it->second;
+        }
+        return filename;
+    }
     if (auto off = locateJsonPath(text, path, atKey)) {
         auto [line, col] = lineColumn(text, *off);
         return filename + ":" + std::to_string(line) + ":" + std::to_string(col);

@@ -8,6 +8,7 @@
 // otherwise silently render something else), or a warning where the user allows them.
 #pragma once
 #include <filesystem>
+#include <map>
 #include <initializer_list>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -39,6 +40,10 @@ struct SceneSource {
     /// Every file the scene reads besides itself (resolved), in order: what a render on
     /// another machine needs with it (Scene::files).
     mutable std::vector<std::string> files;
+    /// For a scene translated into JSON (a Mitsuba XML file, loader/mitsuba_xml.h): the
+    /// "file:line:col" of the element each JSON path (formatJsonPath) came from; where()
+    /// names the one of the longest prefix of the path. Empty for JSON scenes.
+    std::map<std::string, std::string> origins;
 
     /// "file:line:col" for a path (just "file" if it cannot be located).
     std::string where(const JsonPath &path, bool atKey = false) const;

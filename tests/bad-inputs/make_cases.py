@@ -21,6 +21,13 @@ def case(name, text, expect):
         f.write(text)
 
 
+def xml_case(name, text, expect):
+    """A Mitsuba 3 XML scene (the importer, loader/mitsuba_xml.cpp)."""
+    cases.append((name + ".xml", expect))
+    with open(os.path.join(HERE, name + ".xml"), "w") as f:
+        f.write(text)
+
+
 def data(name, content):
     path = os.path.join(HERE, "data", name)
     os.makedirs(os.path.dirname(path), exist_ok=True)
@@ -336,6 +343,30 @@ case("material_anisotropy_range", '{' + CAM + ', "materials": [{"name": "m", "ty
 case("nesting_too_deep", surf('{"type": "sphere", "material": {"type": "lambertian", "albedo": ' +
                               '{"type": "mix", "a": ' * 300 + '0.5' + '}' * 300 + '}}'),
      "nesting_too_deep.json:1:5405: nested more than 256 levels deep")
+
+# Mitsuba 3 XML: malformed, unknown elements and types, cycles, bad values.
+XS = ('<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/>'
+      '<integer name="height" value="8"/></film></sensor>%s</scene>')
+xml_case("xml_malformed", '<scene version="3.0.0"><shape type="sphere"></scene>', "xml_malformed.xml:1:")
+xml_case("xml_not_a_scene", '<shape type="sphere"/>', "expected a <scene> element at the top")
+xml_case("xml_unknown_element", XS % '<shapes type="sphere"/>', 'unknown element <shapes> (did you mean "shape"?)')
+xml_case("xml_unknown_bsdf", XS % '<shape type="sphere"><bsdf type="difuse"/></shape>',
+         'unsupported BSDF type "difuse" (did you mean "diffuse"?)')
+xml_case("xml_ref_cycle", XS % '<bsdf type="twosided" id="a"><ref id="b"/></bsdf><bsdf type="twosided" id="b">'
+         '<ref id="a"/></bsdf><shape type="sphere"><ref id="a"/></shape>', "refers to itself through <ref>s")
+xml_case("xml_include_cycle", XS % '<include filename="xml_include_cycle.xml"/>', "includes itself")
+xml_case("xml_missing_parameter", XS % '<shape type="sphere"><float name="radius" value="$r"/></shape>',
+         "no value for $r (give it with -D r=... or a <default>)")
+xml_case("xml_bad_number", XS % '<shape type="sphere"><float name="radius" value="one"/></shape>',
+         'expected a number, got "one"')
+xml_case("xml_negative_radius", XS % '<shape type="sphere"><float name="radius" value="-1"/></shape>',
+         "expected a positive radius")
+xml_case("xml_huge_film", XS.replace('value="8"', 'value="99999999"', 1) % '', "resolution")
+xml_case("xml_no_sensor", '<scene version="3.0.0"><shape type="sphere"/></scene>', "the scene has no <sensor>")
+xml_case("xml_duplicate_id", XS % '<bsdf type="diffuse" id="a"/><bsdf type="diffuse" id="a"/>',
+         'a second element with id "a"')
+xml_case("xml_missing_mesh", XS % '<shape type="obj"><string name="filename" value="nowhere.obj"/></shape>',
+         "nowhere.obj")
 
 with open(os.path.join(HERE, "expected.tsv"), "w") as f:
     f.write("# scene\texpected substring of its one-line error\n")

@@ -1,5 +1,5 @@
 # libFuzzer targets (clang only: the `asan` preset builds them).
-foreach(t fuzz_scene fuzz_obj fuzz_ply fuzz_image fuzz_part)
+foreach(t fuzz_scene fuzz_obj fuzz_ply fuzz_image fuzz_part fuzz_xml)
   add_executable(${t} ${t}.cpp)
   target_compile_options(${t} PRIVATE -Wall -Wextra)
   target_link_libraries(${t} PRIVATE musa_lib)

@@ -6,13 +6,18 @@ root="$(cd "$(dirname "$0")/../.." && pwd)"
 musa="${1:-$root/build/release/musa}"
 out="$root/tests/fuzz/corpus"
 # Inputs that once crashed a target (regression_*) are kept.
-mkdir -p "$out"/{scene,obj,ply,image,part}
+mkdir -p "$out"/{scene,obj,ply,image,part,xml}
 find "$out" -type f ! -name 'regression_*' -delete
 cd "$root"
 
 # Scenes: every example scene and every bad input.
 for f in $(find scenes -name '*.json' | sort) tests/bad-inputs/*.json; do
   cp "$f" "$out/scene/$(echo "$f" | tr '/' '_')"
+done
+
+# Mitsuba XML: the example scenes and the bad ones.
+for f in scenes/mitsuba/*.xml tests/bad-inputs/*.xml; do
+  cp "$f" "$out/xml/$(echo "$f" | tr '/' '_')"
 done
 
 # Meshes under 64 KiB, and the bad OBJ files.
