@@ -393,7 +393,8 @@ private:
     /// those in `skip`; values given as nested textures become texture objects.
     void copyValues(Plugin &p, json &out, const std::string &at, std::initializer_list<const char *> skip = {}) {
         for (auto &[name, v] : p.values) {
-            if (std::find_if(skip.begin(), skip.end(), [&](const char *s) { return name == s; }) != skip.end()) continue;
+            const std::string &key = name;  // (clang 14 cannot capture a structured binding)
+            if (std::find_if(skip.begin(), skip.end(), [&](const char *s) { return key == s; }) != skip.end()) continue;
             out[name] = v.first;
             note(at + "." + name, v.second);
         }
@@ -557,10 +558,12 @@ private:
         };
         const std::string &t = p.type;
         auto leftover = [&](std::initializer_list<const char *> known) {
-            for (auto &[name, v] : p.values)
-                if (std::find_if(known.begin(), known.end(), [&](const char *k) { return name == k; }) == known.end())
+            for (auto &[name, v] : p.values) {
+                const std::string &key = name;  // (clang 14 cannot capture a structured binding)
+                if (std::find_if(known.begin(), known.end(), [&](const char *k) { return key == k; }) == known.end())
                     fail(v.second, "unknown property \"" + name + "\" of a " + t + " shape" +
                                        didYouMean(name, std::vector<std::string>(known.begin(), known.end())));
+            }
         };
         if (t == "obj" || t == "ply") {
             leftover({"filename", "face_normals"});
