@@ -34,9 +34,7 @@ struct XmlFile {
 class Translator {
 public:
     Translator(const std::string &filename, const XmlParameters &params, SceneSource &src)
-        : params_(params), src_(src), dir_(std::filesystem::absolute(filename).parent_path()) {
-        (void)filename;
-    }
+        : params_(params), src_(src), dir_(std::filesystem::absolute(filename).parent_path()) {}
 
     json translate(const std::string &text, const std::string &filename) {
         const XmlFile &f = parse(text, filename);
@@ -278,22 +276,15 @@ private:
                 if (!mat.inverse()) fail(op, "the matrix is singular");
                 step = Transform::fromMatrix(mat);
             } else if (kind == "lookat") {
-                Vec3f o = toVec(vecAttr(op, "origin")), target = toVec(vecAttr(op, "target"));
-                Vec3f up = op.attribute("up") ? toVec(vecAttr(op, "up")) : Vec3f(0, 1, 0);
-                Vec3f dir = normalize(target - o);
-                if (!(length(target - o) > 0)) fail(op, "<lookat> origin and target are the same point");
-                Vec3f left = cross(normalize(up), dir);
-                if (!(length(left) > 1e-6f)) fail(op, "<lookat> up is parallel to the view direction");
-                left = normalize(left);
-                Vec3f newUp = cross(dir, left);
-                Mat4 mat = Mat4::identity();
-                for (int i = 0; i < 3; ++i) {
-                    mat.m[i][0] = left[i];
-                    mat.m[i][1] = newUp[i];
-                    mat.m[i][2] = dir[i];
-                    mat.m[i][3] = o[i];
+                // Mitsuba's frame looks along +z with +x to the left; musa's look-at along -z
+                // with +x to the right: the same frame, turned half a turn about y.
+                const Vec3f o = toVec(vecAttr(op, "origin")), target = toVec(vecAttr(op, "target"));
+                const Vec3f up = op.attribute("up") ? toVec(vecAttr(op, "up")) : Vec3f(0, 1, 0);
+                try {
+                    step = Transform::lookAt(o, target, up) * Transform::scale(Vec3f(-1, 1, -1));
+                } catch (const std::invalid_argument &e) {
+                    fail(op, std::string("<lookat>: ") + e.what());
                 }
-                step = Transform::fromMatrix(mat);
             } else {
                 fail(op, "unknown transform operation <" + kind + ">" +
                              didYouMean(kind, {"translate", "rotate", "scale", "matrix", "lookat"}));
@@ -479,8 +470,6 @@ private:
             b["type"] = t == "dielectric" ? "dielectric" : t == "thindielectric" ? "thin_dielectric" : "rough_dielectric";
             ensure("int_ior", "bk7");
             ensure("ext_ior", "air");
-            rename(b, at, "specular_reflectance", "reflectance");
-            rename(b, at, "specular_transmittance", "transmittance");
             if (t == "roughdielectric") roughDefaults(b);
         } else if (t == "plastic" || t == "roughplastic") {
             b["type"] = t == "plastic" ? "plastic" : "rough_plastic";
@@ -502,13 +491,6 @@ private:
         if (!b.contains("distribution")) b["distribution"] = "beckmann";
         if (!b.contains("alpha") && !b.contains("alpha_u")) b["alpha"] = 0.1;
     }
-    void rename(json &b, const std::string &at, const char *from, const char *to) {
-        if (!b.contains(from)) return;
-        b[to] = b[from];
-        b.erase(from);
-        if (auto it = src_.origins.find(at + "." + from); it != src_.origins.end()) src_.origins[at + "." + to] = it->second;
-    }
-
     /// The shape's material: its area emitter, else its BSDF, else Mitsuba's default.
     json shapeMaterial(Plugin &p, const std::string &at) {
         pugi::xml_node bsdf, emitter;
@@ -548,7 +530,6 @@ private:
             p.values.erase(key);
         };
         flagOff("flip_normals");
-        const std::string at = "surfaces[" + std::to_string(surfaces.size()) + "]";
         auto emit = [&](json s, const Transform &xf) {
             const std::string here = "surfaces[" + std::to_string(surfaces.size()) + "]";
             note(here, n);
@@ -596,7 +577,6 @@ private:
             fail(n, "unsupported shape type \"" + t + "\"" +
                         didYouMean(t, {"obj", "ply", "sphere", "rectangle", "disk", "cube"}));
         }
-        (void)at;
     }
 
     void writeEmitter(pugi::xml_node n, json &doc) {

@@ -1,12 +1,18 @@
-// libFuzzer target: JSON scene text -> scene objects (loading, validation, Embree build),
-// without rendering. Relative paths resolve against scenes/, so seed scenes find their
-// meshes and textures. Any exception is a clean rejection; a crash, sanitizer report,
+// libFuzzer target: scene text -> scene objects (loading, validation, Embree build),
+// without rendering. Built twice: fuzz_scene reads the text as darts JSON, fuzz_xml (with
+// MUSA_FUZZ_SCENE naming an .xml file) as Mitsuba 3 XML, through the importer. Relative
+// paths resolve against the named file's folder, so seed scenes find their meshes,
+// textures and includes. Any exception is a clean rejection; a crash, sanitizer report,
 // hang or leak is a bug.
 #include <cstdint>
 #include <exception>
 #include <string>
 #include "core/resources.h"
 #include "loader/loader.h"
+
+#ifndef MUSA_FUZZ_SCENE
+#define MUSA_FUZZ_SCENE MUSA_SOURCE_DIR "/scenes/fuzz-input.json"
+#endif
 
 extern "C" int LLVMFuzzerInitialize(int *, char ***) {
     musa::setMemoryLimit(uint64_t(256) << 20);  // big allocations are refused, not fuzzed
@@ -18,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     musa::LoadOptions opts;
     opts.printWarnings = false;
     try {
-        auto scene = musa::loadSceneFromString(text, MUSA_SOURCE_DIR "/scenes/fuzz-input.json", opts);
+        auto scene = musa::loadSceneFromString(text, MUSA_FUZZ_SCENE, opts);
     } catch (const std::exception &) {
     }
     return 0;
