@@ -26,6 +26,9 @@ if(MUSA_FIND_OPENVDB)
 endif()
 find_package(OpenVDB REQUIRED)
 find_package(pugixml REQUIRED)
+# tinygltf (glTF scenes): Debian's header, whose implementation src/loader/tiny_gltf.cpp
+# compiles (so that the sanitizers and the fuzzer see it).
+find_path(MUSA_TINYGLTF_INCLUDE tiny_gltf.h REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # cpp-httplib (the browser preview): Debian builds it as a library, with these flags,

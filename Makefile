@@ -24,9 +24,10 @@ TSAN_SKIP := HeterogeneousMedium.ReadsOpenVdbGrids
 VENV     := build/venv
 PY_PINS  := scikit-build-core==1.2.1 nanobind==3.1.0 numpy==2.4.6 pyoidn==2.5.1.0
 # What the tests add: pytest, matplotlib (the examples), Mitsuba 3 (the comparisons),
-# Playwright (drives Debian's chromium in the preview's browser test; it downloads no browser), Ray
+# Playwright (drives Debian's chromium in the preview's browser test; it downloads no browser), pygltflib
+# (builds the glTF files of the importer's tests), Ray
 # (the distributed driver, python/musa/ray.py).
-PY_TEST_PINS := pytest==9.2.0 matplotlib==3.11.2 mitsuba==3.9.1 drjit==1.5.0 playwright==1.58.0
+PY_TEST_PINS := pytest==9.2.0 matplotlib==3.11.2 mitsuba==3.9.1 drjit==1.5.0 playwright==1.58.0 pygltflib==1.16.5
 # Ray alone may fail to install (no wheel for a platform): its tests then skip, saying so.
 PY_RAY_PIN   := ray==2.61.0
 

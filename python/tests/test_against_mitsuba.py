@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import musa
+from noise import Z_BOUND, blocks, worst_z
 
 import mitsuba as mi  # (make test installs it into build/venv)
 mi.set_variant("scalar_rgb")
@@ -174,11 +175,6 @@ def mitsuba_scene(d, albedo):
     return scene
 
 
-def blocks(img):
-    g = img.mean(axis=2)[: H // B * B, : W // B * B]
-    return g.reshape(H // B, B, W // B, B).mean(axis=(1, 3)).ravel()
-
-
 def render_musa(d, albedo):
     scene = musa.load_dict(musa_scene(d, albedo))
     return np.array([blocks(scene.render(seed=100 + s)) for s in range(SEEDS)])
@@ -189,24 +185,6 @@ def render_mitsuba(d, albedo):
     # understated their error several times over.)
     scene = mi.load_dict(mitsuba_scene(d, albedo))
     return np.array([blocks(np.array(mi.render(scene, seed=100 + s))) for s in range(SEEDS)])
-
-
-def worst_z(a, b):
-    """The largest |difference of means| / standard error over the blocks lit in both."""
-    ma, mb = a.mean(axis=0), b.mean(axis=0)
-    va, vb = a.var(axis=0, ddof=1) / len(a), b.var(axis=0, ddof=1) / len(b)
-    lit = (ma > 0) & (mb > 0)
-    assert lit.sum() > 0.9 * len(ma), "the scene came out dark"
-    # (A floor of 1e-5 of the value under the error: a block of sky alone has no noise, and
-    # the renderers' rounding of the same constant differs in the last bits.)
-    floor = (1e-5 * (ma + mb)) ** 2
-    return float(np.max(np.abs(ma - mb)[lit] / np.sqrt(va + vb + floor)[lit]))
-
-
-# The errors come from 8 seeds each (Welch: about 14 degrees of freedom), so z has the tails
-# of Student's t, not of a normal: over 48 blocks at a 1e-3 chance of a false alarm (Sidak),
-# the bound is t(14) at 1 - 1e-3 / 96, about 5.7.
-Z_BOUND = 5.7
 
 
 @pytest.mark.parametrize("make", [box_on_a_plane, sphere_against_a_wall, ply_sphere_on_a_plane,

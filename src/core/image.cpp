@@ -193,8 +193,8 @@ Image readHdr(const std::string &bytes) {
 }
 
 /// PNG, JPEG and BMP through stb_image (recognised by their magic bytes; stb's other
-/// decoders are not used).
-Image readStb(const std::string &bytes, bool raw) {
+/// decoders are not used). With `alpha`, the alpha channel too (1 where there is none).
+Image readStb(const std::string &bytes, bool raw, Image *alpha = nullptr) {
     auto magic = [&](const char *m, size_t n) { return bytes.size() >= n && std::memcmp(bytes.data(), m, n) == 0; };
     bool png = magic("\x89PNG\r\n\x1a\n", 8), jpeg = magic("\xff\xd8\xff", 3), bmp = magic("BM", 2);
     if (!png && !jpeg && !bmp) throw std::runtime_error("not a PNG, JPEG, BMP, HDR, EXR or PFM image");
@@ -213,13 +213,19 @@ Image readStb(const std::string &bytes, bool raw) {
     if (!stbi_info_from_memory(buf, len, &w, &h, &n))
         throw std::runtime_error(std::string("cannot decode image: ") + stbi_failure_reason());
     checkImageSize(w, h);
-    std::unique_ptr<unsigned char, void (*)(void *)> data(stbi_load_from_memory(buf, len, &w, &h, &n, 3), stbi_image_free);
+    const int nc = alpha ? 4 : 3;
+    std::unique_ptr<unsigned char, void (*)(void *)> data(stbi_load_from_memory(buf, len, &w, &h, &n, nc), stbi_image_free);
     if (!data) throw std::runtime_error(std::string("cannot decode image: ") + stbi_failure_reason());
     float lut[256];
     for (int i = 0; i < 256; ++i) lut[i] = raw ? i / 255.0f : srgbToLinear(i / 255.0f);
     Image img(w, h);
     const unsigned char *p = data.get();
-    for (size_t i = 0; i < size_t(w) * h; ++i) img.pixels()[i] = Color3(lut[p[3 * i]], lut[p[3 * i + 1]], lut[p[3 * i + 2]]);
+    for (size_t i = 0; i < size_t(w) * h; ++i)
+        img.pixels()[i] = Color3(lut[p[nc * i]], lut[p[nc * i + 1]], lut[p[nc * i + 2]]);
+    if (alpha) {
+        *alpha = Image(w, h);
+        for (size_t i = 0; i < size_t(w) * h; ++i) alpha->pixels()[i] = Color3(p[4 * i + 3] / 255.0f);
+    }
     return img;
 }
 
@@ -260,6 +266,10 @@ Image Image::decode(const std::string &bytes, const std::string &ext, bool raw) 
     if (ext == ".pfm") return readPfm(bytes);
     if (ext == ".hdr" || ext == ".pic") return readHdr(bytes);
     return readStb(bytes, raw);
+}
+
+Image Image::decodeWithAlpha(const std::string &bytes, bool raw, Image &alpha) {
+    return readStb(bytes, raw, &alpha);
 }
 
 Image Image::read(const std::string &path, bool raw) {

@@ -26,6 +26,9 @@ public:
     /// Decodes image file bytes; the format is recognised by its magic bytes, else by
     /// `ext` (".exr", ".pfm", ".hdr", ".png", ...). Throws std::runtime_error.
     static Image decode(const std::string &bytes, const std::string &ext, bool raw = false);
+    /// Decodes a PNG, JPEG or BMP file's bytes with its alpha channel, which goes into
+    /// `alpha` as grey (never sRGB-decoded; 1 where the file has none).
+    static Image decodeWithAlpha(const std::string &bytes, bool raw, Image &alpha);
     /// Writes by extension (.exr linear float, .png/.jpg sRGB 8-bit clamped, .hdr, .pfm).
     /// The file is written to a temporary name and renamed, so an existing image
     /// is replaced only by a complete one. `exposure` (stops) scales PNG output only.

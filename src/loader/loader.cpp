@@ -12,6 +12,7 @@
 #include "integrators/integrator.h"
 #include "integrators/registry.h"
 #include "lights/registry.h"
+#include "loader/gltf.h"
 #include "loader/mitsuba_xml.h"
 #include "loader/scene_builder.h"
 #include "loader/surfaces.h"
@@ -275,6 +276,10 @@ LoadedScene loadSceneFromString(const std::string &text, const std::string &file
     src->allowUnknownKeys = opts.allowUnknownKeys;
     if (fileExtension(filename) == ".xml") {  // a Mitsuba 3 scene
         json doc = translateMitsubaXml(text, filename, opts.parameters, *src);
+        return buildScene(doc, src);
+    }
+    if (fileExtension(filename) == ".gltf" || fileExtension(filename) == ".glb") {  // a glTF 2.0 scene
+        json doc = gltfSceneJson(text, filename, *src);
         return buildScene(doc, src);
     }
     json doc = parseJson(text, filename);

@@ -81,6 +81,11 @@ const Medium *SceneBuilder::medium(const Props &p, Keys keys) {
     p.failAt(at, "expected a medium name or an object, got " + describeJson(*v));
 }
 
+void SceneBuilder::provideImage(const std::string &name, bool raw, std::shared_ptr<const Image> img) {
+    if (name.find('#') == std::string::npos) throw std::logic_error("a provided image's name must hold a '#'");
+    images_[name + (raw ? "#raw" : "")] = std::move(img);
+}
+
 std::shared_ptr<const Image> SceneBuilder::imageFile(const std::string &resolved, bool raw) {
     std::string key = resolved + (raw ? "#raw" : "");
     auto it = images_.find(key);
@@ -93,6 +98,8 @@ std::shared_ptr<const Image> SceneBuilder::imageFile(const std::string &resolved
 
 std::shared_ptr<const Image> SceneBuilder::image(const Props &p, Keys keys, bool raw) {
     std::string written = p.getString(keys);
+    auto provided = images_.find(written + (raw ? "#raw" : ""));  // (by a name no file has)
+    if (provided != images_.end() && written.find('#') != std::string::npos) return provided->second;
     std::string resolved = source->resolve(written).string();
     if (!std::filesystem::exists(resolved))
         p.fail("file \"" + written + "\" not found (looked for " + resolved + ")", keys);

@@ -2,6 +2,7 @@
 // media, loaded images, OBJ files read once for all their uses. Implements the
 // LoadContext the type factories resolve their references through.
 #pragma once
+#include <list>
 #include <map>
 #include <memory>
 #include <string>
@@ -24,6 +25,11 @@ public:
     const Medium *medium(const Props &p, Keys keys) override;
     std::shared_ptr<const Image> image(const Props &p, Keys keys, bool raw) override;
     std::shared_ptr<const Image> imageFile(const std::string &resolved, bool raw) override;
+    /// An image that is not a file of its own (one a glTF file embeds) under a name its
+    /// textures' "filename" gives, so the image texture reads it as it reads files. The
+    /// name holds a '#' ("model.glb#images[2]"), which keeps it apart from files and out of
+    /// the scene's list of files.
+    void provideImage(const std::string &name, bool raw, std::shared_ptr<const Image> img);
 
     std::shared_ptr<SceneSource> source;
     std::map<std::string, MaterialPtr> namedMaterials;
@@ -53,6 +59,9 @@ public:
     std::map<std::string, int> meshFileUses;
     bool instancing = true;
     std::map<std::string, std::shared_ptr<SharedMesh>> sharedMeshes;
+    /// JSON that importers made for the factories (a glTF file's materials and lights):
+    /// kept for the scene's load, as Props point into it.
+    std::list<json> madeJson;
 
 private:
     std::map<std::string, std::shared_ptr<const Image>> images_;

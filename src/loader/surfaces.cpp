@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 #include "core/image.h"
+#include "loader/gltf.h"
 #include "loader/scene_builder.h"
 #include "params/names.h"
 #include "lights/registry.h"
@@ -295,6 +296,7 @@ const SurfaceRegistry &surfaceRegistry() {
         reg.add({"disk"}, surface(loadDisk));
         reg.add({"triangle"}, surface(loadTriangle));
         reg.add({"mesh"}, surface(loadMesh));
+        reg.add({"gltf", "glb"}, surface(loadGltfSurface));
         reg.add({"group", "bbh"}, surface(loadGroup));
         reg.add({"constant_medium"}, surface(loadConstantMedium));
         return reg;

@@ -3,7 +3,8 @@
 // 3's `principled` parameters and defaults: base_color (0.5), roughness (0.5), anisotropic
 // (0), metallic (0), spec_trans (0), eta (1.5, or from specular: eta = 2 / (1 -
 // sqrt(0.08 specular)) - 1), spec_tint (0), sheen (0), sheen_tint (0), clearcoat (0),
-// clearcoat_gloss (0); every parameter may be a texture. Its lobes, weighted as Burley's:
+// clearcoat_gloss (0), and Blender's and glTF's emission (0: radiance leaving both sides of an
+// opaque surface, the front of a transmissive one); every parameter may be a texture. Its lobes, weighted as Burley's:
 //   diffuse   (1 - metallic)(1 - spec_trans) base/pi (f_diff + f_retro), Burley's diffuse
 //             with the retro-reflection of rough surfaces (which, as in Disney's and
 //             Mitsuba's model, reflects a little more than it receives at grazing angles
@@ -74,12 +75,23 @@ class Principled final : public Material {
 public:
     struct Params {
         TexturePtr baseColor, roughness, anisotropic, metallic, specTrans, specTint, sheen, sheenTint, clearcoat,
-            clearcoatGloss;
+            clearcoatGloss, emission;
         float eta = 1.5f;
     };
-    explicit Principled(Params p) : p_(std::move(p)), transmissive_(!isZero(p_.specTrans)) {}
+    explicit Principled(Params p)
+        : p_(std::move(p)), transmissive_(!isZero(p_.specTrans)), emissive_(!isZero(p_.emission)) {}
 
     bool twoSided() const override { return !transmissive_; }
+
+    // Emission leaves both sides of an opaque (two-sided) surface, the front of a
+    // transmissive one.
+    Color3 emitted(const SurfaceHit &h, const Vec3f &wo) const override {
+        return emissive_ && (!transmissive_ || wo.z > 0) ? p_.emission->eval(h) : Color3(0);
+    }
+    bool isEmissive() const override { return emissive_; }
+    Color3 emittedAverage() const override {
+        return emissive_ ? p_.emission->average() * (transmissive_ ? 1.0f : 2.0f) : Color3(0);
+    }
 
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
         if (wo.z == 0) return false;
@@ -269,7 +281,7 @@ private:
     }
 
     Params p_;
-    bool transmissive_;
+    bool transmissive_, emissive_;
 };
 
 }  // namespace
@@ -286,6 +298,7 @@ MaterialPtr createPrincipled(const Props &p, LoadContext &ctx) {
     q.sheenTint = ctx.texture(p, {"sheen_tint"}, Color3(0));
     q.clearcoat = ctx.texture(p, {"clearcoat"}, Color3(0));
     q.clearcoatGloss = ctx.texture(p, {"clearcoat_gloss"}, Color3(0));
+    q.emission = ctx.texture(p, {"emission"}, Color3(0));
     if (p.has({"eta"}) && p.has({"specular"})) p.fail("give eta or specular, not both", {"specular"});
     if (p.has({"specular"})) {
         const float specular = p.getFloat({"specular"}, 0.5f);

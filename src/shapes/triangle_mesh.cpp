@@ -36,9 +36,18 @@ TriangleMesh::TriangleMesh(MeshData data, const Transform &toWorld, std::vector<
     d_.indices.shrink_to_fit();  // (the loader's growth slack: up to as much again)
     if (faceMaterial) faceMaterial->resize(kept);
     if (pairing == Pairing::Always || (pairing == Pairing::Auto && primitiveCount() > kPairAbove)) pairTriangles();
-    // Smooth tangents for shading frames (normal maps): the area-weighted average of the
-    // faces' dp/du at each vertex, so frames do not jump at triangle edges.
-    if (!d_.uvs.empty() && !d_.normals.empty()) {
+    // Smooth tangents for shading frames (normal maps): the file's own (a glTF file's
+    // TANGENT), else the area-weighted average of the faces' dp/du at each vertex, so frames
+    // do not jump at triangle edges.
+    if (!d_.tangents.empty()) {
+        if (d_.tangents.size() != d_.positions.size())
+            throw std::invalid_argument("a mesh's tangents must be one per vertex");
+        if (!d_.normals.empty()) {
+            tangents_ = std::move(d_.tangents);
+            for (auto &t : tangents_) t = toWorld.vector(t);
+        }
+        d_.tangents = {};
+    } else if (!d_.uvs.empty() && !d_.normals.empty()) {
         tangents_.assign(d_.positions.size(), Vec3f(0));
         for (size_t f = 0; f < primitiveCount(); ++f) {
             const uint32_t *i = &d_.indices[3 * f];

@@ -22,6 +22,9 @@ struct MeshData {
     std::vector<Vec2f> uvs;      ///< per vertex, or empty
     std::vector<uint32_t> indices;  ///< 3 per triangle
     std::vector<Color3> colors;     ///< per vertex, or empty
+    /// Per vertex, the direction of dp/du for shading frames (a glTF file's TANGENT), or
+    /// empty: then found from the UVs. Used only with normals.
+    std::vector<Vec3f> tangents;
 };
 
 /// The colour at `point` on a triangle with vertices p and vertex colours c: barycentric

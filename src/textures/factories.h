@@ -43,5 +43,6 @@ TextureBuildPtr createFbmTexture(const Props &p, LoadContext &ctx);
 TextureBuildPtr createTurbulenceTexture(const Props &p, LoadContext &ctx);
 TextureBuildPtr createWoodTexture(const Props &p, LoadContext &ctx);
 TextureBuildPtr createMixTexture(const Props &p, LoadContext &ctx);
+TextureBuildPtr createScaleTexture(const Props &p, LoadContext &ctx);
 
 }  // namespace musa

@@ -45,6 +45,7 @@ const Registry<const Texture> &textureRegistry() {
         reg.add({"wood"}, placed(createWoodTexture));
         reg.add({"mix", "blend"}, placed(createMixTexture));
         reg.add({"vertex_color"}, placed(createVertexColorTexture));
+        reg.add({"scale", "product"}, placed(createScaleTexture));
         return reg;
     }();
     return r;
