@@ -99,7 +99,7 @@ test-sanitize: deps
 # libFuzzer (clang, ASan + UBSan, in the asan tree): each target for SECONDS seconds from
 # the seed corpus in tests/fuzz/corpus/; new inputs go to build/fuzz/corpus/, crashes to
 # build/fuzz/crashes/.
-FUZZ_TARGETS := scene obj ply image part xml
+FUZZ_TARGETS := scene obj ply image part xml gltf
 fuzz:
 	@scripts/install-deps --clang
 	@cmake --preset asan >/dev/null

@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 set(MUSA_TESTS test_math test_sampling test_shapes test_obj test_textures test_materials test_plastic test_lights test_directional test_detail test_media test_bad_inputs
-               test_scene test_render test_film test_pixel_filter test_denoise test_cli test_layering test_job test_oidn test_ray_offsets test_merge test_preview test_ply test_batched test_mitsuba_xml)
+               test_scene test_render test_film test_pixel_filter test_denoise test_cli test_layering test_job test_oidn test_ray_offsets test_merge test_preview test_ply test_batched test_mitsuba_xml test_gltf)
 foreach(t ${MUSA_TESTS})
   add_executable(${t} ${t}.cpp)
   target_compile_options(${t} PRIVATE -Wall -Wextra)

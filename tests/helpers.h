@@ -75,6 +75,12 @@ inline TexturePtr makeTexture(const std::string &jsonText, const std::filesystem
 }
 
 /// A fresh empty folder under the temp directory.
+/// A file musa renders as a scene: darts JSON, Mitsuba 3 XML or glTF.
+inline bool isSceneFile(const std::filesystem::path &p) {
+    const std::string e = p.extension().string();
+    return e == ".json" || e == ".xml" || e == ".gltf" || e == ".glb";
+}
+
 inline std::filesystem::path tempDir(const std::string &name) {
     auto d = std::filesystem::temp_directory_path() / ("musa_test_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(d);

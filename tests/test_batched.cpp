@@ -18,7 +18,7 @@ namespace {
 std::vector<std::string> exampleScenes() {
     std::vector<std::string> files;
     for (auto &e : std::filesystem::recursive_directory_iterator(std::string(MUSA_SOURCE_DIR) + "/scenes"))
-        if (e.path().extension() == ".json" || e.path().extension() == ".xml") files.push_back(e.path().string());
+        if (test::isSceneFile(e.path())) files.push_back(e.path().string());
     files.push_back(std::string(MUSA_SOURCE_DIR) + "/bench/envmap_sphere.json");
     std::sort(files.begin(), files.end());
     return files;

@@ -149,7 +149,7 @@ TEST(Determinism, SameImageForAnyThreadCount) {
 TEST(Examples, EverySceneLoadsAndRenders) {
     std::vector<std::filesystem::path> files;
     for (auto &e : std::filesystem::recursive_directory_iterator(std::string(MUSA_SOURCE_DIR) + "/scenes"))
-        if (e.path().extension() == ".json" || e.path().extension() == ".xml") files.push_back(e.path());
+        if (test::isSceneFile(e.path())) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     ASSERT_GE(files.size(), 10u);
     for (const auto &f : files) {

@@ -636,23 +636,30 @@ TEST(SceneFormatDocs, EveryRegisteredTypeIsDocumented) {
 // Every key the loader reads, in every spelling it accepts, is in docs/scene-format.md too.
 // The keys come from the source: a getter takes a key's spellings as a brace list of string
 // literals, {"max_bounces", "max_depth"} (the other such lists name types or values, which
-// are documented as well). The Mitsuba XML importer's lists name Mitsuba's elements, types
-// and the musa keys it writes: each is in docs/mitsuba-xml.md or docs/scene-format.md.
+// are documented as well). The importers' lists name their formats' elements, types and
+// properties and the musa keys they write: each is in the importer's page (Mitsuba XML:
+// docs/mitsuba-xml.md, glTF: docs/gltf.md) or in docs/scene-format.md.
 TEST(SceneFormatDocs, EveryKeyTheLoaderReadsIsDocumented) {
     std::set<std::string> quoted = documentedNames();
     ASSERT_FALSE(quoted.empty()) << "docs/scene-format.md not found";
-    std::set<std::string> mitsuba = documentedNames("mitsuba-xml.md");
-    ASSERT_FALSE(mitsuba.empty()) << "docs/mitsuba-xml.md not found";
+    const std::map<std::string, std::string> pages = {{"mitsuba_xml.cpp", "mitsuba-xml.md"}, {"gltf.cpp", "gltf.md"}};
+    std::map<std::string, std::set<std::string>> importerNames;
+    for (const auto &[file, page] : pages) {
+        importerNames[file] = documentedNames(page.c_str());
+        ASSERT_FALSE(importerNames[file].empty()) << "docs/" << page << " not found";
+    }
     size_t keys = 0;
     for (const auto &e : std::filesystem::recursive_directory_iterator(std::string(MUSA_SOURCE_DIR) + "/src")) {
         std::string ext = e.path().extension().string();
         if (ext != ".cpp" && ext != ".h") continue;
+        const std::string file = e.path().filename().string();
+        const auto page = pages.find(file);
         for (const std::string &k : braceListStrings(readFile(e.path()))) {
             ++keys;
-            const bool importer = e.path().filename() == "mitsuba_xml.cpp";
-            EXPECT_TRUE(quoted.count(canonicalName(k)) || (importer && mitsuba.count(canonicalName(k))))
-                << "\"" << k << "\" (" << e.path().filename().string() << ") is not in docs/scene-format.md"
-                << (importer ? " nor docs/mitsuba-xml.md" : "");
+            const bool inPage = page != pages.end() && importerNames[file].count(canonicalName(k));
+            EXPECT_TRUE(quoted.count(canonicalName(k)) || inPage)
+                << "\"" << k << "\" (" << file << ") is not in docs/scene-format.md"
+                << (page != pages.end() ? " nor docs/" + page->second : "");
         }
     }
     EXPECT_GT(keys, 200u);  // (the scan finds the getters' lists)

@@ -9,10 +9,12 @@
 #define TINYGLTF_NO_STB_IMAGE_WRITE
 #include <tiny_gltf.h>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include "core/image.h"
 #include "core/resources.h"
@@ -35,10 +37,9 @@ constexpr size_t kMaxElements = size_t(1) << 28;   // per accessor
 
 /// The extensions whose meaning is read (the others are reported, or refused when the
 /// file requires them).
-const std::set<std::string> kSupported = {"KHR_lights_punctual",      "KHR_materials_transmission",
-                                          "KHR_materials_ior",        "KHR_materials_emissive_strength",
-                                          "KHR_texture_transform",    "KHR_mesh_quantization",
-                                          "KHR_materials_pbrSpecularGlossiness_unused"};
+const std::set<std::string> kSupported = {"KHR_lights_punctual", "KHR_materials_transmission", "KHR_materials_ior",
+                                          "KHR_materials_emissive_strength", "KHR_texture_transform",
+                                          "KHR_mesh_quantization"};
 
 bool isGlb(const std::string &bytes) { return bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0; }
 
@@ -105,7 +106,7 @@ struct Document {
 
     [[noreturn]] void fail(const JsonPath &at, const std::string &message) const {
         std::string where = name;
-        if (auto offset = locateJsonPath(jsonText, at)) {
+        if (auto offset = at.empty() ? std::nullopt : locateJsonPath(jsonText, at)) {
             auto [line, col] = lineColumn(jsonText, *offset);
             where += ":" + std::to_string(line) + ":" + std::to_string(col);
         }
@@ -118,8 +119,32 @@ struct Document {
 
 JsonPath path(std::initializer_list<JsonPathElem> e) { return JsonPath(e); }
 
+/// A URI's %-escapes decoded ("my%20mesh.bin" -> "my mesh.bin").
+std::string percentDecoded(const std::string &u) {
+    std::string r;
+    for (size_t i = 0; i < u.size(); ++i) {
+        if (u[i] == '%' && i + 2 < u.size() && std::isxdigit((unsigned char)u[i + 1]) && std::isxdigit((unsigned char)u[i + 2])) {
+            r += char(std::stoi(u.substr(i + 1, 2), nullptr, 16));
+            i += 2;
+        } else {
+            r += u[i];
+        }
+    }
+    return r;
+}
+
+/// The number of bytes a base64 data: URI holds (or nothing if it is not base64).
+std::optional<size_t> dataUriBytes(const std::string &u) {
+    size_t comma = u.find(',');
+    if (comma == std::string::npos || u.rfind(";base64", comma) == std::string::npos) return std::nullopt;
+    size_t n = u.size() - comma - 1, pad = 0;
+    while (pad < 2 && n > pad && u[u.size() - 1 - pad] == '=') ++pad;
+    return n / 4 * 3 - (n % 4 == 0 ? pad : 0) + (n % 4 ? (n % 4) - 1 : 0);
+}
+
 /// The checks made on the JSON before tinygltf reads the file: URIs (inside the folder, no
-/// scheme) and the buffer views images are read from (tinygltf reads those unchecked).
+/// scheme, present), the lengths of buffers in data: URIs, and the buffer views images are
+/// read from (tinygltf reads those unchecked).
 void precheck(const Document &d) {
     const json &j = d.doc;
     if (!j.is_object()) d.fail({}, "expected a JSON object at the top of a glTF file");
@@ -139,7 +164,15 @@ void precheck(const Document &d) {
             if (uri == e.end()) continue;
             if (!uri->is_string()) d.fail(path({key, i, "uri"}), "expected a string");
             const std::string u = uri->get<std::string>();
-            if (u.rfind("data:", 0) == 0) continue;
+            if (u.rfind("data:", 0) == 0) {
+                auto len = e.find("byteLength");
+                auto held = dataUriBytes(u);
+                if (std::string(key) == "buffers" && held && len != e.end() && len->is_number_unsigned() &&
+                    len->get<unsigned long long>() != *held)
+                    d.fail(path({key, i}), "byteLength is " + std::to_string(len->get<unsigned long long>()) +
+                                               ", but its data: URI holds " + std::to_string(*held) + " bytes");
+                continue;
+            }
             size_t colon = u.find(':'), slash = u.find('/');
             if (!u.empty() && (u[0] == '/' || u[0] == '\\'))
                 d.fail(path({key, i, "uri"}), "an absolute path is refused: files must lie in the glTF file's folder");
@@ -150,6 +183,9 @@ void precheck(const Document &d) {
             std::filesystem::path rel = std::filesystem::path(u).lexically_normal();
             if (!rel.empty() && *rel.begin() == "..")
                 d.fail(path({key, i, "uri"}), "\"" + u + "\" climbs out of the glTF file's folder, which is refused");
+            const std::filesystem::path dir = std::filesystem::absolute(d.resolved).parent_path();
+            if (!std::filesystem::is_regular_file(dir / u) && !std::filesystem::is_regular_file(dir / percentDecoded(u)))
+                d.fail(path({key, i, "uri"}), "file \"" + u + "\" not found (looked for " + (dir / u).lexically_normal().string() + ")");
         }
     }
     const json *buffers = array("buffers"), *views = array("bufferViews"), *images = array("images");
@@ -233,6 +269,7 @@ std::shared_ptr<Document> readGltf(const std::string &bytes, const std::string &
     auto firstLine = [](std::string s) {
         while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
         if (auto nl = s.find('\n'); nl != std::string::npos) s = s.substr(0, nl);
+        if (s.size() > 240) s = s.substr(0, 240) + "...";
         return s;
     };
     if (!cb.refused.empty()) d->fail({}, cb.refused);

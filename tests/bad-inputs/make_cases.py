@@ -5,6 +5,8 @@ must contain. test_bad_inputs.cpp loads every scene and checks the message.
 
 Run from anywhere: python3 tests/bad-inputs/make_cases.py (needs the repo's scenes/).
 """
+import base64
+import json
 import os
 import struct
 import zlib
@@ -367,6 +369,83 @@ xml_case("xml_duplicate_id", XS % '<bsdf type="diffuse" id="a"/><bsdf type="diff
          'a second element with id "a"')
 xml_case("xml_missing_mesh", XS % '<shape type="obj"><string name="filename" value="nowhere.obj"/></shape>',
          "nowhere.obj")
+
+# glTF 2.0: malformed files, references and counts that lie, URIs that leave the folder.
+def gltf_case(name, doc, expect, ext=".gltf"):
+    """A glTF file (loader/gltf.cpp): `doc` is a dict (written as JSON), or bytes (a .glb)."""
+    cases.append((name + ext, expect))
+    with open(os.path.join(HERE, name + ext), "wb") as f:
+        f.write(doc if isinstance(doc, bytes) else json.dumps(doc, indent=1).encode())
+
+
+def triangle_gltf(indices=(0, 1, 2)):
+    """One triangle: positions (36 bytes) and 16-bit indices, in a data: URI."""
+    blob = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<3H", *indices) + b"\0\0"
+    return {
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 0]},
+                      {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
+        "buffers": [{"byteLength": len(blob), "uri": "data:application/octet-stream;base64," +
+                     base64.b64encode(blob).decode()}]}
+
+
+def edit(fn, doc=None):
+    doc = doc or triangle_gltf()
+    fn(doc)
+    return doc
+
+
+def glb(doc, declared=None, json_length=None):
+    """A .glb file of `doc` (its buffer moved into the BIN chunk), whose header may lie."""
+    doc = json.loads(json.dumps(doc))
+    blob = base64.b64decode(doc["buffers"][0].pop("uri").split(",", 1)[1])
+    text = json.dumps(doc).encode()
+    text += b" " * (-len(text) % 4)
+    body = struct.pack("<II", json_length or len(text), 0x4E4F534A) + text + struct.pack("<II", len(blob), 0x004E4942) + blob
+    return b"glTF" + struct.pack("<II", 2, declared or 12 + len(body)) + body
+
+
+gltf_case("gltf_malformed", b'{"asset": {"version": "2.0"}, "nodes": [', "gltf_malformed.gltf:1:")
+gltf_case("gltf_accessor_past_end", edit(lambda d: d["accessors"][0].update(count=30)),
+          "30 elements of 12 bytes from byte 0 run past the end of buffer view 0")
+gltf_case("gltf_view_past_buffer", edit(lambda d: d["bufferViews"][1].update(byteOffset=4000)),
+          "runs past the end of buffer 0")
+gltf_case("gltf_index_out_of_range", triangle_gltf((0, 1, 7)), "index 7 (element 2) is not below the 3 vertices")
+gltf_case("gltf_node_cycle", edit(lambda d: d.update(nodes=[{"children": [1]}, {"children": [0], "mesh": 0}])),
+          "the node tree has a cycle")
+gltf_case("gltf_sparse", edit(lambda d: d["accessors"][0].update(sparse={
+    "count": 1, "indices": {"bufferView": 1, "componentType": 5123}, "values": {"bufferView": 0}})),
+    "sparse accessors are not supported")
+gltf_case("gltf_required_extension", edit(lambda d: d.update(extensionsRequired=["KHR_draco_mesh_compression"],
+                                                             extensionsUsed=["KHR_draco_mesh_compression"])),
+          "requires extension KHR_draco_mesh_compression")
+gltf_case("gltf_absolute_uri", edit(lambda d: d["buffers"][0].update(uri="/etc/hostname")),
+          "buffers[0].uri: an absolute path is refused")
+gltf_case("gltf_parent_uri", edit(lambda d: d["buffers"][0].update(uri="../../secret.bin")), "climbs out of the glTF file's folder")
+gltf_case("gltf_scheme_uri", edit(lambda d: d["buffers"][0].update(uri="file:///etc/hostname")), '"file:" URIs are refused')
+gltf_case("gltf_missing_buffer", edit(lambda d: d["buffers"][0].update(uri="nowhere.bin")),
+          'buffers[0].uri: file "nowhere.bin" not found (looked for ')
+gltf_case("gltf_buffer_lies", edit(lambda d: d["buffers"][0].update(byteLength=4000)),
+          "buffers[0]: byteLength is 4000, but its data: URI holds 44 bytes")
+gltf_case("gltf_image_outside_buffer", edit(lambda d: d.update(
+    images=[{"bufferView": 2, "mimeType": "image/png"}],
+    bufferViews=d["bufferViews"] + [{"buffer": 0, "byteOffset": 40, "byteLength": 100}])),
+    "the image's bytes [40, 140) are not inside buffer 0 (44 bytes)")
+gltf_case("gltf_no_position", edit(lambda d: d["meshes"][0]["primitives"][0].update(attributes={"NORMAL": 0})),
+          "a primitive needs a POSITION attribute")
+gltf_case("gltf_wrong_type", edit(lambda d: d["accessors"][0].update(type="VEC2")), "expected an accessor of type VEC3, got VEC2")
+gltf_case("gltf_huge_count", edit(lambda d: d["accessors"][0].update(count=2 ** 40)), "more than 2^28 elements")
+gltf_case("gltf_bad_mesh", edit(lambda d: d["nodes"][0].update(mesh=5)), "refers to mesh 5, which the file does not have")
+gltf_case("gltf_alpha_mode", edit(lambda d: d.update(materials=[{"alphaMode": "CUTOUT"}]) or
+                                  d["meshes"][0]["primitives"][0].update(material=0)), 'unknown alphaMode "CUTOUT"')
+gltf_case("gltf_deep", b'{"asset": {"version": "2.0"}, "extras": ' + b"[" * 200 + b"]" * 200 + b"}", "nested more than 128 levels deep")
+gltf_case("glb_header_lies", glb(triangle_gltf(), declared=100000), "the header says the file has 100000 bytes", ".glb")
+gltf_case("glb_json_chunk_lies", glb(triangle_gltf(), json_length=1 << 30), "the JSON chunk's length runs past the end of the file", ".glb")
+gltf_case("glb_bin_chunk_short", glb(edit(lambda d: d["buffers"][0].update(byteLength=400))), "cannot read the glTF file", ".glb")
+case("gltf_surface_missing", surf('{"type": "gltf", "filename": "nowhere.glb"}'), "nowhere.glb")
 
 with open(os.path.join(HERE, "expected.tsv"), "w") as f:
     f.write("# scene\texpected substring of its one-line error\n")

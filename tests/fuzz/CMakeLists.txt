@@ -1,8 +1,11 @@
 # libFuzzer targets (clang only: the `asan` preset builds them).
-foreach(t fuzz_scene fuzz_obj fuzz_ply fuzz_image fuzz_part fuzz_xml)
+foreach(t fuzz_scene fuzz_obj fuzz_ply fuzz_image fuzz_part fuzz_xml fuzz_gltf)
   if(t STREQUAL "fuzz_xml")  # the scene target, reading Mitsuba 3 XML
     add_executable(${t} fuzz_scene.cpp)
     target_compile_definitions(${t} PRIVATE MUSA_FUZZ_SCENE="${CMAKE_SOURCE_DIR}/scenes/mitsuba/fuzz-input.xml")
+  elseif(t STREQUAL "fuzz_gltf")  # the scene target, reading glTF (.gltf text or .glb bytes)
+    add_executable(${t} fuzz_scene.cpp)
+    target_compile_definitions(${t} PRIVATE MUSA_FUZZ_SCENE="${CMAKE_SOURCE_DIR}/scenes/gltf/fuzz-input.gltf")
   else()
     add_executable(${t} ${t}.cpp)
   endif()

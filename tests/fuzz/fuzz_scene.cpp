@@ -1,6 +1,7 @@
 // libFuzzer target: scene text -> scene objects (loading, validation, Embree build),
-// without rendering. Built twice: fuzz_scene reads the text as darts JSON, fuzz_xml (with
-// MUSA_FUZZ_SCENE naming an .xml file) as Mitsuba 3 XML, through the importer. Relative
+// without rendering. Built three times: fuzz_scene reads the text as darts JSON, fuzz_xml (with
+// MUSA_FUZZ_SCENE naming an .xml file) as Mitsuba 3 XML and fuzz_gltf (a .gltf file) as
+// glTF, text or binary (by its first bytes), through the importers. Relative
 // paths resolve against the named file's folder, so seed scenes find their meshes,
 // textures and includes. Any exception is a clean rejection; a crash, sanitizer report,
 // hang or leak is a bug.

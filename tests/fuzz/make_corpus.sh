@@ -6,7 +6,7 @@ root="$(cd "$(dirname "$0")/../.." && pwd)"
 musa="${1:-$root/build/release/musa}"
 out="$root/tests/fuzz/corpus"
 # Inputs that once crashed a target (regression_*) are kept.
-mkdir -p "$out"/{scene,obj,ply,image,part,xml}
+mkdir -p "$out"/{scene,obj,ply,image,part,xml,gltf}
 find "$out" -type f ! -name 'regression_*' -delete
 cd "$root"
 
@@ -18,6 +18,11 @@ done
 # Mitsuba XML: the example scenes and the bad ones.
 for f in scenes/mitsuba/*.xml tests/bad-inputs/*.xml; do
   cp "$f" "$out/xml/$(echo "$f" | tr '/' '_')"
+done
+
+# glTF: the example files and the bad ones (most are valid but for one thing).
+for f in scenes/gltf/*.gl* tests/bad-inputs/*.gltf tests/bad-inputs/*.glb; do
+  cp "$f" "$out/gltf/$(echo "$f" | tr '/' '_')"
 done
 
 # Meshes under 64 KiB, and the bad OBJ files.
