@@ -137,3 +137,39 @@ TEST(MitsubaXml, RefusesWhatItCannotReadWithTheLine) {
     EXPECT_NE(errorOf(replaced(kScene, "version=\"3.0.0\"", "version=\"0.6.0\"")).find("scene version 0.6.0"),
               std::string::npos);
 }
+
+TEST(MitsubaXml, ReadsLightsSensorsGroupsAndMedia) {
+    // The example scenes of these elements (checked against Mitsuba 3 in
+    // python/tests/test_against_mitsuba.py) load as what they mean.
+    const std::string dir = std::string(MUSA_SOURCE_DIR) + "/scenes/mitsuba/";
+    auto lights = loadScene(dir + "lights.xml", {false});
+    EXPECT_EQ(lights->lights.size(), 3u + 0u);  // the envmap, the directional, the spot
+    EXPECT_TRUE(lights->environment != nullptr);
+    auto ortho = loadScene(dir + "ortho.xml", {false});
+    Ray a = ortho->camera.generateRay(Vec2f(0, 0), Vec2f(0.5f, 0.5f)), b = ortho->camera.generateRay(Vec2f(1, 0), Vec2f(0.5f, 0.5f));
+    EXPECT_NEAR(dot(a.d, b.d), 1, 1e-6);  // parallel rays
+    // x spans 2 units of camera space, scaled by 1.3: 2.6 across 320 pixels.
+    EXPECT_NEAR(length(b.o - a.o), 2.6 / 320, 1e-4);
+    auto layers = loadScene(dir + "layers.xml", {false});
+    EXPECT_EQ(layers->shapes.size(), 2u + 2u * 7u + 2u);  // light, floor; two instances of sphere + cube; two panes
+    auto media = loadScene(dir + "medium.xml", {false});
+    EXPECT_EQ(media->media.size(), 2u);  // one per medium, however many faces bound it
+}
+
+TEST(MitsubaXml, RefusesMalformedGroupsBsdfsAndMedia) {
+    EXPECT_NE(errorOf(replaced(kScene, "</scene>", "<shape type=\"instance\"/></scene>")).find("needs a <ref> to a shapegroup"),
+              std::string::npos);
+    EXPECT_NE(errorOf(replaced(kScene, "<bsdf type=\"roughconductor\"><string name=\"material\" value=\"Cu\"/></bsdf>",
+                               "<bsdf type=\"blendbsdf\"><bsdf type=\"diffuse\"/></bsdf>"))
+                  .find("a blendbsdf needs two nested <bsdf>s, got 1"),
+              std::string::npos);
+    std::string e = errorOf(replaced(kScene, "</scene>",
+                                     "<shape type=\"sphere\"><medium type=\"fog\" name=\"interior\"/></shape></scene>"));
+    EXPECT_NE(e.find("unsupported medium type \"fog\""), std::string::npos) << e;
+    e = errorOf(replaced(kScene, "</scene>",
+                         "<shape type=\"sphere\"><medium type=\"heterogeneous\" name=\"interior\"><volume type=\"gridvolume\" "
+                         "name=\"sigma_t\"><string name=\"filename\" value=\"cloud.vdb\"/></volume></medium></shape></scene>"));
+    EXPECT_NE(e.find("musa reads Mitsuba's .vol grids"), std::string::npos) << e;
+    e = errorOf(replaced(kScene, "</scene>", "<emitter type=\"spot\"><float name=\"cutoff_angle\" value=\"120\"/></emitter></scene>"));
+    EXPECT_NE(e.find("beam_width <= cutoff_angle <= 90"), std::string::npos) << e;
+}

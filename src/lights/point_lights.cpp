@@ -1,10 +1,12 @@
-// Lights at a point: `point light` (isotropic) and `spot light` (a cone with a smooth
-// edge). Only light sampling (NEE, MIS) can see them: they are not surfaces that camera or
+// Lights at a point: `point light` (isotropic) and `spot light` (a cone whose edge fades:
+// smoothly in the cosine, Blender's, or linearly in the angle, Mitsuba 3's `spot`). Only light sampling (NEE, MIS) can see them: they are not surfaces that camera or
 // BSDF rays could hit. With a `radius` (Blender's, which darts' exporter writes) the light
 // leaves a ball of that radius around the point, as Blender's point and spot lights do:
 // each direction toward the ball is drawn uniformly in the cone the ball subtends, with
 // radiance I / (pi r^2), which gives exactly the irradiance I / d^2 of the point at any
 // distance d > r, now with soft shadows. Points inside the ball get no light from it.
+#include <algorithm>
+#include <cmath>
 #include "core/frame.h"
 #include "core/trig.h"
 #include "core/warp.h"
@@ -16,8 +18,10 @@ namespace musa {
 namespace {
 class PointLight final : public Light {
 public:
-    PointLight(Vec3f p, Color3 intensity, Vec3f axis, float cosOuter, float cosInner, float radius)
-        : p_(p), I_(intensity), axis_(axis), cosOuter_(cosOuter), cosInner_(cosInner), radius_(radius) {}
+    PointLight(Vec3f p, Color3 intensity, Vec3f axis, float cosOuter, float cosInner, float radius, bool linear = false)
+        : p_(p), I_(intensity), axis_(axis), cosOuter_(cosOuter), cosInner_(cosInner), radius_(radius),
+          linear_(linear), outer_(std::acos(std::clamp(cosOuter, -1.0f, 1.0f))),
+          inner_(std::acos(std::clamp(cosInner, -1.0f, 1.0f))) {}
 
     bool sample(const LightContext &at, Vec2f u, float, LightSample &s) const override {
         const Vec3f &ref = at.p;
@@ -78,6 +82,7 @@ private:
         float c = dot(w, axis_);
         if (c < cosOuter_) return 0;
         if (c >= cosInner_) return 1;
+        if (linear_) return std::clamp((outer_ - std::acos(std::min(c, 1.0f))) / (outer_ - inner_), 0.0f, 1.0f);
         float x = (c - cosOuter_) / (cosInner_ - cosOuter_);
         return x * x * (3 - 2 * x);
     }
@@ -86,6 +91,8 @@ private:
     Vec3f axis_;
     float cosOuter_, cosInner_;
     float radius_;  // 0: a point
+    bool linear_;   // the edge fades linearly in the angle, from inner_ to outer_ (radians)
+    float outer_, inner_;
 };
 
 Vec3f lightPosition(const Props &p, const Transform &xf) {
@@ -113,10 +120,13 @@ LightPtr createSpotLight(const Props &p, LoadContext &, const Transform &xf) {
     if (blur > 1) p.fail("expected a cutoff blur in [0, 1]", {"cutoff_blur"});
     Vec3f axis = p.has({"direction"}) ? p.getVec3({"direction"}) : xf.vector(Vec3f(0, 0, -1));
     if (!(length(axis) > 0)) p.fail("expected a non-zero direction", {"direction"});
+    std::string falloff = p.getString({"falloff"}, "smooth");
+    if (falloff != "smooth" && falloff != "linear") p.fail("expected falloff \"smooth\" or \"linear\"", {"falloff"});
     float cosOuter = std::cos(radians(cutoff)), cosInner = std::cos(radians(cutoff * (1 - blur)));
     float c = 0.5f * (cosOuter + cosInner);
     Color3 I = lightIntensity(p, 2 * kPi * (1 - c));
-    return std::make_shared<PointLight>(lightPosition(p, xf), I, normalize(axis), cosOuter, cosInner, radius);
+    return std::make_shared<PointLight>(lightPosition(p, xf), I, normalize(axis), cosOuter, cosInner, radius,
+                                        falloff == "linear");
 }
 
 }  // namespace musa

@@ -10,6 +10,7 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include "core/image.h"
 #include "core/transform.h"
 #include "params/json_locate.h"
 #include "params/props.h"
@@ -50,6 +51,7 @@ public:
         }
         collect(scene, 0);
         json doc = json::object();
+        doc_ = &doc;
         doc["surfaces"] = json::array();
         bool sensor = false, integrator = false;
         for (pugi::xml_node n : elements_) {
@@ -179,7 +181,8 @@ private:
     }
     static bool isPlugin(const std::string &tag) {
         return tag == "bsdf" || tag == "texture" || tag == "shape" || tag == "emitter" || tag == "sensor" ||
-               tag == "film" || tag == "sampler" || tag == "rfilter" || tag == "integrator" || tag == "medium";
+               tag == "film" || tag == "sampler" || tag == "rfilter" || tag == "integrator" || tag == "medium" ||
+               tag == "phase" || tag == "volume";
     }
     std::filesystem::path resolve(pugi::xml_node, const std::string &p) const {
         std::filesystem::path path(p);
@@ -406,26 +409,21 @@ private:
             if (!p.values.count("filename")) fail(n, "a bitmap texture needs a filename");
             t["filename"] = resolve(n, p.values["filename"].first.get<std::string>()).string();
             copyValues(p, t, at, {"filename"});
-            if (p.transforms.count("to_uv")) fail(p.transforms["to_uv"], "a bitmap's to_uv is not supported (yet)");
+            // Mitsuba looks the image up at to_uv(uv) with v running down it; musa's shapes carry
+            // F(uv), F turning v to 1 - v (writeShape), and read up the image: so musa must look
+            // up F(to_uv(F(uv))), and a texture's placement is what its lookups invert.
+            if (p.transforms.count("to_uv")) {
+                const Transform flip = Transform::translate(Vec3f(0, 1, 0)) * Transform::scale(Vec3f(1, -1, 1));
+                t["transform"] = matrixJson((flip * transform(p.transforms["to_uv"]) * flip).inverse());
+            }
         } else if (p.type == "checkerboard") {
+            // Mitsuba's checks are laid out in its uv (to_uv's), which musa's shapes carry as
+            // F(uv) (writeShape): the pattern is placed so that lookups reach to_uv(F(uv)).
             t["type"] = "checkerboard";
             copyValues(p, t, at);
-            if (p.transforms.count("to_uv")) {
-                // Checks half a unit of the transformed uv wide: in musa's (pbrt-v4's) keys,
-                // scales and offsets of twice the transform's.
-                const Transform toUv = transform(p.transforms["to_uv"]);
-                const Mat4 &m = toUv.matrix();
-                if (m.m[0][1] != 0 || m.m[1][0] != 0)
-                    fail(p.transforms["to_uv"], "a checkerboard's to_uv may scale and translate, not rotate (yet)");
-                t["tex1"] = t.contains("color0") ? t["color0"] : json(0.4);
-                t["tex2"] = t.contains("color1") ? t["color1"] : json(0.2);
-                t.erase("color0");
-                t.erase("color1");
-                t["uscale"] = 2 * m.m[0][0];
-                t["vscale"] = 2 * m.m[1][1];
-                t["udelta"] = 2 * m.m[0][3];
-                t["vdelta"] = 2 * m.m[1][3];
-            }
+            const Transform flip = Transform::translate(Vec3f(0, 1, 0)) * Transform::scale(Vec3f(1, -1, 1));
+            const Transform toUv = p.transforms.count("to_uv") ? transform(p.transforms["to_uv"]) : Transform();
+            t["transform"] = matrixJson((toUv * flip).inverse());
         } else {
             fail(n, "unsupported texture type \"" + p.type + "\"" + didYouMean(p.type, {"bitmap", "checkerboard"}));
         }
@@ -452,11 +450,72 @@ private:
             if (!only) fail(n, "a " + p.type + " BSDF needs a nested <bsdf>");
             return only;
         };
+        auto nestedTexture = [&](const char *name) -> pugi::xml_node {
+            for (auto &[key, c] : p.children)
+                if (std::string(c.name()) == "texture" && (key == name || key.empty())) return c;
+            return {};
+        };
+        /// A float property that may be a nested texture (Mitsuba's weight, opacity).
+        auto textureOr = [&](const char *name, double fallback) -> json {
+            if (pugi::xml_node c = nestedTexture(name)) return writeTexture(c, at + "." + name);
+            if (p.values.count(name)) {
+                note(at + "." + name, p.values[name].second);
+                return p.values[name].first;
+            }
+            return fallback;
+        };
+        auto onlyValues = [&](std::initializer_list<const char *> known) {
+            for (auto &[name, v] : p.values) {
+                const std::string &key = name;  // (clang 14 cannot capture a structured binding)
+                if (std::find_if(known.begin(), known.end(), [&](const char *k) { return key == k; }) == known.end())
+                    fail(v.second, "unknown property \"" + name + "\" of a " + p.type + " BSDF" +
+                                       didYouMean(name, std::vector<std::string>(known.begin(), known.end())));
+            }
+        };
         const std::string &t = p.type;
         if (t == "twosided") {
             b["type"] = "two_sided";
             b["nested"] = writeBsdf(nestedBsdf(), at + ".nested");
             return b;
+        }
+        if (t == "blendbsdf") {  // (1 - weight) first + weight second: a blend picking the second by weight
+            onlyValues({"weight"});
+            std::vector<pugi::xml_node> two;
+            for (auto &[name, c] : p.children)
+                if (std::string(c.name()) == "bsdf") two.push_back(c);
+            if (two.size() != 2) fail(n, "a blendbsdf needs two nested <bsdf>s, got " + std::to_string(two.size()));
+            return {{"type", "blend"}, {"a", writeBsdf(two[0], at + ".a")}, {"b", writeBsdf(two[1], at + ".b")},
+                    {"amount", textureOr("weight", 0.5)}};
+        }
+        if (t == "mask") {  // the nested BSDF where opaque, a pass-through surface elsewhere
+            onlyValues({"opacity"});
+            return {{"type", "blend"}, {"a", {{"type", "transparent"}}}, {"b", writeBsdf(nestedBsdf(), at + ".b")},
+                    {"amount", textureOr("opacity", 0.5)}};
+        }
+        if (t == "null") {
+            onlyValues({});
+            return {{"type", "transparent"}};
+        }
+        if (t == "normalmap") {
+            onlyValues({});
+            pugi::xml_node tex = nestedTexture("normalmap");
+            if (!tex) fail(n, "a normalmap BSDF needs a nested <texture name=\"normalmap\">");
+            return {{"type", "normal_map"}, {"normals", writeTexture(tex, at + ".normals")},
+                    {"nested", writeBsdf(nestedBsdf(), at + ".nested")}};
+        }
+        if (t == "bumpmap") {
+            onlyValues({"scale"});
+            pugi::xml_node tex = nestedTexture("");
+            for (auto &[name, c] : p.children)
+                if (std::string(c.name()) == "texture") tex = c;
+            if (!tex) fail(n, "a bumpmap BSDF needs a nested <texture> (the height)");
+            json out = {{"type", "bump_map"}, {"height", writeTexture(tex, at + ".height")},
+                        {"nested", writeBsdf(nestedBsdf(), at + ".nested")}};
+            out["strength"] = p.values.count("scale") ? p.values["scale"].first : json(1.0);
+            // Mitsuba differentiates the texture exactly; a step well inside a texel gives the
+            // same slope of each bilinear patch (musa's default step averages across texels).
+            out["distance"] = 1e-5;
+            return out;
         }
         copyValues(p, b, at);
         if (t == "diffuse") {
@@ -482,7 +541,8 @@ private:
         } else {
             fail(n, "unsupported BSDF type \"" + t + "\"" +
                         didYouMean(t, {"diffuse", "conductor", "roughconductor", "dielectric", "thindielectric",
-                                       "roughdielectric", "plastic", "roughplastic", "twosided", "principled"}));
+                                       "roughdielectric", "plastic", "roughplastic", "twosided", "principled",
+                                       "blendbsdf", "mask", "null", "normalmap", "bumpmap"}));
         }
         return b;
     }
@@ -502,8 +562,8 @@ private:
             } else if (tag == "emitter") {
                 if (emitter) fail(c, "a second <emitter> in one shape");
                 emitter = c;
-            } else if (tag != "texture") {
-                fail(c, "a <" + tag + "> inside a <shape>: musa reads a shape's <bsdf> and area <emitter>");
+            } else if (tag != "texture" && tag != "medium") {
+                fail(c, "a <" + tag + "> inside a <shape>: musa reads a shape's <bsdf>, area <emitter> and <medium>s");
             }
         }
         if (emitter) {
@@ -512,6 +572,11 @@ private:
             if (e.type != "area") fail(emitter, "a shape's emitter must be \"area\", got \"" + e.type + "\"");
             json m = {{"type", "diffuse_light"}};
             m["emit"] = e.values.count("radiance") ? e.values["radiance"].first : json(1.0);
+            for (auto &[name, c] : e.children) {
+                if (std::string(c.name()) != "texture" || (name != "radiance" && !name.empty()))
+                    fail(c, "an area emitter's nested plugin is its radiance <texture>");
+                m["emit"] = writeTexture(c, at + ".emit");
+            }
             note(at, emitter);
             return m;
         }
@@ -519,9 +584,42 @@ private:
         return {{"type", "lambertian"}, {"reflectance", 0.5}};
     }
 
-    void writeShape(pugi::xml_node n, json &surfaces) {
+    /// A shape's interior or exterior medium (a nested <medium> or a <ref> to one).
+    void writeShapeMedia(Plugin &p, json &s, const std::string &at) {
+        for (auto &[name, c] : p.children) {
+            if (std::string(c.name()) != "medium") continue;
+            if (name != "interior" && name != "exterior")
+                fail(c, "a shape's <medium> is named interior or exterior, not \"" + name + "\"");
+            s[name] = mediumRef(c, at + "." + name);
+        }
+    }
+
+    void writeShape(pugi::xml_node n, json &surfaces, const Transform &parent = Transform()) {
         Plugin p = read(n);
-        const Transform toWorld = p.transforms.count("to_world") ? transform(p.transforms["to_world"]) : Transform();
+        if (p.type == "shapegroup") return;  // (drawn by the instances that refer to it)
+        const Transform toWorld =
+            parent * (p.transforms.count("to_world") ? transform(p.transforms["to_world"]) : Transform());
+        if (p.type == "instance") {  // the shapes of a shapegroup, placed by the instance
+            for (auto &[name, c] : p.transforms)
+                if (name != "to_world") fail(c, "unknown transform \"" + name + "\" of an instance (expected to_world)");
+            if (!p.values.empty()) fail(p.values.begin()->second.second, "an instance has no property \"" + p.values.begin()->first + "\"");
+            pugi::xml_node group;
+            for (auto &[name, c] : p.children) {
+                Plugin g = read(c);
+                if (std::string(c.name()) != "shape" || g.type != "shapegroup")
+                    fail(c, "an instance refers to a <shape type=\"shapegroup\">, not a <" + std::string(c.name()) + ">");
+                if (group) fail(c, "an instance refers to one shapegroup");
+                group = c;
+            }
+            if (!group) fail(n, "an instance needs a <ref> to a shapegroup");
+            Visit v(*this, group);
+            for (pugi::xml_node c : group.children("shape")) {
+                if (std::string(read(c).type) == "shapegroup" || std::string(read(c).type) == "instance")
+                    fail(c, "a shapegroup holds shapes, not shapegroups or instances");
+                writeShape(c, surfaces, toWorld);
+            }
+            return;
+        }
         for (auto &[name, c] : p.transforms)
             if (name != "to_world") fail(c, "unknown transform \"" + name + "\" of a shape (expected to_world)");
         auto flagOff = [&](const char *key) {
@@ -535,6 +633,7 @@ private:
             note(here, n);
             s["transform"] = matrixJson(xf);
             s["material"] = shapeMaterial(p, here + ".material");
+            writeShapeMedia(p, s, here);
             surfaces.push_back(std::move(s));
         };
         const std::string &t = p.type;
@@ -550,7 +649,11 @@ private:
             leftover({"filename", "face_normals"});
             if (!p.values.count("filename")) fail(n, "a " + t + " shape needs a filename");
             const std::string file = p.values["filename"].first.get<std::string>();
-            emit({{"type", "mesh"}, {"filename", resolve(n, file).string()}}, toWorld);
+            json mesh = {{"type", "mesh"}, {"filename", resolve(n, file).string()}};
+            // Mitsuba's textures have v running down the image, musa's up it; Mitsuba turns an
+            // OBJ file's v over as it reads it, and a PLY file's not, so musa turns a PLY's.
+            if (t == "ply") mesh["flip_v"] = true;
+            emit(mesh, toWorld);
         } else if (t == "sphere") {
             leftover({"center", "radius"});
             const Vec3f c = p.values.count("center") ? toVec(p.values["center"].first) : Vec3f(0);
@@ -559,7 +662,10 @@ private:
             emit({{"type", "sphere"}, {"radius", r}}, toWorld * Transform::translate(c));
         } else if (t == "rectangle") {
             leftover({});
-            emit({{"type", "quad"}, {"size", 2}}, toWorld);
+            // Mitsuba's uv: ((x + 1) / 2, (y + 1) / 2), read down its images; musa's quad is the
+            // same read up them. Mirrored in y (which keeps its normal), the quad's v runs
+            // down it, and its images look as in Mitsuba.
+            emit({{"type", "quad"}, {"size", 2}}, toWorld * Transform::scale(Vec3f(1, -1, 1)));
         } else if (t == "disk") {
             leftover({});
             emit({{"type", "disk"}, {"radius", 1}}, toWorld);
@@ -570,12 +676,15 @@ private:
                 float angle;
                 Vec3f axis;
             } faces[] = {{0, {1, 0, 0}}, {180, {1, 0, 0}}, {90, {1, 0, 0}}, {-90, {1, 0, 0}}, {90, {0, 1, 0}}, {-90, {0, 1, 0}}};
+            json group = {{"type", "group"}, {"children", json::array()}};  // (one surface: one medium inside)
             for (const auto &f : faces)
-                emit({{"type", "quad"}, {"size", 2}},
-                     toWorld * Transform::rotate(f.angle, f.axis) * Transform::translate(Vec3f(0, 0, 1)));
+                group["children"].push_back({{"type", "quad"}, {"size", 2},
+                                             {"transform", matrixJson(Transform::rotate(f.angle, f.axis) *
+                                                                      Transform::translate(Vec3f(0, 0, 1)))}});
+            emit(group, toWorld);
         } else {
             fail(n, "unsupported shape type \"" + t + "\"" +
-                        didYouMean(t, {"obj", "ply", "sphere", "rectangle", "disk", "cube"}));
+                        didYouMean(t, {"obj", "ply", "sphere", "rectangle", "disk", "cube", "instance", "shapegroup"}));
         }
     }
 
@@ -593,10 +702,39 @@ private:
             l["intensity"] = p.values.count("intensity") ? p.values["intensity"].first : json(1.0);
             note("surfaces[" + std::to_string(doc["surfaces"].size()) + "]", n);
             doc["surfaces"].push_back(l);
+        } else if (p.type == "envmap") {
+            if (doc.contains("background")) fail(n, "a second background emitter");
+            if (!p.values.count("filename")) fail(n, "an envmap needs a filename");
+            json b = {{"type", "envmap"}, {"filename", resolve(n, p.values["filename"].first.get<std::string>()).string()}};
+            if (p.values.count("scale")) b["scale"] = p.values["scale"].first;
+            if (p.transforms.count("to_world")) b["transform"] = matrixJson(transform(p.transforms["to_world"]));
+            doc["background"] = b;
+            note("background", n);
+        } else if (p.type == "directional") {  // along +z of to_world, or along direction
+            const Transform xf = p.transforms.count("to_world") ? transform(p.transforms["to_world"]) : Transform();
+            const Vec3f d = xf.vector(p.values.count("direction") ? toVec(p.values["direction"].first) : Vec3f(0, 0, 1));
+            if (!(length(d) > 0)) fail(n, "a directional emitter needs a non-zero direction");
+            json l = {{"type", "sun_light"}, {"direction", {d.x, d.y, d.z}}};
+            l["irradiance"] = p.values.count("irradiance") ? p.values["irradiance"].first : json(1.0);
+            note("surfaces[" + std::to_string(doc["surfaces"].size()) + "]", n);
+            doc["surfaces"].push_back(l);
+        } else if (p.type == "spot") {  // at to_world's origin, along its +z; fading linearly in angle
+            const Transform xf = p.transforms.count("to_world") ? transform(p.transforms["to_world"]) : Transform();
+            const Vec3f pos = xf.point(Vec3f(0)), d = xf.vector(Vec3f(0, 0, 1));
+            const double cutoff = p.values.count("cutoff_angle") ? p.values["cutoff_angle"].first.get<double>() : 20;
+            const double beam = p.values.count("beam_width") ? p.values["beam_width"].first.get<double>() : cutoff * 0.75;
+            if (!(cutoff > 0 && cutoff <= 90) || !(beam > 0 && beam <= cutoff))
+                fail(n, "expected 0 < beam_width <= cutoff_angle <= 90 degrees");
+            json l = {{"type", "spot_light"}, {"position", {pos.x, pos.y, pos.z}}, {"direction", {d.x, d.y, d.z}},
+                      {"cutoff_angle", cutoff}, {"cutoff_blur", (cutoff - beam) / cutoff}, {"falloff", "linear"}};
+            l["intensity"] = p.values.count("intensity") ? p.values["intensity"].first : json(1.0);
+            note("surfaces[" + std::to_string(doc["surfaces"].size()) + "]", n);
+            doc["surfaces"].push_back(l);
         } else if (p.type == "area") {
             fail(n, "an area emitter belongs inside a <shape>");
         } else {
-            fail(n, "unsupported emitter type \"" + p.type + "\"" + didYouMean(p.type, {"area", "point", "constant"}));
+            fail(n, "unsupported emitter type \"" + p.type + "\"" +
+                        didYouMean(p.type, {"area", "point", "constant", "envmap", "directional", "spot"}));
         }
     }
 
@@ -622,8 +760,9 @@ private:
 
     void writeSensor(pugi::xml_node n, json &doc) {
         Plugin p = read(n);
-        if (p.type != "perspective" && p.type != "thinlens")
-            fail(n, "unsupported sensor type \"" + p.type + "\"" + didYouMean(p.type, {"perspective", "thinlens"}));
+        if (p.type != "perspective" && p.type != "thinlens" && p.type != "orthographic")
+            fail(n, "unsupported sensor type \"" + p.type + "\"" + didYouMean(p.type, {"perspective", "thinlens", "orthographic"}));
+        json medium;
         int width = 768, height = 576;
         json filter = {{"type", "gaussian"}, {"stddev", 0.5}};
         json sampler = {{"type", "independent"}, {"samples", 4}};
@@ -654,11 +793,29 @@ private:
                 sampler = {{"type", it->second}, {"samples", 4}};
                 if (q.values.count("sample_count")) sampler["samples"] = int(q.values["sample_count"].first.get<double>());
                 if (q.values.count("seed")) sampler["seed"] = int(q.values["seed"].first.get<double>());
+            } else if (tag == "medium") {
+                medium = mediumRef(c, "camera.medium");
             } else {
-                fail(c, "a <" + tag + "> inside the <sensor>: expected <film> and <sampler>");
+                fail(c, "a <" + tag + "> inside the <sensor>: expected <film>, <sampler> and <medium>");
             }
         }
         if (width < 1 || height < 1) fail(n, "the film's width and height must be positive");
+        const Transform toWorld = p.transforms.count("to_world") ? transform(p.transforms["to_world"]) : Transform();
+        auto finish = [&](json cam) {
+            if (!medium.is_null()) cam["medium"] = medium;
+            doc["camera"] = cam;
+            doc["sampler"] = sampler;
+            note("camera", n);
+            note("sampler", n);
+        };
+        if (p.type == "orthographic") {  // x from -1 to 1 in camera space, y as the aspect ratio makes it
+            finish({{"type", "orthographic"},
+                    {"height", 2.0 * height / width},
+                    {"resolution", {width, height}},
+                    {"filter", filter},
+                    {"transform", matrixJson(toWorld * Transform::scale(Vec3f(-1, 1, -1)))}});
+            return;
+        }
         double fov = p.values.count("fov") ? p.values["fov"].first.get<double>() : 40;
         if (!(fov > 0 && fov < 180)) fail(n, "fov: expected degrees in (0, 180)");
         const std::string axis = p.values.count("fov_axis") ? p.values["fov_axis"].first.get<std::string>() : "x";
@@ -673,7 +830,6 @@ private:
         else
             fail(p.values["fov_axis"].second, "fov_axis: expected x, y, diagonal, smaller or larger, got \"" + axis + "\"");
         // Mitsuba's camera looks along +z with +x to the left; musa's along -z with +x to the right.
-        const Transform toWorld = p.transforms.count("to_world") ? transform(p.transforms["to_world"]) : Transform();
         json cam = {{"type", "perspective"},
                     {"vfov", vfov},
                     {"resolution", {width, height}},
@@ -683,10 +839,76 @@ private:
             cam["aperture"] = p.values.count("aperture_radius") ? p.values["aperture_radius"].first : json(0.0);
             cam["fdist"] = p.values.count("focus_distance") ? p.values["focus_distance"].first : json(0.0);
         }
-        doc["camera"] = cam;
-        doc["sampler"] = sampler;
-        note("camera", n);
-        note("sampler", n);
+        finish(cam);
+    }
+
+    /// A medium where a shape or the sensor names it: a medium with an id is written once,
+    /// among the document's named "media", and named; one without is written in place.
+    json mediumRef(pugi::xml_node c, const std::string &at) {
+        const std::string id = c.attribute("id") ? c.attribute("id").value() : "";
+        if (id.empty()) return writeMedium(c, at);
+        json &media = (*doc_)["media"];
+        if (!media.is_array()) media = json::array();
+        for (const json &m : media)
+            if (m["name"] == id) return id;
+        json m = writeMedium(c, "media[" + std::to_string(media.size()) + "]");
+        m["name"] = id;
+        media.push_back(m);
+        return id;
+    }
+
+    /// A medium: homogeneous (Mitsuba's defaults: sigma_t 1, albedo 0.75, scale 1) or
+    /// heterogeneous with a gridvolume (.vol) sigma_t, whose to_world places its unit cube.
+    json writeMedium(pugi::xml_node n, const std::string &at) {
+        Visit v(*this, n);
+        Plugin p = read(n);
+        note(at, n);
+        json m = json::object();
+        json phase = {{"type", "isotropic"}};
+        pugi::xml_node grid;
+        for (auto &[name, c] : p.children) {
+            const std::string tag = c.name();
+            Plugin q = read(c);
+            if (tag == "phase") {
+                if (q.type == "hg") {
+                    phase = {{"type", "hg"}, {"g", q.values.count("g") ? q.values["g"].first : json(0.8)}};
+                } else if (q.type != "isotropic") {
+                    fail(c, "unsupported phase function \"" + q.type + "\"" + didYouMean(q.type, {"isotropic", "hg"}));
+                }
+            } else if (tag == "volume" && p.type == "heterogeneous" && name == "sigma_t") {
+                if (q.type != "gridvolume") fail(c, "unsupported volume \"" + q.type + "\" (expected gridvolume)");
+                grid = c;
+            } else {
+                fail(c, "a <" + tag + "> inside a <medium>: expected a <phase>" +
+                            (p.type == "heterogeneous" ? " and a <volume name=\"sigma_t\">" : ""));
+            }
+        }
+        for (auto &[name, val] : p.values) {
+            const std::string &key = name;
+            if (key != "sigma_t" && key != "albedo" && key != "scale" && key != "sample_emitters")
+                fail(val.second, "unknown property \"" + name + "\" of a " + p.type + " medium" +
+                                     didYouMean(name, {"sigma_t", "albedo", "scale"}));
+        }
+        m["albedo"] = p.values.count("albedo") ? p.values["albedo"].first : json(0.75);
+        m["scale"] = p.values.count("scale") ? p.values["scale"].first : json(1.0);
+        m["phase_function"] = phase;
+        if (p.type == "homogeneous") {
+            m["type"] = "homogeneous";
+            m["sigma_t"] = p.values.count("sigma_t") ? p.values["sigma_t"].first : json(1.0);
+        } else if (p.type == "heterogeneous") {
+            if (!grid) fail(n, "a heterogeneous medium needs a <volume type=\"gridvolume\" name=\"sigma_t\">");
+            Plugin g = read(grid);
+            if (!g.values.count("filename")) fail(grid, "a gridvolume needs a filename");
+            const std::string file = resolve(grid, g.values["filename"].first.get<std::string>()).string();
+            if (fileExtension(file) != ".vol") fail(grid, "musa reads Mitsuba's .vol grids (this is " + file + ")");
+            m["type"] = "heterogeneous";
+            m["filename"] = file;
+            m["bounds"] = {{0, 0, 0}, {1, 1, 1}};
+            if (g.transforms.count("to_world")) m["transform"] = matrixJson(transform(g.transforms["to_world"]));
+        } else {
+            fail(n, "unsupported medium type \"" + p.type + "\"" + didYouMean(p.type, {"homogeneous", "heterogeneous"}));
+        }
+        return m;
     }
 
     XmlParameters params_;
@@ -697,6 +919,7 @@ private:
     std::map<std::string, pugi::xml_node> ids_;
     std::set<std::string> including_;
     std::set<const void *> visiting_;
+    json *doc_ = nullptr;  // the document being written (translate's)
 };
 
 }  // namespace

@@ -91,6 +91,9 @@ void loadTriangle(const Props &p, SceneBuilder &ctx, const Transform &xf, Materi
 
 }  // namespace
 
+/// The key of a mesh file read one way (its v turned or not): its path, marked when turned.
+std::string meshKey(const std::string &resolved, bool flipV) { return flipV ? resolved + "#flip_v" : resolved; }
+
 /// An OBJ file that several mesh surfaces use: read once, its mesh kept in object space.
 struct SharedMesh {
     std::shared_ptr<const MeshPrototype> prototype;
@@ -104,10 +107,11 @@ void countMeshFiles(const Props &root, SceneBuilder &ctx) {
         if (v.is_array()) {
             for (const json &e : v) walk(e);
         } else if (v.is_object()) {
-            auto type = v.find("type"), file = v.find("filename");
+            auto type = v.find("type"), file = v.find("filename"), flip = v.find("flip_v");
             if (type != v.end() && type->is_string() && canonicalName(type->get<std::string>()) == "mesh" &&
                 file != v.end() && file->is_string())
-                ++ctx.meshFileUses[ctx.source->resolve(file->get<std::string>()).string()];
+                ++ctx.meshFileUses[meshKey(ctx.source->resolve(file->get<std::string>()).string(),
+                                           flip != v.end() && *flip == true)];
             for (const auto &e : v.items()) walk(e.value());
         }
     };
@@ -124,6 +128,8 @@ void loadMesh(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPt
     // A mesh file is OBJ, or PLY by its extension.
     const bool ply = fileExtension(resolved) == ".ply";
     const char *format = ply ? "PLY" : "OBJ";
+    const bool flipV = p.getBool({"flip_v"}, false);
+    const std::string key = meshKey(resolved, flipV);
     auto read = [&]() {
         ObjData obj;
         try {
@@ -137,6 +143,8 @@ void loadMesh(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPt
         } catch (const std::exception &e) {
             p.fail(std::string("cannot read ") + format + " \"" + written + "\" (" + resolved + "): " + e.what(), {"filename"});
         }
+        if (flipV)
+            for (Vec2f &uv : obj.mesh.uvs) uv.y = 1 - uv.y;
         for (const auto &w : obj.warnings) p.warn(std::string(format) + " " + written + ": " + w, {"filename"});
         for (const auto &f : obj.libraries) ctx.source->uses(f);
         return obj;
@@ -147,8 +155,8 @@ void loadMesh(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPt
     const std::vector<ObjMaterial> *objMaterials;
     std::map<uint32_t, MaterialPtr> ownMtl, *fromMtl = &ownMtl;
     ObjData obj;
-    if (ctx.instancing && ctx.meshFileUses[resolved] > 1) {
-        std::shared_ptr<SharedMesh> &shared = ctx.sharedMeshes[resolved];
+    if (ctx.instancing && ctx.meshFileUses[key] > 1) {
+        std::shared_ptr<SharedMesh> &shared = ctx.sharedMeshes[key];
         if (!shared) {
             obj = read();
             auto m = std::make_shared<SharedMesh>();

@@ -367,6 +367,11 @@ xml_case("xml_huge_film", XS.replace('value="8"', 'value="99999999"', 1) % '', "
 xml_case("xml_no_sensor", '<scene version="3.0.0"><shape type="sphere"/></scene>', "the scene has no <sensor>")
 xml_case("xml_duplicate_id", XS % '<bsdf type="diffuse" id="a"/><bsdf type="diffuse" id="a"/>',
          'a second element with id "a"')
+xml_case("xml_instance_without_group", XS % '<shape type="instance"/>', "an instance needs a <ref> to a shapegroup")
+xml_case("xml_unknown_medium", XS % '<shape type="sphere"><bsdf type="null"/><medium type="homogenous" name="interior"/></shape>',
+         'unsupported medium type "homogenous" (did you mean "homogeneous"?)')
+xml_case("xml_spot_too_wide", XS % '<emitter type="spot"><float name="cutoff_angle" value="150"/></emitter>',
+         "expected 0 < beam_width <= cutoff_angle <= 90 degrees")
 xml_case("xml_missing_mesh", XS % '<shape type="obj"><string name="filename" value="nowhere.obj"/></shape>',
          "nowhere.obj")
 

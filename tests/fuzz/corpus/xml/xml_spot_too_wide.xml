@@ -1,0 +1,1 @@
+<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film></sensor><emitter type="spot"><float name="cutoff_angle" value="150"/></emitter></scene>

@@ -1,0 +1,1 @@
+<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film></sensor><shape type="sphere"><bsdf type="null"/><medium type="homogenous" name="interior"/></shape></scene>
