@@ -9,6 +9,7 @@ option(MUSA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MUSA_ASSERTIONS "Keep assert() in optimised builds" OFF)
 option(MUSA_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(MUSA_PYTHON "Build the Python extension musa._musa (nanobind; pip install . sets it)" OFF)
+option(MUSA_PCH "Precompile the headers most files include (nlohmann json, the standard library, GoogleTest) when clang compiles" ON)
 
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
@@ -57,6 +58,20 @@ target_link_libraries(musa_lib PUBLIC embree TBB::tbb nlohmann_json::nlohmann_js
                       ${HTTPLIB_LINK_LIBRARIES} ${CMAKE_DL_LIBS})
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/preview/preview_server.cpp PROPERTIES
                             COMPILE_OPTIONS "${HTTPLIB_CFLAGS}")
+# Parsing nlohmann json and the standard library costs seconds of every file that reads a
+# scene key; compiled once, it is shared by all of the library's files (and by the tests').
+set(MUSA_PCH_HEADERS <algorithm> <cmath> <functional> <map> <memory> <optional> <set> <string> <vector>
+    <nlohmann/json.hpp>)
+# Clang only (the sanitizer tree): GCC 12 given these headers precompiled reports
+# std::string's known -Warray-bounds false positives from inside the standard library.
+if(MUSA_PCH AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(MUSA_PCH OFF)
+endif()
+if(MUSA_PCH)
+  target_precompile_headers(musa_lib PRIVATE ${MUSA_PCH_HEADERS})
+  # (its own flags: the precompiled header would not match them)
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/preview/preview_server.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
 
 if(MUSA_PYTHON)
   set_target_properties(musa_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -18,6 +18,10 @@ TSAN_TESTS := test_render test_film test_denoise test_media test_directional
 # TBB tasks, whose locks and joins TSan cannot see (it reports them as races and as
 # unlocks of unlocked mutexes).
 TSAN_SKIP := HeterogeneousMedium.ReadsOpenVdbGrids
+# Nor the two slowest estimator comparisons (a third of test_render's time under TSan): the
+# paths they render (media with forced in-scattering, equiangular sampling and "all" lights)
+# are rendered on every thread by the other media tests too; the test tree runs them.
+TSAN_SKIP := $(TSAN_SKIP):Integrators.EquiangularAndAllLightsAgreeInHaze:Integrators.ForcedInScatteringSeesTheEmittingSideOfATriangleLight
 
 # The Python package goes into a virtual environment under build/ with pinned versions
 # (pyproject.toml's test extra): `make python` builds and installs it there.
