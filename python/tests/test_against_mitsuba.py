@@ -217,7 +217,7 @@ def test_the_comparison_sees_a_ply_shaded_flat(tmp_path):
 
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-XML_SCENES = ["contact.xml", "materials.xml", "lights.xml", "ortho.xml", "layers.xml", "medium.xml", "bump.xml"]
+XML_SCENES = ["contact.xml", "materials.xml", "lights.xml", "ortho.xml", "layers.xml", "medium.xml", "bump.xml", "principled.xml"]
 
 
 @pytest.mark.parametrize("name", XML_SCENES)
