@@ -85,6 +85,11 @@ test: build-test python-test $(VENV)/test-pins
 	@cd build/test && ctest --output-on-failure -j $(JOBS)
 	@MUSA_BINARY=$(CURDIR)/build/test/musa $(VENV)/bin/python -m pytest -q python/tests
 
+# Not under ASan: four of the environment map's chi-square tests, 880 of the ASan suite's
+# 2277 CPU seconds, almost all of it integrating the pdf over their cells (test code). The
+# test tree runs them; under ASan the same sampling code runs in the map's other tests
+# (RealHdriSamplesFollowThePdf, CompensationLowersMisVariance) and in the integrators'.
+ASAN_SKIP := EnvironmentMap\.(PortalSamplingFollowsThePdf.*|CompensatedSamplingFollowsItsPdf)
 # The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer, then the
 # threaded renderer tests under ThreadSanitizer.
 # The ASan tree is built by clang with libFuzzer's coverage, so `make fuzz` reuses it.
@@ -92,7 +97,8 @@ test-sanitize: deps
 	@scripts/install-deps --clang
 	@cmake --preset asan >/dev/null
 	@cmake --build --preset asan -j $(JOBS)
-	@cd build/asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+	@cd build/asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS) \
+	  -E '$(ASAN_SKIP)'
 	@cmake --preset tsan >/dev/null
 	@cmake --build --preset tsan -j $(JOBS) --target $(TSAN_TESTS)
 	@cd build/tsan && for t in $(TSAN_TESTS); do \

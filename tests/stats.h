@@ -112,32 +112,10 @@ inline Chi2Result chi2FromCounts(const std::vector<double> &observed, const std:
 /// cos(theta) x phi grid over the whole sphere, and compares with the counts the pdf
 /// predicts (integrated per cell on a fine sub-grid). Cells expecting fewer than 5 are
 /// pooled (sub x sub points per cell integrate the pdf). Passes if p >= significance (already corrected for `testCount` tests).
-/// Whether this test binary is built with AddressSanitizer or ThreadSanitizer. The sanitizer
-/// trees check memory and threads, not statistics (the test tree runs every test at full
-/// strength), so there the direction tests draw an eighth of their samples and integrate
-/// their cells at half the resolution per axis: a quarter of the pdf calls, which are most
-/// of a sanitized run's time. The tests keep their power relative to their integration
-/// error (the counts' noise grows by sqrt(8), the integration error by about 2).
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
 inline Chi2Result chi2Directions(const std::function<std::optional<Vec3f>(PCG32 &)> &sample,
                                  const std::function<double(const Vec3f &)> &pdf, int samples = 1000000,
                                  int zRes = 20, int phiRes = 40, double significance = 0.01, int testCount = 1,
                                  uint64_t seed = 1, int sub = 24, int refine = 1) {
-    if (kSanitized) {
-        samples = std::max(samples / 8, std::min(samples, 50000));
-        sub = std::max(sub / 2, std::min(sub, 8));
-    }
     std::vector<double> observed(size_t(zRes * phiRes), 0), expected(size_t(zRes * phiRes), 0);
     PCG32 rng(seed, 7);
     double acceptedCount = 0;
