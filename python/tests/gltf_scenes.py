@@ -3,8 +3,6 @@ same, written independently (OBJ meshes, darts transforms, principled materials)
 rendering both tests the importer's reading of glTF's conventions: node matrices and TRS,
 the camera's frame, texture coordinates running down the image, sRGB base colours and
 linear metallic-roughness channels, KHR_lights_punctual units and cones, instancing."""
-import base64
-import io
 import json
 import math
 import os
@@ -212,9 +210,7 @@ def showcase(tmp, ext=".glb"):
     # The same scene in darts JSON, from the same numbers.
     write_obj(os.path.join(tmp, "floor.obj"), fp, fu, fi)
     write_obj(os.path.join(tmp, "ball.obj"), sp, su, si, normals=sp)
-    Image = np.asarray
     checker_png = os.path.join(tmp, "checker.png")
-    mr_png = os.path.join(tmp, "mr.png")
     with open(checker_png, "wb") as f:
         f.write(png_bytes(checker_rgba()))
     mrimg = metal_rough_rgba()
@@ -223,7 +219,6 @@ def showcase(tmp, ext=".glb"):
         grey = np.concatenate([grey, np.full_like(grey[..., :1], 255)], axis=2)
         with open(os.path.join(tmp, "mr_%s.png" % name), "wb") as f:
             f.write(png_bytes(grey))
-    del Image, mr_png
 
     def mat_json(M):
         return {"matrix": [float(x) for x in M.flatten()]}
@@ -267,4 +262,3 @@ if __name__ == "__main__":  # writes the showcase into a folder, for looking at 
     out = sys.argv[1] if len(sys.argv) > 1 else "."
     os.makedirs(out, exist_ok=True)
     print(showcase(out)[0])
-    _ = io, base64

@@ -54,7 +54,6 @@ struct Callbacks {
     std::filesystem::path dir;  // canonical
     std::string refused;
     std::vector<std::string> files;
-    const tg::Model *model = nullptr;
 
     bool inside(const std::string &path) {
         std::error_code ec;
@@ -255,7 +254,6 @@ std::shared_ptr<Document> readGltf(const std::string &bytes, const std::string &
     Callbacks cb;
     std::error_code ec;
     cb.dir = std::filesystem::weakly_canonical(std::filesystem::absolute(resolved).parent_path(), ec);
-    cb.model = &d->model;
     tg::TinyGLTF loader;
     loader.SetImageLoader(&Callbacks::keepImage, &cb);
     loader.SetFsCallbacks({&Callbacks::fileExists, &Callbacks::expand, &Callbacks::read, &Callbacks::write, &cb});
@@ -645,13 +643,6 @@ public:
             d_.fail(at, "unknown alphaMode \"" + m.alphaMode + "\" (expected OPAQUE, MASK or BLEND)");
         }
         return out;
-    }
-
-    /// Whether glTF material `index` emits.
-    bool emissive(int index) const {
-        if (index < 0 || size_t(index) >= d_.model.materials.size()) return false;
-        const std::vector<double> &f = d_.model.materials[size_t(index)].emissiveFactor;
-        return f.size() == 3 && (f[0] > 0 || f[1] > 0 || f[2] > 0);
     }
 
 private:

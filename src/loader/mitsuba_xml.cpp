@@ -383,6 +383,19 @@ private:
         ~Visit() { t.visiting_.erase(n.internal_object()); }
     };
 
+    /// Fails on a value of the plugin not in `known`, naming the nearest (`kind`: "shape", ...).
+    void onlyKnown(Plugin &p, std::initializer_list<const char *> known, const char *kind) const {
+        for (auto &[name, v] : p.values) {
+            const std::string &key = name;  // (clang 14 cannot capture a structured binding)
+            if (std::find_if(known.begin(), known.end(), [&](const char *k) { return key == k; }) == known.end())
+                fail(v.second, "unknown property \"" + name + "\" of a " + p.type + " " + kind +
+                                   didYouMean(name, std::vector<std::string>(known.begin(), known.end())));
+        }
+    }
+
+    /// F: (u, v) -> (u, 1 - v), between Mitsuba's uv (read down images) and musa's.
+    static Transform uvFlip() { return Transform::translate(Vec3f(0, 1, 0)) * Transform::scale(Vec3f(1, -1, 1)); }
+
     /// Copies the plugin's values to out under the same names (musa reads Mitsuba's), but
     /// those in `skip`; values given as nested textures become texture objects.
     void copyValues(Plugin &p, json &out, const std::string &at, std::initializer_list<const char *> skip = {}) {
@@ -413,7 +426,7 @@ private:
             // F(uv), F turning v to 1 - v (writeShape), and read up the image: so musa must look
             // up F(to_uv(F(uv))), and a texture's placement is what its lookups invert.
             if (p.transforms.count("to_uv")) {
-                const Transform flip = Transform::translate(Vec3f(0, 1, 0)) * Transform::scale(Vec3f(1, -1, 1));
+                const Transform flip = uvFlip();
                 t["transform"] = matrixJson((flip * transform(p.transforms["to_uv"]) * flip).inverse());
             }
         } else if (p.type == "checkerboard") {
@@ -421,9 +434,8 @@ private:
             // F(uv) (writeShape): the pattern is placed so that lookups reach to_uv(F(uv)).
             t["type"] = "checkerboard";
             copyValues(p, t, at);
-            const Transform flip = Transform::translate(Vec3f(0, 1, 0)) * Transform::scale(Vec3f(1, -1, 1));
             const Transform toUv = p.transforms.count("to_uv") ? transform(p.transforms["to_uv"]) : Transform();
-            t["transform"] = matrixJson((toUv * flip).inverse());
+            t["transform"] = matrixJson((toUv * uvFlip()).inverse());
         } else {
             fail(n, "unsupported texture type \"" + p.type + "\"" + didYouMean(p.type, {"bitmap", "checkerboard"}));
         }
@@ -464,14 +476,7 @@ private:
             }
             return fallback;
         };
-        auto onlyValues = [&](std::initializer_list<const char *> known) {
-            for (auto &[name, v] : p.values) {
-                const std::string &key = name;  // (clang 14 cannot capture a structured binding)
-                if (std::find_if(known.begin(), known.end(), [&](const char *k) { return key == k; }) == known.end())
-                    fail(v.second, "unknown property \"" + name + "\" of a " + p.type + " BSDF" +
-                                       didYouMean(name, std::vector<std::string>(known.begin(), known.end())));
-            }
-        };
+        auto onlyValues = [&](std::initializer_list<const char *> known) { onlyKnown(p, known, "BSDF"); };
         const std::string &t = p.type;
         if (t == "twosided") {
             b["type"] = "two_sided";
@@ -505,7 +510,7 @@ private:
         }
         if (t == "bumpmap") {
             onlyValues({"scale"});
-            pugi::xml_node tex = nestedTexture("");
+            pugi::xml_node tex;  // (the height, whatever its name)
             for (auto &[name, c] : p.children)
                 if (std::string(c.name()) == "texture") tex = c;
             if (!tex) fail(n, "a bumpmap BSDF needs a nested <texture> (the height)");
@@ -614,7 +619,8 @@ private:
             if (!group) fail(n, "an instance needs a <ref> to a shapegroup");
             Visit v(*this, group);
             for (pugi::xml_node c : group.children("shape")) {
-                if (std::string(read(c).type) == "shapegroup" || std::string(read(c).type) == "instance")
+                const std::string inner = read(c).type;
+                if (inner == "shapegroup" || inner == "instance")
                     fail(c, "a shapegroup holds shapes, not shapegroups or instances");
                 writeShape(c, surfaces, toWorld);
             }
@@ -637,14 +643,7 @@ private:
             surfaces.push_back(std::move(s));
         };
         const std::string &t = p.type;
-        auto leftover = [&](std::initializer_list<const char *> known) {
-            for (auto &[name, v] : p.values) {
-                const std::string &key = name;  // (clang 14 cannot capture a structured binding)
-                if (std::find_if(known.begin(), known.end(), [&](const char *k) { return key == k; }) == known.end())
-                    fail(v.second, "unknown property \"" + name + "\" of a " + t + " shape" +
-                                       didYouMean(name, std::vector<std::string>(known.begin(), known.end())));
-            }
-        };
+        auto leftover = [&](std::initializer_list<const char *> known) { onlyKnown(p, known, "shape"); };
         if (t == "obj" || t == "ply") {
             leftover({"filename", "face_normals"});
             if (!p.values.count("filename")) fail(n, "a " + t + " shape needs a filename");
@@ -883,12 +882,7 @@ private:
                             (p.type == "heterogeneous" ? " and a <volume name=\"sigma_t\">" : ""));
             }
         }
-        for (auto &[name, val] : p.values) {
-            const std::string &key = name;
-            if (key != "sigma_t" && key != "albedo" && key != "scale" && key != "sample_emitters")
-                fail(val.second, "unknown property \"" + name + "\" of a " + p.type + " medium" +
-                                     didYouMean(name, {"sigma_t", "albedo", "scale"}));
-        }
+        onlyKnown(p, {"sigma_t", "albedo", "scale", "sample_emitters"}, "medium");
         m["albedo"] = p.values.count("albedo") ? p.values["albedo"].first : json(0.75);
         m["scale"] = p.values.count("scale") ? p.values["scale"].first : json(1.0);
         m["phase_function"] = phase;
