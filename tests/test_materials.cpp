@@ -78,6 +78,13 @@ const Case kCases[] = {
     {"principled_glass", R"({"type": "principled", "base_color": 1, "spec_trans": 1, "roughness": 0.5, "eta": 1.5})"},
     {"principled_half_glass", R"({"type": "principled", "base_color": 1, "spec_trans": 0.5, "roughness": 0.3,
                                   "metallic": 0.2, "eta": 1.33})"},
+    // Mitsuba 3's separable masking-shadowing, on every material that reads `masking`.
+    {"rough_conductor_separable", R"({"type": "rough_conductor", "color": 1, "alpha": 0.6, "distribution": "beckmann",
+                                      "masking": "separable"})"},
+    {"rough_dielectric_separable", R"({"type": "rough_dielectric", "ior": 1.5, "roughness": 0.5, "masking": "separable"})"},
+    {"rough_plastic_separable", R"({"type": "rough_plastic", "albedo": 1, "alpha": 0.3, "masking": "separable"})"},
+    {"principled_separable", R"({"type": "principled", "base_color": 0.8, "roughness": 0.6, "spec_trans": 0.5,
+                                 "masking": "separable"})"},
     {"normal_mapped", R"({"type": "normal map", "normals": [0.6, 0.45, 0.9],
                           "nested": {"type": "rough_plastic", "albedo": 1, "roughness": 0.5}})"},
 };
@@ -491,6 +498,34 @@ TEST(Microfacet, DistributionsAreNormalisedAndLambdaMatchesThem) {
                 EXPECT_NEAR(projected, wo.z * (1 + d.Lambda(wo)), 3e-3) << what << " wo.z " << wo.z;
             }
         }
+}
+
+// `masking`: separable masking-shadowing is G1(wo) G1(wi) (Mitsuba 3's), the default the
+// height-correlated 1 / (1 + Lambda(wo) + Lambda(wi)); they differ most at grazing angles,
+// where the separable one is darker, and agree toward the normal. An unknown value is an
+// error that names the two.
+TEST(Microfacet, SeparableMaskingIsTheProductOfTheTwoMaskings) {
+    for (MicrofacetKind kind : {MicrofacetKind::GGX, MicrofacetKind::Beckmann}) {
+        Microfacet hc(0.6f, 0.6f, kind), sep(0.6f, 0.6f, kind, Masking::Separable);
+        Vec3f wo = dirAt(80), wi = normalize(Vec3f(-0.9f, 0.1f, 0.2f));
+        EXPECT_NEAR(sep.G(wo, wi), sep.G1(wo) * sep.G1(wi), 1e-6f);
+        EXPECT_NEAR(hc.G(wo, wi), 1 / (1 + hc.Lambda(wo) + hc.Lambda(wi)), 1e-6f);
+        EXPECT_LT(sep.G(wo, wi), 0.95f * hc.G(wo, wi));
+        EXPECT_NEAR(sep.G(dirAt(5), dirAt(5)), hc.G(dirAt(5), dirAt(5)), 1e-4f);
+        EXPECT_EQ(sep.regularized().masking(), Masking::Separable);
+    }
+    MaterialPtr a = test::makeMaterial(R"({"type": "rough_conductor", "color": 1, "alpha": 0.6, "masking": "separable"})");
+    MaterialPtr b = test::makeMaterial(R"({"type": "rough_conductor", "color": 1, "alpha": 0.6})");
+    SurfaceHit h;
+    Vec3f wo = dirAt(80), wi = normalize(Vec3f(-0.9f, 0.1f, 0.3f));
+    Microfacet hc(0.6f, 0.6f), sep(0.6f, 0.6f, MicrofacetKind::GGX, Masking::Separable);
+    EXPECT_NEAR(a->eval(h, wo, wi).g / b->eval(h, wo, wi).g, sep.G(wo, wi) / hc.G(wo, wi), 1e-4f);
+    try {
+        test::makeMaterial(R"({"type": "rough_plastic", "masking": "seperable"})");
+        ADD_FAILURE() << "an unknown masking was accepted";
+    } catch (const SceneError &e) {
+        EXPECT_NE(std::string(e.what()).find("separable"), std::string::npos) << e.what();
+    }
 }
 
 // Every microfacet material reads `alpha` (Mitsuba's, pbrt's) as roughness squared, the same

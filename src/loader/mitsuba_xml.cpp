@@ -543,6 +543,7 @@ private:
             if (t == "roughplastic") roughDefaults(b);
         } else if (t == "principled") {
             b["type"] = "principled";
+            b["masking"] = "separable";
         } else {
             fail(n, "unsupported BSDF type \"" + t + "\"" +
                         didYouMean(t, {"diffuse", "conductor", "roughconductor", "dielectric", "thindielectric",
@@ -551,8 +552,10 @@ private:
         }
         return b;
     }
-    /// Mitsuba's rough materials: Beckmann, alpha 0.1, unless given.
+    /// Mitsuba's rough materials: Beckmann, alpha 0.1, unless given, and its separable
+    /// masking-shadowing.
     static void roughDefaults(json &b) {
+        b["masking"] = "separable";
         if (!b.contains("distribution")) b["distribution"] = "beckmann";
         if (!b.contains("alpha") && !b.contains("alpha_u")) b["alpha"] = 0.1;
     }

@@ -1,6 +1,7 @@
 #include "materials/coating.h"
 #include <cmath>
 #include <map>
+#include <tuple>
 #include "core/fresnel.h"
 #include "core/parallel_table.h"
 #include "materials/microfacet.h"
@@ -13,8 +14,8 @@ namespace {
 /// (or (1 - F) G / G1 with the refracted direction), over an n x n grid of cell centres.
 /// Total internal reflection makes the weight jump along a curve of the grid, so the grid
 /// is fine: with n = 96 the mean is within 1e-3 of the integral (24 would be 1e-2).
-float lobeAlbedo(MicrofacetKind kind, float alpha, float eta, float mu, bool refracted) {
-    Microfacet d(alpha, alpha, kind);
+float lobeAlbedo(MicrofacetKind kind, Masking masking, float alpha, float eta, float mu, bool refracted) {
+    Microfacet d(alpha, alpha, kind, masking);
     Vec3f wo(safeSqrt(1 - mu * mu), 0, mu);
     constexpr int n = 96;
     double sum = 0;
@@ -34,16 +35,17 @@ float lobeAlbedo(MicrofacetKind kind, float alpha, float eta, float mu, bool ref
 }
 }  // namespace
 
-std::shared_ptr<const DielectricCoating> DielectricCoating::get(float eta, MicrofacetKind kind) {
+std::shared_ptr<const DielectricCoating> DielectricCoating::get(float eta, MicrofacetKind kind, Masking masking) {
     static std::mutex mutex;
-    static std::map<std::pair<float, MicrofacetKind>, std::shared_ptr<const DielectricCoating>> cache;
+    static std::map<std::tuple<float, MicrofacetKind, Masking>, std::shared_ptr<const DielectricCoating>> cache;
     std::lock_guard lock(mutex);
-    auto &c = cache[{eta, kind}];
-    if (!c) c = std::make_shared<DielectricCoating>(eta, kind);
+    auto &c = cache[{eta, kind, masking}];
+    if (!c) c = std::make_shared<DielectricCoating>(eta, kind, masking);
     return c;
 }
 
-DielectricCoating::DielectricCoating(float eta, MicrofacetKind kind) : eta_(eta), kind_(kind) {}
+DielectricCoating::DielectricCoating(float eta, MicrofacetKind kind, Masking masking)
+    : eta_(eta), kind_(kind), masking_(masking) {}
 
 const DielectricCoating::Row &DielectricCoating::row(int k) const {
     std::call_once(built_[k], [&] { build(k); });
@@ -75,13 +77,13 @@ void DielectricCoating::build(int k) const {
     // (parallelTable isolates its loop).
     parallelTable(kCosines + 2 * kHalf, [&](int j) {
         if (j < kCosines) {
-            r.T[j] = lobeAlbedo(kind_, alpha, eta_, std::max(1e-4f, j / float(kCosines - 1)), true);
+            r.T[j] = lobeAlbedo(kind_, masking_, alpha, eta_, std::max(1e-4f, j / float(kCosines - 1)), true);
             return;
         }
         int i = j - kCosines;
         float lo = i < kHalf ? 0 : critical, hi = i < kHalf ? critical : 1;
         float mu = lo + (hi - lo) * ((i % kHalf) + 0.5f) / kHalf;
-        inside[size_t(i)] = lobeAlbedo(kind_, alpha, 1 / eta_, mu, false) * mu * (hi - lo) / kHalf;
+        inside[size_t(i)] = lobeAlbedo(kind_, masking_, alpha, 1 / eta_, mu, false) * mu * (hi - lo) / kHalf;
     });
     double sum = 0;
     for (float v : inside) sum += v;

@@ -23,9 +23,11 @@ namespace musa {
 
 class DielectricCoating {
 public:
-    /// The coating of relative index eta (inside over outside); one per eta is kept.
-    static std::shared_ptr<const DielectricCoating> get(float eta, MicrofacetKind kind = MicrofacetKind::GGX);
-    DielectricCoating(float eta, MicrofacetKind kind);
+    /// The coating of relative index eta (inside over outside) with a microfacet interface of
+    /// that kind and masking when rough; one per eta, kind and masking is kept.
+    static std::shared_ptr<const DielectricCoating> get(float eta, MicrofacetKind kind = MicrofacetKind::GGX,
+                                                        Masking masking = Masking::HeightCorrelated);
+    DielectricCoating(float eta, MicrofacetKind kind, Masking masking);
 
     float eta() const { return eta_; }
     /// T(mu): the fraction of light arriving from outside at cosine mu that a coating of
@@ -50,6 +52,7 @@ private:
 
     float eta_;
     MicrofacetKind kind_;
+    Masking masking_;
     mutable std::array<Row, kAlphas> rows_;
     mutable std::array<std::once_flag, kAlphas> built_;
 };

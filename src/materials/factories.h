@@ -60,13 +60,16 @@ struct Roughness {
     std::shared_ptr<const Texture> texture;
     bool isAlpha = false;
     MicrofacetKind kind = MicrofacetKind::GGX;
+    Masking masking = Masking::HeightCorrelated;
     /// The alpha at a hit (the texture's value clamped to [0, 1]), at least 1e-3.
     float alpha(const SurfaceHit &h) const;
 };
 /// `alpha` or `roughness` (default roughness 0.3), and `distribution`: `ggx` (the default;
 /// also `trowbridge_reitz`) or `beckmann`; Blender's `multi_ggx` and others are read as ggx
-/// with a warning.
+/// with a warning; `masking`: `height_correlated` (the default) or `separable` (Mitsuba 3's).
 Roughness readRoughness(const Props &p, LoadContext &ctx);
+/// `masking` alone (principled reads it too).
+Masking readMasking(const Props &p);
 
 /// The roughness of a microfacet lobe that may be anisotropic (rough_conductor,
 /// rough_dielectric): `u` along the tangent dp/du, and either Mitsuba 3's own alpha `v`

@@ -1,7 +1,8 @@
 // Microfacet distributions with visible-normal sampling, isotropic or anisotropic: GGX
 // (Trowbridge-Reitz; Heitz 2018's sampling), musa's and pbrt-v4's default, and Beckmann
 // (Mitsuba 3's default; sampled by Heitz and d'Eon 2014's visible slopes). Local frame:
-// z = macro normal. Masking-shadowing is Smith's, height-correlated.
+// z = macro normal. Masking-shadowing is Smith's: height-correlated (pbrt-v4's, musa's
+// default), or separable, G1(wo) G1(wi) (Mitsuba 3's; a little darker at grazing angles).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,7 @@
 namespace musa {
 
 enum class MicrofacetKind { GGX, Beckmann };
+enum class Masking { HeightCorrelated, Separable };
 
 /// The inverse error function (Giles 2010's single-precision approximation, refined by a
 /// Newton step), for x in (-1, 1).
@@ -47,21 +49,23 @@ inline float erfInv(float x) {
 
 class Microfacet {
 public:
-    Microfacet(float alphaX, float alphaY, MicrofacetKind kind = MicrofacetKind::GGX)
-        : ax_(std::max(alphaX, 1e-4f)), ay_(std::max(alphaY, 1e-4f)), kind_(kind) {}
+    Microfacet(float alphaX, float alphaY, MicrofacetKind kind = MicrofacetKind::GGX,
+               Masking masking = Masking::HeightCorrelated)
+        : ax_(std::max(alphaX, 1e-4f)), ay_(std::max(alphaY, 1e-4f)), kind_(kind), masking_(masking) {}
 
     /// Path regularisation (pbrt-v4's rule): an alpha below 0.3 becomes
     /// clamp(2 alpha, 0.1, 0.3), so that near-specular lobes reached after a diffuse
     /// bounce are wide enough for light and BSDF sampling to find the lights they reflect.
     Microfacet regularized() const {
         auto widen = [](float a) { return a < 0.3f ? std::min(std::max(2 * a, 0.1f), 0.3f) : a; };
-        return Microfacet(widen(ax_), widen(ay_), kind_);
+        return Microfacet(widen(ax_), widen(ay_), kind_, masking_);
     }
     /// This distribution, regularised when the hit asks for it (SurfaceHit::regularize).
     Microfacet at(bool regularize) const { return regularize ? regularized() : *this; }
     float alphaX() const { return ax_; }
     float alphaY() const { return ay_; }
     MicrofacetKind kind() const { return kind_; }
+    Masking masking() const { return masking_; }
 
     /// Normal distribution D(m).
     float D(const Vec3f &m) const {
@@ -84,8 +88,11 @@ public:
         return 0.5f * (-1 + std::sqrt(1 + a2t2));
     }
     float G1(const Vec3f &w) const { return 1 / (1 + Lambda(w)); }
-    /// Height-correlated masking-shadowing.
-    float G(const Vec3f &wo, const Vec3f &wi) const { return 1 / (1 + Lambda(wo) + Lambda(wi)); }
+    /// Masking-shadowing, height-correlated or separable.
+    float G(const Vec3f &wo, const Vec3f &wi) const {
+        if (masking_ == Masking::Separable) return G1(wo) * G1(wi);
+        return 1 / (1 + Lambda(wo) + Lambda(wi));
+    }
 
     /// Visible normal seen from wo (wo.z > 0), density pdfVisible().
     Vec3f sampleVisible(const Vec3f &wo, Vec2f u) const {
@@ -150,6 +157,7 @@ private:
 
     float ax_, ay_;
     MicrofacetKind kind_;
+    Masking masking_;
 };
 
 /// Fresnel reflectance of a conductor with complex ior eta + i k, per channel.

@@ -42,11 +42,11 @@ struct Coated {
     }
 };
 
-Coated readCoated(const Props &p, LoadContext &ctx, float defaultIor, MicrofacetKind kind) {
+Coated readCoated(const Props &p, LoadContext &ctx, float defaultIor, MicrofacetKind kind, Masking masking) {
     Coated c;
     c.albedo = ctx.texture(p, {"albedo", "diffuse_reflectance"}, Color3(0.5f));
     c.spec = ctx.texture(p, {"specular_reflectance"}, Color3(1));
-    c.coating = DielectricCoating::get(readIor(p, defaultIor), kind);
+    c.coating = DielectricCoating::get(readIor(p, defaultIor), kind, masking);
     c.nonlinear = p.getBool({"nonlinear"}, false);
     return c;
 }
@@ -127,7 +127,7 @@ private:
     }
     Microfacet dist(const SurfaceHit &h) const {
         float a = rough_.alpha(h);
-        return Microfacet(a, a, rough_.kind).at(h.regularize);
+        return Microfacet(a, a, rough_.kind, rough_.masking).at(h.regularize);
     }
     Coated c_;
     Roughness rough_;
@@ -135,12 +135,12 @@ private:
 }  // namespace
 
 MaterialPtr createPlastic(const Props &p, LoadContext &ctx) {
-    return std::make_shared<Plastic>(readCoated(p, ctx, 1.5f, MicrofacetKind::GGX));
+    return std::make_shared<Plastic>(readCoated(p, ctx, 1.5f, MicrofacetKind::GGX, Masking::HeightCorrelated));
 }
 
 MaterialPtr createRoughPlastic(const Props &p, LoadContext &ctx) {
     Roughness rough = readRoughness(p, ctx);
-    Coated c = readCoated(p, ctx, 1.5f, rough.kind);
+    Coated c = readCoated(p, ctx, 1.5f, rough.kind, rough.masking);
     return std::make_shared<RoughPlastic>(std::move(c), std::move(rough));
 }
 

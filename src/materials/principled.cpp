@@ -3,7 +3,8 @@
 // 3's `principled` parameters and defaults: base_color (0.5), roughness (0.5), anisotropic
 // (0), metallic (0), spec_trans (0), eta (1.5, or from specular: eta = 2 / (1 -
 // sqrt(0.08 specular)) - 1), spec_tint (0), sheen (0), sheen_tint (0), clearcoat (0),
-// clearcoat_gloss (0), and Blender's and glTF's emission (0: radiance leaving both sides of an
+// clearcoat_gloss (0), masking (height_correlated, or Mitsuba's separable: materials/microfacet.h),
+// and Blender's and glTF's emission (0: radiance leaving both sides of an
 // opaque surface, the front of a transmissive one); every parameter may be a texture. Its lobes, weighted as Burley's:
 //   diffuse   (1 - metallic)(1 - spec_trans) base/pi (f_diff + f_retro), Burley's diffuse
 //             with the retro-reflection of rough surfaces (which, as in Disney's and
@@ -77,6 +78,7 @@ public:
         TexturePtr baseColor, roughness, anisotropic, metallic, specTrans, specTint, sheen, sheenTint, clearcoat,
             clearcoatGloss, emission;
         float eta = 1.5f;
+        Masking masking = Masking::HeightCorrelated;  // of the specular and transmission lobes
     };
     explicit Principled(Params p)
         : p_(std::move(p)), transmissive_(!isZero(p_.specTrans)), emissive_(!isZero(p_.emission)) {}
@@ -159,7 +161,8 @@ private:
         l.clearcoat = std::max(0.0f, p_.clearcoat->evalScalar(h));
         const float anisotropic = std::clamp(p_.anisotropic->evalScalar(h), 0.0f, 1.0f);
         const float aspect = std::sqrt(1 - 0.9f * anisotropic), a = l.roughness * l.roughness;
-        l.spec = Microfacet(std::max(1e-3f, a / aspect), std::max(1e-3f, a * aspect)).at(h.regularize);
+        l.spec = Microfacet(std::max(1e-3f, a / aspect), std::max(1e-3f, a * aspect), MicrofacetKind::GGX, p_.masking)
+                     .at(h.regularize);
         l.ccAlpha = 0.1f + (0.001f - 0.1f) * std::clamp(p_.clearcoatGloss->evalScalar(h), 0.0f, 1.0f);
         l.brdf = (1 - l.metallic) * (1 - l.specTrans);
         l.btdf = (1 - l.metallic) * l.specTrans;
@@ -299,6 +302,7 @@ MaterialPtr createPrincipled(const Props &p, LoadContext &ctx) {
     q.clearcoat = ctx.texture(p, {"clearcoat"}, Color3(0));
     q.clearcoatGloss = ctx.texture(p, {"clearcoat_gloss"}, Color3(0));
     q.emission = ctx.texture(p, {"emission"}, Color3(0));
+    q.masking = readMasking(p);
     if (p.has({"eta"}) && p.has({"specular"})) p.fail("give eta or specular, not both", {"specular"});
     if (p.has({"specular"})) {
         const float specular = p.getFloat({"specular"}, 0.5f);

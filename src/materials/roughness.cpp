@@ -21,15 +21,26 @@ Roughness readRoughness(const Props &p, LoadContext &ctx) {
     else if (dist != "ggx" && dist != "trowbridge_reitz")
         p.warn("the \"" + p.getString({"distribution"}) + "\" distribution is read as ggx (musa has ggx and beckmann)",
                {"distribution"});
+    r.masking = readMasking(p);
     return r;
+}
+
+Masking readMasking(const Props &p) {
+    std::string masking = canonicalLowerName(p.getString({"masking"}, "height_correlated"));
+    if (masking == "separable") return Masking::Separable;
+    if (masking != "height_correlated")
+        p.fail("expected masking \"height_correlated\" or \"separable\"" +
+                   didYouMean(p.getString({"masking"}), {"height_correlated", "separable"}),
+               {"masking"});
+    return Masking::HeightCorrelated;
 }
 
 Microfacet AnisotropicRoughness::at(const SurfaceHit &h) const {
     float a = u.alpha(h);
-    if (v) return Microfacet(a, v->alpha(h), u.kind).at(h.regularize);
+    if (v) return Microfacet(a, v->alpha(h), u.kind, u.masking).at(h.regularize);
     float k = std::sqrt(1 - 0.9f * std::abs(anisotropy));  // pbrt/Disney-style anisotropy
     if (anisotropy < 0) k = 1 / k;                          // (Blender's sign: along the bitangent)
-    return Microfacet(a / k, a * k, u.kind).at(h.regularize);
+    return Microfacet(a / k, a * k, u.kind, u.masking).at(h.regularize);
 }
 
 AnisotropicRoughness readAnisotropicRoughness(const Props &p, LoadContext &ctx) {
@@ -43,7 +54,7 @@ AnisotropicRoughness readAnisotropicRoughness(const Props &p, LoadContext &ctx) 
                        {other});
         r.u.texture = ctx.texture(p, {"alpha_u"}, Color3(0.1f));
         r.u.isAlpha = true;
-        r.v = Roughness{ctx.texture(p, {"alpha_v"}, Color3(0.1f)), true, r.u.kind};
+        r.v = Roughness{ctx.texture(p, {"alpha_v"}, Color3(0.1f)), true, r.u.kind, r.u.masking};
     }
     r.anisotropy = p.getFloat({"anisotropy"}, 0);
     if (!(r.anisotropy >= -1 && r.anisotropy <= 1)) p.fail("expected anisotropy in [-1, 1]", {"anisotropy"});
