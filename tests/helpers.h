@@ -76,8 +76,11 @@ inline TexturePtr makeTexture(const std::string &jsonText, const std::filesystem
 
 /// A fresh empty folder under the temp directory.
 /// A file musa renders as a scene: darts JSON, Mitsuba 3 XML or glTF.
+/// A scene file among the examples: a darts JSON, Mitsuba XML or glTF file, except the
+/// fragments that scenes <include>, which live in folders named `include`.
 inline bool isSceneFile(const std::filesystem::path &p) {
     const std::string e = p.extension().string();
+    if (p.parent_path().filename() == "include") return false;
     return e == ".json" || e == ".xml" || e == ".gltf" || e == ".glb";
 }
 

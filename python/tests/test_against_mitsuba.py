@@ -217,19 +217,24 @@ def test_the_comparison_sees_a_ply_shaded_flat(tmp_path):
 
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-XML_SCENES = ["contact.xml", "materials.xml", "lights.xml", "ortho.xml", "layers.xml", "medium.xml", "bump.xml", "principled.xml"]
+# Each file with the $parameters it is rendered with beyond the size and spp: lens.xml and
+# disk.xml choose their sampler by $sampler, so that every sampler type is rendered.
+XML_SCENES = [("contact.xml", {}), ("materials.xml", {}), ("lights.xml", {}), ("ortho.xml", {}),
+              ("layers.xml", {}), ("medium.xml", {}), ("bump.xml", {}), ("principled.xml", {}), ("grazing.xml", {}),
+              ("lens.xml", {"sampler": "stratified"}), ("lens.xml", {"sampler": "orthogonal"}),
+              ("disk.xml", {"sampler": "multijitter"}), ("disk.xml", {"sampler": "ldsampler", "integrator": "direct"})]
 
 
-@pytest.mark.parametrize("name", XML_SCENES)
-def test_mitsuba_xml_scenes_render_as_mitsuba_renders_them(name):
+@pytest.mark.parametrize("name,extra", XML_SCENES, ids=[n + "".join(f"-{v}" for v in e.values()) for n, e in XML_SCENES])
+def test_mitsuba_xml_scenes_render_as_mitsuba_renders_them(name, extra):
     """musa's Mitsuba XML importer against Mitsuba 3 reading the same file (scenes/mitsuba):
     each at 64x48 through its $width and $height, 32 spp, 8 seeds each."""
     path = os.path.join(ROOT, "scenes", "mitsuba", name)
-    params = {"width": W, "height": H, "spp": SPP}
+    params = {"width": W, "height": H, "spp": SPP, **extra}
     ours = musa.load_file(path, **params)
     theirs = mi.load_file(path, **params)
     a = np.array([blocks(ours.render(seed=100 + s)) for s in range(SEEDS)])
     b = np.array([blocks(np.array(mi.render(theirs, seed=100 + s))) for s in range(SEEDS)])
-    assert abs(a.mean() / b.mean() - 1) < 0.01, f"{name}: means {a.mean():.4f} and {b.mean():.4f}"
+    assert abs(a.mean() / b.mean() - 1) < 0.01, f"{name} {extra}: means {a.mean():.4f} and {b.mean():.4f}"
     z = worst_z(a, b)
-    assert z < Z_BOUND, f"{name}: a block differs by {z:.1f} standard errors"
+    assert z < Z_BOUND, f"{name} {extra}: a block differs by {z:.1f} standard errors"
