@@ -715,3 +715,30 @@ TEST(DiffuseTransmission, SheetUnderAUniformSkyShowsReflectanceAndTransmittance)
         EXPECT_NEAR(mean, 0.9, 5 * stderrOfMean + 1e-5) << integrator << ", standard error " << stderrOfMean;
     }
 }
+
+// Mitsuba 3's principled, from inside a transmissive surface: its reflection and its
+// refraction are both weighted by the glass part, (1 - metallic) spec_trans, so half the
+// spec_trans halves both (from outside, the glass's reflection keeps its full Fresnel).
+// The values at these directions were checked against Mitsuba 3's own eval.
+TEST(Principled, FromInsideTheGlassPartWeighsReflectionAndRefraction) {
+    MaterialPtr full = test::makeMaterial(R"({"type": "principled", "base_color": 1, "roughness": 0.3, "spec_trans": 1})");
+    MaterialPtr half = test::makeMaterial(R"({"type": "principled", "base_color": 1, "roughness": 0.3, "spec_trans": 0.5})");
+    SurfaceHit h;
+    const Vec3f wo = normalize(Vec3f(0.3f, 0.1f, -0.9f));
+    const Vec3f reflected = normalize(Vec3f(-0.28f, -0.12f, -0.92f)), refracted = normalize(Vec3f(-0.2f, 0.05f, 0.95f));
+    for (const Vec3f &wi : {reflected, refracted}) {
+        const float a = full->eval(h, wo, wi).g, b = half->eval(h, wo, wi).g;
+        ASSERT_GT(a, 0);
+        EXPECT_NEAR(b / a, 0.5f, 1e-5f);
+    }
+    // The reflection from inside: F of the dielectric from inside times D G / (4 |cos_o|).
+    Microfacet d(0.09f, 0.09f);
+    const Vec3f o = -wo, i = -reflected, m = normalize(o + i);
+    const float expect = fresnelDielectric(dot(o, m), 1 / 1.5f) * d.D(m) * d.G(o, i) / (4 * o.z);
+    EXPECT_NEAR(full->eval(h, wo, reflected).g, expect, 1e-4f * expect);
+    // From outside the glass's reflection does not depend on spec_trans (only the diffuse does,
+    // and a black base has none).
+    MaterialPtr fullBlack = test::makeMaterial(R"({"type": "principled", "base_color": 0, "roughness": 0.3, "spec_trans": 1})");
+    MaterialPtr halfBlack = test::makeMaterial(R"({"type": "principled", "base_color": 0, "roughness": 0.3, "spec_trans": 0.5})");
+    EXPECT_NEAR(halfBlack->eval(h, -wo, -reflected).g, fullBlack->eval(h, -wo, -reflected).g, 1e-6f);
+}

@@ -17,13 +17,16 @@
 //             (tinted toward base_color's hue by spec_tint) to Schlick's with F0 =
 //             base_color as metallic goes to 1;
 //   transmission  (1 - metallic) spec_trans sqrt(base) times rough glass at eta (Walter
-//             et al. 2007), radiance scaled by 1/eta^2 as `dielectric`;
+//             et al. 2007), radiance scaled by 1/eta^2 as `dielectric`; from inside, the
+//             glass's reflection too is weighted (1 - metallic) spec_trans (Mitsuba's
+//             model: inside, only the transmissive part of the surface is there);
 //   clearcoat 0.25 clearcoat, GTR1 (alpha from 0.1 to 0.001 as clearcoat_gloss goes to 1),
 //             Schlick's Fresnel with F0 = 0.04, Smith's masking at alpha 0.25; added on
 //             top of the rest, which it does not dim (as in Burley's and Mitsuba's
 //             models), so a white base under a full clearcoat reflects more than 1.
-// Sampling picks a lobe with fixed probabilities (its weight; the specular lobe always 1),
-// then samples it: cosine-weighted for diffuse and sheen, visible normals for the GGX
+// Sampling picks a lobe with probabilities from its weight (the specular lobe 1 when opaque;
+// with transmission, the glass's reflection and refraction in proportion to the Fresnel
+// reflectance toward the viewer), then samples it: cosine-weighted for diffuse and sheen, visible normals for the GGX
 // lobes, Burley's inversion for GTR1. With spec_trans > 0 light enters the surface, and
 // from inside only the glass lobes remain; else the surface is opaque and two-sided.
 #include <algorithm>
@@ -97,7 +100,7 @@ public:
 
     bool sample(const SurfaceHit &h, const Vec3f &wo, Vec2f u, float uc, BSDFSample &s) const override {
         if (wo.z == 0) return false;
-        const Lobes l = lobes(h, wo.z > 0);
+        const Lobes l = lobes(h, wo);
         float pick = uc * l.total;
         Vec3f wi;
         if ((pick -= l.pDiffuse) < 0) {
@@ -130,11 +133,11 @@ public:
 
     Color3 eval(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
         if (wo.z == 0) return Color3(0);
-        return eval(h, wo, wi, lobes(h, wo.z > 0));
+        return eval(h, wo, wi, lobes(h, wo));
     }
     float pdf(const SurfaceHit &h, const Vec3f &wo, const Vec3f &wi) const override {
         if (wo.z == 0) return 0;
-        return pdf(h, wo, wi, lobes(h, wo.z > 0));
+        return pdf(h, wo, wi, lobes(h, wo));
     }
 
 private:
@@ -149,7 +152,8 @@ private:
         float pDiffuse = 0, pClearcoat = 0, pTransmit = 0, pReflect = 1, total = 1;
     };
 
-    Lobes lobes(const SurfaceHit &h, bool outside) const {
+    Lobes lobes(const SurfaceHit &h, const Vec3f &wo) const {
+        const bool outside = wo.z > 0;
         Lobes l;
         l.base = p_.baseColor->eval(h);
         l.roughness = std::clamp(p_.roughness->evalScalar(h), 0.0f, 1.0f);
@@ -166,11 +170,19 @@ private:
         l.ccAlpha = 0.1f + (0.001f - 0.1f) * std::clamp(p_.clearcoatGloss->evalScalar(h), 0.0f, 1.0f);
         l.brdf = (1 - l.metallic) * (1 - l.specTrans);
         l.btdf = (1 - l.metallic) * l.specTrans;
+        // The glass lobes in proportion to what each carries, from the Fresnel reflectance at
+        // the viewer's angle to the macro normal (Mitsuba's rates; at least a tenth each, as
+        // rough microfacets reflect and refract where the macro surface would not).
+        if (l.btdf > 0) {
+            const float F = fresnelDielectric(std::abs(wo.z), outside ? p_.eta : 1 / p_.eta);
+            const float reflect = outside ? 1 - l.btdf * (1 - F) : F;
+            l.pTransmit = std::max(0.1f, outside ? l.btdf * (1 - F) : 1 - F);
+            l.pReflect = std::max(0.1f, reflect);
+        }
         if (outside) {
             l.pDiffuse = l.brdf;
             l.pClearcoat = 0.25f * l.clearcoat;
         }
-        l.pTransmit = l.btdf;
         l.total = l.pDiffuse + l.pClearcoat + l.pTransmit + l.pReflect;
         return l;
     }
@@ -207,9 +219,11 @@ private:
             const Vec3f m = normalize(o + i);
             const float cosOM = dot(o, m);
             if (!(cosOM > 0)) return Color3(0);
-            // Specular reflection (inside: the glass's own, F of the dielectric alone).
+            // Specular reflection (inside: the glass's own, F of the dielectric alone, weighted
+            // as the transmission lobe is: from inside only the glass part of the surface is
+            // there, as in Mitsuba's model).
             const float D = l.spec.D(m), G = l.spec.G(o, i);
-            const Color3 F = outside ? fresnel(l, cosOM) : Color3(fresnelDielectric(cosOM, 1 / p_.eta));
+            const Color3 F = outside ? fresnel(l, cosOM) : Color3(l.btdf * fresnelDielectric(cosOM, 1 / p_.eta));
             value += F * (D * G / (4 * o.z));
             if (outside) {
                 const float fo = schlickWeight(o.z), fi = schlickWeight(i.z), cosD = dot(i, m);
