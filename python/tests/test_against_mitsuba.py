@@ -217,18 +217,20 @@ def test_the_comparison_sees_a_ply_shaded_flat(tmp_path):
 
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-# Each file with the $parameters it is rendered with beyond the size and spp: lens.xml and
+# Each file with the $parameters it is rendered with beyond the size and spp (the Cornell box
+# keeps its square image): lens.xml and
 # disk.xml choose their sampler by $sampler, so that every sampler type is rendered.
-XML_SCENES = [("contact.xml", {}), ("materials.xml", {}), ("lights.xml", {}), ("ortho.xml", {}),
+XML_SCENES = [("cbox.xml", {"width": 48, "height": 48}), ("contact.xml", {}), ("materials.xml", {}), ("lights.xml", {}), ("ortho.xml", {}),
               ("layers.xml", {}), ("medium.xml", {}), ("bump.xml", {}), ("principled.xml", {}), ("grazing.xml", {}),
               ("lens.xml", {"sampler": "stratified"}), ("lens.xml", {"sampler": "orthogonal"}),
               ("disk.xml", {"sampler": "multijitter"}), ("disk.xml", {"sampler": "ldsampler", "integrator": "direct"})]
 
 
-@pytest.mark.parametrize("name,extra", XML_SCENES, ids=[n + "".join(f"-{v}" for v in e.values()) for n, e in XML_SCENES])
+@pytest.mark.parametrize("name,extra", XML_SCENES, ids=[n + "".join(f"-{v}" for k, v in e.items() if k not in ("width", "height")) for n, e in XML_SCENES])
 def test_mitsuba_xml_scenes_render_as_mitsuba_renders_them(name, extra):
     """musa's Mitsuba XML importer against Mitsuba 3 reading the same file (scenes/mitsuba):
-    each at 64x48 through its $width and $height, 32 spp, 8 seeds each."""
+    each at 64x48 (the square Cornell box 48x48) through its $width and $height, 32 spp, 8
+    seeds each."""
     path = os.path.join(ROOT, "scenes", "mitsuba", name)
     params = {"width": W, "height": H, "spp": SPP, **extra}
     ours = musa.load_file(path, **params)
