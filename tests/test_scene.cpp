@@ -483,6 +483,16 @@ TEST(SceneFormat, AcceleratorKeepsDartsKeysAndPicksTheBvhLayout) {
     EXPECT_FALSE(s->accelerator().compact());
     EXPECT_NE(loadError(R"({"camera": {}, "accelerator": {"compact": "yes"}})").find("expected true, false or \"auto\""),
               std::string::npos);
+    // The measurement switches: robust traversal off, Embree's own spheres (which find the
+    // sphere as the analytic one does: tests/test_shapes.cpp).
+    s = loadSceneFromString(R"({"camera": {}, "accelerator": {"robust": false, "spheres": "embree"},
+        "surfaces": [{"type": "sphere", "material": {"type": "lambertian"}}]})", "a.json", {false});
+    EXPECT_FALSE(s->robustTraversal);
+    SurfaceHit h;
+    EXPECT_TRUE(s->intersect(Ray(Vec3f(0, 0, 5), Vec3f(0, 0, -1)), h));
+    EXPECT_NEAR(h.t, 4, 1e-5f);
+    EXPECT_NE(loadError(R"({"camera": {}, "accelerator": {"spheres": "embre"}})").find("did you mean \"embree\""),
+              std::string::npos);
 }
 
 TEST(RayProbe, TracesRandomRaysThroughTheGeometry) {

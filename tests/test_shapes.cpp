@@ -555,3 +555,40 @@ TEST(Scene, EveryHitWritesTheWholeRecord) {
     ASSERT_EQ(hitsOn.size(), scene->shapes.size());
     for (const auto &[shape, n] : hitsOn) EXPECT_GT(n, 500);
 }
+
+// The accelerator's "spheres": "embree": a sphere placed by a similarity is Embree's own
+// point sphere, which finds the hits the analytic one finds (the same t to single-precision
+// rounding, the same point, normal and uv); an ellipsoid stays analytic.
+TEST(Sphere, EmbreePointSpheresFindTheAnalyticHits) {
+    const Transform similar = Transform::translate({0.3f, -0.2f, -5}) * Transform::rotate(35, {1, 2, 0}) *
+                              Transform::scale(Vec3f(1.7f));
+    const Transform stretched = Transform::translate({0, 0, -5}) * Transform::scale({1, 2, 0.5f});
+    for (bool isSimilar : {true, false}) {
+        const Transform &xf = isSimilar ? similar : stretched;
+        OneShape analytic(makeSphere(1, xf)), embree(makeSphere(1, xf, true));
+        PCG32 rng(7, 3);
+        int hits = 0, roundedApart = 0;  // (Embree's spheres round t their own way; the analytic copy does not)
+        for (int i = 0; i < 20000; ++i) {
+            Vec3f o = Vec3f(rng.nextFloat(), rng.nextFloat(), rng.nextFloat()) * 6.0f - Vec3f(3, 3, -2);
+            Vec3f target = xf.point(warp::squareToUniformSphere(rng.next2D()) * 1.2f);
+            SurfaceHit a, b;
+            bool ha = analytic.hit(o, target - o, a), hb = embree.hit(o, target - o, b);
+            // (a ray that grazes the sphere may be found by one and missed by the other)
+            if (ha != hb) {
+                EXPECT_LT(std::abs(length(xf.inverse().point(ha ? a.p : b.p)) - 1), 1e-3f);
+                continue;
+            }
+            if (!ha) continue;
+            ++hits;
+            roundedApart += b.t != a.t;
+            EXPECT_NEAR(b.t, a.t, 1e-4f * a.t);
+            expectNear(b.p, a.p, 1e-4f * (1 + length(a.p)));
+            expectNear(b.ng, a.ng, 1e-3f);
+            EXPECT_NEAR(b.uv.x, a.uv.x, 1e-3f);
+            EXPECT_NEAR(b.uv.y, a.uv.y, 1e-3f);
+        }
+        EXPECT_GT(hits, 8000);
+        if (isSimilar) EXPECT_GT(roundedApart, hits / 4);  // traced by Embree's sphere
+        else EXPECT_EQ(roundedApart, 0);                        // still analytic
+    }
+}

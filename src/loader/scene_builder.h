@@ -58,6 +58,9 @@ public:
     /// "instancing" is false).
     std::map<std::string, int> meshFileUses;
     bool instancing = true;
+    /// Spheres as Embree's own point spheres, not musa's analytic ones (the accelerator's
+    /// "spheres": "embree").
+    bool embreeSpheres = false;
     std::map<std::string, std::shared_ptr<SharedMesh>> sharedMeshes;
     /// JSON that importers made for the factories (a glTF file's materials and lights):
     /// kept for the scene's load, as Props point into it.

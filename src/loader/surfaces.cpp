@@ -31,7 +31,7 @@ MaterialPtr requireMaterial(const Props &p, MaterialPtr m, SceneBuilder &ctx) {
 }
 
 void loadSphere(const Props &p, SceneBuilder &ctx, const Transform &xf, MaterialPtr mat, SurfaceOutput &out) {
-    auto s = makeSphere(p.getPositive({"radius"}, 1), xf);
+    auto s = makeSphere(p.getPositive({"radius"}, 1), xf, ctx.embreeSpheres);
     s->setMaterial(requireMaterial(p, mat, ctx));
     out.shapes.push_back(s);
 }

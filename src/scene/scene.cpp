@@ -18,7 +18,7 @@ void Scene::build(std::vector<ShapeBuildPtr> built) {
         s->setSamplingWeights(emissive);
     }
     shapes.assign(built.begin(), built.end());
-    accel_.build(shapes, bvhLayout);
+    accel_.build(shapes, bvhLayout, robustTraversal);
     lights.clear();
     shapeLights_.clear();
     infinite_.clear();

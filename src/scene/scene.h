@@ -56,6 +56,8 @@ public:
 
     /// The BVH layout build() asks for (the scene's "accelerator": {"compact": ...}).
     EmbreeScene::Layout bvhLayout = EmbreeScene::Layout::Auto;
+    /// Embree's robust traversal (the accelerator's "robust", true).
+    bool robustTraversal = true;
 
     /// Takes the shapes, still mutable while emitting ones set up their sampling over their
     /// emitting primitives, then keeps them const in `shapes` and builds the acceleration

@@ -47,7 +47,7 @@ void attachTo(RTCDevice device, RTCScene scene, const Shape &s, unsigned mask, s
 }
 }  // namespace
 
-void EmbreeScene::build(const std::vector<ShapePtr> &shapes, Layout layout) {
+void EmbreeScene::build(const std::vector<ShapePtr> &shapes, Layout layout, bool robust) {
     if (scene_) rtcReleaseScene(scene_);
     if (passScene_) rtcReleaseScene(passScene_);
     passScene_ = nullptr;
@@ -55,7 +55,8 @@ void EmbreeScene::build(const std::vector<ShapePtr> &shapes, Layout layout) {
     primitives_ = 0;  // triangles, plus one per sphere or quad
     for (const auto &s : shapes) primitives_ += s->primitiveCount();
     compact_ = layout == Layout::Compact || (layout == Layout::Auto && primitives_ > kCompactAbove);
-    rtcSetSceneFlags(scene_, compact_ ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT : RTC_SCENE_FLAG_ROBUST);
+    const RTCSceneFlags robustFlag = robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE;
+    rtcSetSceneFlags(scene_, compact_ ? RTCSceneFlags(robustFlag | RTC_SCENE_FLAG_COMPACT) : robustFlag);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
     byGeomId_.clear();
     byPassGeomId_.clear();
@@ -65,7 +66,7 @@ void EmbreeScene::build(const std::vector<ShapePtr> &shapes, Layout layout) {
         if (!pass) continue;
         if (!passScene_) {
             passScene_ = rtcNewScene(device_);
-            rtcSetSceneFlags(passScene_, RTC_SCENE_FLAG_ROBUST);
+            rtcSetSceneFlags(passScene_, robustFlag);
             rtcSetSceneBuildQuality(passScene_, RTC_BUILD_QUALITY_HIGH);
         }
         attachTo(device_, passScene_, *s, ~0u, byPassGeomId_);

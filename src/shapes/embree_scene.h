@@ -19,7 +19,10 @@ public:
     enum class Layout { Auto, Fast, Compact };
     static constexpr size_t kCompactAbove = 1000000;
 
-    void build(const std::vector<ShapePtr> &shapes, Layout layout = Layout::Auto);
+    /// Builds the BVH of `shapes`. `robust` asks for Embree's robust traversal, which
+    /// lets no ray through an edge two triangles share (without it about one ray in two
+    /// million did, on the Cornell box: bench/robust_leaks.sh); it costs some speed.
+    void build(const std::vector<ShapePtr> &shapes, Layout layout = Layout::Auto, bool robust = true);
     /// Whether the last build used the compact layout, and how many primitives it holds.
     bool compact() const { return compact_; }
     size_t primitives() const { return primitives_; }

@@ -104,7 +104,11 @@ inline float receiverCosine(const LightContext &at, const Vec3f &p) {
 /// Sphere of `radius` at the local origin, placed by an arbitrary affine transform
 /// (non-uniform scale gives an ellipsoid). UV: u = (atan2(-z, x) + pi) / (2 pi),
 /// v = acos(-y / r) / pi (v = 0 at the bottom pole).
-ShapeBuildPtr makeSphere(float radius, const Transform &toWorld);
+/// A sphere of `radius` at the local origin. Traced as user geometry, intersected in double
+/// precision in its local space; or, if `embree` and toWorld is a similarity, as Embree's own
+/// point sphere (RTC_GEOMETRY_TYPE_SPHERE_POINT: single precision, traced by Embree's vector
+/// kernels).
+ShapeBuildPtr makeSphere(float radius, const Transform &toWorld, bool embree = false);
 /// Rectangle spanning +-size/2 in local x and y at z = 0, normal +z; UV (0,0) at (-x,-y).
 ShapeBuildPtr makeQuad(Vec2f size, const Transform &toWorld);
 /// Disk of `radius` at the local origin in z = 0, normal +z; UV u = phi / (2 pi),

@@ -8,7 +8,7 @@ namespace musa {
 namespace {
 class Sphere final : public LocalShape {
 public:
-    Sphere(float r, const Transform &t) : LocalShape(t), r_(r) {
+    Sphere(float r, const Transform &t, bool embree) : LocalShape(t), r_(r) {
         Vec3f ax = t.vector(Vec3f(1, 0, 0)), ay = t.vector(Vec3f(0, 1, 0)), az = t.vector(Vec3f(0, 0, 1));
         float lx = length(ax), ly = length(ay), lz = length(az);
         detAbs_ = std::abs(dot(ax, cross(ay, az)));
@@ -16,6 +16,23 @@ public:
                       std::abs(dot(ax, ay)) < 1e-4f * lx * ly && std::abs(dot(ax, az)) < 1e-4f * lx * lz &&
                       std::abs(dot(ay, az)) < 1e-4f * ly * lz;
         worldR_ = r * lx;
+        embree_ = embree && similarity_;
+    }
+
+    unsigned attach(RTCDevice device, RTCScene scene) const override {
+        if (!embree_) return LocalShape::attach(device, scene);
+        RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+        auto *v = static_cast<float *>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+        Vec3f c = toWorld_.point(Vec3f(0));
+        v[0] = c.x;
+        v[1] = c.y;
+        v[2] = c.z;
+        v[3] = worldR_;
+        rtcCommitGeometry(g);
+        unsigned id = rtcAttachGeometry(scene, g);
+        rtcReleaseGeometry(g);
+        return id;
     }
 
     double intersectLocal(const Vec3d &o, const Vec3d &d, double tmin, double tmax) const override {
@@ -140,11 +157,13 @@ private:
         return 1 / (4 * kPi * r_ * r_ * stretch);
     }
     float r_;
-    bool similarity_ = false;
+    bool similarity_ = false, embree_ = false;
     float worldR_ = 0, detAbs_ = 1;
 };
 }  // namespace
 
-ShapeBuildPtr makeSphere(float radius, const Transform &toWorld) { return std::make_shared<Sphere>(radius, toWorld); }
+ShapeBuildPtr makeSphere(float radius, const Transform &toWorld, bool embree) {
+    return std::make_shared<Sphere>(radius, toWorld, embree);
+}
 
 }  // namespace musa
