@@ -138,6 +138,12 @@ TEST(RayOffsets, NoSphereIsHitAgainByARayLeavingIt) {
     expectNoSelfHits("sphere", [](const Transform &xf) { return ShapeBuildPtr(makeSphere(1, xf)); }, true, 1, true);
 }
 
+// Embree's own point spheres (the accelerator's "spheres": "embree"), with the same offsets.
+TEST(RayOffsets, NoEmbreeSphereIsHitAgainByARayLeavingIt) {
+    expectNoSelfHits("embree sphere", [](const Transform &xf) { return ShapeBuildPtr(makeSphere(1, xf, true)); }, true, 1,
+                     true);
+}
+
 TEST(RayOffsets, NoTriangleIsHitAgainByARayLeavingIt) {
     expectNoSelfHits("triangle", [](const Transform &xf) {
         MeshData d;
