@@ -8,6 +8,7 @@ and the median of the per-round ratios, and the machine's vector ISA.
     bench/ab.py --a /tmp/old/build/release/musa --b build/release/musa      # two builds
     build/venv/bin/python bench/ab.py --b python                              # CLI vs Python
     bench/ab.py --b build/release/musa --a-flags=--one-path                  # one path vs batched
+    bench/ab.py --b build/release/musa --b-accel '{"robust": false}'        # a scene's accelerator keys
 """
 import argparse
 import json
@@ -59,6 +60,20 @@ def cli_seconds(binary, scene, args, out):
     return float(m.group(1)), wall
 
 
+def with_accelerator(scene, keys, made):
+    """The scene with `keys` merged into its "accelerator", written beside it (its relative
+    paths keep their meaning) as a hidden file that main() removes; the scene itself if none."""
+    if not keys:
+        return scene
+    text = (ROOT / scene).read_text()
+    doc = json.loads(re.sub(r"^\s*//.*$", "", text, flags=re.M))  # (darts scenes may open with // lines)
+    doc.setdefault("accelerator", {}).update(keys)
+    path = (ROOT / scene).with_name(f".ab_{len(made)}_{pathlib.Path(scene).name}")
+    path.write_text(json.dumps(doc))
+    made.append(path)
+    return str(path.relative_to(ROOT))
+
+
 def python_seconds(scene, spp, res, out):
     import musa
 
@@ -79,28 +94,38 @@ def main():
     p.add_argument("--scenes", nargs="*", default=SCENES)
     p.add_argument("--a-flags", default="", help="more `musa render` flags for A (e.g. --one-path)")
     p.add_argument("--b-flags", default="", help="more `musa render` flags for B")
+    p.add_argument("--a-accel", default="", help="JSON merged into each scene's \"accelerator\" for A")
+    p.add_argument("--b-accel", default="", help="the same for B")
     args = p.parse_args()
+    a_accel, b_accel = (json.loads(x) if x else {} for x in (args.a_accel, args.b_accel))
     res = tuple(int(v) for v in args.resolution.split("x"))
     cli_args = ["--spp", str(args.spp), "--resolution", args.resolution, "--seed", "1"]
     print(isa())
-    print(f"A = {args.a} {args.a_flags}; B = {args.b} {args.b_flags}; {args.rounds} interleaved rounds, {args.spp} spp at {args.resolution}")
+    print(f"A = {args.a} {args.a_flags} {args.a_accel}; B = {args.b} {args.b_flags} {args.b_accel}; "
+          f"{args.rounds} interleaved rounds, {args.spp} spp at {args.resolution}")
     print("| scene | A median s | B median s | B/A ratio of medians | median of B/A ratios | A wall | B wall |")
     print("|---|---|---|---|---|---|---|")
-    with tempfile.TemporaryDirectory() as tmp:
-        out = os.path.join(tmp, "x.exr")
-        for scene in args.scenes:
-            a, b, aw, bw = [], [], [], []
-            for _ in range(args.rounds):
-                ta, wa = cli_seconds(args.a, scene, cli_args + args.a_flags.split(), out)
-                if args.b == "python":
-                    tb, wb = python_seconds(scene, args.spp, res, out)
-                else:
-                    tb, wb = cli_seconds(args.b, scene, cli_args + args.b_flags.split(), out)
-                a.append(ta), b.append(tb), aw.append(wa), bw.append(wb)
-            ma, mb = statistics.median(a), statistics.median(b)
-            ratios = statistics.median([y / x for x, y in zip(a, b)])
-            print(f"| {scene} | {ma:.3f} | {mb:.3f} | {mb / ma:.3f} | {ratios:.3f} | "
-                  f"{statistics.median(aw):.3f} | {statistics.median(bw):.3f} |", flush=True)
+    made = []
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "x.exr")
+            for scene in args.scenes:
+                scene_a, scene_b = with_accelerator(scene, a_accel, made), with_accelerator(scene, b_accel, made)
+                a, b, aw, bw = [], [], [], []
+                for _ in range(args.rounds):
+                    ta, wa = cli_seconds(args.a, scene_a, cli_args + args.a_flags.split(), out)
+                    if args.b == "python":
+                        tb, wb = python_seconds(scene_b, args.spp, res, out)
+                    else:
+                        tb, wb = cli_seconds(args.b, scene_b, cli_args + args.b_flags.split(), out)
+                    a.append(ta), b.append(tb), aw.append(wa), bw.append(wb)
+                ma, mb = statistics.median(a), statistics.median(b)
+                ratios = statistics.median([y / x for x, y in zip(a, b)])
+                print(f"| {scene} | {ma:.3f} | {mb:.3f} | {mb / ma:.3f} | {ratios:.3f} | "
+                      f"{statistics.median(aw):.3f} | {statistics.median(bw):.3f} |", flush=True)
+    finally:
+        for path in made:
+            path.unlink(missing_ok=True)
 
 
 if __name__ == "__main__":
