@@ -85,6 +85,8 @@ const Case kCases[] = {
     {"rough_plastic_separable", R"({"type": "rough_plastic", "albedo": 1, "alpha": 0.3, "masking": "separable"})"},
     {"principled_separable", R"({"type": "principled", "base_color": 0.8, "roughness": 0.6, "spec_trans": 0.5,
                                  "masking": "separable"})"},
+    {"principled_mitsuba_clearcoat", R"({"type": "principled", "base_color": 0.6, "roughness": 0.4, "clearcoat": 1,
+                                         "clearcoat_gloss": 0.5, "clearcoat_model": "mitsuba", "masking": "separable"})"},
     {"normal_mapped", R"({"type": "normal map", "normals": [0.6, 0.45, 0.9],
                           "nested": {"type": "rough_plastic", "albedo": 1, "roughness": 0.5}})"},
 };
@@ -741,4 +743,23 @@ TEST(Principled, FromInsideTheGlassPartWeighsReflectionAndRefraction) {
     MaterialPtr fullBlack = test::makeMaterial(R"({"type": "principled", "base_color": 0, "roughness": 0.3, "spec_trans": 1})");
     MaterialPtr halfBlack = test::makeMaterial(R"({"type": "principled", "base_color": 0, "roughness": 0.3, "spec_trans": 0.5})");
     EXPECT_NEAR(halfBlack->eval(h, -wo, -reflected).g, fullBlack->eval(h, -wo, -reflected).g, 1e-6f);
+}
+
+// Mitsuba 3's clearcoat ("clearcoat_model": "mitsuba") is Disney's lobe without the
+// microfacet denominator: 4 cos_o cos_i times it (values checked against Mitsuba's eval).
+TEST(Principled, MitsubasClearcoatLeavesOutTheMicrofacetDenominator) {
+    const char *coat = R"({"type": "principled", "base_color": 0, "roughness": 0.6, "clearcoat": 1, "clearcoat_gloss": 0.8)";
+    MaterialPtr disney = test::makeMaterial(std::string(coat) + "}");
+    MaterialPtr mitsuba = test::makeMaterial(std::string(coat) + R"(, "clearcoat_model": "mitsuba"})");
+    MaterialPtr none = test::makeMaterial(R"({"type": "principled", "base_color": 0, "roughness": 0.6})");
+    SurfaceHit h;
+    const Vec3f pairs[][2] = {{{0.3f, 0.1f, 0.9f}, {-0.3f, -0.1f, 0.9f}}, {{0.9f, 0, 0.3f}, {-0.85f, 0, 0.4f}}};
+    for (const auto &pair : pairs) {
+        const Vec3f wo = normalize(pair[0]), wi = normalize(pair[1]);
+        const float base = none->eval(h, wo, wi).g;
+        const float d = disney->eval(h, wo, wi).g - base, m = mitsuba->eval(h, wo, wi).g - base;
+        ASSERT_GT(d, 0);
+        EXPECT_NEAR(m / d, 4 * wo.z * wi.z, 1e-3f * 4 * wo.z * wi.z);
+    }
+    EXPECT_THROW(test::makeMaterial(R"({"type": "principled", "clearcoat_model": "pbrt"})"), SceneError);
 }

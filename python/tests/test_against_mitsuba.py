@@ -221,7 +221,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 # keeps its square image): lens.xml and
 # disk.xml choose their sampler by $sampler, so that every sampler type is rendered.
 XML_SCENES = [("cbox.xml", {"width": 48, "height": 48}), ("contact.xml", {}), ("materials.xml", {}), ("lights.xml", {}), ("ortho.xml", {}),
-              ("layers.xml", {}), ("medium.xml", {}), ("bump.xml", {}), ("principled.xml", {}), ("grazing.xml", {}),
+              ("layers.xml", {}), ("medium.xml", {}), ("bump.xml", {}), ("principled.xml", {}), ("principled_glass.xml", {}),
+              ("grazing.xml", {}),
               ("lens.xml", {"sampler": "stratified"}), ("lens.xml", {"sampler": "orthogonal"}),
               ("disk.xml", {"sampler": "multijitter"}), ("disk.xml", {"sampler": "ldsampler", "integrator": "direct"})]
 

@@ -544,6 +544,7 @@ private:
         } else if (t == "principled") {
             b["type"] = "principled";
             b["masking"] = "separable";
+            b["clearcoat_model"] = "mitsuba";
         } else {
             fail(n, "unsupported BSDF type \"" + t + "\"" +
                         didYouMean(t, {"diffuse", "conductor", "roughconductor", "dielectric", "thindielectric",

@@ -21,6 +21,9 @@
 //             glass's reflection too is weighted (1 - metallic) spec_trans (Mitsuba's
 //             model: inside, only the transmissive part of the surface is there);
 //   clearcoat 0.25 clearcoat, GTR1 (alpha from 0.1 to 0.001 as clearcoat_gloss goes to 1),
+//             over the microfacet denominator 4 cos_o cos_i as in Disney's code, or without it
+//             as in Mitsuba 3's (clearcoat_model "mitsuba": up to 4 times brighter toward
+//             the normal, darker at grazing angles),
 //             Schlick's Fresnel with F0 = 0.04, Smith's masking at alpha 0.25; added on
 //             top of the rest, which it does not dim (as in Burley's and Mitsuba's
 //             models), so a white base under a full clearcoat reflects more than 1.
@@ -36,6 +39,7 @@
 #include "materials/factories.h"
 #include "materials/microfacet.h"
 #include "params/load_context.h"
+#include "params/names.h"
 #include "textures/texture.h"
 
 namespace musa {
@@ -82,6 +86,7 @@ public:
             clearcoatGloss, emission;
         float eta = 1.5f;
         Masking masking = Masking::HeightCorrelated;  // of the specular and transmission lobes
+        bool mitsubaClearcoat = false;                // "clearcoat_model": "mitsuba"
     };
     explicit Principled(Params p)
         : p_(std::move(p)), transmissive_(!isZero(p_.specTrans)), emissive_(!isZero(p_.emission)) {}
@@ -239,7 +244,9 @@ private:
                 if (l.clearcoat > 0) {
                     const float Fc = 0.04f + 0.96f * schlickWeight(cosOM);
                     const float Dc = GTR1{l.ccAlpha}.D(m), Gc = smithG1(o.z, 0.25f) * smithG1(i.z, 0.25f);
-                    value += Color3(0.25f * l.clearcoat * Fc * Dc * Gc / (4 * o.z));
+                    // (Mitsuba's lobe leaves out the microfacet denominator 4 cos_o cos_i.)
+                    const float norm = p_.mitsubaClearcoat ? i.z : 1 / (4 * o.z);
+                    value += Color3(0.25f * l.clearcoat * Fc * Dc * Gc * norm);
                 }
             }
         } else if (l.btdf > 0) {
@@ -317,6 +324,11 @@ MaterialPtr createPrincipled(const Props &p, LoadContext &ctx) {
     q.clearcoatGloss = ctx.texture(p, {"clearcoat_gloss"}, Color3(0));
     q.emission = ctx.texture(p, {"emission"}, Color3(0));
     q.masking = readMasking(p);
+    const std::string model = p.getString({"clearcoat_model"}, "disney");
+    if (model != "disney" && model != "mitsuba")
+        p.fail("expected clearcoat_model \"disney\" or \"mitsuba\"" + didYouMean(model, {"disney", "mitsuba"}),
+               {"clearcoat_model"});
+    q.mitsubaClearcoat = model == "mitsuba";
     if (p.has({"eta"}) && p.has({"specular"})) p.fail("give eta or specular, not both", {"specular"});
     if (p.has({"specular"})) {
         const float specular = p.getFloat({"specular"}, 0.5f);
