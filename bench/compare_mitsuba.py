@@ -33,7 +33,10 @@ the same RMSE (the samples/s ratio times the squared RMSE ratio, as an unbiased 
 squared error falls as 1/spp; flagged where a musa render at a quarter of the spp shows that
 it does not), and the report opens with the CPU, its vector units and the versions measured (also
 in the JSON, under "machine"), which those ratios depend on. Last, it compares musa's
-samplers (`--samplers`) by RMSE at 16 spp and at --spp on every scene.
+samplers (`--samplers`) by RMSE at 16 spp and at --spp on every scene, and then each
+renderer's best samplers (musa's sobol and zsobol, Mitsuba's multijitter, orthogonal and
+ldsampler) beside independent against independent, by their speed to equal RMSE against a
+Mitsuba reference as well as against musa's (--no-best-samplers skips it).
 
 Usage: bench/compare_mitsuba.py [--musa build/release/musa] [--runs 3] [--spp 64]
 It needs Python with mitsuba and numpy: `make bench` creates bench/.venv with them.
@@ -163,7 +166,7 @@ def musa_scene(d, res, spp, sampler="independent"):
     return scene
 
 
-def mitsuba_scene(mi, d, res, spp):
+def mitsuba_scene(mi, d, res, spp, sampler="independent"):
     T = mi.ScalarTransform4f
     c = d["camera"]
     scene = {
@@ -171,7 +174,7 @@ def mitsuba_scene(mi, d, res, spp):
         "integrator": {"type": "path", "max_depth": d["max_bounces"] + 1, "rr_depth": 5},
         "sensor": {"type": "perspective", "fov": c["vfov"], "fov_axis": "y",
                    "to_world": T().look_at(origin=c["from"], target=c["at"], up=c["up"]),
-                   "sampler": {"type": "independent", "sample_count": spp},
+                   "sampler": {"type": sampler, "sample_count": spp},
                    "film": {"type": "hdrfilm", "width": res[0], "height": res[1], "rfilter": {"type": "box"},
                             "pixel_format": "rgb"}},
     }
@@ -273,7 +276,7 @@ def tracing_bound(probe, rays):
     return single, packet, single / rays["rays_per_sample"], packet / rays["rays_per_sample"]
 
 
-def run_mitsuba(variant, name, res, spp):
+def run_mitsuba(variant, name, res, spp, sampler="independent", seed=0, tag=""):
     """Renders in a child process (one variant per process), returns image, seconds, peak KiB."""
     code = (
         "import sys, json, time, resource, numpy as np\n"
@@ -281,12 +284,12 @@ def run_mitsuba(variant, name, res, spp):
         "import compare_mitsuba as cm, mitsuba as mi\n"
         "mi.set_variant(%r)\n"
         "d = cm.SCENES[%r]\n"
-        "scene = mi.load_dict(cm.mitsuba_scene(mi, d, %r, %d))\n"
-        "t0 = time.perf_counter(); img = np.array(mi.render(scene, spp=%d)); dt = time.perf_counter() - t0\n"
+        "scene = mi.load_dict(cm.mitsuba_scene(mi, d, %r, %d, %r))\n"
+        "t0 = time.perf_counter(); img = np.array(mi.render(scene, seed=%d)); dt = time.perf_counter() - t0\n"
         "np.save(sys.argv[1], img)\n"
         "print(dt, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
-    ) % (HERE, variant, name, res, spp, spp)
-    out = os.path.join(CACHE, "mi_%s.npy" % variant)
+    ) % (HERE, variant, name, res, spp, sampler, seed)
+    out = os.path.join(CACHE, "mi_%s%s.npy" % (variant, tag))
     env = dict(os.environ)
     llvm = "/usr/lib/x86_64-linux-gnu/libLLVM-19.so"
     if "DRJIT_LIBLLVM_PATH" not in env and os.path.exists(llvm):
@@ -358,6 +361,63 @@ def compare_samplers(args, samplers, res, results):
             "rmse_without_reference_noise": {x: [clean[x, n] for n in spps] for x in samplers}}
 
 
+def compare_best_samplers(args, res, results, variant):
+    """Each renderer with its best samplers at --spp, beside independent against independent:
+    musa's sobol and zsobol, Mitsuba's multijitter, orthogonal and ldsampler (in `variant`,
+    the faster Mitsuba variant of the main table). Interleaved rounds (--runs); per render its
+    seconds and its RMSE against two references, musa's (the main table's) and Mitsuba's own
+    (rendered once at --ref-spp with independent samples, cached in bench/.cache). The speed
+    to equal error is 1 / (seconds x RMSE^2): it does not depend on the spp, so Mitsuba's
+    samplers that round the sample count up (orthogonal to a prime squared, multijitter to a
+    product of two near factors) compare fairly. Musa's figure over Mitsuba's is reported for
+    the best of each and for independent against independent."""
+    musa_samplers, mi_samplers = ["independent", "sobol", "zsobol"], ["independent", "multijitter", "orthogonal",
+                                                                      "ldsampler"]
+    print("\nBest samplers at %d spp: median seconds and RMSE against musa's and against Mitsuba's (%s) reference"
+          % (args.spp, variant))
+    print("%-14s %-26s %9s %10s %10s %14s" % ("scene", "renderer, sampler", "seconds", "RMSE musa", "RMSE mi",
+                                              "1/(t RMSE^2)"))
+    for name in args.scenes.split(","):
+        d = SCENES[name]
+        ref_musa = read_pfm(os.path.join(CACHE, "%s_ref_%d_%d.pfm" % (name, args.res, args.ref_spp)))
+        ref_mi_path = os.path.join(CACHE, "mi_ref_%s_%d_%d.npy" % (name, args.res, args.ref_spp))
+        if not os.path.exists(ref_mi_path):
+            img, _, _ = run_mitsuba(variant, name, res, args.ref_spp, seed=977, tag="_ref")
+            np.save(ref_mi_path, img)
+        ref_mi = np.load(ref_mi_path)
+        rows = [("musa " + s, s, None) for s in musa_samplers] + [("mitsuba " + s, s, variant) for s in mi_samplers]
+        got = {label: {"t": [], "musa": [], "mi": []} for label, _, _ in rows}
+        for k in range(args.runs):
+            for label, sampler, v in rows:
+                if v is None:
+                    img, _, rays, _ = run_musa(args.musa, musa_scene(d, res, args.spp, sampler), args.spp,
+                                               os.path.join(CACHE, name + "_best"), seed=100 + k)
+                    t = res[0] * res[1] * args.spp / rays["samples_per_s"]
+                else:
+                    img, t, _ = run_mitsuba(v, name, res, args.spp, sampler, seed=100 + k)
+                got[label]["t"].append(t)
+                got[label]["musa"].append(float(np.sqrt(np.mean((img - ref_musa) ** 2))))
+                got[label]["mi"].append(float(np.sqrt(np.mean((img - ref_mi) ** 2))))
+        eff = {}
+        for label, _, _ in rows:
+            g = got[label]
+            t, em, ei = (statistics.median(g[x]) for x in ("t", "musa", "mi"))
+            eff[label] = 1 / (t * ei * ei)
+            print("%-14s %-26s %9.3f %10.4f %10.4f %14.1f" % (name, label, t, em, ei, eff[label]))
+        best_musa = max((eff[l], l) for l, _, v in rows if v is None)
+        best_mi = max((eff[l], l) for l, _, v in rows if v is not None)
+        indep = eff["musa independent"] / eff["mitsuba independent"]
+        print("%-14s %-26s musa's best (%s) reaches equal RMSE against Mitsuba's reference %.2fx sooner than "
+              "Mitsuba's best (%s); independent against independent %.2fx" % (
+                  name, "  best samplers", best_musa[1].split()[-1], best_musa[0] / best_mi[0],
+                  best_mi[1].split()[-1], indep))
+        results.setdefault(name, {})["best_samplers"] = {
+            "variant": variant, "spp": args.spp,
+            "per_renderer": {l: {k: statistics.median(v) for k, v in got[l].items()} for l in got},
+            "equal_rmse_speedup_best": best_musa[0] / best_mi[0], "best": [best_musa[1], best_mi[1]],
+            "equal_rmse_speedup_independent": indep}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--musa", default=os.path.join(REPO, "build/release/musa"))
@@ -369,6 +429,8 @@ def main():
     ap.add_argument("--scenes", default=",".join(SCENES), help="comma-separated subset of " + ",".join(SCENES))
     ap.add_argument("--samplers", default="independent,cmj,sobol,zsobol",
                     help="musa samplers whose RMSE at 16 spp and --spp is compared on every scene ('' skips)")
+    ap.add_argument("--no-best-samplers", dest="best_samplers", action="store_false",
+                    help="skip the comparison of each renderer's best samplers against a Mitsuba reference")
     args = ap.parse_args()
     os.makedirs(CACHE, exist_ok=True)
     res = [args.res, args.res]
@@ -507,6 +569,14 @@ def main():
     samplers = [x for x in args.samplers.split(",") if x]
     if samplers:
         compare_samplers(args, samplers, res, results)
+    if args.best_samplers:
+        # Against the faster Mitsuba variant where it ran (llvm_ad_rgb needs a usable libLLVM).
+        variant = "llvm_ad_rgb"
+        try:
+            run_mitsuba(variant, args.scenes.split(",")[0], [16, 16], 1)
+        except Exception:
+            variant = "scalar_rgb"
+        compare_best_samplers(args, res, results, variant)
     with open(args.json, "w") as f:
         json.dump(results, f, indent=2)
     print("wrote", args.json)
