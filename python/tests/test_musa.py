@@ -132,11 +132,17 @@ def test_an_exception_in_the_callback_stops_the_render_and_propagates(root):
 
 def test_ctrl_c_raises_keyboard_interrupt_and_the_scene_renders_again(root):
     scene = musa.load_file(root / "scenes" / "cornell_box.json")
+    # Python leaves SIGINT ignored when it starts with it ignored (as a job a shell runs in the
+    # background does): Ctrl-C must reach Python's handler, whatever started the tests.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
     start = time.monotonic()
-    with pytest.raises(KeyboardInterrupt):
-        scene.render(spp=1 << 16, resolution=(256, 256))  # minutes, uninterrupted
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            scene.render(spp=1 << 16, resolution=(256, 256))  # minutes, uninterrupted
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert time.monotonic() - start < 20
     timer.join()
     assert threading.active_count() == 1  # the render's worker thread is gone
