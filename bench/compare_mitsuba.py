@@ -297,7 +297,8 @@ def run_mitsuba(variant, name, res, spp, sampler="independent", seed=0, tag=""):
     r = subprocess.run([sys.executable, "-c", code, out], capture_output=True, text=True, env=env)
     if r.returncode != 0:
         raise RuntimeError(r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "failed")
-    dt, peak = r.stdout.split()
+    # (the last two numbers: Mitsuba may print warnings, with colour codes, before them)
+    dt, peak = re.findall(r"([0-9.]+)\s+([0-9]+)\s*$", r.stdout)[-1]
     return np.load(out).astype(np.float64), float(dt), int(peak)
 
 
@@ -431,6 +432,8 @@ def main():
                     help="musa samplers whose RMSE at 16 spp and --spp is compared on every scene ('' skips)")
     ap.add_argument("--no-best-samplers", dest="best_samplers", action="store_false",
                     help="skip the comparison of each renderer's best samplers against a Mitsuba reference")
+    ap.add_argument("--best-samplers-only", action="store_true",
+                    help="that comparison alone (the musa references rendered if not cached)")
     args = ap.parse_args()
     os.makedirs(CACHE, exist_ok=True)
     res = [args.res, args.res]
@@ -443,7 +446,7 @@ def main():
         print("(AVX-512 present: Mitsuba's llvm_ad_rgb runs 16 lanes wide, twice AVX2's 8)")
     print("%-14s %-18s %14s %12s %10s %10s %10s" % ("scene", "renderer", "samples/s", "range", "rays/s", "peak MiB",
                                                      "RMSE"))
-    for name in args.scenes.split(","):
+    for name in [] if args.best_samplers_only else args.scenes.split(","):
         d = SCENES[name]
         ref_path = os.path.join(CACHE, "%s_ref_%d_%d" % (name, args.res, args.ref_spp))
         if not os.path.exists(ref_path + ".pfm"):
@@ -566,7 +569,11 @@ def main():
                                                              "time_to_equal_rmse_speedup_per_round": speedups,
                                                              "rmse_falls_from_quarter_spp": falls,
                                                              "rmse_falls_as_expected": holds})
-    samplers = [x for x in args.samplers.split(",") if x]
+    for name in args.scenes.split(",") if args.best_samplers_only else []:
+        ref_path = os.path.join(CACHE, "%s_ref_%d_%d" % (name, args.res, args.ref_spp))
+        if not os.path.exists(ref_path + ".pfm"):
+            run_musa(args.musa, musa_scene(SCENES[name], res, args.ref_spp), args.ref_spp, ref_path, seed=977)
+    samplers = [x for x in args.samplers.split(",") if x and not args.best_samplers_only]
     if samplers:
         compare_samplers(args, samplers, res, results)
     if args.best_samplers:
