@@ -18,7 +18,6 @@
 #include "loader/surfaces.h"
 #include "materials/factories.h"
 #include "media/registry.h"
-#include "params/names.h"
 #include "samplers/registry.h"
 #include "samplers/sampler.h"
 #include "textures/constant.h"
@@ -118,10 +117,7 @@ void loadAccelerator(const Props &root, SceneBuilder &ctx, Scene &scene) {
     Props a = root.child({"accelerator"});
     ctx.instancing = a.getBool({"instancing"}, true);
     scene.robustTraversal = a.getBool({"robust"}, true);
-    const std::string spheres = a.getString({"spheres"}, "analytic");
-    if (spheres != "analytic" && spheres != "embree")
-        a.fail("expected spheres \"analytic\" or \"embree\"" + didYouMean(spheres, {"analytic", "embree"}), {"spheres"});
-    ctx.embreeSpheres = spheres == "embree";
+    ctx.embreeSpheres = a.getChoice({"spheres"}, {"analytic", "embree"}, "analytic") == "embree";
     a.ignore({"type", "split_method", "max_leaf_size", "max_prims_in_node", "max_depth"});
     if (const json *c = a.find({"compact"})) {
         if (c->is_string() && c->get<std::string>() == "auto") scene.bvhLayout = EmbreeScene::Layout::Auto;

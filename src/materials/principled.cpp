@@ -39,7 +39,6 @@
 #include "materials/factories.h"
 #include "materials/microfacet.h"
 #include "params/load_context.h"
-#include "params/names.h"
 #include "textures/texture.h"
 
 namespace musa {
@@ -324,11 +323,7 @@ MaterialPtr createPrincipled(const Props &p, LoadContext &ctx) {
     q.clearcoatGloss = ctx.texture(p, {"clearcoat_gloss"}, Color3(0));
     q.emission = ctx.texture(p, {"emission"}, Color3(0));
     q.masking = readMasking(p);
-    const std::string model = p.getString({"clearcoat_model"}, "disney");
-    if (model != "disney" && model != "mitsuba")
-        p.fail("expected clearcoat_model \"disney\" or \"mitsuba\"" + didYouMean(model, {"disney", "mitsuba"}),
-               {"clearcoat_model"});
-    q.mitsubaClearcoat = model == "mitsuba";
+    q.mitsubaClearcoat = p.getChoice({"clearcoat_model"}, {"disney", "mitsuba"}, "disney") == "mitsuba";
     if (p.has({"eta"}) && p.has({"specular"})) p.fail("give eta or specular, not both", {"specular"});
     if (p.has({"specular"})) {
         const float specular = p.getFloat({"specular"}, 0.5f);

@@ -26,13 +26,9 @@ Roughness readRoughness(const Props &p, LoadContext &ctx) {
 }
 
 Masking readMasking(const Props &p) {
-    std::string masking = canonicalLowerName(p.getString({"masking"}, "height_correlated"));
-    if (masking == "separable") return Masking::Separable;
-    if (masking != "height_correlated")
-        p.fail("expected masking \"height_correlated\" or \"separable\"" +
-                   didYouMean(p.getString({"masking"}), {"height_correlated", "separable"}),
-               {"masking"});
-    return Masking::HeightCorrelated;
+    return p.getChoice({"masking"}, {"height_correlated", "separable"}, "height_correlated") == "separable"
+               ? Masking::Separable
+               : Masking::HeightCorrelated;
 }
 
 Microfacet AnisotropicRoughness::at(const SurfaceHit &h) const {

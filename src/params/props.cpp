@@ -167,6 +167,17 @@ std::string Props::getString(Keys keys, const std::string &def) const {
     return v->get<std::string>();
 }
 
+std::string Props::getChoice(Keys keys, const std::vector<std::string> &choices, const std::string &def) const {
+    if (!has(keys)) return def;
+    const std::string v = getString(keys, def), canon = canonicalLowerName(v);
+    for (const std::string &c : choices)
+        if (canonicalLowerName(c) == canon) return c;
+    std::string list;
+    for (size_t i = 0; i < choices.size(); ++i)
+        list += (i == 0 ? "\"" : i + 1 == choices.size() ? " or \"" : ", \"") + choices[i] + "\"";
+    failAt(pathOf(rawKey(keys)), "expected " + list + ", got \"" + v + "\"" + didYouMean(v, choices));
+}
+
 std::string Props::getString(Keys keys) const {
     if (!has(keys)) fail(std::string("missing required \"") + *keys.begin() + "\"");
     return getString(keys, "");

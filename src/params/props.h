@@ -86,6 +86,10 @@ public:
     bool getBool(Keys keys, bool def) const;
     std::string getString(Keys keys, const std::string &def) const;
     std::string getString(Keys keys) const;
+    /// A string that must be one of `choices` (compared as canonical names: case, spaces and
+    /// underscores do not matter), returned as that choice; `def` if absent. Anything else is
+    /// an error listing the choices, with the nearest as a hint.
+    std::string getChoice(Keys keys, const std::vector<std::string> &choices, const std::string &def) const;
     Vec2f getVec2(Keys keys, Vec2f def) const;
     Vec3f getVec3(Keys keys, Vec3f def) const;
     Vec3f getVec3(Keys keys) const;
