@@ -9,6 +9,8 @@
 #include <filesystem>
 #include "integrators/integrator.h"
 #include "render/renderer.h"
+#include "render/tile_queue.h"
+#include "samplers/sampler.h"
 #include "tests/helpers.h"
 
 using namespace musa;
@@ -154,5 +156,73 @@ TEST(Batched, EveryStrategyAgrees) {
         Image b = renderWith(s, true, 0, many, 48, 4);
         ASSERT_TRUE(many.batched);
         EXPECT_LE(differingPixels(a, b), a.pixels().size() / 100);
+    }
+}
+
+namespace {
+/// A sampler that records the pixel sample it was started on.
+class RecordingSampler final : public Sampler {
+public:
+    RecordingSampler() : Sampler(1, 0) {}
+    std::unique_ptr<Sampler> clone() const override { return std::make_unique<RecordingSampler>(*this); }
+    const char *name() const override { return "recording"; }
+    void startPixelSample(int px, int py, int index) override { x = px, y = py, s = index; }
+    float next1D() override { return 0.5f; }
+    Vec2f next2D() override { return {0.5f, 0.5f}; }
+    int x = -1, y = -1, s = -1;
+};
+}  // namespace
+
+// Each lane keeps to one pixel while it has samples (what a sampler keeps per pixel is then
+// reused), takes them in index order, and every sample is given once, with its own id.
+TEST(Batched, TileQueueKeepsALaneOnItsPixel) {
+    Camera cam;
+    std::vector<TileSample> samples;
+    const int pixels = 6, spp = 5;
+    for (int p = 0; p < pixels; ++p)
+        for (int s = 0; s < spp; ++s) samples.push_back({size_t(p), p, 7, uint32_t(10 + s)});
+    std::vector<Color3> L(samples.size());
+    std::vector<uint8_t> negative(samples.size());
+    TileQueue queue(cam, false, samples, L, negative);
+    const uint32_t lanes = 4;
+    std::vector<RecordingSampler> samplers(lanes);
+    std::vector<int> lastPixel(lanes, -1), lastIndex(lanes, -1), given(samples.size(), 0), left(pixels, spp);
+    int newest = -1;  // the highest pixel any lane has started
+    size_t taken = 0;
+    for (bool any = true; any;) {  // the lanes take turns, as paths of equal length would
+        any = false;
+        for (uint32_t lane = 0; lane < lanes; ++lane) {
+            Ray ray;
+            uint32_t id;
+            if (!queue.next(lane, samplers[lane], ray, id)) continue;
+            any = true;
+            ++taken;
+            ASSERT_LT(id, samples.size());
+            ++given[id];
+            const RecordingSampler &r = samplers[lane];
+            EXPECT_EQ(r.x, samples[id].x);
+            EXPECT_EQ(r.s, int(samples[id].index));
+            if (r.x == lastPixel[lane]) {
+                EXPECT_GT(r.s, lastIndex[lane]);  // in index order
+            } else {
+                // A lane leaves its pixel only when it has no samples left, and takes a pixel
+                // nobody has started while there is one.
+                if (lastPixel[lane] >= 0) {
+                    EXPECT_EQ(left[size_t(lastPixel[lane])], 0) << "lane " << lane;
+                }
+                if (newest + 1 < pixels) {
+                    EXPECT_EQ(r.x, newest + 1);
+                }
+            }
+            newest = std::max(newest, r.x);
+            --left[size_t(r.x)];
+            lastPixel[lane] = r.x, lastIndex[lane] = r.s;
+            queue.finish(id, Color3(float(id)));
+        }
+    }
+    EXPECT_EQ(taken, samples.size());
+    for (size_t j = 0; j < samples.size(); ++j) {
+        EXPECT_EQ(given[j], 1) << "sample " << j;
+        EXPECT_EQ(L[j].r, float(j));
     }
 }

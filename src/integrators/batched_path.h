@@ -59,12 +59,13 @@ public:
         for (size_t k = kLanes; k-- > 0;) w.freeLanes.push_back(uint32_t(k));
         bool queueEmpty = false;
         for (;;) {
-            // 1. Refill, in the queue's order (neighbouring pixels' camera rays side by side).
+            // 1. Refill (each lane from its own pixel while it has samples left; neighbouring
+            // pixels' camera rays side by side).
             bool allCamera = w.active.empty();
             while (!queueEmpty && !w.freeLanes.empty()) {
                 const uint32_t lane = w.freeLanes.back();
                 Ray ray;
-                if (!queue.next(*w.samplers[lane], ray, w.ids[lane])) {
+                if (!queue.next(lane, *w.samplers[lane], ray, w.ids[lane])) {
                     queueEmpty = true;
                     break;
                 }

@@ -8,6 +8,7 @@
 #include "integrators/integrator.h"
 #include "render/parallel.h"
 #include "render/progress.h"
+#include "render/tile_queue.h"
 #include "samplers/sampler.h"
 #include "scene/loaded_scene.h"
 #include "scene/scene.h"
@@ -46,44 +47,6 @@ namespace {
 struct Worker {
     std::unique_ptr<Sampler> sampler;
     std::unique_ptr<BatchWorkspace> batch;
-};
-
-/// One camera sample of a tile: its pixel (film index i, image x, y) and sample index.
-struct TileSample {
-    size_t i;
-    int x, y;
-    uint32_t index;
-};
-
-/// The camera samples of a tile for a batched integrator, in the one-path loop's order;
-/// their estimates are kept by id until the tile is done.
-class TileQueue final : public CameraSampleQueue {
-public:
-    TileQueue(const Camera &cam, bool signedWeights, const std::vector<TileSample> &samples, std::vector<Color3> &L,
-              std::vector<uint8_t> &negative)
-        : cam_(cam), signed_(signedWeights), samples_(samples), L_(L), negative_(negative) {}
-    bool next(Sampler &sampler, Ray &ray, uint32_t &id) override {
-        if (next_ == samples_.size()) return false;
-        const TileSample &t = samples_[next_];
-        sampler.startPixelSample(t.x, t.y, int(t.index));
-        bool negative = false;
-        Vec2f filmPos = signed_ ? cam_.filter().filmPosition(t.x, t.y, sampler.next2D(), negative)
-                                : cam_.filter().filmPosition(t.x, t.y, sampler.next2D());
-        Vec2f lens = sampler.next2D();
-        ray = cam_.generateRay(filmPos, lens);
-        negative_[next_] = negative;
-        id = uint32_t(next_++);
-        return true;
-    }
-    void finish(uint32_t id, const Color3 &L) override { L_[id] = L; }
-
-private:
-    const Camera &cam_;
-    bool signed_;
-    const std::vector<TileSample> &samples_;
-    std::vector<Color3> &L_;
-    std::vector<uint8_t> &negative_;
-    size_t next_ = 0;
 };
 
 /// Adds estimate L to a pixel's samples; false (and a black sample) if it is not a

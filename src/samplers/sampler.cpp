@@ -98,10 +98,8 @@ uint64_t hashDimension(uint64_t a, uint32_t dim) {
 }  // namespace
 
 void SobolSampler::startPixelSample(int x, int y, int index) {
-    if (seeds_.enter(x, y, spp_, seed_)) {
-        uint64_t pixel = (uint64_t(uint32_t(y)) << 32) | uint32_t(x);
-        pixelHash_ = hashCombine(seed_ ^ 0x50b01u, pixel);
-    }
+    uint64_t pixel = (uint64_t(uint32_t(y)) << 32) | uint32_t(x);
+    pixelHash_ = hashCombine(seed_ ^ 0x50b01u, pixel);
     index_ = uint32_t(index);
     reversedIndex_ = sobol::dim0(index_);
     dim_ = 0;
@@ -109,15 +107,9 @@ void SobolSampler::startPixelSample(int x, int y, int index) {
 
 // The three 32-bit scramble seeds of a dimension (index shuffle, x, y) come from one
 // 64-bit hash of (pixel, dimension) and one more mix of it.
-void SobolSampler::seeds(uint32_t dim, uint64_t &d, uint32_t &e) {
-    if (const Seeds *kept = seeds_.find(dim)) {
-        d = kept->d;
-        e = kept->e;
-        return;
-    }
+void SobolSampler::seeds(uint32_t dim, uint64_t &d, uint32_t &e) const {
     d = hashDimension(pixelHash_, dim);
     e = uint32_t(mixBits(d));
-    seeds_.put(dim, {d, e});
 }
 
 Vec2f SobolSampler::next2D() {
@@ -129,9 +121,7 @@ Vec2f SobolSampler::next2D() {
 }
 
 float SobolSampler::next1D() {
-    uint64_t d;
-    uint32_t e;
-    seeds(dim_++, d, e);
+    const uint64_t d = hashDimension(pixelHash_, dim_++);  // (its first two seeds)
     uint32_t i = sobol::scrambleReversed(reversedIndex_, uint32_t(d));
     return toUnit(sobol::scrambledDim0(i, uint32_t(d >> 32)));
 }

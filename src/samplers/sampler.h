@@ -115,17 +115,13 @@ public:
 
 private:
     /// The scramble seeds of dimension `dim` for the current pixel: the hash of (pixel,
-    /// dimension) and one more mix of it.
-    void seeds(uint32_t dim, uint64_t &d, uint32_t &e);
+    /// dimension) and one more mix of it. They are computed afresh for every number: a
+    /// per-pixel cache of them (1.5 kB per sampler) missed in the batched renderer, whose
+    /// lanes move to another pixel with each path, and its misses took a quarter of the
+    /// render's time.
+    void seeds(uint32_t dim, uint64_t &d, uint32_t &e) const;
     uint32_t index_ = 0, reversedIndex_ = 0, dim_ = 0;
     uint64_t pixelHash_ = 0;
-    // The seeds are the same for every sample of a pixel (two of the four 64-bit multiplies
-    // at the head of each number's chain).
-    struct Seeds {
-        uint64_t d;
-        uint32_t e;
-    };
-    PerPixelCache<Seeds> seeds_;
 };
 
 /// pbrt-v4's ZSobolSampler (after Ahmed and Wonka 2020, "Screen-space blue-noise diffusion
