@@ -89,7 +89,9 @@ test: build-test python-test $(VENV)/test-pins
 # 2277 CPU seconds, almost all of it integrating the pdf over their cells (test code). The
 # test tree runs them; under ASan the same sampling code runs in the map's other tests
 # (RealHdriSamplesFollowThePdf, CompensationLowersMisVariance) and in the integrators'.
-ASAN_SKIP := EnvironmentMap\.(PortalSamplingFollowsThePdf.*|CompensatedSamplingFollowsItsPdf)
+# Nor the two slowest estimator comparisons (183 CPU seconds under ASan), for the reason
+# given at TSAN_SKIP.
+ASAN_SKIP := EnvironmentMap\.(PortalSamplingFollowsThePdf.*|CompensatedSamplingFollowsItsPdf)|Integrators\.(EquiangularAndAllLightsAgreeInHaze|ForcedInScatteringSeesTheEmittingSideOfATriangleLight)
 # The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer, then the
 # threaded renderer tests under ThreadSanitizer.
 # The ASan tree is built by clang with libFuzzer's coverage, so `make fuzz` reuses it.

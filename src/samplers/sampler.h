@@ -115,10 +115,12 @@ public:
 
 private:
     /// The scramble seeds of dimension `dim` for the current pixel: the hash of (pixel,
-    /// dimension) and one more mix of it. They are computed afresh for every number: a
-    /// per-pixel cache of them (1.5 kB per sampler) missed in the batched renderer, whose
-    /// lanes move to another pixel with each path, and its misses took a quarter of the
-    /// render's time.
+    /// dimension) and one more mix of it, computed afresh for every number. A per-pixel
+    /// cache of them (1.5 kB per sampler, 384 kB for a batch's 256 lanes) saved nothing
+    /// measurable once the batched renderer kept its lanes on their pixels, and before
+    /// that its misses took a quarter of the render's time. (Nor did computing four
+    /// dimensions at a time, to overlap their chains of multiplies: the draws a path never
+    /// takes cost what the overlap saved.)
     void seeds(uint32_t dim, uint64_t &d, uint32_t &e) const;
     uint32_t index_ = 0, reversedIndex_ = 0, dim_ = 0;
     uint64_t pixelHash_ = 0;
